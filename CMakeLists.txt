@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.20)
+project(apverify VERSION 0.1.0 LANGUAGES CXX)
+
+# Simbody 3.7's headers do not compile as C++20.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(APVERIFY_BUILD_TESTS "Build the tests" ON)
+option(APVERIFY_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Simbody REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(fcl REQUIRED)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# Debian builds Simbody 3.7 without NDEBUG, and some of its inline classes
+# (SimTK::CacheEntryInfo) change layout with NDEBUG: a translation unit that
+# includes Simbody's headers must be compiled without NDEBUG too, or the
+# program crashes in realizeTopology(). Mark such sources with this.
+function(apverify_simbody_sources)
+  set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+    PROPERTIES COMPILE_OPTIONS "-UNDEBUG")
+endfunction()
+
+# Where the shipped robot descriptions and scenarios live, so the tool finds
+# them from the build tree without reading anything outside the repository.
+set(APVERIFY_DATA_DIR "${CMAKE_SOURCE_DIR}/model/data")
+
+# Dependencies point one way: geometry <- model <- analysis <- reports <- verifier.
+foreach(dir geometry model analysis reports verifier)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+
+if(APVERIFY_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(APVERIFY_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

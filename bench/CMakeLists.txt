@@ -1,0 +1,11 @@
+# apverify_bench(NAME SOURCES a.cc LIBS lib...)
+function(apverify_bench name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark)
+endfunction()
+
+file(GLOB bench_lists RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(f ${bench_lists})
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${f})
+endforeach()

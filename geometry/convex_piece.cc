@@ -1,0 +1,142 @@
+#include "geometry/convex_piece.h"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_3.h>
+
+#include "geometry/geometry_internal.h"
+
+namespace apverify::geometry {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+
+std::string FormatPoint(const Eigen::Vector3d& p) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return os.str();
+}
+
+// True if some four of the points are not coplanar (exact predicates).
+bool SpansVolume(const std::vector<Point>& points) {
+  const std::size_t n = points.size();
+  std::size_t i1 = 1;
+  while (i1 < n && points[i1] == points[0]) ++i1;
+  if (i1 == n) return false;
+  std::size_t i2 = i1 + 1;
+  while (i2 < n && CGAL::collinear(points[0], points[i1], points[i2])) ++i2;
+  if (i2 == n) return false;
+  for (std::size_t i3 = i2 + 1; i3 < n; ++i3) {
+    if (CGAL::orientation(points[0], points[i1], points[i2], points[i3]) != CGAL::COPLANAR) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+ConvexPiece ConvexPiece::FromPoints(const std::vector<Eigen::Vector3d>& points,
+                                    const std::string& what) {
+  if (points.empty()) {
+    throw GeometryError(what + ": a convex piece needs at least four points that are not "
+                               "coplanar, but it has no points");
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) {
+      throw GeometryError(what + ": point " + std::to_string(i) +
+                          " has a non-finite coordinate " + FormatPoint(points[i]) +
+                          "; every coordinate must be a finite number [m]");
+    }
+  }
+  if (points.size() < 4) {
+    throw GeometryError(what + ": a convex piece needs at least four points that are not "
+                               "coplanar, but it has only " +
+                        std::to_string(points.size()) + " point(s)");
+  }
+  std::vector<Point> cgal_points;
+  cgal_points.reserve(points.size());
+  for (const Eigen::Vector3d& p : points) cgal_points.emplace_back(p.x(), p.y(), p.z());
+  if (!SpansVolume(cgal_points)) {
+    throw GeometryError(what + ": the " + std::to_string(points.size()) +
+                        " points are all coplanar or collinear; a convex piece needs at "
+                        "least four points that are not coplanar (fewer than four "
+                        "non-coplanar points)");
+  }
+
+  Mesh mesh;
+  CGAL::convex_hull_3(cgal_points.begin(), cgal_points.end(), mesh);
+
+  ConvexPiece piece;
+  std::map<Mesh::Vertex_index, int> index;
+  for (Mesh::Vertex_index v : mesh.vertices()) {
+    const Point& p = mesh.point(v);
+    index[v] = static_cast<int>(piece.vertices_.size());
+    piece.vertices_.emplace_back(p.x(), p.y(), p.z());
+  }
+  for (Mesh::Face_index f : mesh.faces()) {
+    Eigen::Vector3i tri;
+    int k = 0;
+    for (Mesh::Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      if (k < 3) tri[k] = index.at(v);
+      ++k;
+    }
+    if (k != 3) {
+      throw std::logic_error(what + ": CGAL's convex hull returned a face with " +
+                             std::to_string(k) + " vertices");
+    }
+    piece.triangles_.push_back(tri);
+  }
+
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& v : piece.vertices_) center += v;
+  center /= static_cast<double>(piece.vertices_.size());
+  double radius = 0;
+  for (const Eigen::Vector3d& v : piece.vertices_) radius = std::max(radius, (v - center).norm());
+  piece.center_ = center;
+  // Round the radius up by a few ulps so the sphere contains every vertex
+  // despite rounding in the norm; the broad phase relies on it.
+  piece.radius_ = radius * (1 + 4 * std::numeric_limits<double>::epsilon());
+  internal::PieceAccess::SetFast(&piece,
+                                 internal::MakeFastGeometry(piece.vertices_, piece.triangles_));
+  return piece;
+}
+
+ConvexPiece ConvexPiece::FromMeshFile(const std::string& path, const std::string& what) {
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) {
+      throw GeometryError(what + ": mesh file '" + path +
+                          "' is missing or cannot be opened for reading");
+    }
+  }
+  std::vector<Point> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  bool ok = false;
+  try {
+    ok = CGAL::IO::read_polygon_soup(path, points, polygons, CGAL::parameters::verbose(false));
+  } catch (const std::exception& e) {
+    throw GeometryError(what + ": mesh file '" + path + "' is unreadable (" + e.what() +
+                        "); expected OFF, OBJ, PLY or STL");
+  }
+  if (!ok || points.empty()) {
+    throw GeometryError(what + ": mesh file '" + path +
+                        "' is unreadable or has no vertices; expected OFF, OBJ, PLY or STL");
+  }
+  std::vector<Eigen::Vector3d> vertices;
+  vertices.reserve(points.size());
+  for (const Point& p : points) vertices.emplace_back(p.x(), p.y(), p.z());
+  return FromPoints(vertices, what + " (mesh file '" + path + "')");
+}
+
+}  // namespace apverify::geometry

@@ -1,0 +1,60 @@
+#pragma once
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace apverify::geometry {
+
+namespace internal {
+struct FastGeometry;  // the fast tier's copy of a piece; defined in fast_distance.cc
+struct PieceAccess;   // gives the distance code access to FastGeometry
+}  // namespace internal
+
+/// Bad user-supplied geometry. The message names the body and the piece
+/// (the `what` string handed to the factory) and the rule broken.
+class GeometryError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A convex polytope: the convex hull of a point set, in the frame of the body
+/// that carries it. Immutable once made.
+class ConvexPiece {
+ public:
+  /// Hull of `points` [m]. `what` names the piece in messages, for example
+  /// "bodies[3] (shovel) collision[1]".
+  /// @throws GeometryError if a coordinate is NaN or infinite, or if there are
+  ///         fewer than four points that are not coplanar.
+  static ConvexPiece FromPoints(const std::vector<Eigen::Vector3d>& points,
+                                const std::string& what);
+
+  /// Hull of the vertices of a mesh file read with CGAL's IO (OFF, OBJ, PLY,
+  /// STL). @throws GeometryError if the file is missing, unreadable or its
+  /// vertices do not span a volume.
+  static ConvexPiece FromMeshFile(const std::string& path, const std::string& what);
+
+  /// Vertices of the hull (only the extreme points) [m].
+  const std::vector<Eigen::Vector3d>& vertices() const { return vertices_; }
+  /// Triangles of the hull, indices into vertices(), counter-clockwise seen
+  /// from outside.
+  const std::vector<Eigen::Vector3i>& triangles() const { return triangles_; }
+  /// Centre and radius of a sphere that contains the hull [m].
+  const Eigen::Vector3d& bounding_center() const { return center_; }
+  double bounding_radius() const { return radius_; }
+
+ private:
+  friend struct internal::PieceAccess;
+  ConvexPiece() = default;
+  std::vector<Eigen::Vector3d> vertices_;
+  std::vector<Eigen::Vector3i> triangles_;
+  Eigen::Vector3d center_{Eigen::Vector3d::Zero()};
+  double radius_{0};
+  // The fast tier's shape (vertices and faces in FCL's format), built once by
+  // the factory and shared by copies; immutable.
+  std::shared_ptr<const internal::FastGeometry> fast_;
+};
+
+}  // namespace apverify::geometry

@@ -1,0 +1,356 @@
+#include "model/description.h"
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include "model/yaml_reader.h"
+
+#ifndef APVERIFY_DATA_DIR
+#error "APVERIFY_DATA_DIR must name the folder of the shipped descriptions"
+#endif
+
+namespace apverify::model {
+namespace {
+
+Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+bool AllFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+std::vector<Eigen::Vector3d> BoxPoints(const Eigen::Vector3d& size) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 8; ++i)
+    pts.emplace_back((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(),
+                     (i & 4 ? 0.5 : -0.5) * size.z());
+  return pts;
+}
+
+// A prism with `sides` faces around the z axis, circumscribing the cylinder
+// so that the convex piece is never smaller than the shape it stands for.
+std::vector<Eigen::Vector3d> CylinderPoints(double radius, double length, int sides) {
+  std::vector<Eigen::Vector3d> pts;
+  const double r = radius / std::cos(M_PI / sides);
+  for (int k = 0; k < sides; ++k) {
+    const double a = 2 * M_PI * (k + 0.5) / sides;
+    for (double z : {-0.5 * length, 0.5 * length})
+      pts.emplace_back(r * std::cos(a), r * std::sin(a), z);
+  }
+  return pts;
+}
+
+class DescriptionParser {
+ public:
+  explicit DescriptionParser(YamlReader* r) : r_(*r) {}
+
+  RobotDescription Parse() {
+    RobotDescription d;
+    d.source = r_.path();
+    const YAML::Node& root = r_.root();
+    if (!r_.CheckMap(root, "", {"name", "gravity", "bodies", "joints", "disable_collisions"}))
+      return d;
+    d.name = r_.String(root, "", "name");
+    d.gravity = r_.Vec3(root, "", "gravity", Eigen::Vector3d(0, 0, -9.81));
+
+    YAML::Node bodies = r_.Child(root, "", "bodies", true);
+    if (bodies.IsDefined()) {
+      if (!bodies.IsSequence() || bodies.size() == 0)
+        r_.Error(bodies, "bodies", "must be a non-empty list of bodies");
+      else
+        for (size_t i = 0; i < bodies.size(); ++i) d.bodies.push_back(Body(bodies[i], i));
+    }
+    YAML::Node joints = r_.Child(root, "", "joints", false);
+    if (joints.IsDefined()) {
+      if (!joints.IsSequence())
+        r_.Error(joints, "joints", "must be a list of joints");
+      else
+        for (size_t i = 0; i < joints.size(); ++i) d.joints.push_back(Joint(joints[i], i));
+    }
+    YAML::Node off = r_.Child(root, "", "disable_collisions", false);
+    if (off.IsDefined()) {
+      if (!off.IsSequence())
+        r_.Error(off, "disable_collisions", "must be a list of {a, b, reason}");
+      else
+        for (size_t i = 0; i < off.size(); ++i) {
+          const std::string k = Index("disable_collisions", i);
+          if (!r_.CheckMap(off[i], k, {"a", "b", "reason"})) continue;
+          d.disabled_collisions.push_back(
+              {r_.String(off[i], k, "a"), r_.String(off[i], k, "b"),
+               r_.String(off[i], k, "reason", std::string())});
+        }
+    }
+    CheckNames(d, bodies, joints);
+    CheckTree(d, joints);
+    CheckDisabled(d, off);
+    return d;
+  }
+
+ private:
+  BodyDescription Body(const YAML::Node& n, size_t i) {
+    BodyDescription b;
+    const std::string k = Index("bodies", i);
+    if (!r_.CheckMap(n, k, {"name", "mass", "com", "inertia", "collision"})) return b;
+    b.name = r_.String(n, k, "name");
+    b.mass = r_.Number(n, k, "mass");
+    if (std::isfinite(b.mass) && b.mass <= 0) r_.Error(n["mass"], Dot(k, "mass"), "must be > 0");
+    b.com = r_.Vec3(n, k, "com");
+    YAML::Node in = r_.Child(n, k, "inertia", true);
+    const std::string ki = Dot(k, "inertia");
+    if (in.IsDefined() && r_.CheckMap(in, ki, {"ixx", "iyy", "izz", "ixy", "ixz", "iyz"})) {
+      const double ixx = r_.Number(in, ki, "ixx"), iyy = r_.Number(in, ki, "iyy"),
+                   izz = r_.Number(in, ki, "izz"), ixy = r_.Number(in, ki, "ixy", 0.0),
+                   ixz = r_.Number(in, ki, "ixz", 0.0), iyz = r_.Number(in, ki, "iyz", 0.0);
+      b.inertia_com << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
+      if (b.inertia_com.allFinite()) CheckInertia(b.inertia_com, in, ki);
+    }
+    YAML::Node col = r_.Child(n, k, "collision", false);
+    if (col.IsDefined()) {
+      if (!col.IsSequence())
+        r_.Error(col, Dot(k, "collision"), "must be a list of convex pieces");
+      else
+        for (size_t p = 0; p < col.size(); ++p) Piece(col[p], Index(Dot(k, "collision"), p), b);
+    }
+    return b;
+  }
+
+  void CheckInertia(const Eigen::Matrix3d& I, const YAML::Node& at, const std::string& key) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(I);
+    const Eigen::Vector3d m = es.eigenvalues();  // ascending
+    if (m[0] <= 0) {
+      r_.Error(at, key, "must be positive definite (smallest principal moment " +
+                            std::to_string(m[0]) + ")");
+      return;
+    }
+    const double tol = 1e-9 * m[2];
+    if (m[0] + m[1] < m[2] - tol)
+      r_.Error(at, key, "principal moments " + std::to_string(m[0]) + ", " +
+                            std::to_string(m[1]) + ", " + std::to_string(m[2]) +
+                            " break the triangle inequality (I1 + I2 >= I3)");
+  }
+
+  void Piece(const YAML::Node& n, const std::string& k, BodyDescription& b) {
+    if (!r_.CheckMap(n, k, {"box", "cylinder", "vertices", "mesh", "xyz", "rpy"})) return;
+    const Eigen::Vector3d xyz = r_.Vec3(n, k, "xyz", Eigen::Vector3d::Zero());
+    const Eigen::Vector3d rpy = r_.Vec3(n, k, "rpy", Eigen::Vector3d::Zero());
+    int kinds = 0;
+    for (const char* kind : {"box", "cylinder", "vertices", "mesh"}) kinds += n[kind].IsDefined();
+    if (kinds != 1) {
+      r_.Error(n, k, "must have exactly one of box, cylinder, vertices, mesh");
+      return;
+    }
+    const std::string what = k + " (body " + (b.name.empty() ? "?" : b.name) + ")";
+    std::vector<Eigen::Vector3d> pts;
+    try {
+      if (n["box"].IsDefined()) {
+        const std::string kb = Dot(k, "box");
+        if (!r_.CheckMap(n["box"], kb, {"size"})) return;
+        const Eigen::Vector3d size = r_.Vec3(n["box"], kb, "size");
+        if (!AllFinite(size)) return;
+        if ((size.array() <= 0).any()) {
+          r_.Error(n["box"]["size"], Dot(kb, "size"), "every side must be > 0");
+          return;
+        }
+        pts = BoxPoints(size);
+      } else if (n["cylinder"].IsDefined()) {
+        const std::string kc = Dot(k, "cylinder");
+        const YAML::Node c = n["cylinder"];
+        if (!r_.CheckMap(c, kc, {"radius", "length", "sides"})) return;
+        const double radius = r_.Number(c, kc, "radius"), length = r_.Number(c, kc, "length");
+        const int sides = r_.Integer(c, kc, "sides", 16);
+        bool ok = std::isfinite(radius) && std::isfinite(length);
+        if (ok && radius <= 0) r_.Error(c["radius"], Dot(kc, "radius"), "must be > 0"), ok = false;
+        if (ok && length <= 0) r_.Error(c["length"], Dot(kc, "length"), "must be > 0"), ok = false;
+        if (sides < 3 || sides > 256) {
+          r_.Error(c["sides"], Dot(kc, "sides"), "must be between 3 and 256");
+          ok = false;
+        }
+        if (!ok) return;
+        pts = CylinderPoints(radius, length, sides);
+      } else if (n["vertices"].IsDefined()) {
+        const YAML::Node v = n["vertices"];
+        const std::string kv = Dot(k, "vertices");
+        if (!v.IsSequence()) {
+          r_.Error(v, kv, "must be a list of [x, y, z] points");
+          return;
+        }
+        const size_t before = r_.errors().size();
+        for (size_t i = 0; i < v.size(); ++i) pts.push_back(r_.AsVec3(v[i], Index(kv, i)));
+        if (r_.errors().size() != before) return;
+      } else {
+        const std::string file = r_.String(n, k, "mesh");
+        if (file.empty()) return;
+        std::filesystem::path p(file);
+        if (p.is_relative()) p = std::filesystem::path(r_.path()).parent_path() / p;
+        pts = geometry::ConvexPiece::FromMeshFile(p.string(), what).vertices();
+      }
+      if (!AllFinite(xyz) || !AllFinite(rpy)) return;
+      const Eigen::Matrix3d R = RotationFromRpy(rpy);
+      for (auto& p : pts) p = R * p + xyz;
+      b.collision.push_back(geometry::ConvexPiece::FromPoints(pts, what));
+    } catch (const geometry::GeometryError& e) {
+      r_.Error(n, k, e.what());
+    }
+  }
+
+  JointDescription Joint(const YAML::Node& n, size_t i) {
+    JointDescription j;
+    const std::string k = Index("joints", i);
+    if (!n.IsMap()) {
+      r_.Error(n, k, "must be a mapping of keys to values");
+      return j;
+    }
+    const std::string type = r_.String(n, k, "type");
+    if (type == "fixed") {
+      j.type = JointType::kFixed;
+      r_.CheckMap(n, k, {"name", "type", "parent", "child", "xyz", "rpy"});
+    } else if (type == "revolute" || type == "prismatic") {
+      j.type = type == "revolute" ? JointType::kRevolute : JointType::kPrismatic;
+      r_.CheckMap(n, k, {"name", "type", "parent", "child", "xyz", "rpy", "axis", "lower",
+                         "upper", "effort", "damping"});
+    } else {
+      if (!type.empty()) r_.Error(n["type"], Dot(k, "type"), "must be revolute, prismatic or fixed");
+      return j;
+    }
+    j.name = r_.String(n, k, "name");
+    j.parent = r_.String(n, k, "parent");
+    j.child = r_.String(n, k, "child");
+    j.xyz = r_.Vec3(n, k, "xyz", Eigen::Vector3d::Zero());
+    j.rpy = r_.Vec3(n, k, "rpy", Eigen::Vector3d::Zero());
+    if (j.type == JointType::kFixed) return j;
+    j.axis = r_.Vec3(n, k, "axis");
+    if (j.axis.allFinite()) {
+      if (j.axis.norm() < 1e-9)
+        r_.Error(n["axis"], Dot(k, "axis"), "must not be the zero vector");
+      else
+        j.axis.normalize();
+    }
+    j.lower = r_.Number(n, k, "lower");
+    j.upper = r_.Number(n, k, "upper");
+    if (std::isfinite(j.lower) && std::isfinite(j.upper) && j.lower > j.upper)
+      r_.Error(n["lower"], Dot(k, "lower"),
+               "must not be above upper (" + YamlReader::Render(n["upper"]) + ")");
+    j.effort = r_.Number(n, k, "effort");
+    if (std::isfinite(j.effort) && j.effort <= 0)
+      r_.Error(n["effort"], Dot(k, "effort"), "must be > 0");
+    j.damping = r_.Number(n, k, "damping", 0.0);
+    if (std::isfinite(j.damping) && j.damping < 0)
+      r_.Error(n["damping"], Dot(k, "damping"), "must be >= 0");
+    return j;
+  }
+
+  void CheckNames(const RobotDescription& d, const YAML::Node& bodies, const YAML::Node& joints) {
+    std::set<std::string> seen;
+    for (size_t i = 0; i < d.bodies.size(); ++i)
+      if (!d.bodies[i].name.empty() && !seen.insert(d.bodies[i].name).second)
+        r_.Error(bodies[i]["name"], Index("bodies", i) + ".name", "duplicate body name");
+    seen.clear();
+    for (size_t i = 0; i < d.joints.size(); ++i)
+      if (!d.joints[i].name.empty() && !seen.insert(d.joints[i].name).second)
+        r_.Error(joints[i]["name"], Index("joints", i) + ".name", "duplicate joint name");
+  }
+
+  void CheckTree(const RobotDescription& d, const YAML::Node& joints) {
+    std::map<std::string, int> parent_joint;  // child body -> joint index
+    for (size_t i = 0; i < d.joints.size(); ++i) {
+      const auto& j = d.joints[i];
+      const std::string k = Index("joints", i);
+      if (!j.parent.empty() && d.FindBody(j.parent) < 0)
+        r_.Error(joints[i]["parent"], Dot(k, "parent"), "names no body");
+      if (!j.child.empty() && d.FindBody(j.child) < 0)
+        r_.Error(joints[i]["child"], Dot(k, "child"), "names no body");
+      if (!j.child.empty() && !parent_joint.emplace(j.child, static_cast<int>(i)).second)
+        r_.Error(joints[i]["child"], Dot(k, "child"),
+                 "body already has a parent joint (a body has at most one)");
+      if (!j.child.empty() && j.child == j.parent)
+        r_.Error(joints[i]["child"], Dot(k, "child"), "a joint cannot join a body to itself");
+    }
+    int roots = 0;
+    for (const auto& b : d.bodies) roots += !b.name.empty() && !parent_joint.count(b.name);
+    if (!d.bodies.empty() && roots != 1)
+      r_.ErrorAt(r_.root().Mark(), "joints", std::to_string(roots) + " root bodies",
+                 "the bodies must form one tree: exactly one body without a parent joint");
+    // A cycle: following parents from a body comes back to it.
+    for (size_t i = 0; i < d.joints.size(); ++i) {
+      std::string at = d.joints[i].parent;
+      for (size_t steps = 0; steps <= d.joints.size() && !at.empty(); ++steps) {
+        if (at == d.joints[i].child) {
+          r_.Error(joints[i]["parent"], Index("joints", i) + ".parent",
+                   "closes a cycle of joints (the bodies must form a tree)");
+          break;
+        }
+        auto it = parent_joint.find(at);
+        at = it == parent_joint.end() ? "" : d.joints[it->second].parent;
+      }
+    }
+  }
+
+  void CheckDisabled(const RobotDescription& d, const YAML::Node& off) {
+    for (size_t i = 0; i < d.disabled_collisions.size(); ++i)
+      for (const char* side : {"a", "b"}) {
+        const std::string name = side[0] == 'a' ? d.disabled_collisions[i].a
+                                                : d.disabled_collisions[i].b;
+        if (!name.empty() && d.FindBody(name) < 0)
+          r_.Error(off[i][side], Index("disable_collisions", i) + "." + side, "names no body");
+      }
+  }
+
+  YamlReader& r_;
+};
+
+}  // namespace
+
+const char* ToString(JointType type) {
+  switch (type) {
+    case JointType::kRevolute: return "revolute";
+    case JointType::kPrismatic: return "prismatic";
+    case JointType::kFixed: return "fixed";
+  }
+  return "?";
+}
+
+int RobotDescription::FindBody(const std::string& n) const {
+  for (size_t i = 0; i < bodies.size(); ++i)
+    if (bodies[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+int RobotDescription::FindJoint(const std::string& n) const {
+  for (size_t i = 0; i < joints.size(); ++i)
+    if (joints[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+double RobotDescription::total_mass() const {
+  double m = 0;
+  for (const auto& b : bodies) m += b.mass;
+  return m;
+}
+
+static RobotDescription ParseWith(YamlReader& reader) {
+  reader.ThrowIfErrors();
+  RobotDescription d = DescriptionParser(&reader).Parse();
+  reader.ThrowIfErrors();
+  return d;
+}
+
+RobotDescription LoadRobotDescription(const std::string& path) {
+  YamlReader reader(path);
+  return ParseWith(reader);
+}
+
+RobotDescription ParseRobotDescription(const std::string& path, const std::string& text) {
+  YamlReader reader(path, text);
+  return ParseWith(reader);
+}
+
+std::string BuiltinRobotPath() { return std::string(APVERIFY_DATA_DIR) + "/m545.yaml"; }
+
+}  // namespace apverify::model

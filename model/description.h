@@ -1,0 +1,70 @@
+#pragma once
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "geometry/convex_piece.h"
+
+namespace apverify::model {
+
+/// A rigid body of a robot description.
+struct BodyDescription {
+  std::string name;
+  double mass{0};                                        ///< [kg] > 0
+  Eigen::Vector3d com{Eigen::Vector3d::Zero()};          ///< centre of mass in the body frame [m]
+  Eigen::Matrix3d inertia_com{Eigen::Matrix3d::Zero()};  ///< about the centre of mass, body axes [kg m^2]
+  std::vector<geometry::ConvexPiece> collision;          ///< convex pieces in the body frame
+};
+
+enum class JointType { kRevolute, kPrismatic, kFixed };
+const char* ToString(JointType type);
+
+/// A joint between a parent and a child body. The child's frame is the
+/// joint's origin frame in the parent, moved by the joint coordinate about
+/// (revolute) or along (prismatic) `axis`, as in URDF.
+struct JointDescription {
+  std::string name;
+  JointType type{JointType::kFixed};
+  std::string parent, child;
+  Eigen::Vector3d xyz{Eigen::Vector3d::Zero()};   ///< origin in the parent frame [m]
+  Eigen::Vector3d rpy{Eigen::Vector3d::Zero()};   ///< roll, pitch, yaw (fixed axes X, Y, Z) [rad]
+  Eigen::Vector3d axis{Eigen::Vector3d::UnitZ()}; ///< unit axis in the joint frame
+  double lower{0}, upper{0};  ///< position limits [rad] or [m]
+  double effort{0};           ///< actuator force or torque limit [N] or [N m]
+  double damping{0};          ///< viscous damping [N m s/rad] or [N s/m]
+};
+
+/// A collision pair that is never checked (MoveIt's disable_collisions).
+struct DisabledCollision {
+  std::string a, b, reason;
+};
+
+/// A fixed-base robot: a tree of bodies whose root is welded to the world.
+struct RobotDescription {
+  std::string name;
+  std::string source;  ///< the file it was read from
+  Eigen::Vector3d gravity{0, 0, -9.81};  ///< [m/s^2] in the world frame
+  std::vector<BodyDescription> bodies;
+  std::vector<JointDescription> joints;
+  std::vector<DisabledCollision> disabled_collisions;
+
+  int FindBody(const std::string& name) const;   ///< -1 if absent
+  int FindJoint(const std::string& name) const;  ///< -1 if absent
+  double total_mass() const;
+};
+
+/// Reads and validates a robot description (YAML). Every problem is reported
+/// at once; each message names file:line:column, the key, the value and the
+/// rule. Mesh paths are relative to the file.
+/// @throws InputError (model/yaml_reader.h) listing every problem.
+RobotDescription LoadRobotDescription(const std::string& path);
+/// The same from text held in memory; `path` names it in messages and anchors
+/// relative mesh paths.
+RobotDescription ParseRobotDescription(const std::string& path, const std::string& text);
+
+/// Path of the built-in M545 description shipped with the tool.
+std::string BuiltinRobotPath();
+
+}  // namespace apverify::model

@@ -1,0 +1,136 @@
+#pragma once
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "geometry/collision_world.h"
+#include "model/description.h"
+#include "model/proximity.h"
+
+namespace apverify::model {
+
+/// A degree of freedom: a revolute or prismatic joint of the description.
+struct Dof {
+  std::string name;
+  JointType type{JointType::kRevolute};
+  int joint{-1};        ///< index into description().joints
+  int body{-1};         ///< the child body it moves (index into description().bodies)
+  double lower{0}, upper{0};  ///< position limits [rad] or [m]
+  double effort{0};     ///< actuator limit [N m] or [N]
+  double damping{0};    ///< viscous damping
+};
+
+class ModelData;
+
+/// A fixed-base multibody model built from a description, with gravity. It is
+/// constant once built (the model/data split of Pinocchio, Drake and Simbody):
+/// every state-dependent quantity is computed into a ModelData that the
+/// caller owns, so one model can serve several threads.
+class RobotModel {
+ public:
+  /// Builds the Simbody system and the collision world of `description`.
+  explicit RobotModel(RobotDescription description);
+  ~RobotModel();
+  RobotModel(const RobotModel&) = delete;
+  RobotModel& operator=(const RobotModel&) = delete;
+
+  const RobotDescription& description() const { return description_; }
+  int num_dofs() const { return static_cast<int>(dofs_.size()); }
+  const std::vector<Dof>& dofs() const { return dofs_; }
+  int num_bodies() const { return static_cast<int>(description_.bodies.size()); }
+  /// Bodies welded to the world through fixed joints only (the fixed base).
+  bool is_base_body(int body) const { return base_body_[body]; }
+  /// Total mass and the mass that moves (not part of the fixed base) [kg].
+  double total_mass() const;
+  double moving_mass() const;
+  Eigen::VectorXd lower_limits() const;
+  Eigen::VectorXd upper_limits() const;
+  Eigen::VectorXd effort_limits() const;
+
+  /// The collision pairs P_c: every pair of bodies with collision geometry,
+  /// less bodies joined by a joint, pairs within the fixed base, and the
+  /// pairs the description disables. Indices into bodies.
+  const std::vector<std::pair<int, int>>& collision_pairs() const;
+  const geometry::CollisionWorld& collision_world() const { return *world_; }
+
+  /// A data object sized for this model (state at q = 0, qdot = 0).
+  std::unique_ptr<ModelData> MakeData() const;
+
+  /// Sets the state and computes the body poses.
+  /// @throws std::invalid_argument if the sizes are not num_dofs().
+  void SetState(const Eigen::Ref<const Eigen::VectorXd>& q,
+                const Eigen::Ref<const Eigen::VectorXd>& qdot, ModelData* data) const;
+
+  /// Mass matrix M(q) (NxN) at the data's state.
+  void CalcMassMatrix(const ModelData& data, Eigen::MatrixXd* M) const;
+  /// M(q)^-1 computed by Simbody's O(n) operator, not by inverting M.
+  void CalcMassMatrixInverse(const ModelData& data, Eigen::MatrixXd* M_inv) const;
+  /// Gravity compensation g(q) = dV_g/dq^T: the generalized forces that hold
+  /// the robot still against gravity (paper eq. 22's g).
+  void CalcGravityCompensation(const ModelData& data, Eigen::VectorXd* g) const;
+  /// Coriolis and centrifugal generalized forces c(q, qdot), so that
+  /// M qddot + c + (-tau_gravity) = tau.
+  void CalcBiasForces(const ModelData& data, Eigen::VectorXd* c) const;
+  /// Kinetic energy T = 1/2 qdot^T M qdot [J].
+  double CalcKineticEnergy(const ModelData& data) const;
+  /// Gravitational potential V_g = -sum m_i g . p_com,i [J] (moving bodies;
+  /// the base adds a constant).
+  double CalcGravityPotential(const ModelData& data) const;
+
+  /// World pose of a body at the data's state.
+  const Eigen::Isometry3d& body_pose(const ModelData& data, int body) const;
+  /// World position of a point fixed on a body, given in the body frame.
+  Eigen::Vector3d CalcPointPosition(const ModelData& data, int body,
+                                    const Eigen::Vector3d& p_BQ) const;
+  /// 3xN Jacobian of a body-fixed point: d p_WQ / dq, the point held fixed
+  /// on the body (paper eq. 4's body-point Jacobian). `p_WQ` is the point's
+  /// world position at the data's state. Does not allocate if J is sized.
+  void CalcPointJacobian(const ModelData& data, int body, const Eigen::Vector3d& p_WQ,
+                         Eigen::Matrix3Xd* J) const;
+
+  /// Distances of the collision pairs at the data's state, with the closest
+  /// points' unit vectors and Jacobians: d* and its pair, and every pair
+  /// within `cutoff` [m].
+  void CalcProximity(ModelData* data, double cutoff, geometry::Backend backend,
+                     Proximity* out) const;
+  /// A Proximity sized for this model.
+  Proximity MakeProximity() const;
+
+  /// Simbody plumbing for the simulator (model/simbody_access.h).
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  RobotDescription description_;
+  std::vector<Dof> dofs_;
+  std::vector<bool> base_body_;
+  std::vector<std::vector<int>> body_dofs_;  // dofs that move each body
+  std::vector<std::pair<int, int>> pairs_;
+  std::unique_ptr<geometry::CollisionWorld> world_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// State-dependent working data of a RobotModel.
+class ModelData {
+ public:
+  ~ModelData();
+  const Eigen::VectorXd& q() const { return q_; }
+  const Eigen::VectorXd& qdot() const { return qdot_; }
+
+ private:
+  friend class RobotModel;
+  ModelData();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  Eigen::VectorXd q_, qdot_;
+  std::vector<Eigen::Isometry3d> X_WB_;
+  geometry::QueryResult query_;
+  // Per dof: the joint's world axis and a point on it, at the current state.
+  std::vector<Eigen::Vector3d> axis_W_, origin_W_;
+};
+
+}  // namespace apverify::model

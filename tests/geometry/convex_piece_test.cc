@@ -1,0 +1,198 @@
+// ConvexPiece: hulls, bounding spheres, input errors and mesh files.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "geometry/collision_world.h"
+#include "geometry/convex_piece.h"
+#include "tests/geometry/test_util.h"
+
+namespace apverify::geometry {
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+const char kWhat[] = "bodies[3] (shovel) collision[1]";
+
+// Returns the message of the GeometryError thrown by f, or fails.
+template <typename F>
+std::string GeometryErrorMessage(F f) {
+  try {
+    f();
+  } catch (const GeometryError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no GeometryError thrown";
+  return "";
+}
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::path(::testing::TempDir()) / name).string();
+}
+
+// A cube with interior and face points: only the 8 corners remain, 12
+// triangles, each seen counter-clockwise from outside.
+TEST(ConvexPiece, HullKeepsExtremePointsWithOutwardTriangles) {
+  std::vector<Vector3d> pts = test::BoxPoints(Vector3d(1, 2, 3));
+  pts.emplace_back(0, 0, 0);
+  pts.emplace_back(0.2, -0.3, 0.1);
+  const ConvexPiece p = ConvexPiece::FromPoints(pts, kWhat);
+  EXPECT_EQ(p.vertices().size(), 8u);
+  EXPECT_EQ(p.triangles().size(), 12u);
+  Vector3d centroid = Vector3d::Zero();
+  for (const Vector3d& v : p.vertices()) centroid += v / 8.0;
+  for (const Eigen::Vector3i& t : p.triangles()) {
+    const Vector3d& a = p.vertices()[t[0]];
+    const Vector3d n = (p.vertices()[t[1]] - a).cross(p.vertices()[t[2]] - a);
+    EXPECT_GT(n.dot(a - centroid), 0) << "triangle " << t.transpose() << " faces inwards";
+  }
+  EXPECT_LE(test::MaxFacePlaneExcess(p, Vector3d::Zero()), -0.99);
+}
+
+// The bounding sphere contains every vertex of random hulls, and the hull
+// contains every input point.
+TEST(ConvexPiece, BoundingSphereContainsHull) {
+  const std::uint64_t seed = 5;
+  std::mt19937_64 rng(seed);
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::vector<Vector3d> cloud = test::RandomCloud(rng, 4 + trial % 30);
+    const ConvexPiece p = ConvexPiece::FromPoints(cloud, kWhat);
+    for (const Vector3d& v : p.vertices()) {
+      EXPECT_LE((v - p.bounding_center()).norm(), p.bounding_radius())
+          << "seed " << seed << " trial " << trial;
+    }
+    // Every input point is inside the hull.
+    for (const Vector3d& q : cloud) {
+      EXPECT_LE(test::MaxFacePlaneExcess(p, q), 1e-12) << "seed " << seed << " trial " << trial;
+    }
+  }
+}
+
+// No points at all -> GeometryError naming the piece and the rule.
+TEST(ConvexPieceErrors, Empty) {
+  const std::string m = GeometryErrorMessage([] { ConvexPiece::FromPoints({}, kWhat); });
+  EXPECT_THAT(m, StartsWith(kWhat));
+  EXPECT_THAT(m, HasSubstr("at least four points"));
+  EXPECT_THAT(m, HasSubstr("no points"));
+}
+
+// Three points -> GeometryError naming the piece and the count.
+TEST(ConvexPieceErrors, ThreePoints) {
+  const std::string m = GeometryErrorMessage([] {
+    ConvexPiece::FromPoints({Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0, 1, 0)}, kWhat);
+  });
+  EXPECT_THAT(m, StartsWith(kWhat));
+  EXPECT_THAT(m, HasSubstr("at least four points"));
+  EXPECT_THAT(m, HasSubstr("only 3 point"));
+}
+
+// Many coplanar points, and collinear ones -> "fewer than four non-coplanar points".
+TEST(ConvexPieceErrors, CoplanarAndCollinear) {
+  std::vector<Vector3d> plane, line;
+  for (int i = 0; i < 20; ++i) {
+    plane.emplace_back(std::cos(i), std::sin(3 * i), 0.5);
+    line.emplace_back(i, 2 * i, -i);
+  }
+  for (const auto& pts : {plane, line}) {
+    const std::string m = GeometryErrorMessage([&] { ConvexPiece::FromPoints(pts, kWhat); });
+    EXPECT_THAT(m, StartsWith(kWhat));
+    EXPECT_THAT(m, HasSubstr("fewer than four non-coplanar points"));
+  }
+  // Duplicates of one point.
+  const std::string m = GeometryErrorMessage(
+      [] { ConvexPiece::FromPoints(std::vector<Vector3d>(6, Vector3d(1, 2, 3)), kWhat); });
+  EXPECT_THAT(m, HasSubstr("fewer than four non-coplanar points"));
+}
+
+// A NaN or infinite coordinate -> GeometryError naming the index and the value.
+TEST(ConvexPieceErrors, NonFinite) {
+  std::vector<Vector3d> pts = test::BoxPoints(Vector3d(1, 1, 1));
+  pts[5].y() = std::numeric_limits<double>::quiet_NaN();
+  std::string m = GeometryErrorMessage([&] { ConvexPiece::FromPoints(pts, kWhat); });
+  EXPECT_THAT(m, StartsWith(kWhat));
+  EXPECT_THAT(m, HasSubstr("point 5"));
+  EXPECT_THAT(m, HasSubstr("nan"));
+  EXPECT_THAT(m, HasSubstr("non-finite"));
+  pts[5].y() = 1;
+  pts[2].z() = -std::numeric_limits<double>::infinity();
+  m = GeometryErrorMessage([&] { ConvexPiece::FromPoints(pts, kWhat); });
+  EXPECT_THAT(m, HasSubstr("point 2"));
+  EXPECT_THAT(m, HasSubstr("-inf"));
+}
+
+// A missing mesh file -> GeometryError naming the piece and the path.
+TEST(ConvexPieceErrors, MissingMeshFile) {
+  const std::string path = TempPath("no_such_mesh.off");
+  const std::string m = GeometryErrorMessage([&] { ConvexPiece::FromMeshFile(path, kWhat); });
+  EXPECT_THAT(m, StartsWith(kWhat));
+  EXPECT_THAT(m, HasSubstr(path));
+  EXPECT_THAT(m, HasSubstr("missing"));
+}
+
+// Files that exist but are not meshes, or whose vertices are flat ->
+// GeometryError naming the piece and the path.
+TEST(ConvexPieceErrors, UnreadableMeshFile) {
+  const std::string garbage = TempPath("garbage.off");
+  std::ofstream(garbage) << "this is not an OFF file\n1 2 3\n";
+  std::string m = GeometryErrorMessage([&] { ConvexPiece::FromMeshFile(garbage, kWhat); });
+  EXPECT_THAT(m, StartsWith(kWhat));
+  EXPECT_THAT(m, HasSubstr(garbage));
+  EXPECT_THAT(m, HasSubstr("unreadable"));
+
+  const std::string unknown = TempPath("mesh.xyz_unknown");
+  std::ofstream(unknown) << "0 0 0\n";
+  m = GeometryErrorMessage([&] { ConvexPiece::FromMeshFile(unknown, kWhat); });
+  EXPECT_THAT(m, StartsWith(kWhat));
+  EXPECT_THAT(m, HasSubstr(unknown));
+
+  const std::string flat = TempPath("flat.off");
+  std::ofstream(flat) << "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+  m = GeometryErrorMessage([&] { ConvexPiece::FromMeshFile(flat, kWhat); });
+  EXPECT_THAT(m, StartsWith(kWhat));
+  EXPECT_THAT(m, HasSubstr(flat));
+  EXPECT_THAT(m, HasSubstr("fewer than four non-coplanar points"));
+}
+
+// A cube written as OFF loads into the same hull and gives the same
+// distances as its vertex list, in both tiers.
+TEST(ConvexPiece, MeshFileMatchesVertexList) {
+  const std::vector<Vector3d> pts = test::BoxPoints(Vector3d(0.3, 0.2, 0.1));
+  const std::string path = TempPath("box.off");
+  {
+    std::ofstream off(path);
+    off.precision(17);
+    off << "OFF\n8 6 0\n";
+    for (const Vector3d& p : pts) off << p.x() << " " << p.y() << " " << p.z() << "\n";
+    // BoxPoints index = x + 2y + 4z bits; quads seen from outside.
+    off << "4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n4 2 6 7 3\n4 0 4 6 2\n4 1 3 7 5\n";
+  }
+  const ConvexPiece from_file = ConvexPiece::FromMeshFile(path, kWhat);
+  const ConvexPiece from_points = ConvexPiece::FromPoints(pts, kWhat);
+  EXPECT_EQ(from_file.vertices().size(), 8u);
+  EXPECT_EQ(from_file.triangles().size(), 12u);
+  const ConvexPiece other = test::Prism(12, 0.1, 0.2);
+  const std::uint64_t seed = 3;
+  std::mt19937_64 rng(seed);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Isometry3d X_WA = test::RandomPose(rng, 0.5), X_WB = test::RandomPose(rng, 0.5);
+    const PairResult e_file = ExactPieceDistance(from_file, X_WA, other, X_WB);
+    const PairResult e_pts = ExactPieceDistance(from_points, X_WA, other, X_WB);
+    EXPECT_EQ(e_file.exact_sq_numerator, e_pts.exact_sq_numerator) << "seed 3 trial " << trial;
+    EXPECT_EQ(e_file.exact_sq_denominator, e_pts.exact_sq_denominator) << "seed 3 trial " << trial;
+    EXPECT_NEAR(FastPieceDistance(from_file, X_WA, other, X_WB).distance,
+                FastPieceDistance(from_points, X_WA, other, X_WB).distance, 1e-12)
+        << "seed 3 trial " << trial;
+  }
+}
+
+}  // namespace
+}  // namespace apverify::geometry

@@ -1,0 +1,42 @@
+#pragma once
+// The tool's commands as plain functions of option structs, so that main.cc
+// is the only file that sees the command-line parser. Each returns the exit
+// code: 0 success, 1 a check failed or a violation was found, 2 bad input.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace apverify::verifier {
+
+enum ExitCode { kOk = 0, kFailed = 1, kBadInput = 2 };
+
+struct ModelShowOptions {
+  std::string robot;  ///< description file; empty = the built-in M545
+  bool json{false};
+};
+int RunModelShow(const ModelShowOptions& o);
+
+struct ModelCheckOptions {
+  std::string file;
+};
+int RunModelCheck(const ModelCheckOptions& o);
+
+struct ModelPairsOptions {
+  std::string robot;
+  int sample{0};          ///< random configurations to sample (0 = only list)
+  uint64_t seed{1};
+  double d0{0.8};         ///< range of the potential [m] for "never within d0"
+  bool json{false};
+};
+int RunModelPairs(const ModelPairsOptions& o);
+
+struct DistanceOptions {
+  std::string robot;
+  std::vector<double> q;
+  std::string backend{"fast"};  ///< fast | exact
+  double d0{0.8};
+  bool json{false};
+};
+int RunDistance(const DistanceOptions& o);
+
+}  // namespace apverify::verifier

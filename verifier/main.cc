@@ -1,0 +1,92 @@
+// apverify: the command line. This is the only file that sees CLI11; every
+// command is a function of a plain option struct (verifier/commands.h).
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "model/yaml_reader.h"
+#include "reports/provenance.h"
+#include "verifier/commands.h"
+#include "verifier/common.h"
+
+using namespace apverify::verifier;
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "apverify: offline verification of energy-regulated self-collision avoidance (AP and "
+      "AP+) for torque-controlled robots, on the built-in Menzi Muck M545 excavator or any "
+      "fixed-base robot description."};
+  app.set_version_flag("--version", apverify::reports::VersionString());
+  app.require_subcommand(1);
+  app.footer(
+      "Exit codes: 0 success, 1 a check failed or a violation was found, 2 bad input.\n"
+      "Run 'apverify COMMAND --help' for a command's options.");
+
+  // ---- model ----------------------------------------------------------------
+  auto* model = app.add_subcommand("model", "Inspect and validate robot descriptions");
+  model->require_subcommand(1);
+  ModelShowOptions show;
+  auto* show_cmd = model->add_subcommand(
+      "show", "Print bodies, joints, degrees of freedom, masses and limits of a robot");
+  show_cmd->add_option("--robot", show.robot,
+                       "Robot description (YAML); default: the built-in M545");
+  show_cmd->add_flag("--json", show.json, "Print JSON (keys dof, total_mass, moving_mass, joints)");
+
+  ModelCheckOptions check;
+  auto* check_cmd = model->add_subcommand(
+      "check", "Validate a robot description: exit 0, or print every problem and exit 2");
+  check_cmd->add_option("file", check.file, "Robot description (YAML)")->required();
+
+  ModelPairsOptions pairs;
+  auto* pairs_cmd = model->add_subcommand(
+      "pairs",
+      "List the collision pairs P_c; with --sample, find pairs always in contact or never "
+      "within d0 over random configurations (candidates for disable_collisions)");
+  pairs_cmd->add_option("--robot", pairs.robot, "Robot description; default: the built-in M545");
+  pairs_cmd->add_option("--sample", pairs.sample, "Random configurations to sample")
+      ->check(CLI::NonNegativeNumber);
+  pairs_cmd->add_option("--seed", pairs.seed, "Seed of the sampling");
+  pairs_cmd->add_option("--d0", pairs.d0, "Range of the potential [m]")->check(CLI::PositiveNumber);
+  pairs_cmd->add_flag("--json", pairs.json, "Print JSON");
+
+  // ---- distance -------------------------------------------------------------
+  DistanceOptions dist;
+  auto* dist_cmd = app.add_subcommand(
+      "distance", "Shortest distance d* between the collision bodies at a configuration q");
+  dist_cmd->add_option("--q", dist.q, "Joint positions, comma separated (rad, m)")
+      ->delimiter(',')
+      ->required();
+  dist_cmd->add_option("--robot", dist.robot, "Robot description; default: the built-in M545");
+  dist_cmd->add_option("--backend", dist.backend,
+                       "fast (FCL, double precision) or exact (CGAL, exact arithmetic)")
+      ->check(CLI::IsMember({"fast", "exact"}));
+  dist_cmd->add_option("--d0", dist.d0, "List every pair within this distance [m]")
+      ->check(CLI::PositiveNumber);
+  dist_cmd->add_flag("--json", dist.json, "Print JSON (keys d_star, pair, p1, p2, pairs)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? kOk : kBadInput;
+  }
+
+  try {
+    if (*show_cmd) return RunModelShow(show);
+    if (*check_cmd) return RunModelCheck(check);
+    if (*pairs_cmd) return RunModelPairs(pairs);
+    if (*dist_cmd) return RunDistance(dist);
+  } catch (const apverify::model::InputError& e) {
+    for (const auto& m : e.messages()) std::fprintf(stderr, "error: %s\n", m.c_str());
+    return kBadInput;
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kFailed;
+  }
+  return kBadInput;
+}
