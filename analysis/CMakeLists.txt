@@ -1,10 +1,17 @@
-# Safety laws (pure math on given inputs). Add further sources to the list.
+# Safety laws (pure math on given inputs), nominal controllers, reference
+# trajectories, the scenario loader and the closed-loop simulator. Add further sources to the list.
 add_library(apverify_analysis
   ap.cc
   ap_plus.cc
+  nominal_controller.cc
   safety_laws.cc
   safety_module.cc
   safety_params.cc
+  scenario.cc
+  simulator.cc
+  trajectory.cc
 )
 target_include_directories(apverify_analysis PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(apverify_analysis PUBLIC Eigen3::Eigen)
+target_link_libraries(apverify_analysis PUBLIC apverify_model Eigen3::Eigen
+  PRIVATE SimTKsimbody SimTKmath SimTKcommon)
+apverify_simbody_sources(simulator.cc)

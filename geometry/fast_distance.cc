@@ -111,8 +111,8 @@ void SupportConvexNoAlloc(const void* obj, const ccd_vec3_t* dir_W, ccd_vec3_t* 
 // libccd_extension::_ccdDist with its termination test replaced: _ccdDist
 // stops when the new support point's norm is within the tolerance of the
 // current distance, which also happens far from the optimum on symmetric
-// configurations (measured: 1.0198 m instead of 1.0 m for two boxes face to
-// face). Here GJK stops on the duality gap instead: with v the simplex point
+// configurations (measured with _ccdDist and the support function below:
+// 1.0198 m instead of 1.0 m for two boxes face to face, 90 deg apart). Here GJK stops on the duality gap instead: with v the simplex point
 // nearest the origin and w the support point of the Minkowski difference
 // along -v, |v| - (v.w)/|v| bounds the error of |v| from above. Returns the
 // distance and sets *gap to that bound at exit [m].

@@ -36,9 +36,36 @@ Eigen::Isometry3d ToEigen(const SimTK::Transform& X) {
   return out;
 }
 
+// Adds a ForceCallback's generalized forces to the plant.
+class CallbackForce : public SimTK::Force::Custom::Implementation {
+ public:
+  CallbackForce(ForceCallback* callback, std::vector<int> q_index)
+      : callback_(callback), q_index_(std::move(q_index)) {
+    const int n = static_cast<int>(q_index_.size());
+    q_.resize(n);
+    qdot_.resize(n);
+    tau_.resize(n);
+  }
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobility_forces) const override {
+    for (size_t i = 0; i < q_index_.size(); ++i) {
+      q_[i] = state.getQ()[q_index_[i]];
+      qdot_[i] = state.getU()[q_index_[i]];
+    }
+    callback_->CalcForce(state.getTime(), q_, qdot_, &tau_);
+    for (size_t i = 0; i < q_index_.size(); ++i) mobility_forces[q_index_[i]] += tau_[i];
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  ForceCallback* callback_;
+  std::vector<int> q_index_;
+  mutable Eigen::VectorXd q_, qdot_, tau_;
+};
+
 }  // namespace
 
-RobotModel::RobotModel(RobotDescription description)
+RobotModel::RobotModel(RobotDescription description, ForceCallback* continuous_force)
     : description_(std::move(description)), impl_(std::make_unique<Impl>()) {
   const RobotDescription& d = description_;
   const int nb = static_cast<int>(d.bodies.size());
@@ -69,6 +96,8 @@ RobotModel::RobotModel(RobotDescription description)
                                         SimTK::Transform());
   s.mobod[root] = root_mobod.getMobilizedBodyIndex();
   base_body_[root] = true;
+  links_.push_back(Link{root, -1, -1, JointType::kFixed, Eigen::Isometry3d::Identity(),
+                        Eigen::Vector3d::UnitZ()});
   std::deque<int> todo{root};
   while (!todo.empty()) {
     const int p = todo.front();
@@ -81,6 +110,15 @@ RobotModel::RobotModel(RobotDescription description)
       // while the child is added.
       SimTK::MobilizedBody parent = s.matter.updMobilizedBody(s.mobod[p]);
       const SimTK::Transform X_PJ(ToSimTK(RotationFromRpy(jd.rpy)), ToSimTK(jd.xyz));
+      Link link;
+      link.body = c;
+      link.parent = p;
+      link.type = jd.type;
+      link.X_PJ.linear() = RotationFromRpy(jd.rpy);
+      link.X_PJ.translation() = jd.xyz;
+      link.axis = jd.axis;
+      if (jd.type != JointType::kFixed) link.dof = static_cast<int>(dofs_.size());
+      links_.push_back(link);
       SimTK::MobilizedBodyIndex index;
       if (jd.type == JointType::kFixed) {
         index = SimTK::MobilizedBody::Weld(parent, X_PJ, body_of(c), SimTK::Transform())
@@ -128,6 +166,14 @@ RobotModel::RobotModel(RobotDescription description)
   for (const Dof& dof : dofs_) {
     const SimTK::MobilizedBody& mb = s.matter.getMobilizedBody(s.mobod[dof.body]);
     s.q_index.push_back(mb.getFirstQIndex(s.default_state));
+  }
+  if (continuous_force) {
+    // The coordinate indices are known only now; the force joins the system
+    // before it is realized again.
+    SimTK::Force::Custom(s.forces, new CallbackForce(continuous_force, s.q_index));
+    s.system.realizeTopology();
+    s.default_state = s.system.getDefaultState();
+    s.system.realizeModel(s.default_state);
   }
   // The dofs that move each body: those of its joint and its ancestors'.
   body_dofs_.assign(nb, {});
@@ -197,14 +243,16 @@ std::unique_ptr<ModelData> RobotModel::MakeData() const {
   ModelData::Impl& di = *data->impl_;
   di.state = impl_->default_state;
   di.M.resize(n, n);
-  di.f.resize(n);
-  di.body_forces.resize(impl_->matter.getNumBodies());
-  di.zero_u.resize(0);
-  di.zero_forces.resize(0);
-  di.zero_body_forces.resize(0);
   data->X_WB_.assign(num_bodies(), Eigen::Isometry3d::Identity());
+  data->w_WB_.assign(num_bodies(), Eigen::Vector3d::Zero());
+  data->v_WBo_.assign(num_bodies(), Eigen::Vector3d::Zero());
   data->axis_W_.assign(n, Eigen::Vector3d::Zero());
   data->origin_W_.assign(n, Eigen::Vector3d::Zero());
+  data->Jv_.setZero(3, n);
+  data->Jw_.setZero(3, n);
+  data->IJw_.setZero(3, n);
+  data->acc_.setZero(3, num_bodies());
+  data->alpha_.setZero(3, num_bodies());
   data->q_ = Eigen::VectorXd::Zero(n);
   data->qdot_ = Eigen::VectorXd::Zero(n);
   SetState(data->q_, data->qdot_, data.get());
@@ -218,33 +266,95 @@ void RobotModel::SetState(const Eigen::Ref<const Eigen::VectorXd>& q,
     throw std::invalid_argument("RobotModel::SetState: q has " + std::to_string(q.size()) +
                                 " and qdot " + std::to_string(qdot.size()) +
                                 " entries; the model has " + std::to_string(n) + " dofs");
-  SimTK::State& st = data->impl_->state;
-  for (int i = 0; i < n; ++i) {
-    st.updQ()[impl_->q_index[i]] = q[i];
-    st.updU()[impl_->q_index[i]] = qdot[i];
-  }
   data->q_ = q;
   data->qdot_ = qdot;
-  impl_->system.realize(st, SimTK::Stage::Velocity);
-  for (int b = 0; b < num_bodies(); ++b)
-    data->X_WB_[b] = ToEigen(impl_->matter.getMobilizedBody(impl_->mobod[b]).getBodyTransform(st));
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Isometry3d& X = data->X_WB_[dofs_[i].body];
-    data->axis_W_[i] = X.linear() * description_.joints[dofs_[i].joint].axis;
-    data->origin_W_[i] = X.translation();
+  data->simbody_synced_ = false;
+  // Forward kinematics, parents first: X_WB = X_WP X_PJ X_JB(q), where the
+  // joint moves the child about or along its axis.
+  for (const Link& l : links_) {
+    Eigen::Isometry3d& X = data->X_WB_[l.body];
+    if (l.parent < 0) {
+      X.setIdentity();
+      data->w_WB_[l.body].setZero();
+      data->v_WBo_[l.body].setZero();
+      continue;
+    }
+    const Eigen::Isometry3d& X_WP = data->X_WB_[l.parent];
+    X = X_WP * l.X_PJ;
+    const Eigen::Vector3d& w_P = data->w_WB_[l.parent];
+    const Eigen::Vector3d r = X.translation() - X_WP.translation();
+    Eigen::Vector3d w = w_P;
+    Eigen::Vector3d v = data->v_WBo_[l.parent] + w_P.cross(r);
+    if (l.dof >= 0) {
+      const double qk = q[l.dof], qdk = qdot[l.dof];
+      const Eigen::Vector3d a_W = X.linear() * l.axis;
+      if (l.type == JointType::kRevolute) {
+        X.linear() = X.linear() * Eigen::AngleAxisd(qk, l.axis).toRotationMatrix();
+        w += qdk * a_W;
+      } else {
+        X.translation() += qk * a_W;
+        v += w_P.cross(qk * a_W) + qdk * a_W;
+      }
+      data->axis_W_[l.dof] = a_W;
+      data->origin_W_[l.dof] = X.translation();
+    }
+    data->w_WB_[l.body] = w;
+    data->v_WBo_[l.body] = v;
   }
 }
 
+void RobotModel::SyncSimbody(const ModelData& data) const {
+  if (data.simbody_synced_) return;
+  SimTK::State& st = data.impl_->state;
+  for (int i = 0; i < num_dofs(); ++i) {
+    st.updQ()[impl_->q_index[i]] = data.q_[i];
+    st.updU()[impl_->q_index[i]] = data.qdot_[i];
+  }
+  impl_->system.realize(st, SimTK::Stage::Velocity);
+  data.simbody_synced_ = true;
+}
+
+namespace {
+
+// The 3xN Jacobians of a body's centre of mass (Jv) and of its rotation (Jw).
+void BodyJacobians(const std::vector<int>& dofs, const std::vector<Dof>& dof_info,
+                   const std::vector<Eigen::Vector3d>& axis_W,
+                   const std::vector<Eigen::Vector3d>& origin_W, const Eigen::Vector3d& p_Wcom,
+                   Eigen::Matrix3Xd* Jv, Eigen::Matrix3Xd* Jw) {
+  Jv->setZero();
+  Jw->setZero();
+  for (int k : dofs) {
+    if (dof_info[k].type == JointType::kRevolute) {
+      Jw->col(k) = axis_W[k];
+      Jv->col(k) = axis_W[k].cross(p_Wcom - origin_W[k]);
+    } else {
+      Jv->col(k) = axis_W[k];
+    }
+  }
+}
+
+}  // namespace
+
 void RobotModel::CalcMassMatrix(const ModelData& data, Eigen::MatrixXd* M) const {
+  // M = sum over moving bodies of m Jv^T Jv + Jw^T I_W Jw (virtual work).
   const int n = num_dofs();
-  SimTK::Matrix& Ms = data.impl_->M;
-  impl_->matter.calcM(data.impl_->state, Ms);
   M->resize(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) (*M)(i, j) = Ms(impl_->q_index[i], impl_->q_index[j]);
+  M->setZero();
+  for (int b = 0; b < num_bodies(); ++b) {
+    if (base_body_[b]) continue;
+    const BodyDescription& bd = description_.bodies[b];
+    const Eigen::Isometry3d& X = data.X_WB_[b];
+    BodyJacobians(body_dofs_[b], dofs_, data.axis_W_, data.origin_W_, X * bd.com, &data.Jv_,
+                  &data.Jw_);
+    const Eigen::Matrix3d I_W = X.linear() * bd.inertia_com * X.linear().transpose();
+    data.IJw_.noalias() = I_W * data.Jw_;
+    M->noalias() += bd.mass * data.Jv_.transpose() * data.Jv_;
+    M->noalias() += data.Jw_.transpose() * data.IJw_;
+  }
 }
 
 void RobotModel::CalcMassMatrixInverse(const ModelData& data, Eigen::MatrixXd* M_inv) const {
+  SyncSimbody(data);
   const int n = num_dofs();
   SimTK::Matrix& Ms = data.impl_->M;
   impl_->matter.calcMInv(data.impl_->state, Ms);
@@ -254,34 +364,88 @@ void RobotModel::CalcMassMatrixInverse(const ModelData& data, Eigen::MatrixXd* M
 }
 
 void RobotModel::CalcGravityCompensation(const ModelData& data, Eigen::VectorXd* g) const {
-  // The generalized force of gravity is J^T F over the bodies' weights; the
-  // compensation is its negative.
-  const SimTK::State& st = data.impl_->state;
-  auto& F = data.impl_->body_forces;
-  F.setToZero();
-  const SimTK::Vec3 gW = ToSimTK(description_.gravity);
+  // The generalized force of gravity is sum Jv^T m g_W; g is its negative.
+  g->resize(num_dofs());
+  g->setZero();
   for (int b = 0; b < num_bodies(); ++b) {
     if (base_body_[b]) continue;
-    const auto& mb = impl_->matter.getMobilizedBody(impl_->mobod[b]);
-    const SimTK::Vec3 weight = description_.bodies[b].mass * gW;
-    const SimTK::Vec3 r = mb.getBodyRotation(st) * ToSimTK(description_.bodies[b].com);
-    F[impl_->mobod[b]] = SimTK::SpatialVec(r % weight, weight);
+    const BodyDescription& bd = description_.bodies[b];
+    const Eigen::Vector3d p = data.X_WB_[b] * bd.com;
+    const Eigen::Vector3d weight = bd.mass * description_.gravity;
+    for (int k : body_dofs_[b]) {
+      const Eigen::Vector3d col = dofs_[k].type == JointType::kRevolute
+                                      ? Eigen::Vector3d(data.axis_W_[k].cross(p - data.origin_W_[k]))
+                                      : data.axis_W_[k];
+      (*g)[k] -= col.dot(weight);
+    }
   }
-  impl_->matter.multiplyBySystemJacobianTranspose(st, F, data.impl_->f);
-  g->resize(num_dofs());
-  for (int i = 0; i < num_dofs(); ++i) (*g)[i] = -data.impl_->f[impl_->q_index[i]];
 }
 
 void RobotModel::CalcBiasForces(const ModelData& data, Eigen::VectorXd* c) const {
-  impl_->matter.calcResidualForceIgnoringConstraints(
-      data.impl_->state, data.impl_->zero_forces, data.impl_->zero_body_forces,
-      data.impl_->zero_u, data.impl_->f);
-  c->resize(num_dofs());
-  for (int i = 0; i < num_dofs(); ++i) (*c)[i] = data.impl_->f[impl_->q_index[i]];
+  // c = sum over bodies of Jv^T m a_c + Jw^T (I_W alpha + w x I_W w), with the
+  // accelerations a_c (centre of mass) and alpha that the velocities cause at
+  // zero qddot, found parents first.
+  const int n = num_dofs();
+  c->resize(n);
+  c->setZero();
+  const int nb = num_bodies();
+  // Accelerations of each body's origin and its angular acceleration, held
+  // in the mutable scratch columns (3 x num_bodies) of the data.
+  Eigen::Matrix3Xd& acc = data.acc_;
+  Eigen::Matrix3Xd& alpha = data.alpha_;
+  for (const Link& l : links_) {
+    if (l.parent < 0) {
+      acc.col(l.body).setZero();
+      alpha.col(l.body).setZero();
+      continue;
+    }
+    const Eigen::Vector3d& w_P = data.w_WB_[l.parent];
+    const Eigen::Vector3d r = data.X_WB_[l.body].translation() - data.X_WB_[l.parent].translation();
+    Eigen::Vector3d a = acc.col(l.parent) + alpha.col(l.parent).cross(r) + w_P.cross(w_P.cross(r));
+    Eigen::Vector3d al = alpha.col(l.parent);
+    if (l.dof >= 0) {
+      const Eigen::Vector3d& a_W = data.axis_W_[l.dof];
+      const double qdk = data.qdot_[l.dof];
+      if (l.type == JointType::kRevolute)
+        al += w_P.cross(qdk * a_W);
+      else
+        a += 2 * w_P.cross(qdk * a_W);
+    }
+    acc.col(l.body) = a;
+    alpha.col(l.body) = al;
+  }
+  for (int b = 0; b < nb; ++b) {
+    if (base_body_[b]) continue;
+    const BodyDescription& bd = description_.bodies[b];
+    const Eigen::Isometry3d& X = data.X_WB_[b];
+    const Eigen::Vector3d rc = X.linear() * bd.com;
+    const Eigen::Vector3d& w = data.w_WB_[b];
+    const Eigen::Vector3d a_c = acc.col(b) + alpha.col(b).cross(rc) + w.cross(w.cross(rc));
+    const Eigen::Matrix3d I_W = X.linear() * bd.inertia_com * X.linear().transpose();
+    const Eigen::Vector3d F = bd.mass * a_c;
+    const Eigen::Vector3d T = I_W * alpha.col(b) + w.cross(I_W * w);
+    for (int k : body_dofs_[b]) {
+      if (dofs_[k].type == JointType::kRevolute)
+        (*c)[k] += data.axis_W_[k].cross(X * bd.com - data.origin_W_[k]).dot(F) +
+                   data.axis_W_[k].dot(T);
+      else
+        (*c)[k] += data.axis_W_[k].dot(F);
+    }
+  }
 }
 
 double RobotModel::CalcKineticEnergy(const ModelData& data) const {
-  return impl_->matter.calcKineticEnergy(data.impl_->state);
+  double T = 0;
+  for (int b = 0; b < num_bodies(); ++b) {
+    if (base_body_[b]) continue;
+    const BodyDescription& bd = description_.bodies[b];
+    const Eigen::Isometry3d& X = data.X_WB_[b];
+    const Eigen::Vector3d& w = data.w_WB_[b];
+    const Eigen::Vector3d v_com = data.v_WBo_[b] + w.cross(X.linear() * bd.com);
+    const Eigen::Matrix3d I_W = X.linear() * bd.inertia_com * X.linear().transpose();
+    T += 0.5 * bd.mass * v_com.squaredNorm() + 0.5 * w.dot(I_W * w);
+  }
+  return T;
 }
 
 double RobotModel::CalcGravityPotential(const ModelData& data) const {

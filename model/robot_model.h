@@ -26,6 +26,17 @@ struct Dof {
 
 class ModelData;
 
+/// Generalized forces computed from the state inside the plant's dynamics:
+/// a controller evaluated continuously rather than sampled. Called by the
+/// integrator at every stage of every step, rejected trial steps included.
+class ForceCallback {
+ public:
+  virtual ~ForceCallback() = default;
+  /// Writes the generalized forces tau (size N) at time t and state (q, qdot).
+  virtual void CalcForce(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                         Eigen::VectorXd* tau) = 0;
+};
+
 /// A fixed-base multibody model built from a description, with gravity. It is
 /// constant once built (the model/data split of Pinocchio, Drake and Simbody):
 /// every state-dependent quantity is computed into a ModelData that the
@@ -33,7 +44,10 @@ class ModelData;
 class RobotModel {
  public:
   /// Builds the Simbody system and the collision world of `description`.
-  explicit RobotModel(RobotDescription description);
+  /// `continuous_force`, if given, is added to the plant's forces (it must
+  /// outlive the model); without it, the plant's actuator forces are the
+  /// piecewise-constant ones held in the state (see the simulator).
+  explicit RobotModel(RobotDescription description, ForceCallback* continuous_force = nullptr);
   ~RobotModel();
   RobotModel(const RobotModel&) = delete;
   RobotModel& operator=(const RobotModel&) = delete;
@@ -65,9 +79,14 @@ class RobotModel {
   void SetState(const Eigen::Ref<const Eigen::VectorXd>& q,
                 const Eigen::Ref<const Eigen::VectorXd>& qdot, ModelData* data) const;
 
+  // The control loop's quantities (poses, M, g, c, T, Jacobians) are
+  // computed by the project's own recursive kinematics in Eigen, allocation
+  // free; the tests hold them against Simbody's, which integrates the plant.
+
   /// Mass matrix M(q) (NxN) at the data's state.
   void CalcMassMatrix(const ModelData& data, Eigen::MatrixXd* M) const;
-  /// M(q)^-1 computed by Simbody's O(n) operator, not by inverting M.
+  /// M(q)^-1 computed by Simbody's O(n) operator, not by inverting M: an
+  /// independent check of CalcMassMatrix.
   void CalcMassMatrixInverse(const ModelData& data, Eigen::MatrixXd* M_inv) const;
   /// Gravity compensation g(q) = dV_g/dq^T: the generalized forces that hold
   /// the robot still against gravity (paper eq. 22's g).
@@ -109,6 +128,17 @@ class RobotModel {
   std::vector<Dof> dofs_;
   std::vector<bool> base_body_;
   std::vector<std::vector<int>> body_dofs_;  // dofs that move each body
+  // The bodies in topological order (parents first), with what the
+  // kinematics and dynamics of the control loop need of them.
+  struct Link {
+    int body{-1}, parent{-1};   // parent -1: the root, welded to the world
+    int dof{-1};                // -1 for a fixed joint
+    JointType type{JointType::kFixed};
+    Eigen::Isometry3d X_PJ{Eigen::Isometry3d::Identity()};  // joint frame in the parent
+    Eigen::Vector3d axis{Eigen::Vector3d::UnitZ()};          // in the joint (= child) frame
+  };
+  std::vector<Link> links_;
+  void SyncSimbody(const ModelData& data) const;
   std::vector<std::pair<int, int>> pairs_;
   std::unique_ptr<geometry::CollisionWorld> world_;
   std::unique_ptr<Impl> impl_;
@@ -131,6 +161,13 @@ class ModelData {
   geometry::QueryResult query_;
   // Per dof: the joint's world axis and a point on it, at the current state.
   std::vector<Eigen::Vector3d> axis_W_, origin_W_;
+  // Per body: angular velocity and the velocity of its origin, world frame.
+  std::vector<Eigen::Vector3d> w_WB_, v_WBo_;
+  // Scratch of the dynamics: the 3xN Jacobians of a body's centre of mass
+  // and of its rotation.
+  mutable Eigen::Matrix3Xd Jv_, Jw_, IJw_;
+  mutable Eigen::Matrix3Xd acc_, alpha_;  // per body: bias accelerations
+  mutable bool simbody_synced_{false};
 };
 
 }  // namespace apverify::model

@@ -25,11 +25,8 @@ struct RobotModel::Impl {
 };
 
 struct ModelData::Impl {
-  SimTK::State state;
+  SimTK::State state;  ///< synced with (q, qdot) on demand (SyncSimbody)
   SimTK::Matrix M;
-  SimTK::Vector_<SimTK::SpatialVec> body_forces;
-  SimTK::Vector f, zero_u, zero_forces;
-  SimTK::Vector_<SimTK::SpatialVec> zero_body_forces;
 };
 
 }  // namespace apverify::model

@@ -1,6 +1,7 @@
 add_library(apverify_verifier
   common.cc
   model_commands.cc
+  simulate_command.cc
 )
 target_include_directories(apverify_verifier PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_verifier PUBLIC apverify_reports apverify_model

@@ -39,4 +39,12 @@ struct DistanceOptions {
 };
 int RunDistance(const DistanceOptions& o);
 
+struct SimulateOptions {
+  std::string scenario;         ///< scenario file (YAML)
+  std::string method;           ///< overrides the scenario's method if not empty
+  std::string out{"out/simulate"};  ///< folder of trace.csv and summary.json
+  bool json{false};             ///< print the summary as JSON
+};
+int RunSimulate(const SimulateOptions& o);
+
 }  // namespace apverify::verifier

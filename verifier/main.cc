@@ -13,6 +13,21 @@
 
 using namespace apverify::verifier;
 
+namespace {
+// CLI11's PositiveNumber names its range up to DBL_MAX; this says it plainly.
+const CLI::Validator kPositive(
+    [](std::string& text) -> std::string {
+      try {
+        size_t used = 0;
+        const double v = std::stod(text, &used);
+        if (used == text.size() && v > 0 && v < 1e300) return "";
+      } catch (const std::exception&) {
+      }
+      return "must be a number > 0, not " + text;
+    },
+    "> 0");
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "apverify: offline verification of energy-regulated self-collision avoidance (AP and "
@@ -48,7 +63,7 @@ int main(int argc, char** argv) {
   pairs_cmd->add_option("--sample", pairs.sample, "Random configurations to sample")
       ->check(CLI::NonNegativeNumber);
   pairs_cmd->add_option("--seed", pairs.seed, "Seed of the sampling");
-  pairs_cmd->add_option("--d0", pairs.d0, "Range of the potential [m]")->check(CLI::PositiveNumber);
+  pairs_cmd->add_option("--d0", pairs.d0, "Range of the potential [m]")->check(kPositive);
   pairs_cmd->add_flag("--json", pairs.json, "Print JSON");
 
   // ---- distance -------------------------------------------------------------
@@ -63,14 +78,27 @@ int main(int argc, char** argv) {
                        "fast (FCL, double precision) or exact (CGAL, exact arithmetic)")
       ->check(CLI::IsMember({"fast", "exact"}));
   dist_cmd->add_option("--d0", dist.d0, "List every pair within this distance [m]")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   dist_cmd->add_flag("--json", dist.json, "Print JSON (keys d_star, pair, p1, p2, pairs)");
+
+  // ---- simulate -------------------------------------------------------------
+  SimulateOptions sim;
+  auto* sim_cmd = app.add_subcommand(
+      "simulate",
+      "Run a scenario's closed loop (nominal controller, safety module, Simbody plant) and "
+      "write OUT/trace.csv and OUT/summary.json");
+  sim_cmd->add_option("scenario", sim.scenario, "Scenario file (YAML)")->required();
+  sim_cmd->add_option("--method", sim.method, "Override the scenario's method")
+      ->check(CLI::IsMember({"none", "ap", "ap+", "ap+switch"}));
+  sim_cmd->add_option("--out", sim.out, "Output folder")->capture_default_str();
+  sim_cmd->add_flag("--json", sim.json, "Print the summary as JSON");
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? kOk : kBadInput;
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    std::fprintf(stderr, "error: %s\nRun with --help for more information.\n", e.what());
+    return kBadInput;
   }
 
   try {
@@ -78,6 +106,7 @@ int main(int argc, char** argv) {
     if (*check_cmd) return RunModelCheck(check);
     if (*pairs_cmd) return RunModelPairs(pairs);
     if (*dist_cmd) return RunDistance(dist);
+    if (*sim_cmd) return RunSimulate(sim);
   } catch (const apverify::model::InputError& e) {
     for (const auto& m : e.messages()) std::fprintf(stderr, "error: %s\n", m.c_str());
     return kBadInput;

@@ -228,6 +228,13 @@ disable_collisions:
   - {a: boom, b: leg_rear_right, reason: never close}
   - {a: boom, b: wheel_rear_left, reason: never close}
   - {a: boom, b: wheel_rear_right, reason: never close}
+  # The boom's lower limit keeps it above the front legs and wheels: its root
+  # is always 0.5-0.6 m above them (sampled with 'apverify model pairs
+  # --sample'), within d0 but never closer.
+  - {a: boom, b: leg_front_left, reason: never closer than 0.5 m}
+  - {a: boom, b: leg_front_right, reason: never closer than 0.5 m}
+  - {a: boom, b: wheel_front_left, reason: never closer than 0.5 m}
+  - {a: boom, b: wheel_front_right, reason: never closer than 0.5 m}
   # The telescope slides inside the dipper.
   - {a: telescope, b: boom, reason: always close (nested beams)}
   # The shovel's joint limits keep it off the dipper; at a retracted

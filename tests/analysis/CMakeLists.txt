@@ -1,1 +1,14 @@
 apverify_test(safety_test SOURCES safety_test.cc LIBS apverify_analysis)
+
+# Trajectories, nominal controllers (on the M545 model) and the scenario
+# loader. controller_test.cc replaces the global operator new and malloc with
+# a counting allocator: it must stay the only file of this executable that
+# does. None of these sources includes Simbody's headers.
+apverify_test(scenario_test
+  SOURCES trajectory_test.cc controller_test.cc scenario_test.cc
+  LIBS apverify_analysis)
+target_compile_definitions(scenario_test PRIVATE
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+
+# Closed-loop simulation of the M545 (Simbody plant).
+apverify_test(simulator_test SOURCES simulator_test.cc LIBS apverify_analysis)

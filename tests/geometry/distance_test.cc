@@ -215,6 +215,39 @@ TEST(DistanceBoxes, PrismsSideBySide) {
   ExpectCase(prism, X_WA, prism, X_WB, 0.5 - 2 * apothem, nullptr, nullptr, "prisms");
 }
 
+// Symmetric configurations (boxes turned by multiples of 90 deg, offsets on
+// a lattice) where FCL's _ccdDist termination test stalls early (seen: 1.0198
+// m for 1.0 m face to face): the fast tier converges to the exact distance.
+TEST(DistanceBoxes, SymmetricConfigurationsConverge) {
+  const ConvexPiece a = Box(Vector3d(0.1, 0.1, 0.1)), b = Box(Vector3d(0.2, 0.1, 0.05));
+  int n = 0, fallbacks = 0;
+  for (int rot = 0; rot < 24; ++rot) {
+    const Eigen::Matrix3d R =
+        (Eigen::AngleAxisd(M_PI / 2 * (rot % 4), Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(M_PI / 2 * ((rot / 4) % 3), Vector3d::UnitX()) *
+         Eigen::AngleAxisd(M_PI / 2 * (rot / 12), Vector3d::UnitY()))
+            .toRotationMatrix();
+    for (int i = -2; i <= 2; ++i) {
+      for (int j = -2; j <= 2; ++j) {
+        for (int k = -2; k <= 2; ++k) {
+          if (i == 0 && j == 0 && k == 0) continue;
+          const Vector3d p = 0.6 * Vector3d(i, j, k) + Vector3d(0.05 * (j % 2), 0, 0);
+          const Isometry3d X_WA = Pose(Eigen::Matrix3d::Identity(), Vector3d(1, 2, 3));
+          const Isometry3d X_WB = Pose(R, Vector3d(1, 2, 3) + p);
+          const PairResult e = ExactPieceDistance(a, X_WA, b, X_WB);
+          const PairResult f = FastPieceDistance(a, X_WA, b, X_WB);
+          fallbacks += f.from_exact_fallback;
+          ++n;
+          ASSERT_NEAR(f.distance, e.distance, kTol)
+              << "rotation " << rot << " offset " << p.transpose();
+        }
+      }
+    }
+  }
+  std::cout << n << " symmetric configurations, fast-tier fallbacks " << fallbacks << "\n";
+  EXPECT_LE(fallbacks, n / 100);
+}
+
 // Overlapping hulls: distance 0 in both tiers, the fast tier's signed
 // distance is minus the penetration depth.
 TEST(DistanceOverlap, ZeroDistanceNegativeSignedDistance) {

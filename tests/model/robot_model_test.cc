@@ -231,6 +231,52 @@ TEST_F(M545Test, GravityPotentialMatchesSimbody) {
   }
 }
 
+// The project's recursive kinematics and dynamics agree with Simbody's
+// (which integrates the plant): body poses, M(q), T and c(q, qdot).
+TEST_F(M545Test, KinematicsAndDynamicsMatchSimbody) {
+  const uint64_t seed = 7;
+  std::mt19937_64 rng(seed);
+  auto data = model_->MakeData();
+  const auto& s = model_->impl();
+  const int n = model_->num_dofs();
+  Eigen::MatrixXd M;
+  Eigen::VectorXd c;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::VectorXd q = RandomQ(rng), v = RandomQdot(rng);
+    model_->SetState(q, v, data.get());
+    SimTK::State st = s.default_state;
+    for (int i = 0; i < n; ++i) {
+      st.updQ()[s.q_index[i]] = q[i];
+      st.updU()[s.q_index[i]] = v[i];
+    }
+    s.system.realize(st, SimTK::Stage::Velocity);
+    for (int b = 0; b < model_->num_bodies(); ++b) {
+      const SimTK::Transform X = s.matter.getMobilizedBody(s.mobod[b]).getBodyTransform(st);
+      const Eigen::Isometry3d& Xe = model_->body_pose(*data, b);
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_NEAR(Xe.translation()[i], X.p()[i], 1e-12) << "seed " << seed << " k " << k;
+        for (int j = 0; j < 3; ++j) ASSERT_NEAR(Xe.linear()(i, j), X.R().asMat33()(i, j), 1e-12);
+      }
+    }
+    SimTK::Matrix Ms;
+    s.matter.calcM(st, Ms);
+    model_->CalcMassMatrix(*data, &M);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        ASSERT_NEAR(M(i, j), Ms(s.q_index[i], s.q_index[j]), 1e-9 * (1 + std::abs(M(i, j))))
+            << "seed " << seed << " k " << k << " M(" << i << "," << j << ")";
+    EXPECT_NEAR(model_->CalcKineticEnergy(*data), s.matter.calcKineticEnergy(st),
+                1e-9 * (1 + s.matter.calcKineticEnergy(st)));
+    SimTK::Vector residual;
+    s.matter.calcResidualForceIgnoringConstraints(st, SimTK::Vector(), SimTK::Vector_<SimTK::SpatialVec>(),
+                                                  SimTK::Vector(), residual);
+    model_->CalcBiasForces(*data, &c);
+    for (int i = 0; i < n; ++i)
+      ASSERT_NEAR(c[i], residual[s.q_index[i]], 1e-9 * (1 + std::abs(c[i])))
+          << "seed " << seed << " k " << k << " c[" << i << "]";
+  }
+}
+
 // Setting a state of the wrong size is rejected with the sizes in the message.
 TEST_F(M545Test, WrongStateSizeThrows) {
   auto data = model_->MakeData();

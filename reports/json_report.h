@@ -1,0 +1,27 @@
+#pragma once
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/safety_params.h"
+#include "analysis/scenario.h"
+#include "analysis/simulator.h"
+#include "reports/provenance.h"
+
+namespace apverify::reports {
+
+/// The method's parameters as JSON (the fields of ApParams or ApPlusParams).
+nlohmann::json ParamsToJson(analysis::Method method, const analysis::SafetyParams& params);
+nlohmann::json ProvenanceToJson(const Provenance& p);
+/// A simulation's summary: min_distance, max_energy, energy_bound, collided,
+/// saturated, tracking errors, times, with the scenario, parameters and
+/// provenance it came from. Non-finite numbers become null.
+nlohmann::json SimulationSummaryJson(const analysis::Scenario& scenario,
+                                     const analysis::SimulationResult& result,
+                                     const Provenance& provenance);
+/// A finite number, or null.
+nlohmann::json Number(double x);
+/// Writes JSON (indented) atomically.
+void WriteJson(const std::string& path, const nlohmann::json& j);
+
+}  // namespace apverify::reports

@@ -1,0 +1,349 @@
+// End-to-end tests of the apverify command line: the binary is run as a user
+// would run it, and its exit codes, text and JSON output are checked.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace apverify::verifier {
+namespace {
+
+using nlohmann::json;
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int exit_code{-1};
+  std::string out, err;
+};
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A directory of its own for each test, removed afterwards.
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("apverify_cli_test_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+
+  // Runs `apverify ARGS` (ARGS as a shell would split them), capturing stdout
+  // and stderr.
+  CommandResult Apverify(const std::string& args) const {
+    const fs::path err = dir_ / "stderr.txt";
+    const std::string command =
+        std::string("'") + APVERIFY_BIN + "' " + args + " 2>'" + err.string() + "'";
+    CommandResult r;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    if (pipe == nullptr) return r;
+    char buffer[4096];
+    size_t n;
+    while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
+    const int status = ::pclose(pipe);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.err = ReadFile(err);
+    return r;
+  }
+
+  // stdout parsed as JSON (a failed expectation and null if it is not JSON).
+  static json ParseJson(const CommandResult& r) {
+    try {
+      return json::parse(r.out);
+    } catch (const json::exception& e) {
+      ADD_FAILURE() << "not JSON (" << e.what() << "):\n" << r.out << "\nstderr:\n" << r.err;
+      return json();
+    }
+  }
+
+  static std::string Shipped() { return std::string(APVERIFY_DATA_DIR) + "/m545.yaml"; }
+
+  fs::path dir_;
+};
+
+// The subcommands listed under "Subcommands:" in a help text.
+std::vector<std::string> Subcommands(const std::string& help) {
+  std::vector<std::string> names;
+  std::istringstream in(help);
+  std::string line;
+  bool listing = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("Subcommands:", 0) == 0) {
+      listing = true;
+    } else if (listing) {
+      if (line.empty()) break;
+      std::istringstream words(line);
+      std::string name;
+      if (words >> name) names.push_back(name);
+    }
+  }
+  return names;
+}
+
+// --help exits 0 with the usage, the subcommands and the exit codes, and every
+// subcommand's (and sub-subcommand's) --help exits 0 with its usage and purpose.
+TEST_F(CliTest, HelpOfEveryCommand) {
+  const CommandResult top = Apverify("--help");
+  EXPECT_EQ(top.exit_code, 0) << top.err;
+  EXPECT_THAT(top.out, HasSubstr("Usage:"));
+  EXPECT_THAT(top.out, HasSubstr("Exit codes: 0"));
+  const std::vector<std::string> commands = Subcommands(top.out);
+  EXPECT_THAT(commands, ::testing::IsSupersetOf({"model", "distance"}));
+  std::vector<std::string> all;
+  for (const std::string& c : commands) {
+    all.push_back(c);
+    const CommandResult r = Apverify(c + " --help");
+    for (const std::string& sub : Subcommands(r.out)) all.push_back(c + " " + sub);
+  }
+  EXPECT_THAT(all, ::testing::IsSupersetOf({"model show", "model check", "model pairs"}));
+  for (const std::string& c : all) {
+    const CommandResult r = Apverify(c + " --help");
+    EXPECT_EQ(r.exit_code, 0) << c << ": " << r.err;
+    EXPECT_THAT(r.out, HasSubstr("Usage:")) << c;
+    EXPECT_THAT(r.out, HasSubstr(c + " [OPTIONS]")) << c;
+    // The first line says what the command does.
+    EXPECT_GT(r.out.substr(0, r.out.find('\n')).size(), 10u) << c << ":\n" << r.out;
+  }
+  const CommandResult distance = Apverify("distance --help");
+  for (const char* option : {"--q", "--backend", "--robot", "--d0", "--json"})
+    EXPECT_THAT(distance.out, HasSubstr(option));
+  const CommandResult pairs = Apverify("model pairs --help");
+  for (const char* option : {"--sample", "--seed", "--d0", "--json"})
+    EXPECT_THAT(pairs.out, HasSubstr(option));
+}
+
+// Without a subcommand, or with an unknown one, the tool exits 2 (bad input);
+// --version exits 0.
+TEST_F(CliTest, MissingOrUnknownCommandIsBadInput) {
+  EXPECT_EQ(Apverify("").exit_code, 2);
+  EXPECT_EQ(Apverify("no-such-command").exit_code, 2);
+  EXPECT_EQ(Apverify("model").exit_code, 2);
+  const CommandResult version = Apverify("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_THAT(version.out, HasSubstr("apverify"));
+}
+
+// model show --json describes the M545: 5 dofs, 10-14 t, and every joint with
+// its name, type and (moving joints) limits and effort.
+TEST_F(CliTest, ModelShowJson) {
+  const CommandResult r = Apverify("model show --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = ParseJson(r);
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j.at("dof"), 5);
+  EXPECT_GE(j.at("total_mass").get<double>(), 10000);
+  EXPECT_LE(j.at("total_mass").get<double>(), 14000);
+  EXPECT_GT(j.at("moving_mass").get<double>(), 0);
+  EXPECT_LT(j.at("moving_mass").get<double>(), j.at("total_mass").get<double>());
+  ASSERT_TRUE(j.at("joints").is_array());
+  int moving = 0;
+  for (const json& joint : j.at("joints")) {
+    ASSERT_TRUE(joint.contains("name")) << joint;
+    ASSERT_TRUE(joint.contains("type")) << joint;
+    if (joint.at("type") == "fixed") continue;
+    ++moving;
+    for (const char* key : {"lower", "upper", "effort"})
+      ASSERT_TRUE(joint.contains(key)) << key << " missing in " << joint;
+    EXPECT_LT(joint.at("lower").get<double>(), joint.at("upper").get<double>()) << joint;
+    EXPECT_GT(joint.at("effort").get<double>(), 0) << joint;
+  }
+  EXPECT_EQ(moving, 5);
+  // The text form names the robot and its dofs.
+  const CommandResult text = Apverify("model show");
+  EXPECT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("m545"));
+  EXPECT_THAT(text.out, HasSubstr("5 dof"));
+  EXPECT_THAT(text.out, HasSubstr("telescope"));
+}
+
+// model check passes the shipped M545 (exit 0) and, on a copy with three
+// errors, exits 2 and prints each of them with file:line.
+TEST_F(CliTest, ModelCheckReportsEveryError) {
+  const CommandResult ok = Apverify("model check '" + Shipped() + "'");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_THAT(ok.out, HasSubstr("ok"));
+
+  // A negative mass, a misspelt joint type and an unknown key.
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(ReadFile(Shipped()));
+    std::string line;
+    while (std::getline(in, line)) lines.push_back(line);
+  }
+  const auto edit = [&](const std::string& from, const std::vector<std::string>& to) {
+    for (size_t i = 0; i < lines.size(); ++i) {
+      if (lines[i] == from) {
+        lines.erase(lines.begin() + i);
+        lines.insert(lines.begin() + i, to.begin(), to.end());
+        return;
+      }
+    }
+    FAIL() << "the shipped m545.yaml has no line '" << from << "'";
+  };
+  edit("    mass: 4300", {"    mass: -4300"});
+  edit("    type: revolute", {"    type: revolut"});
+  edit("    upper: 1.28", {"    upper: 1.28", "    colour: red"});
+  const auto line_of = [&](const std::string& text) {
+    for (size_t i = 0; i < lines.size(); ++i)
+      if (lines[i] == text) return static_cast<int>(i) + 1;
+    return -1;
+  };
+  const fs::path broken = dir_ / "broken.yaml";
+  {
+    std::ofstream out(broken);
+    for (const std::string& line : lines) out << line << "\n";
+  }
+  const CommandResult bad = Apverify("model check '" + broken.string() + "'");
+  EXPECT_EQ(bad.exit_code, 2) << bad.out << bad.err;
+  const std::string where = broken.string() + ":";
+  for (const char* text : {"    mass: -4300", "    type: revolut", "    colour: red"}) {
+    const int line = line_of(text);
+    EXPECT_THAT(bad.err, HasSubstr(where + std::to_string(line) + ":"))
+        << "no error at line " << line << " ('" << text << "'):\n" << bad.err;
+  }
+  EXPECT_THAT(bad.err, HasSubstr("-4300"));
+  EXPECT_THAT(bad.err, HasSubstr("revolut"));
+  EXPECT_THAT(bad.err, HasSubstr("colour"));
+  // Every line is an "error: file:line:col: ..." message.
+  std::istringstream err(bad.err);
+  std::string line;
+  int count = 0;
+  while (std::getline(err, line)) {
+    ++count;
+    EXPECT_EQ(line.rfind("error: " + where, 0), 0u) << line;
+  }
+  EXPECT_GE(count, 3);
+  // A file that does not exist is bad input too.
+  const CommandResult missing = Apverify("model check '" + (dir_ / "missing.yaml").string() + "'");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("error:"));
+}
+
+// distance --json gives d_star, pair, p1, p2 and the pairs within d0, and the
+// fast and exact tiers agree on d* within 1e-9 m at random configurations.
+TEST_F(CliTest, DistanceJsonFastAndExactAgree) {
+  const CommandResult show = Apverify("model show --json");
+  ASSERT_EQ(show.exit_code, 0);
+  std::vector<std::pair<double, double>> limits;
+  const json model = ParseJson(show);
+  for (const json& joint : model.at("joints"))
+    if (joint.at("type") != "fixed") limits.emplace_back(joint.at("lower"), joint.at("upper"));
+  const std::uint64_t seed = 31;
+  std::mt19937_64 rng(seed);
+  for (int k = 0; k < 6; ++k) {
+    std::ostringstream q;
+    q.precision(17);
+    for (size_t i = 0; i < limits.size(); ++i) {
+      q << (i ? "," : "")
+        << std::uniform_real_distribution<double>(limits[i].first, limits[i].second)(rng);
+    }
+    const std::string what = "seed " + std::to_string(seed) + " q = " + q.str();
+    json tier[2];
+    const char* names[2] = {"fast", "exact"};
+    for (int t = 0; t < 2; ++t) {
+      const CommandResult r = Apverify("distance --q=" + q.str() + " --backend " + names[t] + " --json");
+      ASSERT_EQ(r.exit_code, 0) << what << "\n" << r.err;
+      tier[t] = ParseJson(r);
+      const json& j = tier[t];
+      ASSERT_TRUE(j.is_object()) << what;
+      EXPECT_EQ(j.at("backend"), names[t]);
+      const double d = j.at("d_star");
+      EXPECT_GE(d, 0) << what;
+      ASSERT_EQ(j.at("pair").size(), 2u) << what;
+      ASSERT_EQ(j.at("p1").size(), 3u) << what;
+      ASSERT_EQ(j.at("p2").size(), 3u) << what;
+      double gap = 0;
+      for (int c = 0; c < 3; ++c) {
+        gap += std::pow(j.at("p1")[c].get<double>() - j.at("p2")[c].get<double>(), 2);
+      }
+      EXPECT_NEAR(std::sqrt(gap), d, 1e-9) << what;
+      ASSERT_TRUE(j.at("pairs").is_array()) << what;
+      for (const json& p : j.at("pairs")) {
+        ASSERT_TRUE(p.contains("a") && p.contains("b") && p.contains("distance")) << p;
+        EXPECT_GE(p.at("distance").get<double>(), d - 1e-12) << what;
+        EXPECT_LE(p.at("distance").get<double>(), j.at("d0").get<double>()) << what;
+      }
+    }
+    EXPECT_NEAR(tier[0].at("d_star").get<double>(), tier[1].at("d_star").get<double>(), 1e-9)
+        << what;
+    // The same pair, unless two pairs tie: then the exact tier lists the
+    // fast tier's pair at d* too (when d* is within d0).
+    if (tier[0].at("pair") != tier[1].at("pair")) {
+      bool tie = false;
+      for (const json& p : tier[1].at("pairs")) {
+        tie |= json::array({p.at("a"), p.at("b")}) == tier[0].at("pair") &&
+               std::abs(p.at("distance").get<double>() - tier[1].at("d_star").get<double>()) <=
+                   1e-9;
+      }
+      EXPECT_TRUE(tie) << what << ": fast " << tier[0].at("pair") << ", exact "
+                       << tier[1].at("pair");
+    }
+    EXPECT_TRUE(tier[1].contains("d_star_squared_exact")) << what;
+  }
+  // The text form prints d*.
+  const CommandResult text = Apverify("distance --q 0,0.5,0,0,0");
+  EXPECT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("d* = "));
+}
+
+// A bad --q (wrong count, not a number, not finite) or backend exits 2 with an
+// "error:" message on stderr.
+TEST_F(CliTest, DistanceBadInputExitsTwo) {
+  for (const char* args : {"--q 1,2,3", "--q 0,0,0,0,0,0", "--q 0,0,abc,0,0", "--q 0,x,0,0,0",
+                           "--q 0,0,nan,0,0", "--q 0,0,inf,0,0",
+                           "--q 0,0,0,0,0 --backend bogus", "--q 0,0,0,0,0 --d0 -1"}) {
+    const CommandResult r = Apverify(std::string("distance ") + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.out << r.err;
+    EXPECT_THAT(r.err, HasSubstr("error:")) << args;
+    EXPECT_TRUE(r.out.empty()) << args << ": " << r.out;
+  }
+  EXPECT_EQ(Apverify("distance").exit_code, 2);  // --q is required
+}
+
+// model pairs --sample 200 --json lists the collision pairs with the sampled
+// minimum and maximum distance and a verdict; the plain listing works too.
+TEST_F(CliTest, ModelPairsSampleJson) {
+  const CommandResult r = Apverify("model pairs --sample 200 --seed 3 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = ParseJson(r);
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j.at("samples"), 200);
+  EXPECT_EQ(j.at("seed"), 3);
+  ASSERT_TRUE(j.at("pairs").is_array());
+  EXPECT_GT(j.at("pairs").size(), 0u);
+  for (const json& p : j.at("pairs")) {
+    for (const char* key : {"a", "b", "min_distance", "max_distance", "verdict"})
+      ASSERT_TRUE(p.contains(key)) << key << " missing in " << p;
+    EXPECT_GE(p.at("min_distance").get<double>(), 0) << p;
+    EXPECT_LE(p.at("min_distance").get<double>(), p.at("max_distance").get<double>()) << p;
+  }
+  const CommandResult text = Apverify("model pairs");
+  EXPECT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr(std::to_string(j.at("pairs").size()) + " collision pairs"));
+  EXPECT_EQ(Apverify("model pairs --sample -5").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace apverify::verifier
