@@ -3,6 +3,8 @@
 add_library(apverify_analysis
   ap.cc
   ap_plus.cc
+  control_loop.cc
+  experiments.cc
   nominal_controller.cc
   safety_laws.cc
   safety_module.cc

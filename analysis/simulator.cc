@@ -3,9 +3,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
+#include "analysis/control_loop.h"
 #include "model/simbody_access.h"
 
 namespace apverify::analysis {
@@ -29,114 +31,6 @@ std::unique_ptr<SimTK::Integrator> MakeIntegrator(const IntegratorSpec& spec,
   return integ;
 }
 
-// The controller and the safety module at one state: the control tick. Owns
-// every buffer it needs, so that a tick allocates nothing.
-class ClosedLoop : public model::ForceCallback {
- public:
-  ClosedLoop(const Scenario& scenario, const NominalController& controller)
-      : scenario_(scenario),
-        model_(scenario.robot, scenario.control_rate == 0 ? this : nullptr),
-        data_(model_.MakeData()),
-        prox_(model_.MakeProximity()),
-        module_(MakeSafetyModule(scenario.method, scenario.params, model_.num_dofs())),
-        controller_(controller.Clone()),
-        effort_(model_.effort_limits()) {
-    const int n = model_.num_dofs();
-    if (scenario.q0.size() != n || scenario.qdot0.size() != n)
-      throw std::invalid_argument("Simulate: the initial state has " +
-                                  std::to_string(scenario.q0.size()) + " entries; the robot has " +
-                                  std::to_string(n) + " dofs");
-    M_.resize(n, n);
-    g_.resize(n);
-    c_.resize(n);
-    f_o_.resize(n);
-    f_.resize(n);
-    f_applied_.resize(n);
-    cutoff_ = module_->ProximityCutoff();
-    // For "none" the monitor uses AP+'s potential (eq. 14) to report E_A.
-    energy_bound_ = scenario.method == Method::kNone ? scenario.params.ap_plus.VcHat()
-                                                     : module_->energy_bound();
-  }
-
-  const model::RobotModel& model() const { return model_; }
-  double energy_bound() const { return energy_bound_; }
-
-  /// The control tick at (t, q, qdot): f_o, f, the saturated f, diagnostics.
-  void Tick(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) {
-    model_.SetState(q, qdot, data_.get());
-    model_.CalcMassMatrix(*data_, &M_);
-    model_.CalcGravityCompensation(*data_, &g_);
-    model_.CalcBiasForces(*data_, &c_);
-    model_.CalcProximity(data_.get(), cutoff_, geometry::Backend::kFast, &prox_);
-    const ControlContext ctx{t, q, qdot, M_, g_, c_, model_, *data_};
-    controller_->Compute(ctx, &f_o_);
-    const SafetyInput in{q, qdot, f_o_, M_, g_, prox_};
-    module_->Compute(in, &f_, &diag_);
-    if (std::isnan(diag_.E_A)) {  // method none: monitor with eq. (14)
-      const auto& p = scenario_.params.ap_plus;
-      diag_.d_star = prox_.closest.distance;
-      diag_.T = 0.5 * qdot.dot(M_ * qdot);
-      diag_.V_A = std::max(0.0, p.alpha * (p.d0 - diag_.d_star));
-      diag_.E_A = diag_.T + diag_.V_A;
-      diag_.V_c_hat = energy_bound_;
-    }
-    tick_saturated_ = false;
-    for (int i = 0; i < f_.size(); ++i) {
-      const double ratio = std::abs(f_[i]) / effort_[i];
-      max_saturation_ratio_ = std::max(max_saturation_ratio_, ratio);
-      if (ratio > 1) {
-        tick_saturated_ = true;
-        f_applied_[i] = std::copysign(effort_[i], f_[i]);
-      } else {
-        f_applied_[i] = f_[i];
-      }
-    }
-    ever_saturated_ = ever_saturated_ || tick_saturated_;
-  }
-
-  // Continuous mode: the tick inside the plant's dynamics.
-  void CalcForce(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
-                 Eigen::VectorXd* tau) override {
-    Tick(t, q, qdot);
-    *tau = f_applied_;
-  }
-
-  void FillRow(double t, TraceRow* row) const {
-    row->t = t;
-    row->q = data_->q();
-    row->qdot = data_->qdot();
-    row->f_o = f_o_;
-    row->f = f_;
-    row->f_applied = f_applied_;
-    row->diag = diag_;
-    const ControlContext ctx{t, data_->q(), data_->qdot(), M_, g_, c_, model_, *data_};
-    row->tracking_error = NAN;
-    if (controller_->TrackedPoint(ctx, &row->p_tracked, &row->p_ref))
-      row->tracking_error = (row->p_tracked - row->p_ref).norm();
-  }
-
-  const Eigen::VectorXd& f_applied() const { return f_applied_; }
-  const SafetyDiagnostics& diag() const { return diag_; }
-  bool tick_saturated() const { return tick_saturated_; }
-  bool ever_saturated() const { return ever_saturated_; }
-  double max_saturation_ratio() const { return max_saturation_ratio_; }
-
- private:
-  const Scenario& scenario_;
-  model::RobotModel model_;
-  std::unique_ptr<model::ModelData> data_;
-  model::Proximity prox_;
-  std::unique_ptr<SafetyModule> module_;
-  std::unique_ptr<NominalController> controller_;
-  Eigen::VectorXd effort_;
-  Eigen::MatrixXd M_;
-  Eigen::VectorXd g_, c_, f_o_, f_, f_applied_;
-  SafetyDiagnostics diag_;
-  double cutoff_{0}, energy_bound_{NAN};
-  bool tick_saturated_{false}, ever_saturated_{false};
-  double max_saturation_ratio_{0};
-};
-
 std::unique_ptr<NominalController> ScenarioController(const Scenario& s, int num_dofs) {
   switch (s.controller.type) {
     case ControllerSpec::Type::kTaskPd: return MakeTaskPdController(s.controller.task_pd, num_dofs);
@@ -147,8 +41,21 @@ std::unique_ptr<NominalController> ScenarioController(const Scenario& s, int num
   throw std::invalid_argument("Simulate: unknown controller type");
 }
 
+void FillRow(const ControlLoop& loop, double t, TraceRow* row) {
+  row->t = t;
+  row->q = loop.data().q();
+  row->qdot = loop.data().qdot();
+  row->f_o = loop.f_o();
+  row->f = loop.f();
+  row->f_applied = loop.f_applied();
+  row->diag = loop.diag();
+  row->tracking_error = NAN;
+  if (loop.controller().TrackedPoint(loop.context(t), &row->p_tracked, &row->p_ref))
+    row->tracking_error = (row->p_tracked - row->p_ref).norm();
+}
+
 // Folds one observed tick into the result's running figures.
-void Observe(const ClosedLoop& loop, double t, const Eigen::VectorXd& q, TraceRow* row,
+void Observe(const ControlLoop& loop, double t, const Eigen::VectorXd& q, TraceRow* row,
              bool want_row, SimulationResult* r) {
   const SafetyDiagnostics& d = loop.diag();
   if (d.d_star < r->min_distance) {
@@ -161,7 +68,7 @@ void Observe(const ClosedLoop& loop, double t, const Eigen::VectorXd& q, TraceRo
   if (d.E_A >= r->energy_bound) r->energy_bound_exceeded = true;
   if (loop.tick_saturated()) ++r->saturated_ticks;
   ++r->ticks;
-  if (want_row) loop.FillRow(t, row);
+  if (want_row) FillRow(loop, t, row);
   if (want_row && !std::isnan(row->tracking_error)) {
     r->max_tracking_error = std::isnan(r->max_tracking_error)
                                 ? row->tracking_error
@@ -182,7 +89,7 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
     own = ScenarioController(scenario, n_guess);
     controller = own.get();
   }
-  ClosedLoop loop(scenario, *controller);
+  ControlLoop loop(scenario, *controller, scenario.control_rate == 0);
   const model::RobotModel& model = loop.model();
   const auto& s = model.impl();
   const int n = model.num_dofs();
@@ -194,9 +101,16 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
     state.updQ()[s.q_index[i]] = scenario.q0[i];
     state.updU()[s.q_index[i]] = scenario.qdot0[i];
   }
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
   std::unique_ptr<SimTK::Integrator> integ;
   try {
     integ = MakeIntegrator(scenario.integrator, s.system);
+    // Without a zero-order hold to stop at, return after every internal
+    // step so that a crawling integrator can be stopped by the wall clock.
+    if (scenario.control_rate == 0 && options.max_wall_s > 0)
+      integ->setReturnEveryInternalStep(true);
     integ->setFinalTime(scenario.duration);
     integ->initialize(state);
   } catch (const std::invalid_argument&) {
@@ -238,9 +152,7 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
       }
       if (options.on_tick) options.on_tick(row);
       if (k >= num_ticks) break;
-      if (options.max_wall_s > 0 && k % 64 == 0 &&
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() >
-              options.max_wall_s) {
+      if (options.max_wall_s > 0 && k % 64 == 0 && elapsed() > options.max_wall_s) {
         r.failure = "wall-clock limit of " + std::to_string(options.max_wall_s) +
                     " s reached at t = " + std::to_string(t) + " s (integrator crawling)";
         break;
@@ -251,8 +163,15 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
         integ->reinitialize(SimTK::Stage::Dynamics, false);
       }
       const double t_next = std::min(scenario.duration, (k + 1) * tick_dt);
+      long steps = 0;
       while (integ->getTime() < t_next - 1e-12) {
         integ->stepTo(t_next, sampled ? t_next : SimTK::Infinity);
+        if (options.max_wall_s > 0 && ++steps % 256 == 0 && elapsed() > options.max_wall_s) {
+          r.failure = "wall-clock limit of " + std::to_string(options.max_wall_s) +
+                      " s reached at t = " + std::to_string(integ->getTime()) +
+                      " s (integrator crawling)";
+          break;
+        }
         if (integ->isSimulationOver() &&
             integ->getTerminationReason() != SimTK::Integrator::ReachedFinalTime) {
           r.failure = "integrator stopped: " + SimTK::Integrator::getTerminationReasonString(
@@ -267,6 +186,10 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
     r.failure = std::string("integrator failed at t = ") + std::to_string(integ->getTime()) +
                 " s: " + e.what();
   }
+  if (std::getenv("APVERIFY_DEBUG_STEPS"))
+    std::fprintf(stderr, "steps taken %d attempted %d realizations %d\n",
+                 integ->getNumStepsTaken(), integ->getNumStepsAttempted(),
+                 integ->getNumRealizations());
   r.completed = r.failure.empty();
   r.saturated = loop.ever_saturated();
   r.max_saturation_ratio = loop.max_saturation_ratio();

@@ -204,6 +204,7 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
   }
   out->within.reserve(w.pairs.size());
   QueryResult::Scratch& s = *out->scratch;
+  internal::SetPenetrationDepth(s.solver.get(), out->penetration_depth);
 
   // Broad phase, level 1: a sphere around each body (its pieces' spheres),
   // its centre moved with the body, bounds every pair's distance from below.
@@ -336,6 +337,7 @@ PairResult CollisionWorld::QueryPair(int pair, const std::vector<Eigen::Isometry
   w.CheckFinite(X_WB);
   QueryResult::Scratch s;
   s.solver = internal::MakeFastSolver();
+  internal::SetPenetrationDepth(s.solver.get(), false);
   const auto [a, b] = w.pairs[pair];
   PairResult r;
   r.pair = pair;

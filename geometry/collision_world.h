@@ -51,6 +51,12 @@ struct QueryResult {
   PairResult closest;                ///< d* (paper eq. 5) and its pair
   std::vector<PairResult> within;    ///< every pair with distance <= cutoff
   int narrow_phase_calls{0};         ///< piece pairs handed to the narrow phase
+  /// Set before a query: whether the fast tier computes the penetration depth
+  /// of overlapping hulls (signed_distance < 0) with FCL's EPA. Off by
+  /// default: libccd's EPA has no iteration cap and can crawl on degenerate
+  /// contacts, which a control loop cannot afford; overlapping pairs then
+  /// have distance 0 and signed_distance 0.
+  bool penetration_depth{false};
   /// Scratch of the broad phase and the fast tier; owned here so that a const
   /// CollisionWorld can serve several threads, each with its own result.
   struct Scratch;

@@ -59,6 +59,10 @@ struct FastSolver {
   double gap_tolerance{1e-13};
   // ... and if it stalls with a larger gap than this [m], the exact tier answers.
   double max_gap{1e-10};
+  // Overlapping hulls: whether EPA computes the penetration depth. libccd's
+  // EPA loop has no iteration cap and can run for minutes on degenerate
+  // polytopes, so the control loop does without it.
+  bool penetration_depth{true};
 };
 
 namespace {
@@ -174,6 +178,8 @@ FastSolverPtr MakeFastSolver() {
   return FastSolverPtr(new FastSolver);
 }
 
+void SetPenetrationDepth(FastSolver* solver, bool on) { solver->penetration_depth = on; }
+
 std::shared_ptr<const FastGeometry> MakeFastGeometry(
     const std::vector<Eigen::Vector3d>& vertices,
     const std::vector<Eigen::Vector3i>& triangles) {
@@ -222,11 +228,19 @@ void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const Con
     if (fd::libccd_extension::__ccdGJK(&oa, &ob, &ccd, &simplex) != 0) {
       // Separated: the distance and the nearest points (world).
       d = GjkDistance(&oa, &ob, &ccd, &simplex, solver->gap_tolerance, &p1, &p2, &gap);
-    } else {
+    } else if (solver->penetration_depth) {
       // Overlapping: minus the penetration depth from EPA, or -1 if it
       // failed. (Repeats the GJK intersection test, then runs EPA.)
       d = fd::libccd_extension::ccdGJKSignedDist(&oa, &ob, &ccd, &p1, &p2);
       gap = 0;
+    } else {
+      // Overlapping, no depth asked for: distance 0, and the pieces' centres
+      // stand in for the (undefined) closest points.
+      d = 0;
+      gap = 0;
+      const Eigen::Vector3d ca_W = X_WA * a.bounding_center(), cb_W = X_WB * b.bounding_center();
+      ccdVec3Set(&p1, ca_W.x(), ca_W.y(), ca_W.z());
+      ccdVec3Set(&p2, cb_W.x(), cb_W.y(), cb_W.z());
     }
   } catch (const std::exception&) {
     threw = true;

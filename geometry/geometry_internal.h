@@ -35,6 +35,8 @@ struct FastSolverDeleter {
 };
 using FastSolverPtr = std::unique_ptr<FastSolver, FastSolverDeleter>;
 FastSolverPtr MakeFastSolver();
+/// Whether the solver computes penetration depths of overlapping hulls (EPA).
+void SetPenetrationDepth(FastSolver* solver, bool on);
 
 /// True while this thread is inside an FCL call of FastDistance (lets the
 /// allocation test tell FCL's heap use from ours).

@@ -92,9 +92,11 @@ RobotModel::RobotModel(RobotDescription description, ForceCallback* continuous_f
   };
 
   // Breadth first from the root, so that every parent exists before its child.
-  SimTK::MobilizedBody::Weld root_mobod(s.matter.Ground(), SimTK::Transform(), body_of(root),
-                                        SimTK::Transform());
-  s.mobod[root] = root_mobod.getMobilizedBodyIndex();
+  // The fixed base (the root and what is welded to it) is Simbody's Ground:
+  // its bodies cannot move, and leaving them out makes every realize cheaper.
+  // X_G holds their poses in the world.
+  std::vector<SimTK::Transform> X_G(nb);
+  s.mobod[root] = SimTK::GroundIndex;
   base_body_[root] = true;
   links_.push_back(Link{root, -1, -1, JointType::kFixed, Eigen::Isometry3d::Identity(),
                         Eigen::Vector3d::UnitZ()});
@@ -109,7 +111,10 @@ RobotModel::RobotModel(RobotDescription description, ForceCallback* continuous_f
       // A handle of our own: the subsystem's list of bodies grows (and moves)
       // while the child is added.
       SimTK::MobilizedBody parent = s.matter.updMobilizedBody(s.mobod[p]);
-      const SimTK::Transform X_PJ(ToSimTK(RotationFromRpy(jd.rpy)), ToSimTK(jd.xyz));
+      // A joint on the fixed base is a joint on Ground, at the base body's pose.
+      const SimTK::Transform X_PJ =
+          (base_body_[p] ? X_G[p] : SimTK::Transform()) *
+          SimTK::Transform(ToSimTK(RotationFromRpy(jd.rpy)), ToSimTK(jd.xyz));
       Link link;
       link.body = c;
       link.parent = p;
@@ -120,10 +125,13 @@ RobotModel::RobotModel(RobotDescription description, ForceCallback* continuous_f
       if (jd.type != JointType::kFixed) link.dof = static_cast<int>(dofs_.size());
       links_.push_back(link);
       SimTK::MobilizedBodyIndex index;
-      if (jd.type == JointType::kFixed) {
+      if (jd.type == JointType::kFixed && base_body_[p]) {
+        index = SimTK::GroundIndex;
+        base_body_[c] = true;
+        X_G[c] = X_PJ;
+      } else if (jd.type == JointType::kFixed) {
         index = SimTK::MobilizedBody::Weld(parent, X_PJ, body_of(c), SimTK::Transform())
                     .getMobilizedBodyIndex();
-        base_body_[c] = base_body_[p];
       } else {
         // Simbody's pin turns about its frame's z axis and its slider moves
         // along x: align that axis with the joint's, on both sides, so that

@@ -11,6 +11,7 @@ endif()
 
 add_library(apverify_reports
   atomic_file.cc
+  plots.cc
   provenance.cc
   json_report.cc
 )

@@ -9,6 +9,11 @@ function(apverify_test name)
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endfunction()
 
+# Replaces the global allocator with a counting one: link it only into the
+# executables of allocation tests.
+add_library(apverify_counting_allocator OBJECT support/counting_allocator.cc)
+target_include_directories(apverify_counting_allocator PUBLIC ${CMAKE_SOURCE_DIR})
+
 foreach(dir geometry model analysis reports verifier)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

@@ -2,7 +2,10 @@ add_library(apverify_verifier
   common.cc
   model_commands.cc
   simulate_command.cc
+  experiment_command.cc
 )
+set_source_files_properties(experiment_command.cc PROPERTIES COMPILE_DEFINITIONS
+  "APVERIFY_SCENARIO_DIR=\"${CMAKE_SOURCE_DIR}/analysis/scenarios\"")
 target_include_directories(apverify_verifier PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_verifier PUBLIC apverify_reports apverify_model
   PRIVATE nlohmann_json::nlohmann_json)

@@ -47,4 +47,15 @@ struct SimulateOptions {
 };
 int RunSimulate(const SimulateOptions& o);
 
+struct ExperimentCommandOptions {
+  std::string which;                    ///< "1", "2", "3" or "all"
+  std::string out{"out/experiments"};   ///< folder of every output
+  std::string scenarios;                ///< folder of exp*_*.yaml; empty = the shipped one
+  double duration{0};                   ///< [s] > 0 overrides the scenarios' durations
+  double max_wall_s{0};                 ///< [s] wall-clock limit per run; 0 = none
+  bool plots{true};                     ///< render the figures with gnuplot
+  bool json{false};                     ///< print summary.json
+};
+int RunExperimentCommand(const ExperimentCommandOptions& o);
+
 }  // namespace apverify::verifier

@@ -93,6 +93,26 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--out", sim.out, "Output folder")->capture_default_str();
   sim_cmd->add_flag("--json", sim.json, "Print the summary as JSON");
 
+  // ---- experiment -----------------------------------------------------------
+  ExperimentCommandOptions exp;
+  auto* exp_cmd = app.add_subcommand(
+      "experiment",
+      "Run the comparison experiments (1 full force into a collision, 2 narrow passage, 3 "
+      "scratching) with AP and AP+ (Table 1 parameters): traces, OUT/summary.json, "
+      "OUT/table.md and gnuplot figures");
+  exp_cmd->add_option("which", exp.which, "1, 2, 3 or all")
+      ->required()
+      ->check(CLI::IsMember({"1", "2", "3", "all"}));
+  exp_cmd->add_option("--out", exp.out, "Output folder")->capture_default_str();
+  exp_cmd->add_option("--scenarios", exp.scenarios,
+                      "Folder of exp1_full_force.yaml etc.; default: the shipped scenarios");
+  exp_cmd->add_option("--duration", exp.duration, "Override the scenarios' durations [s]")
+      ->check(kPositive);
+  exp_cmd->add_option("--max-wall", exp.max_wall_s, "Wall-clock limit per run [s]")
+      ->check(kPositive);
+  exp_cmd->add_flag("!--no-plots", exp.plots, "Skip the gnuplot figures");
+  exp_cmd->add_flag("--json", exp.json, "Print summary.json");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -107,6 +127,7 @@ int main(int argc, char** argv) {
     if (*pairs_cmd) return RunModelPairs(pairs);
     if (*dist_cmd) return RunDistance(dist);
     if (*sim_cmd) return RunSimulate(sim);
+    if (*exp_cmd) return RunExperimentCommand(exp);
   } catch (const apverify::model::InputError& e) {
     for (const auto& m : e.messages()) std::fprintf(stderr, "error: %s\n", m.c_str());
     return kBadInput;

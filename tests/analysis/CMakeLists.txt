@@ -12,3 +12,12 @@ target_compile_definitions(scenario_test PRIVATE
 
 # Closed-loop simulation of the M545 (Simbody plant).
 apverify_test(simulator_test SOURCES simulator_test.cc LIBS apverify_analysis)
+
+# The control tick allocates nothing (counting allocator: its own executable).
+apverify_test(tick_alloc_test SOURCES tick_alloc_test.cc LIBS apverify_analysis
+  apverify_counting_allocator)
+
+# The paper's three experiments, AP against AP+, on the shipped scenarios.
+apverify_test(experiments_test SOURCES experiments_test.cc LIBS apverify_analysis)
+target_compile_definitions(experiments_test PRIVATE
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")

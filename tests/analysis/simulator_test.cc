@@ -142,7 +142,7 @@ TEST(Simulator, ApPlusGuaranteeOverRandomSchedules) {
     s.controller.torque_schedule = RandomAttack(rng, model, s.duration);
     s.method = Method::kApPlus;
     SimulationOptions opts;
-    opts.max_wall_s = 20;
+    opts.max_wall_s = 8;
     const SimulationResult plus = Simulate(s, opts);
     if (!plus.completed) {
       ++numerical;
@@ -159,6 +159,9 @@ TEST(Simulator, ApPlusGuaranteeOverRandomSchedules) {
     }
     s.method = Method::kAp;
     const SimulationResult ap = Simulate(s, opts);
+    std::fprintf(stderr, "seed %llu: AP+ %.2f s wall, AP %.2f s wall\n",
+                 static_cast<unsigned long long>(master_seed + run), plus.wall_time_s,
+                 ap.wall_time_s);
     ap_collisions += ap.collided;
   }
   EXPECT_GE(ap_plus_checked, 45) << ap_plus_saturated << " AP+ runs saturated, " << numerical

@@ -251,6 +251,7 @@ TEST_F(M545Test, KinematicsAndDynamicsMatchSimbody) {
     }
     s.system.realize(st, SimTK::Stage::Velocity);
     for (int b = 0; b < model_->num_bodies(); ++b) {
+      if (model_->is_base_body(b)) continue;  // Simbody's Ground
       const SimTK::Transform X = s.matter.getMobilizedBody(s.mobod[b]).getBodyTransform(st);
       const Eigen::Isometry3d& Xe = model_->body_pose(*data, b);
       for (int i = 0; i < 3; ++i) {

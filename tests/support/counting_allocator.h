@@ -1,0 +1,23 @@
+#pragma once
+// A counting allocator for tests that show a hot path allocates nothing.
+// Linking counting_allocator.cc replaces the global operator new/delete (for
+// std::vector, std::string, ...) and malloc & co. (Eigen's aligned_malloc
+// calls std::malloc directly): link it only into executables that want it.
+#include <utility>
+
+namespace apverify::testing {
+
+/// Starts counting heap allocations (of this process, every thread).
+void StartCountingAllocations();
+/// Stops counting and returns the allocations since the start.
+long StopCountingAllocations();
+
+/// The heap allocations made while `fn` runs.
+template <typename Fn>
+long CountAllocations(Fn&& fn) {
+  StartCountingAllocations();
+  std::forward<Fn>(fn)();
+  return StopCountingAllocations();
+}
+
+}  // namespace apverify::testing
