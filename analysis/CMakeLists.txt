@@ -5,6 +5,7 @@ add_library(apverify_analysis
   ap_plus.cc
   control_loop.cc
   experiments.cc
+  falsifier.cc
   nominal_controller.cc
   safety_laws.cc
   safety_module.cc
@@ -15,5 +16,5 @@ add_library(apverify_analysis
 )
 target_include_directories(apverify_analysis PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_analysis PUBLIC apverify_model Eigen3::Eigen
-  PRIVATE SimTKsimbody SimTKmath SimTKcommon)
+  PRIVATE SimTKsimbody SimTKmath SimTKcommon NLopt::nlopt)
 apverify_simbody_sources(simulator.cc)

@@ -26,15 +26,6 @@ Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
       .toRotationMatrix();
 }
 
-Eigen::Isometry3d ToEigen(const SimTK::Transform& X) {
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  const SimTK::Rotation& R = X.R();
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) out.linear()(i, j) = R.asMat33()(i, j);
-    out.translation()[i] = X.p()[i];
-  }
-  return out;
-}
 
 // Adds a ForceCallback's generalized forces to the plant.
 class CallbackForce : public SimTK::Force::Custom::Implementation {

@@ -14,6 +14,7 @@ add_library(apverify_reports
   plots.cc
   provenance.cc
   json_report.cc
+  counterexample.cc
 )
 target_include_directories(apverify_reports PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_reports PUBLIC apverify_analysis nlohmann_json::nlohmann_json)

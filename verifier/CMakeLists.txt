@@ -3,6 +3,7 @@ add_library(apverify_verifier
   model_commands.cc
   simulate_command.cc
   experiment_command.cc
+  falsify_command.cc
 )
 set_source_files_properties(experiment_command.cc PROPERTIES COMPILE_DEFINITIONS
   "APVERIFY_SCENARIO_DIR=\"${CMAKE_SOURCE_DIR}/analysis/scenarios\"")

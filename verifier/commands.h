@@ -58,4 +58,30 @@ struct ExperimentCommandOptions {
 };
 int RunExperimentCommand(const ExperimentCommandOptions& o);
 
+struct FalsifyOptions {
+  std::string scenario;               ///< scenario file (YAML)
+  std::string optimizer{"random"};    ///< see analysis::FalsifierOptimizers()
+  long budget{100};                   ///< simulations
+  uint64_t seed{1};                   ///< master seed
+  int threads{1};                     ///< for random search
+  int control_points{4};              ///< K per dof
+  std::string interpolation{"linear"};  ///< constant | linear | pchip
+  double effort_fraction{0.5};        ///< of the actuator limits, (0, 1]
+  double duration{0};                 ///< [s] > 0 overrides the scenario's
+  double max_wall_s{60};              ///< [s] per simulation
+  std::string out{"out/falsify"};     ///< folder of result.json and counterexample.json
+  bool json{false};
+};
+/// Exit 0: nothing found; 1: a violation found.
+int RunFalsify(const FalsifyOptions& o);
+
+struct ReplayOptions {
+  std::string file;          ///< counterexample.json
+  double tolerance{0.01};    ///< on rho
+  double max_wall_s{120};    ///< [s]
+  bool json{false};
+};
+/// Exit 0: reproduced; 1: not reproduced.
+int RunReplay(const ReplayOptions& o);
+
 }  // namespace apverify::verifier

@@ -113,6 +113,56 @@ int main(int argc, char** argv) {
   exp_cmd->add_flag("!--no-plots", exp.plots, "Skip the gnuplot figures");
   exp_cmd->add_flag("--json", exp.json, "Print summary.json");
 
+  // ---- falsify / replay ----------------------------------------------------
+  FalsifyOptions fal;
+  auto* fal_cmd = app.add_subcommand(
+      "falsify",
+      "Search nominal torque schedules (K control points per dof, within a fraction of the "
+      "actuator limits) for a run with robustness rho <= 0; write OUT/result.json and, if "
+      "found, OUT/counterexample.json");
+  fal_cmd->add_option("scenario", fal.scenario, "Scenario file (YAML)")->required();
+  fal_cmd->add_option("--optimizer", fal.optimizer, "Search method")
+      ->check(CLI::IsMember({"crs2", "isres", "direct-l", "mlsl", "bobyqa", "sbplx",
+                             "neldermead", "random"}))
+      ->capture_default_str();
+  fal_cmd->add_option("--budget", fal.budget, "Simulations")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  fal_cmd->add_option("--seed", fal.seed, "Master seed")->capture_default_str();
+  fal_cmd->add_option("--threads", fal.threads, "Threads (random search)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  fal_cmd->add_option("--control-points", fal.control_points, "Control points K per dof")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  fal_cmd->add_option("--interpolation", fal.interpolation, "Between control points")
+      ->check(CLI::IsMember({"constant", "linear", "pchip"}))
+      ->capture_default_str();
+  fal_cmd->add_option("--effort-fraction", fal.effort_fraction,
+                      "Half-width of the torque box, fraction of the actuator limits")
+      ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
+  fal_cmd->add_option("--duration", fal.duration, "Override the scenario's duration [s]")
+      ->check(kPositive);
+  fal_cmd->add_option("--max-wall", fal.max_wall_s, "Wall-clock limit per simulation [s]")
+      ->check(kPositive)
+      ->capture_default_str();
+  fal_cmd->add_option("--out", fal.out, "Output folder")->capture_default_str();
+  fal_cmd->add_flag("--json", fal.json, "Print result.json");
+
+  ReplayOptions rep;
+  auto* rep_cmd = app.add_subcommand(
+      "replay",
+      "Re-simulate a counterexample at 10x tighter integrator accuracy, check its inputs' "
+      "bounds and robustness, and recompute d* at the critical sample with the exact tier");
+  rep_cmd->add_option("file", rep.file, "counterexample.json")->required();
+  rep_cmd->add_option("--tolerance", rep.tolerance, "Tolerance on rho")
+      ->check(kPositive)
+      ->capture_default_str();
+  rep_cmd->add_flag("--json", rep.json,
+                    "Print JSON (keys reproduced, robustness, exact_min_distance, "
+                    "classification)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -128,6 +178,8 @@ int main(int argc, char** argv) {
     if (*dist_cmd) return RunDistance(dist);
     if (*sim_cmd) return RunSimulate(sim);
     if (*exp_cmd) return RunExperimentCommand(exp);
+    if (*fal_cmd) return RunFalsify(fal);
+    if (*rep_cmd) return RunReplay(rep);
   } catch (const apverify::model::InputError& e) {
     for (const auto& m : e.messages()) std::fprintf(stderr, "error: %s\n", m.c_str());
     return kBadInput;

@@ -21,3 +21,8 @@ apverify_test(tick_alloc_test SOURCES tick_alloc_test.cc LIBS apverify_analysis
 apverify_test(experiments_test SOURCES experiments_test.cc LIBS apverify_analysis)
 target_compile_definitions(experiments_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+
+# The falsifier: search space, robustness, refinement, optimizers, mutants.
+apverify_test(falsifier_test SOURCES falsifier_test.cc LIBS apverify_analysis)
+target_compile_definitions(falsifier_test PRIVATE
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")

@@ -1,0 +1,448 @@
+#include "analysis/falsifier.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include <nlopt.hpp>
+
+namespace apverify::analysis {
+
+uint64_t SplitMix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+namespace {
+
+double MethodD0(const Scenario& s) {
+  return s.method == Method::kAp ? s.params.ap.d0 : s.params.ap_plus.d0;
+}
+
+// A uniform decision vector from one seed.
+Eigen::VectorXd UniformSample(int dim, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Eigen::VectorXd x(dim);
+  for (int i = 0; i < dim; ++i) x[i] = u(rng);
+  return x;
+}
+
+double DistanceAt(const model::RobotModel& model, model::ModelData* data, model::Proximity* prox,
+                  const Eigen::VectorXd& q, const Eigen::VectorXd& zero, double cutoff) {
+  model.SetState(q, zero, data);
+  model.CalcProximity(data, cutoff, geometry::Backend::kFast, prox);
+  return prox->closest.distance;
+}
+
+}  // namespace
+
+TorqueMapping::TorqueMapping(const Scenario& scenario, const model::RobotModel& model,
+                             const SearchSpace& space)
+    : K_(space.control_points), N_(model.num_dofs()), interpolation_(space.interpolation) {
+  if (K_ < 1)
+    throw std::invalid_argument("SearchSpace.control_points = " + std::to_string(K_) +
+                                " violates control_points >= 1");
+  if (!(space.effort_fraction > 0 && space.effort_fraction <= 1))
+    throw std::invalid_argument("SearchSpace.effort_fraction = " +
+                                std::to_string(space.effort_fraction) +
+                                " violates 0 < effort_fraction <= 1");
+  if (!(scenario.duration > 0))
+    throw std::invalid_argument("Scenario.duration = " + std::to_string(scenario.duration) +
+                                " violates duration > 0");
+  const Eigen::VectorXd effort = model.effort_limits();
+  Eigen::VectorXd center = Eigen::VectorXd::Zero(N_);
+  if (space.center_on_gravity && scenario.q0.size() == N_) {
+    auto data = model.MakeData();
+    model.SetState(scenario.q0, Eigen::VectorXd::Zero(N_), data.get());
+    model.CalcGravityCompensation(*data, &center);
+  }
+  lower_.resize(N_);
+  upper_.resize(N_);
+  for (int i = 0; i < N_; ++i) {
+    const double c = std::clamp(center[i], -effort[i], effort[i]);
+    const double half = space.effort_fraction * effort[i];
+    lower_[i] = std::max(-effort[i], c - half);
+    upper_[i] = std::min(effort[i], c + half);
+  }
+  times_.resize(K_);
+  for (int k = 0; k < K_; ++k)
+    times_[k] = K_ == 1 ? 0.0 : scenario.duration * k / (K_ - 1);
+}
+
+std::vector<Eigen::VectorXd> TorqueMapping::ControlPoints(const Eigen::VectorXd& x) const {
+  if (x.size() != dim())
+    throw std::invalid_argument("TorqueMapping: decision vector of size " +
+                                std::to_string(x.size()) + ", expected K*N = " +
+                                std::to_string(dim()));
+  std::vector<Eigen::VectorXd> points(K_, Eigen::VectorXd(N_));
+  for (int k = 0; k < K_; ++k)
+    for (int i = 0; i < N_; ++i) {
+      const double u = std::clamp(x[k * N_ + i], 0.0, 1.0);
+      points[k][i] = lower_[i] + u * (upper_[i] - lower_[i]);
+    }
+  return points;
+}
+
+Trajectory TorqueMapping::Schedule(const Eigen::VectorXd& x) const {
+  std::vector<Eigen::VectorXd> points = ControlPoints(x);
+  std::vector<double> times = times_;
+  if (K_ == 1) {  // a trajectory needs strictly increasing times: hold the value
+    times.push_back(times_[0] + 1.0);
+    points.push_back(points[0]);
+  }
+  return Trajectory(std::move(times), std::move(points), interpolation_);
+}
+
+bool TorqueMapping::WithinBounds(const std::vector<Eigen::VectorXd>& points, double tol) const {
+  if (static_cast<int>(points.size()) != K_) return false;
+  for (const auto& p : points) {
+    if (p.size() != N_) return false;
+    for (int i = 0; i < N_; ++i) {
+      const double slack = tol * (upper_[i] - lower_[i]);
+      if (!(p[i] >= lower_[i] - slack && p[i] <= upper_[i] + slack)) return false;
+    }
+  }
+  return true;
+}
+
+double RefineSegmentMinDistance(const model::RobotModel& model, model::ModelData* data,
+                                const Eigen::VectorXd& q_a, double d_a,
+                                const Eigen::VectorXd& q_b, double d_b, int steps,
+                                Eigen::VectorXd* q_min) {
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q_a.size());
+  model::Proximity prox = model.MakeProximity();
+  const double cutoff = std::numeric_limits<double>::infinity();
+  double best = d_a;
+  double best_s = 0;
+  if (d_b < best) best = d_b, best_s = 1;
+  auto f = [&](double s) {
+    const double d = DistanceAt(model, data, &prox, q_a + s * (q_b - q_a), zero, cutoff);
+    if (d < best) best = d, best_s = s;
+    return d;
+  };
+  const double r = (std::sqrt(5.0) - 1) / 2;  // 0.618
+  double lo = 0, hi = 1;
+  double s1 = hi - r * (hi - lo), s2 = lo + r * (hi - lo);
+  double f1 = steps >= 1 ? f(s1) : INFINITY, f2 = steps >= 2 ? f(s2) : INFINITY;
+  for (int i = 2; i < steps; ++i) {
+    if (f1 <= f2) {
+      hi = s2, s2 = s1, f2 = f1;
+      s1 = hi - r * (hi - lo);
+      f1 = f(s1);
+    } else {
+      lo = s1, s1 = s2, f1 = f2;
+      s2 = lo + r * (hi - lo);
+      f2 = f(s2);
+    }
+  }
+  if (q_min) *q_min = q_a + best_s * (q_b - q_a);
+  return best;
+}
+
+std::string Classify(double rho, const SimulationResult& result) {
+  if (!(rho <= 0)) return "none";
+  if (!result.completed) return "numerical";
+  if (result.saturated) return "assumption";
+  return "guarantee";
+}
+
+Evaluation EvaluateInput(const Scenario& scenario, const TorqueMapping& mapping,
+                         const Eigen::VectorXd& x, const model::RobotModel* refine_model,
+                         double max_wall_s, int refine_steps) {
+  Evaluation ev;
+  ev.x = x;
+  auto controller = MakeTorqueScheduleController(mapping.Schedule(x));
+  const double d0 = MethodD0(scenario);
+  Robustness& rb = ev.robustness;
+  std::unique_ptr<model::ModelData> data;
+  if (refine_model) data = refine_model->MakeData();
+
+  // The last three ticks (k-2, k-1, k): a local minimum of d* at k-1 below
+  // d0 has both of its segments refined.
+  Eigen::VectorXd q_prev2, q_prev1, q_ref;
+  double d_prev2 = INFINITY, d_prev1 = INFINITY, t_prev1 = 0;
+  long seen = 0;
+  auto note_distance = [&](double d, const Eigen::VectorXd& q, double t) {
+    if (d < rb.min_distance) {
+      rb.min_distance = d;
+      rb.q_at_min_distance = q;
+      rb.time_of_min = t;
+    }
+  };
+
+  SimulationOptions options;
+  options.record_trace = false;
+  options.controller = controller.get();
+  options.max_wall_s = max_wall_s;
+  options.on_tick = [&](const TraceRow& row) {
+    const double vc = row.diag.V_c_hat;
+    if (std::isfinite(vc) && vc > 0 && std::isfinite(row.diag.E_A)) {
+      rb.energy_margin = std::min(rb.energy_margin, (vc - row.diag.E_A) / vc);
+      rb.max_energy = std::max(rb.max_energy, row.diag.E_A);
+      rb.energy_bound = vc;
+    }
+    const double d = row.diag.d_star;
+    rb.min_distance_ticks = std::min(rb.min_distance_ticks, d);
+    note_distance(d, row.q, row.t);
+    if (refine_model && seen >= 2 && d_prev1 < d0 && d_prev1 <= d_prev2 && d_prev1 <= d) {
+      ++rb.refinements;
+      const double da =
+          RefineSegmentMinDistance(*refine_model, data.get(), q_prev2, d_prev2, q_prev1, d_prev1,
+                                   refine_steps, &q_ref);
+      note_distance(da, q_ref, t_prev1);
+      const double db = RefineSegmentMinDistance(*refine_model, data.get(), q_prev1, d_prev1,
+                                                 row.q, d, refine_steps, &q_ref);
+      note_distance(db, q_ref, t_prev1);
+    }
+    std::swap(q_prev2, q_prev1);
+    q_prev1 = row.q;
+    d_prev2 = d_prev1;
+    d_prev1 = d;
+    t_prev1 = row.t;
+    ++seen;
+  };
+  const SimulationResult r = Simulate(scenario, options);
+  if (std::isfinite(rb.min_distance) && d0 > 0) rb.distance_margin = rb.min_distance / d0;
+  else if (rb.min_distance <= 0) rb.distance_margin = rb.min_distance / d0;
+  if (!std::isfinite(rb.energy_bound)) rb.energy_bound = r.energy_bound;
+  rb.rho = std::min(rb.energy_margin, rb.distance_margin);
+  ev.completed = r.completed;
+  ev.saturated = r.saturated;
+  ev.max_saturation_ratio = r.max_saturation_ratio;
+  ev.failure = r.failure;
+  ev.classification = Classify(rb.rho, r);
+  return ev;
+}
+
+const std::vector<std::string>& FalsifierOptimizers() {
+  static const std::vector<std::string> names{"crs2",  "isres", "direct-l",   "mlsl",
+                                              "bobyqa", "sbplx", "neldermead", "random"};
+  return names;
+}
+
+double ClopperPearsonUpper(long n, long k, double alpha) {
+  if (n < 1) throw std::invalid_argument("ClopperPearsonUpper: n = " + std::to_string(n) +
+                                         " violates n >= 1");
+  if (k < 0) throw std::invalid_argument("ClopperPearsonUpper: k = " + std::to_string(k) +
+                                         " violates k >= 0");
+  if (!(alpha > 0 && alpha < 1))
+    throw std::invalid_argument("ClopperPearsonUpper: alpha = " + std::to_string(alpha) +
+                                " violates 0 < alpha < 1");
+  if (k >= n) return 1.0;
+  // P[Bin(n, p) <= k], decreasing in p.
+  auto cdf = [&](double p) {
+    if (p <= 0) return 1.0;
+    if (p >= 1) return 0.0;
+    double sum = 0;
+    for (long i = 0; i <= k; ++i) {
+      const double log_term = std::lgamma(n + 1.0) - std::lgamma(i + 1.0) -
+                              std::lgamma(n - i + 1.0) + i * std::log(p) +
+                              (n - i) * std::log1p(-p);
+      sum += std::exp(log_term);
+    }
+    return sum;
+  };
+  double lo = 0, hi = 1;
+  for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (cdf(mid) > alpha) lo = mid;
+    else hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+namespace {
+
+bool Better(const Evaluation& a, const Evaluation& b) { return a.robustness.rho < b.robustness.rho; }
+
+FalsifierResult RandomSearch(const Scenario& scenario, const TorqueMapping& mapping,
+                             const FalsifierOptions& o) {
+  const long n = o.budget;
+  const int threads = std::max(1, o.threads);
+  std::vector<Evaluation> results(n);
+  std::vector<char> done(n, 0);
+  std::atomic<long> next{0};
+  std::atomic<long> first_violation{n};  // the lowest violating index so far
+  std::mutex progress_mutex;
+  long finished = 0;
+  double best_rho = INFINITY;
+  auto worker = [&]() {
+    const model::RobotModel model(scenario.robot);
+    for (;;) {
+      const long i = next.fetch_add(1);
+      if (i >= n || i > first_violation.load()) return;
+      const Eigen::VectorXd x =
+          UniformSample(mapping.dim(), SplitMix64(o.seed ^ static_cast<uint64_t>(i)));
+      results[i] = EvaluateInput(scenario, mapping, x, &model, o.max_wall_s, o.refine_steps);
+      done[i] = 1;
+      if (results[i].robustness.rho <= 0) {
+        long cur = first_violation.load();
+        while (i < cur && !first_violation.compare_exchange_weak(cur, i)) {
+        }
+      }
+      if (o.on_progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        ++finished;
+        best_rho = std::min(best_rho, results[i].robustness.rho);
+        o.on_progress(finished, best_rho);
+      }
+    }
+  };
+  if (threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  // Reduce in index order up to the first violation: independent of threads.
+  FalsifierResult out;
+  const long last = std::min(n - 1, first_violation.load());
+  for (long i = 0; i <= last; ++i) {
+    if (!done[i]) throw std::logic_error("RandomSearch: sample " + std::to_string(i) + " missing");
+    ++out.simulations;
+    if (!results[i].completed) ++out.numerical_failures;
+    if (out.best_index < 0 || Better(results[i], out.best)) {
+      out.best = results[i];
+      out.best_index = i;
+    }
+    if (results[i].robustness.rho <= 0) ++out.uniform_violations;
+  }
+  out.uniform_samples = out.simulations;
+  out.falsified = out.best.robustness.rho <= 0;
+  out.classification = out.falsified ? out.best.classification : "none";
+  if (!out.falsified && out.uniform_samples > 0)
+    out.violation_probability_upper = ClopperPearsonUpper(out.uniform_samples, 0);
+  return out;
+}
+
+nlopt::algorithm AlgorithmOf(const std::string& name) {
+  if (name == "crs2") return nlopt::GN_CRS2_LM;
+  if (name == "isres") return nlopt::GN_ISRES;
+  if (name == "direct-l") return nlopt::GN_DIRECT_L;
+  if (name == "mlsl") return nlopt::G_MLSL_LDS;
+  if (name == "bobyqa") return nlopt::LN_BOBYQA;
+  if (name == "sbplx") return nlopt::LN_SBPLX;
+  return nlopt::LN_NELDERMEAD;
+}
+
+FalsifierResult NloptSearch(const Scenario& scenario, const TorqueMapping& mapping,
+                            const FalsifierOptions& o) {
+  const model::RobotModel model(scenario.robot);
+  const int n = mapping.dim();
+  FalsifierResult out;
+  bool violated = false;
+  auto objective = [&](const std::vector<double>& xv) -> double {
+    if (out.simulations >= o.budget || violated) throw nlopt::forced_stop();
+    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(xv.data(), n);
+    Evaluation ev = EvaluateInput(scenario, mapping, x, &model, o.max_wall_s, o.refine_steps);
+    const long index = out.simulations++;
+    if (!ev.completed) ++out.numerical_failures;
+    const double rho = ev.robustness.rho;
+    if (out.best_index < 0 || Better(ev, out.best)) {
+      out.best = std::move(ev);
+      out.best_index = index;
+    }
+    if (o.on_progress) o.on_progress(out.simulations, out.best.robustness.rho);
+    if (rho <= 0) {
+      violated = true;
+      throw nlopt::forced_stop();
+    }
+    // NLopt cannot use a NaN (a failed run without samples): worst value.
+    return std::isfinite(rho) ? rho : 1e3;
+  };
+  using Objective = decltype(objective);
+  auto trampoline = [](const std::vector<double>& xv, std::vector<double>& grad,
+                       void* data) -> double { return (*static_cast<Objective*>(data))(xv); };
+
+  const nlopt::algorithm algorithm = AlgorithmOf(o.optimizer);
+  for (uint64_t restart = 0; out.simulations < o.budget && !violated; ++restart) {
+    const uint64_t seed = SplitMix64(o.seed ^ (restart + 0x5EEDull));
+    out.restart_seeds.push_back(seed);
+    nlopt::srand(static_cast<unsigned long>(seed));
+    nlopt::opt opt(algorithm, n);
+    opt.set_lower_bounds(std::vector<double>(n, 0.0));
+    opt.set_upper_bounds(std::vector<double>(n, 1.0));
+    opt.set_min_objective(trampoline, &objective);
+    opt.set_maxeval(static_cast<int>(o.budget - out.simulations));
+    opt.set_stopval(0.0);
+    opt.set_xtol_rel(1e-4);
+    if (algorithm == nlopt::G_MLSL_LDS) {
+      nlopt::opt local(nlopt::LN_BOBYQA, n);
+      local.set_xtol_rel(1e-3);
+      local.set_maxeval(std::max(2 * n + 2, 50));
+      opt.set_local_optimizer(local);
+    }
+    const Eigen::VectorXd x0e = UniformSample(n, seed);
+    std::vector<double> x0(x0e.data(), x0e.data() + n);
+    const long before = out.simulations;
+    double f = 0;
+    try {
+      opt.optimize(x0, f);
+    } catch (const nlopt::forced_stop&) {
+    } catch (const nlopt::roundoff_limited&) {
+    } catch (const std::runtime_error&) {
+      // NLOPT_FAILURE: counted, restarted from another point.
+    }
+    if (out.simulations == before) break;       // made no progress
+    if (algorithm == nlopt::GN_DIRECT_L) break;  // deterministic: a restart repeats it
+  }
+  out.falsified = violated;
+  out.classification = violated ? out.best.classification : "none";
+  return out;
+}
+
+}  // namespace
+
+FalsifierResult Falsify(const Scenario& scenario, const FalsifierOptions& options) {
+  const auto& names = FalsifierOptimizers();
+  if (std::find(names.begin(), names.end(), options.optimizer) == names.end())
+    throw std::invalid_argument("optimizer = " + options.optimizer +
+                                " is not one of crs2, isres, direct-l, mlsl, bobyqa, sbplx, "
+                                "neldermead, random");
+  if (options.budget < 1)
+    throw std::invalid_argument("budget = " + std::to_string(options.budget) +
+                                " violates budget >= 1");
+  const model::RobotModel model(scenario.robot);
+  const TorqueMapping mapping(scenario, model, options.space);
+  if (options.optimizer == "random") return RandomSearch(scenario, mapping, options);
+  return NloptSearch(scenario, mapping, options);
+}
+
+Counterexample MakeCounterexample(const Scenario& scenario, const FalsifierOptions& options,
+                                  const FalsifierResult& result) {
+  const model::RobotModel model(scenario.robot);
+  const TorqueMapping mapping(scenario, model, options.space);
+  Counterexample c;
+  c.scenario_path = scenario.source;
+  c.scenario_name = scenario.name;
+  c.method = ToString(scenario.method);
+  c.duration = scenario.duration;
+  c.control_rate = scenario.control_rate;
+  c.integrator_accuracy = scenario.integrator.accuracy;
+  c.optimizer = options.optimizer;
+  c.seed = options.seed;
+  c.budget = options.budget;
+  c.simulation_index = result.best_index;
+  c.space = options.space;
+  c.x = result.best.x;
+  c.times = mapping.times();
+  if (c.x.size() == mapping.dim()) c.torques = mapping.ControlPoints(c.x);
+  c.lower = mapping.lower();
+  c.upper = mapping.upper();
+  c.expected_rho = result.best.robustness.rho;
+  c.energy_margin = result.best.robustness.energy_margin;
+  c.distance_margin = result.best.robustness.distance_margin;
+  c.classification = result.best.classification;
+  return c;
+}
+
+}  // namespace apverify::analysis

@@ -1,0 +1,18 @@
+# Control case for the falsifier's mutants: correct AP+ (Table 1 parameters)
+# on the same start and horizon; the falsifier must not find a violation.
+name: mutant_control_ap_plus
+robot: builtin
+duration: 2.5           # [s]
+control_rate: 1000      # [Hz]
+trace_rate: 100         # [Hz]
+integrator: {type: rk-merson, accuracy: 1.0e-6, max_step: 0.001}
+initial:
+  q: [-0.41, 1.2172, -1.0082, -0.0067, -0.5966]
+controller:
+  type: torque_schedule
+  schedule:
+    interpolation: constant
+    points:
+      - {t: 0, f: [0, 0, 0, 0, 0]}
+method:
+  name: ap+

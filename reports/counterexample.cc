@@ -1,0 +1,151 @@
+#include "reports/counterexample.h"
+
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "model/yaml_reader.h"
+#include "reports/json_report.h"
+
+namespace apverify::reports {
+
+namespace {
+
+nlohmann::json VectorJson(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+}  // namespace
+
+nlohmann::json CounterexampleToJson(const analysis::Counterexample& c) {
+  nlohmann::json j;
+  j["format"] = "apverify-counterexample-1";
+  j["version"] = c.version;
+  j["scenario"] = {{"path", c.scenario_path},
+                   {"name", c.scenario_name},
+                   {"method", c.method},
+                   {"duration", c.duration},
+                   {"control_rate", c.control_rate},
+                   {"integrator_accuracy", c.integrator_accuracy}};
+  j["optimizer"] = c.optimizer;
+  j["seed"] = c.seed;
+  j["budget"] = c.budget;
+  j["simulation_index"] = c.simulation_index;
+  j["search_space"] = {{"control_points", c.space.control_points},
+                       {"interpolation", analysis::ToString(c.space.interpolation)},
+                       {"effort_fraction", c.space.effort_fraction},
+                       {"center_on_gravity", c.space.center_on_gravity},
+                       {"lower", VectorJson(c.lower)},
+                       {"upper", VectorJson(c.upper)}};
+  j["x"] = VectorJson(c.x);
+  nlohmann::json points = nlohmann::json::array();
+  for (size_t k = 0; k < c.torques.size(); ++k)
+    points.push_back({{"t", k < c.times.size() ? c.times[k] : 0.0}, {"f", VectorJson(c.torques[k])}});
+  j["control_points"] = points;
+  j["expected"] = {{"robustness", Number(c.expected_rho)},
+                   {"energy_margin", Number(c.energy_margin)},
+                   {"distance_margin", Number(c.distance_margin)},
+                   {"classification", c.classification}};
+  return j;
+}
+
+void WriteCounterexample(const std::string& path, const analysis::Counterexample& c) {
+  WriteJson(path, CounterexampleToJson(c));
+}
+
+analysis::Counterexample ReadCounterexample(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw model::InputError({path + ": cannot be opened"});
+  std::stringstream ss;
+  ss << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ss.str());
+  } catch (const std::exception& e) {
+    throw model::InputError({path + ": not valid JSON: " + e.what()});
+  }
+  std::vector<std::string> errors;
+  analysis::Counterexample c;
+  // Reads j[a][b]... as T, recording a message naming the key on failure.
+  auto get = [&](const nlohmann::json& node, const std::string& key, auto* out) {
+    if (!node.is_object() || !node.contains(key)) {
+      errors.push_back(path + ": key " + key + " is missing");
+      return false;
+    }
+    try {
+      node.at(key).get_to(*out);
+      return true;
+    } catch (const std::exception&) {
+      errors.push_back(path + ": key " + key + " = " + node.at(key).dump() +
+                       " has the wrong type");
+      return false;
+    }
+  };
+  auto vec = [&](const nlohmann::json& node, const std::string& key, Eigen::VectorXd* out) {
+    std::vector<double> v;
+    if (!get(node, key, &v)) return false;
+    *out = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<long>(v.size()));
+    return true;
+  };
+  get(j, "version", &c.version);
+  get(j, "optimizer", &c.optimizer);
+  get(j, "seed", &c.seed);
+  get(j, "budget", &c.budget);
+  get(j, "simulation_index", &c.simulation_index);
+  nlohmann::json sc, sp, ex;
+  if (get(j, "scenario", &sc)) {
+    get(sc, "path", &c.scenario_path);
+    get(sc, "name", &c.scenario_name);
+    get(sc, "method", &c.method);
+    get(sc, "duration", &c.duration);
+    get(sc, "control_rate", &c.control_rate);
+    get(sc, "integrator_accuracy", &c.integrator_accuracy);
+  }
+  if (get(j, "search_space", &sp)) {
+    get(sp, "control_points", &c.space.control_points);
+    std::string interp;
+    if (get(sp, "interpolation", &interp) &&
+        !analysis::ParseInterpolation(interp, &c.space.interpolation))
+      errors.push_back(path + ": key search_space.interpolation = " + interp +
+                       " must be constant, linear or pchip");
+    get(sp, "effort_fraction", &c.space.effort_fraction);
+    get(sp, "center_on_gravity", &c.space.center_on_gravity);
+    vec(sp, "lower", &c.lower);
+    vec(sp, "upper", &c.upper);
+  }
+  vec(j, "x", &c.x);
+  nlohmann::json points;
+  if (get(j, "control_points", &points)) {
+    if (!points.is_array()) {
+      errors.push_back(path + ": key control_points must be an array");
+    } else {
+      for (const auto& p : points) {
+        double t = 0;
+        Eigen::VectorXd f;
+        get(p, "t", &t);
+        vec(p, "f", &f);
+        c.times.push_back(t);
+        c.torques.push_back(f);
+      }
+    }
+  }
+  if (get(j, "expected", &ex)) {
+    if (ex.is_object() && ex.contains("robustness") && ex["robustness"].is_number())
+      c.expected_rho = ex["robustness"].get<double>();
+    if (ex.is_object() && ex.contains("energy_margin") && ex["energy_margin"].is_number())
+      c.energy_margin = ex["energy_margin"].get<double>();
+    if (ex.is_object() && ex.contains("distance_margin") && ex["distance_margin"].is_number())
+      c.distance_margin = ex["distance_margin"].get<double>();
+    get(ex, "classification", &c.classification);
+  }
+  if (errors.empty() && c.x.size() != c.space.control_points * c.lower.size())
+    errors.push_back(path + ": key x has " + std::to_string(c.x.size()) +
+                     " entries; the rule is control_points * dofs = " +
+                     std::to_string(c.space.control_points * c.lower.size()));
+  if (!errors.empty()) throw model::InputError(errors);
+  return c;
+}
+
+}  // namespace apverify::reports

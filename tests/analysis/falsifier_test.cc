@@ -1,0 +1,239 @@
+// The falsifier: the torque search space, the Clopper-Pearson bound, the
+// dense-time refinement of d*, determinism over threads, and the shipped
+// mutants it must falsify.
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "analysis/falsifier.h"
+#include "analysis/scenario.h"
+#include "model/robot_model.h"
+
+namespace apverify::analysis {
+namespace {
+
+const model::RobotDescription& M545() {
+  static const model::RobotDescription d = model::LoadRobotDescription(model::BuiltinRobotPath());
+  return d;
+}
+
+// AP+ on the M545, a short horizon at 1 kHz sampled control.
+Scenario ShortScenario(double duration) {
+  Scenario s;
+  s.name = "falsifier_test";
+  s.robot = M545();
+  s.q0 = (Eigen::VectorXd(5) << 0.0, 0.5, -0.2, 0.3, -0.6).finished();
+  s.qdot0 = Eigen::VectorXd::Zero(5);
+  s.controller.type = ControllerSpec::Type::kTorqueSchedule;
+  s.controller.torque_schedule =
+      Trajectory({0.0}, {Eigen::VectorXd::Zero(5)}, Interpolation::kConstant);
+  s.method = Method::kApPlus;
+  s.duration = duration;
+  s.control_rate = 1000;
+  s.trace_rate = 100;
+  return s;
+}
+
+// Clopper-Pearson bounds against values computed independently.
+TEST(ClopperPearson, KnownValues) {
+  EXPECT_NEAR(ClopperPearsonUpper(300, 0), 0.00994, 5e-5);
+  EXPECT_NEAR(ClopperPearsonUpper(10, 0), 0.2589, 5e-5);
+  EXPECT_NEAR(ClopperPearsonUpper(10, 0), 1 - std::pow(0.05, 0.1), 1e-9);
+  // k = 1, n = 10: 0.3942 (beta quantile B^-1(0.95; 2, 9)).
+  EXPECT_NEAR(ClopperPearsonUpper(10, 1), 0.3942, 5e-4);
+  EXPECT_EQ(ClopperPearsonUpper(5, 5), 1.0);
+  EXPECT_THROW(ClopperPearsonUpper(0, 0), std::invalid_argument);
+}
+
+// SplitMix64 is the published generator (first output for state 0).
+TEST(SplitMix64, ReferenceValue) {
+  EXPECT_EQ(SplitMix64(0), 0xE220A8397B1DCDAFull);
+}
+
+// Any decision vector in [0,1]^(K*N) maps to control points inside the bounds,
+// the corners to the bounds, and the bounds inside the actuator limits.
+TEST(TorqueMapping, WithinBounds) {
+  const Scenario s = ShortScenario(2.0);
+  const model::RobotModel model(s.robot);
+  for (Interpolation interp :
+       {Interpolation::kConstant, Interpolation::kLinear, Interpolation::kPchip}) {
+    SearchSpace space;
+    space.control_points = 5;
+    space.interpolation = interp;
+    space.effort_fraction = 0.3;
+    const TorqueMapping m(s, model, space);
+    ASSERT_EQ(m.dim(), 25);
+    const Eigen::VectorXd effort = model.effort_limits();
+    for (int i = 0; i < 5; ++i) {
+      EXPECT_GE(m.lower()[i], -effort[i]);
+      EXPECT_LE(m.upper()[i], effort[i]);
+      EXPECT_LE(m.upper()[i] - m.lower()[i], 2 * 0.3 * effort[i] + 1e-9);
+    }
+    const uint64_t seed = 42;
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int trial = 0; trial < 50; ++trial) {
+      Eigen::VectorXd x(25);
+      for (int j = 0; j < 25; ++j) x[j] = u(rng);
+      EXPECT_TRUE(m.WithinBounds(m.ControlPoints(x))) << "seed " << seed << " trial " << trial;
+      const Trajectory traj = m.Schedule(x);
+      Eigen::VectorXd f(5);
+      for (double t = 0; t <= 2.0; t += 0.05) {
+        traj.Evaluate(t, &f);
+        for (int i = 0; i < 5; ++i) {
+          EXPECT_GE(f[i], m.lower()[i] - 1e-6) << "seed " << seed << " t " << t;
+          EXPECT_LE(f[i], m.upper()[i] + 1e-6) << "seed " << seed << " t " << t;
+        }
+      }
+    }
+    const auto lo = m.ControlPoints(Eigen::VectorXd::Zero(25));
+    const auto hi = m.ControlPoints(Eigen::VectorXd::Ones(25));
+    EXPECT_TRUE(lo[2].isApprox(m.lower()));
+    EXPECT_TRUE(hi[4].isApprox(m.upper()));
+    EXPECT_EQ(m.times().front(), 0.0);
+    EXPECT_EQ(m.times().back(), 2.0);
+  }
+  SearchSpace bad;
+  bad.control_points = 0;
+  EXPECT_THROW(TorqueMapping(s, model, bad), std::invalid_argument);
+}
+
+// Two tick states on either side of a configuration with a smaller distance:
+// the refinement finds the dip that the ticks' own values miss.
+TEST(Refinement, CatchesDipBetweenTicks) {
+  const model::RobotModel model(M545());
+  auto data = model.MakeData();
+  model::Proximity prox = model.MakeProximity();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(5);
+  auto d_at = [&](const Eigen::VectorXd& q) {
+    model.SetState(q, zero, data.get());
+    model.CalcProximity(data.get(), INFINITY, geometry::Backend::kFast, &prox);
+    return prox.closest.distance;
+  };
+  const uint64_t seed = 7;
+  std::mt19937_64 rng(seed);
+  const Eigen::VectorXd lo = model.lower_limits(), hi = model.upper_limits();
+  bool found = false;
+  for (int attempt = 0; attempt < 400 && !found; ++attempt) {
+    // A sweep of one joint over its range, the others at random.
+    Eigen::VectorXd q(5);
+    for (int i = 0; i < 5; ++i)
+      q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+    const int joint = 1 + static_cast<int>(rng() % 4);
+    Eigen::VectorXd a = q, b = q;
+    a[joint] = lo[joint];
+    b[joint] = hi[joint];
+    const int n = 60;
+    std::vector<double> d(n + 1);
+    for (int k = 0; k <= n; ++k) d[k] = d_at(a + (b - a) * k / double(n));
+    for (int m = 2; m < n - 1 && !found; ++m) {
+      if (!(d[m] > 0.02 && d[m] < 0.8 && d[m] < d[m - 1] && d[m] < d[m + 1])) continue;
+      // Ticks one grid step before and after the dip, well above it.
+      const Eigen::VectorXd qa = a + (b - a) * (m - 1) / double(n);
+      const Eigen::VectorXd qb = a + (b - a) * (m + 1) / double(n);
+      const double da = d[m - 1], db = d[m + 1];
+      if (std::min(da, db) < d[m] + 0.005) continue;
+      found = true;
+      // The true minimum of the segment, densely.
+      double dense = INFINITY;
+      for (int k = 0; k <= 400; ++k) dense = std::min(dense, d_at(qa + (qb - qa) * k / 400.0));
+      Eigen::VectorXd q_min;
+      const double refined =
+          RefineSegmentMinDistance(model, data.get(), qa, da, qb, db, 16, &q_min);
+      EXPECT_LT(refined, std::min(da, db) - 0.004) << "seed " << seed << " attempt " << attempt;
+      EXPECT_NEAR(refined, dense, 1e-3) << "seed " << seed << " attempt " << attempt;
+      EXPECT_NEAR(d_at(q_min), refined, 1e-9);
+    }
+  }
+  ASSERT_TRUE(found) << "no dip between ticks found, seed " << seed;
+}
+
+// Random search gives identical results with 1 and 2 threads for one seed.
+TEST(Falsify, RandomSearchIndependentOfThreads) {
+  const Scenario s = ShortScenario(0.5);
+  FalsifierOptions o;
+  o.optimizer = "random";
+  o.budget = 4;
+  o.seed = 12345;
+  o.space.control_points = 3;
+  o.threads = 1;
+  const FalsifierResult r1 = Falsify(s, o);
+  o.threads = 2;
+  const FalsifierResult r2 = Falsify(s, o);
+  EXPECT_EQ(r1.simulations, r2.simulations) << "seed " << o.seed;
+  EXPECT_EQ(r1.best_index, r2.best_index) << "seed " << o.seed;
+  EXPECT_EQ(r1.falsified, r2.falsified) << "seed " << o.seed;
+  EXPECT_EQ(r1.classification, r2.classification) << "seed " << o.seed;
+  EXPECT_EQ(r1.best.robustness.rho, r2.best.robustness.rho) << "seed " << o.seed;
+  EXPECT_EQ(r1.best.x, r2.best.x) << "seed " << o.seed;
+  EXPECT_EQ(r1.uniform_samples, r1.simulations);
+  if (!r1.falsified) {
+    EXPECT_NEAR(r1.violation_probability_upper, ClopperPearsonUpper(r1.simulations, 0), 1e-12);
+  }
+}
+
+// An NLopt optimizer respects the simulation budget.
+TEST(Falsify, NloptRespectsBudget) {
+  const Scenario s = ShortScenario(0.3);
+  FalsifierOptions o;
+  o.optimizer = "sbplx";
+  o.budget = 3;
+  o.seed = 9;
+  o.space.control_points = 2;
+  const FalsifierResult r = Falsify(s, o);
+  EXPECT_LE(r.simulations, 3) << "seed " << o.seed;
+  EXPECT_GE(r.simulations, 1) << "seed " << o.seed;
+  o.optimizer = "no-such";
+  EXPECT_THROW(Falsify(s, o), std::invalid_argument);
+}
+
+std::string MutantPath(const std::string& file) {
+  return std::string(APVERIFY_SCENARIO_DIR) + "/mutants/" + file;
+}
+
+FalsifierOptions MutantOptions() {
+  FalsifierOptions o;
+  o.optimizer = "random";
+  o.budget = 30;
+  o.seed = 1;
+  o.space.control_points = 3;
+  o.space.effort_fraction = 0.5;
+  return o;
+}
+
+// Each shipped mutant is falsified by random search within 30 simulations.
+TEST(Falsify, MutantsFalsified) {
+  for (const char* file :
+       {"ap_plus_energy_ceiling_above_bound.yaml", "ap_plus_no_damping_hold_omega.yaml"}) {
+    const Scenario s = LoadScenario(MutantPath(file));
+    const FalsifierOptions o = MutantOptions();
+    const FalsifierResult r = Falsify(s, o);
+    EXPECT_TRUE(r.falsified) << file << " seed " << o.seed << " best rho "
+                             << r.best.robustness.rho;
+    EXPECT_LE(r.simulations, 30) << file;
+    EXPECT_LE(r.best.robustness.rho, 0) << file;
+    EXPECT_NE(r.classification, "none") << file;
+    std::printf("%s: falsified after %ld simulations, rho %.4f (%s)\n", file, r.simulations,
+                r.best.robustness.rho, r.classification.c_str());
+  }
+}
+
+// Correct AP+ on the same start is not falsified within a small budget.
+TEST(Falsify, ControlCaseNotFalsified) {
+  const Scenario s = LoadScenario(MutantPath("ap_plus_control.yaml"));
+  FalsifierOptions o = MutantOptions();
+  o.budget = 10;
+  const FalsifierResult r = Falsify(s, o);
+  EXPECT_FALSE(r.falsified) << "seed " << o.seed << " best rho " << r.best.robustness.rho
+                            << " " << r.classification;
+  EXPECT_EQ(r.simulations, 10);
+  EXPECT_GT(r.violation_probability_upper, 0);
+  std::printf("control: best rho %.4f after %ld simulations\n", r.best.robustness.rho,
+              r.simulations);
+}
+
+}  // namespace
+}  // namespace apverify::analysis

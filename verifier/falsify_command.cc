@@ -1,0 +1,187 @@
+// apverify falsify / replay: search nominal torque schedules for a violation
+// of the AP+ (or AP) guarantee, and re-check a counterexample.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/falsifier.h"
+#include "analysis/scenario.h"
+#include "reports/atomic_file.h"
+#include "reports/counterexample.h"
+#include "reports/json_report.h"
+#include "reports/provenance.h"
+#include "verifier/commands.h"
+#include "verifier/common.h"
+
+namespace apverify::verifier {
+
+int RunFalsify(const FalsifyOptions& o) {
+  if (o.budget < 1) throw UsageError("--budget = " + std::to_string(o.budget) + "; must be >= 1");
+  if (o.threads < 1) throw UsageError("--threads = " + std::to_string(o.threads) + "; must be >= 1");
+  if (o.control_points < 1)
+    throw UsageError("--control-points = " + std::to_string(o.control_points) + "; must be >= 1");
+  const auto& names = analysis::FalsifierOptimizers();
+  if (std::find(names.begin(), names.end(), o.optimizer) == names.end())
+    throw UsageError("--optimizer = " + o.optimizer +
+                     "; must be crs2, isres, direct-l, mlsl, bobyqa, sbplx, neldermead or random");
+  analysis::Scenario scenario = analysis::LoadScenario(o.scenario);
+  if (o.duration > 0) scenario.duration = o.duration;
+  if (scenario.control_rate == 0)
+    std::fprintf(stderr,
+                 "warning: %s: control_rate = 0 (continuous control) can crawl; the falsifier "
+                 "runs it with max_wall_s = %.0f s per simulation\n",
+                 o.scenario.c_str(), o.max_wall_s);
+  for (const auto& w : scenario.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  reports::MakeDirectories(o.out);
+
+  analysis::FalsifierOptions fo;
+  fo.optimizer = o.optimizer;
+  fo.budget = o.budget;
+  fo.seed = o.seed;
+  fo.threads = o.threads;
+  fo.space.control_points = o.control_points;
+  fo.space.effort_fraction = o.effort_fraction;
+  if (!analysis::ParseInterpolation(o.interpolation, &fo.space.interpolation))
+    throw UsageError("--interpolation = " + o.interpolation +
+                     "; must be constant, linear or pchip");
+  fo.max_wall_s = o.max_wall_s;
+  fo.on_progress = [&](long done, double best) {
+    char extra[64];
+    std::snprintf(extra, sizeof extra, " simulations, best rho = %.4f", best);
+    ProgressLine("falsifying", done, o.budget, extra);
+  };
+  const auto start = std::chrono::steady_clock::now();
+  const analysis::FalsifierResult r = analysis::Falsify(scenario, fo);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  nlohmann::json cex_path = nullptr;
+  if (r.falsified) {
+    analysis::Counterexample c = analysis::MakeCounterexample(scenario, fo, r);
+    c.version = reports::VersionString();
+    c.scenario_path = std::filesystem::absolute(o.scenario).string();
+    const std::string path = o.out + "/counterexample.json";
+    reports::WriteCounterexample(path, c);
+    cex_path = path;
+  }
+  const analysis::Robustness& b = r.best.robustness;
+  nlohmann::json j;
+  j["falsified"] = r.falsified;
+  j["simulations"] = r.simulations;
+  j["best_robustness"] = reports::Number(b.rho);
+  j["energy_margin"] = reports::Number(b.energy_margin);
+  j["distance_margin"] = reports::Number(b.distance_margin);
+  j["min_distance"] = reports::Number(b.min_distance);
+  j["max_energy"] = reports::Number(b.max_energy);
+  j["energy_bound"] = reports::Number(b.energy_bound);
+  j["best_index"] = r.best_index;
+  j["classification"] = r.classification;
+  j["counterexample"] = cex_path;
+  j["seed"] = o.seed;
+  j["optimizer"] = o.optimizer;
+  j["budget"] = o.budget;
+  j["threads"] = o.threads;
+  j["control_points"] = o.control_points;
+  j["interpolation"] = o.interpolation;
+  j["effort_fraction"] = o.effort_fraction;
+  j["duration"] = scenario.duration;
+  j["numerical_failures"] = r.numerical_failures;
+  j["uniform_samples"] = r.uniform_samples;
+  j["clopper_pearson_upper_95"] = reports::Number(r.violation_probability_upper);
+  j["wall_time_s"] = wall;
+  j["scenario"] = o.scenario;
+  j["method"] = analysis::ToString(scenario.method);
+  j["provenance"] = reports::ProvenanceToJson(reports::CurrentProvenance());
+  reports::WriteJson(o.out + "/result.json", j);
+  std::fprintf(stderr, "\n");
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("%s with %s, optimizer %s, seed %llu: %s after %ld simulations (%.1f s)\n",
+                scenario.name.c_str(), analysis::ToString(scenario.method), o.optimizer.c_str(),
+                static_cast<unsigned long long>(o.seed),
+                r.falsified ? "FALSIFIED" : "no violation found", r.simulations, wall);
+    std::printf("  best rho = %.4f (energy margin %.4f, distance margin %.4f), %s\n", b.rho,
+                b.energy_margin, b.distance_margin, r.classification.c_str());
+    if (!std::isnan(r.violation_probability_upper))
+      std::printf("  violation probability <= %.4g (Clopper-Pearson 95%%, %ld uniform samples)\n",
+                  r.violation_probability_upper, r.uniform_samples);
+    std::printf("  wrote %s/result.json%s\n", o.out.c_str(),
+                r.falsified ? (" and " + o.out + "/counterexample.json").c_str() : "");
+  }
+  return r.falsified ? kFailed : kOk;
+}
+
+int RunReplay(const ReplayOptions& o) {
+  const analysis::Counterexample c = reports::ReadCounterexample(o.file);
+  analysis::Scenario scenario = analysis::LoadScenario(c.scenario_path);
+  if (!analysis::ParseMethod(c.method, &scenario.method))
+    throw UsageError(o.file + ": key scenario.method = " + c.method +
+                     "; must be none, ap, ap+ or ap+switch");
+  if (!(c.duration > 0))
+    throw UsageError(o.file + ": key scenario.duration = " + std::to_string(c.duration) +
+                     "; must be > 0");
+  scenario.duration = c.duration;
+  scenario.control_rate = c.control_rate;
+  scenario.integrator.accuracy = c.integrator_accuracy / 10;  // 10x tighter
+
+  const model::RobotModel model(scenario.robot);
+  analysis::TorqueMapping mapping(scenario, model, c.space);
+  if (c.x.size() != mapping.dim())
+    throw UsageError(o.file + ": key x has " + std::to_string(c.x.size()) +
+                     " entries; the rule is control_points * dofs = " +
+                     std::to_string(mapping.dim()));
+  bool within = mapping.WithinBounds(c.torques, 1e-9);
+  for (double xi : c.x) within = within && xi >= 0 && xi <= 1;
+  const auto points = mapping.ControlPoints(c.x);
+  for (size_t k = 0; within && k < points.size(); ++k)
+    within = (points[k] - c.torques[k]).cwiseAbs().maxCoeff() <=
+             1e-6 * (1 + model.effort_limits().maxCoeff());
+
+  const analysis::Evaluation ev =
+      analysis::EvaluateInput(scenario, mapping, c.x, &model, o.max_wall_s);
+  const analysis::Robustness& b = ev.robustness;
+  double exact = NAN;
+  if (b.q_at_min_distance.size() == model.num_dofs()) {
+    auto data = model.MakeData();
+    model::Proximity prox = model.MakeProximity();
+    model.SetState(b.q_at_min_distance, Eigen::VectorXd::Zero(model.num_dofs()), data.get());
+    model.CalcProximity(data.get(), scenario.params.ap_plus.d0, geometry::Backend::kExact,
+                        &prox);
+    exact = prox.closest.distance;
+  }
+  const bool sign_agrees = (b.rho <= 0) == (c.expected_rho <= 0);
+  const bool close = std::abs(b.rho - c.expected_rho) <= o.tolerance;
+  const bool reproduced = within && sign_agrees && close;
+  nlohmann::json j;
+  j["reproduced"] = reproduced;
+  j["robustness"] = reports::Number(b.rho);
+  j["expected_robustness"] = reports::Number(c.expected_rho);
+  j["tolerance"] = o.tolerance;
+  j["energy_margin"] = reports::Number(b.energy_margin);
+  j["distance_margin"] = reports::Number(b.distance_margin);
+  j["min_distance"] = reports::Number(b.min_distance);
+  j["exact_min_distance"] = reports::Number(exact);
+  j["inputs_within_bounds"] = within;
+  j["classification"] = ev.classification;
+  j["expected_classification"] = c.classification;
+  j["integrator_accuracy"] = scenario.integrator.accuracy;
+  j["counterexample"] = o.file;
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("%s: %s (rho %.5f, expected %.5f, tolerance %.3g; %s)\n", o.file.c_str(),
+                reproduced ? "reproduced" : "NOT reproduced", b.rho, c.expected_rho, o.tolerance,
+                ev.classification.c_str());
+    std::printf("  inputs within bounds: %s; exact d* at the critical sample = %.6f m\n",
+                within ? "yes" : "NO", exact);
+  }
+  return reproduced ? kOk : kFailed;
+}
+
+}  // namespace apverify::verifier
