@@ -1,4 +1,5 @@
-apverify_test(safety_test SOURCES safety_test.cc LIBS apverify_analysis)
+apverify_test(safety_test SOURCES safety_test.cc LIBS apverify_analysis
+  apverify_counting_allocator)
 
 # Trajectories, nominal controllers (on the M545 model) and the scenario
 # loader. controller_test.cc replaces the global operator new and malloc with
@@ -6,7 +7,7 @@ apverify_test(safety_test SOURCES safety_test.cc LIBS apverify_analysis)
 # does. None of these sources includes Simbody's headers.
 apverify_test(scenario_test
   SOURCES trajectory_test.cc controller_test.cc scenario_test.cc
-  LIBS apverify_analysis)
+  LIBS apverify_analysis apverify_counting_allocator)
 target_compile_definitions(scenario_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
 

@@ -207,7 +207,7 @@ FalsifierOptions MutantOptions() {
 // Each shipped mutant is falsified by random search within 30 simulations.
 TEST(Falsify, MutantsFalsified) {
   for (const char* file :
-       {"ap_plus_energy_ceiling_above_bound.yaml", "ap_plus_no_damping_hold_omega.yaml"}) {
+       {"ap_plus_energy_ceiling_above_bound.yaml", "ap_plus_ablated.yaml"}) {
     const Scenario s = LoadScenario(MutantPath(file));
     const FalsifierOptions o = MutantOptions();
     const FalsifierResult r = Falsify(s, o);
@@ -219,6 +219,52 @@ TEST(Falsify, MutantsFalsified) {
     std::printf("%s: falsified after %ld simulations, rho %.4f (%s)\n", file, r.simulations,
                 r.best.robustness.rho, r.classification.c_str());
   }
+}
+
+// With a violation, 1 and 3 threads stop at the same (lowest) index.
+TEST(Falsify, FirstViolationIndependentOfThreads) {
+  const Scenario s = LoadScenario(MutantPath("ap_plus_energy_ceiling_above_bound.yaml"));
+  FalsifierOptions o = MutantOptions();
+  o.budget = 6;
+  o.seed = 3;
+  o.threads = 1;
+  const FalsifierResult r1 = Falsify(s, o);
+  o.threads = 3;
+  const FalsifierResult r3 = Falsify(s, o);
+  EXPECT_EQ(r1.falsified, r3.falsified) << "seed " << o.seed;
+  EXPECT_EQ(r1.simulations, r3.simulations) << "seed " << o.seed;
+  EXPECT_EQ(r1.best_index, r3.best_index) << "seed " << o.seed;
+  EXPECT_EQ(r1.best.robustness.rho, r3.best.robustness.rho) << "seed " << o.seed;
+  if (r1.falsified) {
+    EXPECT_EQ(r1.simulations, r1.best_index + 1) << "seed " << o.seed;
+    EXPECT_TRUE(std::isnan(r1.violation_probability_upper));
+  }
+}
+
+// A run that comes within d0 has its local minima of d* refined between
+// ticks; rho is the smaller of the two margins.
+TEST(EvaluateInput, RefinesAndCombinesMargins) {
+  const Scenario s = LoadScenario(MutantPath("ap_plus_energy_ceiling_above_bound.yaml"));
+  const model::RobotModel model(s.robot);
+  SearchSpace space;
+  space.control_points = 3;
+  const TorqueMapping m(s, model, space);
+  const uint64_t seed = SplitMix64(1 ^ 0);  // the random search's sample 0 for seed 1
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  Eigen::VectorXd x(m.dim());
+  for (int i = 0; i < m.dim(); ++i) x[i] = u(rng);
+  const Evaluation e = EvaluateInput(s, m, x, &model);
+  const Robustness& r = e.robustness;
+  EXPECT_EQ(r.rho, std::min(r.energy_margin, r.distance_margin));
+  EXPECT_LT(r.min_distance_ticks, s.params.ap_plus.d0);
+  EXPECT_GT(r.refinements, 0);
+  EXPECT_LE(r.min_distance, r.min_distance_ticks);
+  EXPECT_NEAR(r.distance_margin, r.min_distance / s.params.ap_plus.d0, 1e-12);
+  EXPECT_EQ(r.q_at_min_distance.size(), 5);
+  const Evaluation no_refine = EvaluateInput(s, m, x, nullptr);
+  EXPECT_EQ(no_refine.robustness.refinements, 0);
+  EXPECT_EQ(no_refine.robustness.min_distance, r.min_distance_ticks);
 }
 
 // Correct AP+ on the same start is not falsified within a small budget.

@@ -4,12 +4,9 @@
 // allocation-free Compute().
 
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 #include <string>
 #include <vector>
@@ -19,112 +16,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/counting_allocator.h"
+
 #include "analysis/safety_laws.h"
 #include "analysis/safety_module.h"
 #include "analysis/safety_params.h"
 #include "model/proximity.h"
-
-// ---------------------------------------------------------------------------
-// Counting allocator. Global operator new/delete are replaced (catches
-// std::vector, std::string, ...), and so is malloc & co., because Eigen's
-// aligned_malloc calls std::malloc directly, never operator new. The
-// replacements forward to glibc's __libc_* entry points.
-// ---------------------------------------------------------------------------
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-inline void CountAllocation() {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(size_t size);
-void __libc_free(void* ptr);
-void* __libc_calloc(size_t count, size_t size);
-void* __libc_realloc(void* ptr, size_t size);
-void* __libc_memalign(size_t alignment, size_t size);
-
-void* malloc(size_t size) noexcept {
-  CountAllocation();
-  return __libc_malloc(size);
-}
-void free(void* ptr) noexcept { __libc_free(ptr); }
-void* calloc(size_t count, size_t size) noexcept {
-  CountAllocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* ptr, size_t size) noexcept {
-  CountAllocation();
-  return __libc_realloc(ptr, size);
-}
-void* memalign(size_t alignment, size_t size) noexcept {
-  CountAllocation();
-  return __libc_memalign(alignment, size);
-}
-void* aligned_alloc(size_t alignment, size_t size) noexcept {
-  CountAllocation();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, size_t alignment, size_t size) noexcept {
-  CountAllocation();
-  void* p = __libc_memalign(alignment, size);
-  if (p == nullptr) return ENOMEM;
-  *out = p;
-  return 0;
-}
-}  // extern "C"
-
-void* operator new(std::size_t size) {
-  CountAllocation();
-  void* p = __libc_malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  CountAllocation();
-  return __libc_malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t& t) noexcept {
-  return operator new(size, t);
-}
-void* operator new(std::size_t size, std::align_val_t align) {
-  CountAllocation();
-  void* p = __libc_memalign(static_cast<size_t>(align), size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](std::size_t size, std::align_val_t align) {
-  return operator new(size, align);
-}
-void* operator new(std::size_t size, std::align_val_t align,
-                   const std::nothrow_t&) noexcept {
-  CountAllocation();
-  return __libc_memalign(static_cast<size_t>(align), size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, std::align_val_t align,
-                     const std::nothrow_t& t) noexcept {
-  return operator new(size, align, t);
-}
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { __libc_free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept {
-  __libc_free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  __libc_free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  __libc_free(p);
-}
 
 namespace apverify::analysis {
 namespace {
@@ -137,15 +34,7 @@ using Eigen::VectorXd;
 
 constexpr double kTol = 1e-12;
 
-// Allocations counted while `fn` runs.
-template <typename Fn>
-long CountAllocations(Fn&& fn) {
-  g_allocations.store(0);
-  g_counting.store(true);
-  fn();
-  g_counting.store(false);
-  return g_allocations.load();
-}
+using apverify::testing::CountAllocations;
 
 void ExpectVectorNear(const VectorXd& actual, const VectorXd& expected,
                       double tol) {
@@ -1126,6 +1015,8 @@ TEST(Allocation, CounterSeesEigenAndNew) {
   EXPECT_GE(count, 1);
   count = CountAllocations([] {
     auto* p = new std::vector<int>(10);
+    apverify::testing::DoNotOptimize(p);
+    apverify::testing::DoNotOptimize(p->data());
     delete p;
   });
   EXPECT_GE(count, 2);

@@ -116,6 +116,8 @@ void StartCountingAllocations() {
   g_counting.store(true);
 }
 
+void DoNotOptimize(const void* p) { asm volatile("" : : "g"(p) : "memory"); }
+
 long StopCountingAllocations() {
   g_counting.store(false);
   return g_allocations.load();

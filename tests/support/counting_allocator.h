@@ -12,6 +12,10 @@ void StartCountingAllocations();
 /// Stops counting and returns the allocations since the start.
 long StopCountingAllocations();
 
+/// Keeps the compiler from eliding an allocation the test makes on purpose
+/// (C++14 lets it drop a new/delete pair whose object is unused).
+void DoNotOptimize(const void* p);
+
 /// The heap allocations made while `fn` runs.
 template <typename Fn>
 long CountAllocations(Fn&& fn) {
