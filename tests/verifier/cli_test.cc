@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -343,6 +344,53 @@ TEST_F(CliTest, ModelPairsSampleJson) {
   EXPECT_EQ(text.exit_code, 0) << text.err;
   EXPECT_THAT(text.out, HasSubstr(std::to_string(j.at("pairs").size()) + " collision pairs"));
   EXPECT_EQ(Apverify("model pairs --sample -5").exit_code, 2);
+}
+
+// simulate writes a trace and a summary with the documented keys; a bad
+// scenario is bad input (exit 2) and leaves no output behind.
+TEST_F(CliTest, SimulateWritesTraceAndSummary) {
+  const fs::path scenario = dir_ / "short.yaml";
+  std::ofstream(scenario) << "name: short\nduration: 0.5\ninitial:\n  q: [0, 0.5, -0.2, 0.3, -0.6]\n"
+                             "controller:\n  type: joint_pd\n  kp: 200000\n  kd: 50000\n"
+                             "  reference:\n    waypoints:\n      - {t: 0, q: [0, 0.5, -0.2, 0.3, -0.6]}\n"
+                             "method:\n  name: ap+\n";
+  const fs::path out = dir_ / "sim";
+  const CommandResult r = Apverify("simulate '" + scenario.string() + "' --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(ReadFile(out / "summary.json"));
+  for (const char* key : {"min_distance", "max_energy", "energy_bound", "collided", "saturated",
+                          "final_tracking_error", "sim_time_s", "wall_time_s", "parameters",
+                          "provenance"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_NEAR(j.at("sim_time_s").get<double>(), 0.5, 1e-9);
+  const std::string csv = ReadFile(out / "trace.csv");
+  EXPECT_THAT(csv, HasSubstr("t,q_cabin_turn"));
+  EXPECT_GE(std::count(csv.begin(), csv.end(), '\n'), 50);
+
+  std::ofstream(dir_ / "bad.yaml") << "name: bad\nduration: -1\n";
+  const fs::path out2 = dir_ / "bad_out";
+  const CommandResult bad =
+      Apverify("simulate '" + (dir_ / "bad.yaml").string() + "' --out '" + out2.string() + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("bad.yaml:2:"));
+  EXPECT_THAT(bad.err, HasSubstr("duration"));
+  EXPECT_FALSE(fs::exists(out2 / "summary.json"));
+}
+
+// experiment 3 writes the summary with both methods' metrics, the table and
+// the figures.
+TEST_F(CliTest, ExperimentWritesSummaryTableAndFigures) {
+  const fs::path out = dir_ / "exp";
+  const CommandResult r = Apverify("experiment 3 --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(ReadFile(out / "summary.json"));
+  for (const char* method : {"ap", "ap+"})
+    for (const char* key : {"min_distance", "max_energy", "collided", "max_tracking_error",
+                            "final_tracking_error", "peak_deflection"})
+      EXPECT_TRUE(j.at("exp3").at(method).contains(key)) << method << " " << key;
+  EXPECT_TRUE(fs::exists(out / "table.md"));
+  EXPECT_GT(fs::file_size(out / "fig5_exp3.png"), 1000u);
+  EXPECT_GT(fs::file_size(out / "fig2_zones_exp3.png"), 1000u);
 }
 
 }  // namespace
