@@ -157,6 +157,9 @@ RobotModel::RobotModel(RobotDescription description, ForceCallback* continuous_f
     }
   }
 
+  // One thread: the forces are cheap, a thread pool per realization is not,
+  // and a falsifier runs simulations on its own threads.
+  s.forces.setNumberOfThreads(1);
   SimTK::Force::Gravity(s.forces, s.matter, ToSimTK(d.gravity));
   s.actuators = new SimTK::Force::DiscreteForces(s.forces, s.matter);
   s.system.realizeTopology();
