@@ -20,6 +20,10 @@ uint64_t SplitMix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
+uint64_t DeriveSeed(uint64_t master, uint64_t index) {
+  return SplitMix64(SplitMix64(master) ^ index);
+}
+
 namespace {
 
 double MethodD0(const Scenario& s) {
@@ -280,7 +284,7 @@ FalsifierResult RandomSearch(const Scenario& scenario, const TorqueMapping& mapp
       const long i = next.fetch_add(1);
       if (i >= n || i > first_violation.load()) return;
       const Eigen::VectorXd x =
-          UniformSample(mapping.dim(), SplitMix64(o.seed ^ static_cast<uint64_t>(i)));
+          UniformSample(mapping.dim(), DeriveSeed(o.seed, static_cast<uint64_t>(i)));
       results[i] = EvaluateInput(scenario, mapping, x, &model, o.max_wall_s, o.refine_steps);
       done[i] = 1;
       if (results[i].robustness.rho <= 0) {
@@ -365,7 +369,7 @@ FalsifierResult NloptSearch(const Scenario& scenario, const TorqueMapping& mappi
 
   const nlopt::algorithm algorithm = AlgorithmOf(o.optimizer);
   for (uint64_t restart = 0; out.simulations < o.budget && !violated; ++restart) {
-    const uint64_t seed = SplitMix64(o.seed ^ (restart + 0x5EEDull));
+    const uint64_t seed = DeriveSeed(o.seed, restart + (1ull << 32));  // apart from samples
     out.restart_seeds.push_back(seed);
     nlopt::srand(static_cast<unsigned long>(seed));
     nlopt::opt opt(algorithm, n);
@@ -425,6 +429,7 @@ Counterexample MakeCounterexample(const Scenario& scenario, const FalsifierOptio
   c.scenario_path = scenario.source;
   c.scenario_name = scenario.name;
   c.method = ToString(scenario.method);
+  c.params = scenario.params;
   c.duration = scenario.duration;
   c.control_rate = scenario.control_rate;
   c.integrator_accuracy = scenario.integrator.accuracy;

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "analysis/safety_params.h"
 #include "analysis/scenario.h"
 #include "analysis/simulator.h"
 #include "analysis/trajectory.h"
@@ -20,9 +21,13 @@
 
 namespace apverify::analysis {
 
-/// SplitMix64 of `x`: the derivation of per-restart and per-sample seeds
-/// from one master seed (seed_i = SplitMix64(master ^ i)).
+/// SplitMix64's output function of `x` (the state after one increment).
 uint64_t SplitMix64(uint64_t x);
+/// The seed of sample or restart `index` of a run with master seed `master`:
+/// SplitMix64(SplitMix64(master) ^ index). Hashing the master first keeps
+/// neighbouring masters from sharing samples (with master ^ index, master 5's
+/// sample 1 would be master 4's sample 0).
+uint64_t DeriveSeed(uint64_t master, uint64_t index);
 
 /// The search space: a torque schedule for every dof from K control points
 /// spread evenly over [0, duration], each dof bounded by
@@ -169,6 +174,7 @@ struct Counterexample {
   std::string scenario_path;
   std::string scenario_name;
   std::string method;
+  SafetyParams params;                      ///< of the method, as simulated
   double duration{0};
   double control_rate{0};
   double integrator_accuracy{0};

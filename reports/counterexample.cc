@@ -23,9 +23,12 @@ nlohmann::json CounterexampleToJson(const analysis::Counterexample& c) {
   nlohmann::json j;
   j["format"] = "apverify-counterexample-1";
   j["version"] = c.version;
+  analysis::Method method = analysis::Method::kApPlus;
+  analysis::ParseMethod(c.method, &method);
   j["scenario"] = {{"path", c.scenario_path},
                    {"name", c.scenario_name},
                    {"method", c.method},
+                   {"params", ParamsToJson(method, c.params)},
                    {"duration", c.duration},
                    {"control_rate", c.control_rate},
                    {"integrator_accuracy", c.integrator_accuracy}};

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -130,6 +132,25 @@ int RunReplay(const ReplayOptions& o) {
   scenario.control_rate = c.control_rate;
   scenario.integrator.accuracy = c.integrator_accuracy / 10;  // 10x tighter
 
+  // The scenario file may have changed since: its parameters must be the ones
+  // the counterexample was found with.
+  bool params_match = true;
+  {
+    std::ifstream in(o.file);
+    std::stringstream text;
+    text << in.rdbuf();
+    const nlohmann::json raw = nlohmann::json::parse(text.str(), nullptr, false);
+    if (raw.is_object() && raw.contains("scenario") && raw["scenario"].is_object() &&
+        raw["scenario"].contains("params")) {
+      params_match =
+          raw["scenario"]["params"] == reports::ParamsToJson(scenario.method, scenario.params);
+      if (!params_match)
+        std::fprintf(stderr,
+                     "warning: %s: key scenario.params differs from the parameters of %s now\n",
+                     o.file.c_str(), c.scenario_path.c_str());
+    }
+  }
+
   const model::RobotModel model(scenario.robot);
   analysis::TorqueMapping mapping(scenario, model, c.space);
   if (c.x.size() != mapping.dim())
@@ -157,7 +178,7 @@ int RunReplay(const ReplayOptions& o) {
   }
   const bool sign_agrees = (b.rho <= 0) == (c.expected_rho <= 0);
   const bool close = std::abs(b.rho - c.expected_rho) <= o.tolerance;
-  const bool reproduced = within && sign_agrees && close;
+  const bool reproduced = within && params_match && sign_agrees && close;
   nlohmann::json j;
   j["reproduced"] = reproduced;
   j["robustness"] = reports::Number(b.rho);
@@ -168,6 +189,7 @@ int RunReplay(const ReplayOptions& o) {
   j["min_distance"] = reports::Number(b.min_distance);
   j["exact_min_distance"] = reports::Number(exact);
   j["inputs_within_bounds"] = within;
+  j["params_match"] = params_match;
   j["classification"] = ev.classification;
   j["expected_classification"] = c.classification;
   j["integrator_accuracy"] = scenario.integrator.accuracy;

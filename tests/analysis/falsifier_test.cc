@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -48,9 +49,14 @@ TEST(ClopperPearson, KnownValues) {
   EXPECT_THROW(ClopperPearsonUpper(0, 0), std::invalid_argument);
 }
 
-// SplitMix64 is the published generator (first output for state 0).
-TEST(SplitMix64, ReferenceValue) {
+// SplitMix64 is the published generator (first output for state 0), and
+// neighbouring master seeds share no derived seeds.
+TEST(SplitMix64, ReferenceValueAndDerivedSeeds) {
   EXPECT_EQ(SplitMix64(0), 0xE220A8397B1DCDAFull);
+  std::set<uint64_t> seen;
+  for (uint64_t master = 0; master < 16; ++master)
+    for (uint64_t i = 0; i < 64; ++i)
+      EXPECT_TRUE(seen.insert(DeriveSeed(master, i)).second) << "master " << master << " i " << i;
 }
 
 // Any decision vector in [0,1]^(K*N) maps to control points inside the bounds,
@@ -249,7 +255,7 @@ TEST(EvaluateInput, RefinesAndCombinesMargins) {
   SearchSpace space;
   space.control_points = 3;
   const TorqueMapping m(s, model, space);
-  const uint64_t seed = SplitMix64(1 ^ 0);  // the random search's sample 0 for seed 1
+  const uint64_t seed = DeriveSeed(1, 0);  // the random search's sample 0 for seed 1
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   Eigen::VectorXd x(m.dim());

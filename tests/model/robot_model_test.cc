@@ -1,5 +1,6 @@
 // The M545 multibody model: mass matrix, Jacobians, gravity, energy.
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -211,6 +212,8 @@ TEST(M545Passive, ConservesEnergyWithoutDampingOrTorques) {
   }
   ASSERT_GT(T_max, 1000.0) << "the arm should fall and gain kinetic energy";
   EXPECT_LE(worst / T_max, 1e-6) << "drift " << worst << " J against T_max " << T_max << " J";
+  std::printf("passive 5 s: |T + V_g - E0| <= %.3g J, T_max %.4g J (relative %.3g)\n", worst, T_max,
+              worst / T_max);
 }
 
 // Our V_g agrees with Simbody's gravity potential up to a constant.

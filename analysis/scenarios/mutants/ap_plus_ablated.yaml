@@ -8,7 +8,7 @@
 # about 0.16 within 30 simulations.) The shovel starts above the right
 # front wheel (as in experiment 1), with an open-loop torque schedule that
 # the falsifier replaces.
-name: mutant_ablated
+name: ap_plus_ablated
 robot: builtin
 duration: 2.5           # [s]
 control_rate: 1000      # [Hz]

@@ -1,6 +1,6 @@
 # Control case for the falsifier's mutants: correct AP+ (Table 1 parameters)
 # on the same start and horizon; the falsifier must not find a violation.
-name: mutant_control_ap_plus
+name: ap_plus_control
 robot: builtin
 duration: 2.5           # [s]
 control_rate: 1000      # [Hz]

@@ -3,7 +3,7 @@
 # guarantee of sec. 3.1 (the loader warns, it does not reject). The shovel
 # starts above the right front wheel (as in experiment 1), with an open-loop
 # torque schedule that the falsifier replaces.
-name: mutant_energy_ceiling_above_bound
+name: ap_plus_energy_ceiling_above_bound
 robot: builtin
 duration: 2.5           # [s]
 control_rate: 1000      # [Hz]
