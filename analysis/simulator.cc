@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -186,10 +185,6 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
     r.failure = std::string("integrator failed at t = ") + std::to_string(integ->getTime()) +
                 " s: " + e.what();
   }
-  if (std::getenv("APVERIFY_DEBUG_STEPS"))
-    std::fprintf(stderr, "steps taken %d attempted %d realizations %d\n",
-                 integ->getNumStepsTaken(), integ->getNumStepsAttempted(),
-                 integ->getNumRealizations());
   r.completed = r.failure.empty();
   r.saturated = loop.ever_saturated();
   r.max_saturation_ratio = loop.max_saturation_ratio();
