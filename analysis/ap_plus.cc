@@ -11,7 +11,6 @@
 namespace apverify::analysis::internal {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Transitional law, eq. (22): f = f_o^L + g + lambda_A omega_A f_A +
 // lambda_D f_D.
@@ -34,14 +33,8 @@ class ApPlusModule final : public SafetyModule {
                SafetyDiagnostics* diag) override {
     CheckInputSizes(in);
     const model::PairProximity& closest = in.prox.closest;
+    const double d_star = ClosestDistance(in, &grad_);  // eq. (5), J_1*^T e_1* + J_2*^T e_2*
     const bool has_pair = HasPair(closest);
-    const double d_star = has_pair ? closest.distance : kInf;  // eq. (5)
-    if (has_pair) {
-      CheckPairSizes(closest);
-      DistanceGradient(closest, grad_);  // J_1*^T e_1* + J_2*^T e_2*
-    } else {
-      grad_.setZero();
-    }
 
     // Energies (sec. 2.1): T = 1/2 qdot^T M qdot, V_A of eq. (14).
     M_qdot_.noalias() = in.M * in.qdot;
@@ -166,14 +159,8 @@ class ApPlusSwitchModule final : public SafetyModule {
                SafetyDiagnostics* diag) override {
     CheckInputSizes(in);
     const model::PairProximity& closest = in.prox.closest;
+    const double d_star = ClosestDistance(in, &grad_);  // eq. (5), J_1*^T e_1* + J_2*^T e_2*
     const bool has_pair = HasPair(closest);
-    const double d_star = has_pair ? closest.distance : kInf;  // eq. (5)
-    if (has_pair) {
-      CheckPairSizes(closest);
-      DistanceGradient(closest, grad_);
-    } else {
-      grad_.setZero();
-    }
     M_qdot_.noalias() = in.M * in.qdot;
     const double T = 0.5 * in.qdot.dot(M_qdot_);
     const double V_A = ApPlusPotential(d_star, p_.d0, p_.alpha);  // eq. (14)

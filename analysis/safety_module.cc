@@ -1,8 +1,10 @@
 #include "analysis/safety_module.h"
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "analysis/safety_laws.h"
 #include "analysis/safety_module_internal.h"
 
 namespace apverify::analysis {
@@ -40,6 +42,17 @@ void SafetyModule::CheckInputSizes(const SafetyInput& in) const {
   check(in.g.size(), "g");
   check(in.M.rows(), "M (rows)");
   check(in.M.cols(), "M (cols)");
+}
+
+double SafetyModule::ClosestDistance(const SafetyInput& in, Eigen::VectorXd* grad) const {
+  const model::PairProximity& closest = in.prox.closest;
+  if (!internal::HasPair(closest)) {
+    grad->setZero();
+    return std::numeric_limits<double>::infinity();
+  }
+  CheckPairSizes(closest);
+  DistanceGradient(closest, *grad);
+  return closest.distance;
 }
 
 void SafetyModule::CheckPairSizes(const model::PairProximity& pair) const {

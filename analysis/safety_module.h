@@ -140,6 +140,9 @@ class SafetyModule {
   void CheckInputSizes(const SafetyInput& in) const;
   /// Throws std::invalid_argument unless the pair's Jacobians are 3 x N.
   void CheckPairSizes(const model::PairProximity& pair) const;
+  /// d* (eq. 5) of the input, and into `grad` the distance gradient
+  /// J_1*^T e_1* + J_2*^T e_2*; +infinity and zero when there is no pair.
+  double ClosestDistance(const SafetyInput& in, Eigen::VectorXd* grad) const;
 
  private:
   int num_dofs_;
