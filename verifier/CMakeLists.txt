@@ -4,6 +4,7 @@ add_library(apverify_verifier
   simulate_command.cc
   experiment_command.cc
   falsify_command.cc
+  campaign_command.cc
 )
 set_source_files_properties(experiment_command.cc PROPERTIES COMPILE_DEFINITIONS
   "APVERIFY_SCENARIO_DIR=\"${CMAKE_SOURCE_DIR}/analysis/scenarios\"")

@@ -84,4 +84,19 @@ struct ReplayOptions {
 /// Exit 0: reproduced; 1: not reproduced.
 int RunReplay(const ReplayOptions& o);
 
+struct CampaignOptions {
+  std::string suite;                  ///< a folder of scenario files, or a file listing them
+  int runs{10};                       ///< falsification runs per scenario (ARCH-COMP: 10)
+  long budget{300};                   ///< simulations per run (ARCH-COMP: 300)
+  std::string optimizer{"random"};
+  uint64_t seed{1};                   ///< master seed; run r of every scenario uses DeriveSeed(seed, r)
+  int threads{1};
+  int control_points{4};
+  double duration{0};                 ///< [s] > 0 overrides every scenario's duration
+  double max_wall_s{60};
+  std::string out{"out/campaign"};
+};
+/// Exit 0 always when the campaign ran (its findings are in the summary).
+int RunCampaign(const CampaignOptions& o);
+
 }  // namespace apverify::verifier

@@ -163,6 +163,27 @@ int main(int argc, char** argv) {
                     "Print JSON (keys reproduced, robustness, exact_min_distance, "
                     "classification)");
 
+  // ---- campaign -------------------------------------------------------------
+  CampaignOptions camp;
+  auto* camp_cmd = app.add_subcommand(
+      "campaign",
+      "Falsification benchmark over a suite (a folder of scenarios or a list file): each "
+      "scenario falsified --runs times with a budget of --budget simulations; writes "
+      "OUT/campaign.csv and OUT/summary.json (falsification rate, mean and median simulations)");
+  camp_cmd->add_option("suite", camp.suite, "Folder of scenario files, or a file listing them")
+      ->required();
+  camp_cmd->add_option("--runs", camp.runs, "Runs per scenario")->capture_default_str();
+  camp_cmd->add_option("--budget", camp.budget, "Simulations per run")->capture_default_str();
+  camp_cmd->add_option("--optimizer", camp.optimizer, "Search method")->capture_default_str();
+  camp_cmd->add_option("--seed", camp.seed, "Master seed")->capture_default_str();
+  camp_cmd->add_option("--threads", camp.threads, "Threads (random search)")->capture_default_str();
+  camp_cmd->add_option("--control-points", camp.control_points, "Control points K per dof")
+      ->capture_default_str();
+  camp_cmd->add_option("--duration", camp.duration, "Override every scenario's duration [s]");
+  camp_cmd->add_option("--max-wall", camp.max_wall_s, "Wall-clock limit per simulation [s]")
+      ->capture_default_str();
+  camp_cmd->add_option("--out", camp.out, "Output folder")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -177,6 +198,7 @@ int main(int argc, char** argv) {
     if (*pairs_cmd) return RunModelPairs(pairs);
     if (*dist_cmd) return RunDistance(dist);
     if (*sim_cmd) return RunSimulate(sim);
+    if (*camp_cmd) return RunCampaign(camp);
     if (*exp_cmd) return RunExperimentCommand(exp);
     if (*fal_cmd) return RunFalsify(fal);
     if (*rep_cmd) return RunReplay(rep);

@@ -393,5 +393,46 @@ TEST_F(CliTest, ExperimentWritesSummaryTableAndFigures) {
   EXPECT_GT(fs::file_size(out / "fig2_zones_exp3.png"), 1000u);
 }
 
+// falsify finds the energy-ceiling mutant's violation, writes the
+// counterexample, and replay reproduces it and certifies d* with the exact
+// tier; campaign runs the protocol over a list of scenarios.
+TEST_F(CliTest, FalsifyReplayAndCampaign) {
+  const std::string mutant = std::string(APVERIFY_SCENARIO_DIR) +
+                             "/mutants/ap_plus_energy_ceiling_above_bound.yaml";
+  const fs::path out = dir_ / "fal";
+  const CommandResult f = Apverify("falsify '" + mutant + "' --budget 10 --seed 1 --duration 2.5 --out '" +
+                                   out.string() + "' --json");
+  ASSERT_EQ(f.exit_code, 1) << f.err;  // a violation was found
+  const json r = ParseJson(f);
+  for (const char* key : {"falsified", "simulations", "best_robustness", "classification",
+                          "counterexample"})
+    ASSERT_TRUE(r.contains(key)) << key;
+  EXPECT_TRUE(r.at("falsified").get<bool>());
+  EXPECT_EQ(r.at("classification"), "guarantee");
+  EXPECT_LE(r.at("best_robustness").get<double>(), 0.0);
+
+  const CommandResult rep = Apverify("replay '" + (out / "counterexample.json").string() + "' --json");
+  ASSERT_EQ(rep.exit_code, 0) << rep.err;
+  const json p = ParseJson(rep);
+  EXPECT_TRUE(p.at("reproduced").get<bool>());
+  EXPECT_NEAR(p.at("robustness").get<double>(), r.at("best_robustness").get<double>(), 0.01);
+  EXPECT_GE(p.at("exact_min_distance").get<double>(), 0.0);
+  EXPECT_EQ(p.at("classification"), "guarantee");
+
+  const fs::path list = dir_ / "suite.txt";
+  std::ofstream(list) << "# one mutant\n" << mutant << "\n";
+  const fs::path camp = dir_ / "camp";
+  const CommandResult c = Apverify("campaign '" + list.string() + "' --runs 2 --budget 10 --duration 2.5 --out '" +
+                                   camp.string() + "'");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const json sj = json::parse(ReadFile(camp / "summary.json"));
+  const json& m = sj.at("scenarios").at("ap_plus_energy_ceiling_above_bound");
+  EXPECT_DOUBLE_EQ(m.at("falsification_rate").get<double>(), 1.0);
+  for (const char* key : {"mean_simulations", "median_simulations", "wall_time_s"})
+    EXPECT_TRUE(m.contains(key)) << key;
+  EXPECT_TRUE(fs::exists(camp / "campaign.csv"));
+  EXPECT_EQ(Apverify("campaign '" + (dir_ / "nothing.txt").string() + "'").exit_code, 2);
+}
+
 }  // namespace
 }  // namespace apverify::verifier

@@ -1,0 +1,158 @@
+// apverify campaign: the falsification benchmark protocol (ARCH-COMP) over a
+// suite of scenarios: each scenario falsified `runs` times with independent
+// seeds and a budget counted in simulations; falsification rate, mean and
+// median simulations to falsify.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/falsifier.h"
+#include "analysis/scenario.h"
+#include "model/yaml_reader.h"
+#include "reports/atomic_file.h"
+#include "reports/counterexample.h"
+#include "reports/json_report.h"
+#include "reports/provenance.h"
+#include "verifier/commands.h"
+#include "verifier/common.h"
+
+namespace apverify::verifier {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The scenario files of a suite: every *.yaml of a folder (sorted), or the
+// non-empty, non-comment lines of a list file (relative to it).
+std::vector<std::string> SuiteFiles(const std::string& suite) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  if (fs::is_directory(suite, ec)) {
+    for (const auto& e : fs::directory_iterator(suite))
+      if (e.path().extension() == ".yaml") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+  } else {
+    std::ifstream in(suite);
+    if (!in) throw UsageError(suite + ": cannot open the suite (a folder or a list of files)");
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+      line.erase(0, line.find_first_not_of(" \t"));
+      line.erase(line.find_last_not_of(" \t\r") + 1);
+      if (line.empty() || line[0] == '#') continue;
+      fs::path p(line);
+      if (p.is_relative()) p = fs::path(suite).parent_path() / p;
+      if (!fs::exists(p))
+        throw UsageError(suite + ":" + std::to_string(n) + ": " + line + "; no such file");
+      files.push_back(p.string());
+    }
+  }
+  if (files.empty()) throw UsageError(suite + ": the suite holds no scenario (.yaml) files");
+  return files;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+int RunCampaign(const CampaignOptions& o) {
+  if (o.runs < 1) throw UsageError("--runs = " + std::to_string(o.runs) + "; must be >= 1");
+  if (o.budget < 1) throw UsageError("--budget = " + std::to_string(o.budget) + "; must be >= 1");
+  const auto& names = analysis::FalsifierOptimizers();
+  if (std::find(names.begin(), names.end(), o.optimizer) == names.end())
+    throw UsageError("--optimizer = " + o.optimizer +
+                     "; must be crs2, isres, direct-l, mlsl, bobyqa, sbplx, neldermead or random");
+  const std::vector<std::string> files = SuiteFiles(o.suite);
+  // Validate every scenario before the first simulation.
+  std::vector<analysis::Scenario> scenarios;
+  std::vector<std::string> errors;
+  for (const auto& f : files) {
+    try {
+      scenarios.push_back(analysis::LoadScenario(f));
+      if (o.duration > 0) scenarios.back().duration = o.duration;
+    } catch (const model::InputError& e) {
+      errors.insert(errors.end(), e.messages().begin(), e.messages().end());
+    }
+  }
+  if (!errors.empty()) throw model::InputError(errors);
+  reports::MakeDirectories(o.out);
+
+  std::ostringstream csv;
+  csv << "scenario,run,seed,falsified,simulations,best_robustness,classification,wall_time_s\n";
+  nlohmann::json summary;
+  summary["protocol"] = {{"runs", o.runs}, {"budget", o.budget}, {"optimizer", o.optimizer},
+                         {"seed", o.seed}, {"control_points", o.control_points},
+                         {"threads", o.threads}};
+  summary["provenance"] = reports::ProvenanceToJson(reports::CurrentProvenance());
+  for (size_t s = 0; s < scenarios.size(); ++s) {
+    const analysis::Scenario& sc = scenarios[s];
+    const std::string dir = o.out + "/" + sc.name;
+    reports::MakeDirectories(dir);
+    std::vector<double> sims;
+    long falsified = 0;
+    double wall_total = 0, best_rho = INFINITY;
+    nlohmann::json classes = nlohmann::json::object();
+    for (int r = 0; r < o.runs; ++r) {
+      analysis::FalsifierOptions fo;
+      fo.optimizer = o.optimizer;
+      fo.budget = o.budget;
+      fo.seed = analysis::DeriveSeed(o.seed, static_cast<uint64_t>(r));
+      fo.threads = o.threads;
+      fo.space.control_points = o.control_points;
+      fo.max_wall_s = o.max_wall_s;
+      const auto start = std::chrono::steady_clock::now();
+      const analysis::FalsifierResult res = analysis::Falsify(sc, fo);
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      wall_total += wall;
+      best_rho = std::min(best_rho, res.best.robustness.rho);
+      if (res.falsified) {
+        ++falsified;
+        sims.push_back(static_cast<double>(res.simulations));
+        classes[res.classification] = classes.value(res.classification, 0) + 1;
+        analysis::Counterexample c = analysis::MakeCounterexample(sc, fo, res);
+        c.version = reports::VersionString();
+        c.scenario_path = fs::absolute(sc.source).string();
+        reports::WriteCounterexample(dir + "/run" + std::to_string(r) + "_counterexample.json", c);
+      }
+      csv << sc.name << "," << r << "," << fo.seed << "," << (res.falsified ? 1 : 0) << ","
+          << res.simulations << "," << res.best.robustness.rho << "," << res.classification << ","
+          << wall << "\n";
+      char extra[96];
+      std::snprintf(extra, sizeof extra, " runs of %s, %ld falsified", sc.name.c_str(), falsified);
+      ProgressLine("campaign", r + 1, o.runs, extra);
+    }
+    double mean = NAN;
+    if (!sims.empty()) {
+      mean = 0;
+      for (double x : sims) mean += x / sims.size();
+    }
+    summary["scenarios"][sc.name] = {
+        {"file", sc.source},
+        {"method", analysis::ToString(sc.method)},
+        {"parameters", reports::ParamsToJson(sc.method, sc.params)},
+        {"falsification_rate", static_cast<double>(falsified) / o.runs},
+        {"falsified_runs", falsified},
+        {"mean_simulations", reports::Number(mean)},
+        {"median_simulations", reports::Number(Median(sims))},
+        {"best_robustness", reports::Number(best_rho)},
+        {"classifications", classes},
+        {"wall_time_s", wall_total}};
+    std::printf("%-40s falsified %ld/%d  mean %.1f  median %.1f simulations  best rho %.4f  %.1f s\n",
+                sc.name.c_str(), falsified, o.runs, mean, Median(sims), best_rho, wall_total);
+  }
+  reports::WriteFileAtomically(o.out + "/campaign.csv", csv.str());
+  reports::WriteJson(o.out + "/summary.json", summary);
+  std::printf("wrote %s/campaign.csv and %s/summary.json\n", o.out.c_str(), o.out.c_str());
+  return kOk;
+}
+
+}  // namespace apverify::verifier
