@@ -1,0 +1,19 @@
+# Mutant for the falsifier: correct AP+ parameters, but the module sampled at
+# 10 Hz with a zero-order hold: between ticks the held command keeps pushing,
+# so the energy argument, made in continuous time, no longer holds.
+name: ap_plus_low_rate
+robot: builtin
+duration: 2.5           # [s]
+control_rate: 10        # [Hz]: far too slow for the continuous-time argument
+trace_rate: 100         # [Hz]
+integrator: {type: rk-merson, accuracy: 1.0e-6, max_step: 0.001}
+initial:
+  q: [-0.41, 1.2172, -1.0082, -0.0067, -0.5966]
+controller:
+  type: torque_schedule
+  schedule:
+    interpolation: constant
+    points:
+      - {t: 0, f: [0, 0, 0, 0, 0]}
+method:
+  name: ap+
