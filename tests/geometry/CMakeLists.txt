@@ -4,4 +4,4 @@ apverify_test(geometry_test
     ${CMAKE_CURRENT_SOURCE_DIR}/distance_test.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/collision_world_test.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/allocation_test.cc
-  LIBS apverify_geometry)
+  LIBS apverify_geometry apverify_counting_allocator)

@@ -1,8 +1,7 @@
-// Heap use of the fast tier, counted by interposing glibc's malloc family
-// (which also sees operator new and libccd's C allocations).
-#include <malloc.h>
+// Heap use of the fast tier, counted with the tests' counting allocator (it
+// interposes glibc's malloc family and operator new, so it also sees libccd's
+// C allocations).
 
-#include <atomic>
 #include <cstdlib>
 #include <iostream>
 #include <random>
@@ -12,63 +11,21 @@
 #include "geometry/collision_world.h"
 #include "geometry/geometry_internal.h"
 #include "tests/geometry/test_util.h"
-
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void* __libc_memalign(size_t, size_t);
-void __libc_free(void*);
-}
+#include "tests/support/counting_allocator.h"
 
 namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_ours{0}, g_fcl{0};
-
-void Count() {
-  if (!g_counting.load(std::memory_order_relaxed)) return;
-  if (apverify::geometry::internal::InsideFclCall()) {
-    g_fcl.fetch_add(1, std::memory_order_relaxed);
-  } else {
-    g_ours.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-
+// Our allocations, and those made inside FCL's calls (counted apart), of the
+// last counting interval.
+long g_ours = 0, g_fcl = 0;
 void StartCounting() {
-  g_ours = 0;
-  g_fcl = 0;
-  g_counting = true;
+  apverify::testing::SetExcludedAllocations(&apverify::geometry::internal::InsideFclCall);
+  apverify::testing::StartCountingAllocations();
+}
+void StopCounting() {
+  g_ours = apverify::testing::StopCountingAllocations();
+  g_fcl = apverify::testing::ExcludedAllocations();
 }
 }  // namespace
-
-extern "C" {
-void* malloc(size_t n) {
-  Count();
-  return __libc_malloc(n);
-}
-void* calloc(size_t n, size_t m) {
-  Count();
-  return __libc_calloc(n, m);
-}
-void* realloc(void* p, size_t n) {
-  Count();
-  return __libc_realloc(p, n);
-}
-void* memalign(size_t a, size_t n) {
-  Count();
-  return __libc_memalign(a, n);
-}
-void* aligned_alloc(size_t a, size_t n) {
-  Count();
-  return __libc_memalign(a, n);
-}
-int posix_memalign(void** p, size_t a, size_t n) {
-  Count();
-  *p = __libc_memalign(a, n);
-  return *p ? 0 : ENOMEM;
-}
-void free(void* p) { __libc_free(p); }
-}
 
 namespace apverify::geometry {
 namespace {
@@ -92,9 +49,11 @@ bool AnyOverlap(const CollisionWorld& world, const std::vector<Isometry3d>& X) {
 TEST(Allocation, CounterWorks) {
   StartCounting();
   auto* v = new std::vector<double>(100);
-  g_counting = false;
+  apverify::testing::DoNotOptimize(v);
+  apverify::testing::DoNotOptimize(v->data());
+  StopCounting();
   delete v;
-  EXPECT_GE(g_ours.load(), 2);
+  EXPECT_GE(g_ours, 2);
 }
 
 // After the first query, a repeated fast Query allocates nothing at all when
@@ -121,7 +80,7 @@ TEST(Allocation, RepeatedFastQuery) {
       fallbacks += out.closest.from_exact_fallback;
     }
   }
-  g_counting = false;
+  StopCounting();
   const long sep_ours = g_ours, sep_fcl = g_fcl, sep_calls = calls;
   calls = 0;
   StartCounting();
@@ -132,7 +91,7 @@ TEST(Allocation, RepeatedFastQuery) {
       fallbacks += out.closest.from_exact_fallback;
     }
   }
-  g_counting = false;
+  StopCounting();
   const long ovl_ours = g_ours, ovl_fcl = g_fcl;
   std::cout << "separated configurations: " << (sep_ours + sep_fcl) / 50.0
             << " allocations per Query (" << sep_calls / 50.0 << " narrow-phase calls)\n"
@@ -164,11 +123,11 @@ TEST(Allocation, StockFclDistanceAllocatesPerCall) {
     internal::PieceDistance mine;
     StartCounting();
     internal::FastDistance(a, X_WA, b, X_WB, solver.get(), &mine);
-    g_counting = false;
+    StopCounting();
     ours += g_ours + g_fcl;
     StartCounting();
     const internal::PieceDistance theirs = internal::StockFclDistance(a, X_WA, b, X_WB);
-    g_counting = false;
+    StopCounting();
     stock += g_ours + g_fcl;
     EXPECT_NEAR(mine.distance, theirs.distance, 1e-12) << "seed " << seed << " pair " << n;
   }

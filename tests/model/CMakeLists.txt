@@ -4,4 +4,5 @@ apverify_test(model_test
 target_compile_definitions(model_test PRIVATE APVERIFY_DATA_DIR="${APVERIFY_DATA_DIR}")
 apverify_simbody_sources(robot_model_test.cc)
 apverify_test(proximity_test SOURCES proximity_test.cc LIBS apverify_model)
-apverify_test(proximity_alloc_test SOURCES proximity_alloc_test.cc LIBS apverify_model)
+apverify_test(proximity_alloc_test SOURCES proximity_alloc_test.cc LIBS apverify_model
+  apverify_counting_allocator)

@@ -1,9 +1,7 @@
 // Heap use of RobotModel::CalcProximity (fast tier) on the M545, counted by
 // replacing global operator new/delete and glibc's malloc family (Eigen's
 // aligned_malloc and libccd call malloc directly, never operator new).
-#include <malloc.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <iostream>
@@ -16,100 +14,21 @@
 #include "geometry/geometry_internal.h"
 #include "model/proximity.h"
 #include "model/robot_model.h"
-
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void* __libc_memalign(size_t, size_t);
-void __libc_free(void*);
-}
+#include "tests/support/counting_allocator.h"
 
 namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_ours{0}, g_fcl{0};
-
-void Count() {
-  if (!g_counting.load(std::memory_order_relaxed)) return;
-  if (apverify::geometry::internal::InsideFclCall()) {
-    g_fcl.fetch_add(1, std::memory_order_relaxed);
-  } else {
-    g_ours.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-
+// Our allocations, and those made inside FCL's calls (counted apart), of the
+// last counting interval.
+long g_ours = 0, g_fcl = 0;
 void StartCounting() {
-  g_ours = 0;
-  g_fcl = 0;
-  g_counting = true;
+  apverify::testing::SetExcludedAllocations(&apverify::geometry::internal::InsideFclCall);
+  apverify::testing::StartCountingAllocations();
 }
-
-void* CountedNew(std::size_t n) {
-  Count();
-  void* p = __libc_malloc(n == 0 ? 1 : n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-
-void* CountedAlignedNew(std::size_t n, std::align_val_t a) {
-  Count();
-  void* p = __libc_memalign(static_cast<std::size_t>(a), n == 0 ? 1 : n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
+void StopCounting() {
+  g_ours = apverify::testing::StopCountingAllocations();
+  g_fcl = apverify::testing::ExcludedAllocations();
 }
 }  // namespace
-
-extern "C" {
-void* malloc(size_t n) {
-  Count();
-  return __libc_malloc(n);
-}
-void* calloc(size_t n, size_t m) {
-  Count();
-  return __libc_calloc(n, m);
-}
-void* realloc(void* p, size_t n) {
-  Count();
-  return __libc_realloc(p, n);
-}
-void* memalign(size_t a, size_t n) {
-  Count();
-  return __libc_memalign(a, n);
-}
-void* aligned_alloc(size_t a, size_t n) {
-  Count();
-  return __libc_memalign(a, n);
-}
-int posix_memalign(void** p, size_t a, size_t n) {
-  Count();
-  void* q = __libc_memalign(a, n);
-  if (q == nullptr) return ENOMEM;
-  *p = q;
-  return 0;
-}
-void free(void* p) { __libc_free(p); }
-}  // extern "C"
-
-void* operator new(std::size_t n) { return CountedNew(n); }
-void* operator new[](std::size_t n) { return CountedNew(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  Count();
-  return __libc_malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  Count();
-  return __libc_malloc(n == 0 ? 1 : n);
-}
-void* operator new(std::size_t n, std::align_val_t a) { return CountedAlignedNew(n, a); }
-void* operator new[](std::size_t n, std::align_val_t a) { return CountedAlignedNew(n, a); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
 
 namespace apverify::model {
 namespace {
@@ -120,11 +39,14 @@ using geometry::Backend;
 TEST(ProximityAllocation, CounterWorks) {
   StartCounting();
   auto* v = new std::vector<double>(100);
+  apverify::testing::DoNotOptimize(v);
+  apverify::testing::DoNotOptimize(v->data());
   void* m = std::malloc(16);
-  g_counting = false;
+  apverify::testing::DoNotOptimize(m);
+  StopCounting();
   delete v;
   std::free(m);
-  EXPECT_GE(g_ours.load(), 3);
+  EXPECT_GE(g_ours, 3);
 }
 
 // After the first call, CalcProximity (fast tier, cutoff 0.8 m, Jacobians
@@ -160,11 +82,11 @@ TEST(ProximityAllocation, RepeatedFastCalcProximityAllocatesNothing) {
     for (const Eigen::VectorXd& q : separated) {
       StartCounting();
       model.SetState(q, zero, data.get());
-      g_counting = false;
+      StopCounting();
       set_state += g_ours + g_fcl;
       StartCounting();
       model.CalcProximity(data.get(), 0.8, Backend::kFast, &prox);
-      g_counting = false;
+      StopCounting();
       ours += g_ours;
       fcl += g_fcl;
       max_within = std::max<long>(max_within, prox.num_within);
@@ -180,11 +102,11 @@ TEST(ProximityAllocation, RepeatedFastCalcProximityAllocatesNothing) {
     model.SetState(q, zero, data.get());
     StartCounting();
     model.CalcMassMatrix(*data, &M);
-    g_counting = false;
+    StopCounting();
     mass_matrix += g_ours + g_fcl;
     StartCounting();
     model.CalcGravityCompensation(*data, &g);
-    g_counting = false;
+    StopCounting();
     gravity += g_ours + g_fcl;
   }
   long touch_ours = 0, touch_fcl = 0;
@@ -192,7 +114,7 @@ TEST(ProximityAllocation, RepeatedFastCalcProximityAllocatesNothing) {
     model.SetState(q, zero, data.get());
     StartCounting();
     model.CalcProximity(data.get(), 0.8, Backend::kFast, &prox);
-    g_counting = false;
+    StopCounting();
     touch_ours += g_ours;
     touch_fcl += g_fcl;
   }

@@ -16,10 +16,15 @@
 namespace {
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
+std::atomic<long> g_excluded{0};
+std::atomic<bool (*)()> g_is_excluded{nullptr};
 inline void CountAllocation() {
-  if (g_counting.load(std::memory_order_relaxed)) {
+  if (!g_counting.load(std::memory_order_relaxed)) return;
+  bool (*is_excluded)() = g_is_excluded.load(std::memory_order_relaxed);
+  if (is_excluded != nullptr && is_excluded())
+    g_excluded.fetch_add(1, std::memory_order_relaxed);
+  else
     g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
 }
 }  // namespace
 
@@ -111,8 +116,13 @@ void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
 
 namespace apverify::testing {
 
+void SetExcludedAllocations(bool (*is_excluded)()) { g_is_excluded.store(is_excluded); }
+
+long ExcludedAllocations() { return g_excluded.load(); }
+
 void StartCountingAllocations() {
   g_allocations.store(0);
+  g_excluded.store(0);
   g_counting.store(true);
 }
 

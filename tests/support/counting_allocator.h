@@ -12,6 +12,13 @@ void StartCountingAllocations();
 /// Stops counting and returns the allocations since the start.
 long StopCountingAllocations();
 
+/// Allocations made while `is_excluded()` is true are counted apart from the
+/// others (third-party code whose heap use a test reports but does not own);
+/// null counts every allocation as the test's own.
+void SetExcludedAllocations(bool (*is_excluded)());
+/// The excluded allocations of the last counting interval.
+long ExcludedAllocations();
+
 /// Keeps the compiler from eliding an allocation the test makes on purpose
 /// (C++14 lets it drop a new/delete pair whose object is unused).
 void DoNotOptimize(const void* p);
