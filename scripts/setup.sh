@@ -8,7 +8,7 @@ packages=(
   build-essential cmake pkg-config
   libsimbody-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libfcl-dev
   libceres-dev libnlopt-cxx-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
+  libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox fonts-dejavu-core
 )
 missing=()
 for p in "${packages[@]}"; do
