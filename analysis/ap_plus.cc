@@ -125,7 +125,8 @@ class ApPlusModule final : public SafetyModule {
   }
 
   double energy_bound() const override { return p_.VcHat(); }
-  double ProximityCutoff() const override { return p_.d0; }
+  // Eqs. (14)-(28) use the closest pair only: no pair list to fill.
+  double ProximityCutoff() const override { return 0.0; }
   const char* name() const override { return ToString(method()); }
   Method method() const override { return Method::kApPlus; }
 
@@ -196,7 +197,8 @@ class ApPlusSwitchModule final : public SafetyModule {
   }
 
   double energy_bound() const override { return p_.VcHat(); }
-  double ProximityCutoff() const override { return p_.d0; }
+  // Eqs. (14)-(28) use the closest pair only: no pair list to fill.
+  double ProximityCutoff() const override { return 0.0; }
   const char* name() const override { return ToString(method()); }
   Method method() const override { return Method::kApPlusSwitch; }
 

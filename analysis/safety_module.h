@@ -122,7 +122,7 @@ class SafetyModule {
   virtual double energy_bound() const = 0;
 
   /// Pairs with d_ij <= this [m] must be in SafetyInput::prox.within (only AP
-  /// reads them; AP+ reads prox.closest alone). d0; 0 for "none".
+  /// reads them; AP+ reads prox.closest alone). AP: d0; AP+ and "none": 0.
   virtual double ProximityCutoff() const = 0;
 
   /// ToString(method()).

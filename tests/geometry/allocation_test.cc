@@ -11,21 +11,8 @@
 #include "geometry/collision_world.h"
 #include "geometry/geometry_internal.h"
 #include "tests/geometry/test_util.h"
-#include "tests/support/counting_allocator.h"
+#include "tests/support/fcl_allocations.h"
 
-namespace {
-// Our allocations, and those made inside FCL's calls (counted apart), of the
-// last counting interval.
-long g_ours = 0, g_fcl = 0;
-void StartCounting() {
-  apverify::testing::SetExcludedAllocations(&apverify::geometry::internal::InsideFclCall);
-  apverify::testing::StartCountingAllocations();
-}
-void StopCounting() {
-  g_ours = apverify::testing::StopCountingAllocations();
-  g_fcl = apverify::testing::ExcludedAllocations();
-}
-}  // namespace
 
 namespace apverify::geometry {
 namespace {
