@@ -69,7 +69,7 @@ ExperimentRun RunOne(const ExperimentSpec& spec, const Scenario& base, Method me
   run.method = method;
   run.scenario = base;
   run.scenario.method = method;
-  run.scenario.params = SafetyParams{};  // Table 1, for both methods
+  run.scenario.params = options.params;  // Table 1 unless the caller sets them
   run.scenario.warnings = run.scenario.params.Warnings(method);
   if (options.duration > 0) run.scenario.duration = options.duration;
 

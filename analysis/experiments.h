@@ -130,10 +130,14 @@ struct ExperimentOptions {
   double max_wall_s{0};
   /// Called after every control tick (progress), may be empty.
   std::function<void(Method, const TraceRow&)> on_tick;
+  /// The parameters of both runs (AP reads .ap, AP+ .ap_plus): Table 1 by
+  /// default, as the published comparison used.
+  SafetyParams params;
 };
 
 /// Loads scenario_dir/spec.scenario_file and runs it with AP and with AP+,
-/// both with default (Table 1) parameters, whatever the file's method says.
+/// both with options.params (Table 1 by default), whatever the file's method
+/// says.
 /// @throws model::InputError for an invalid scenario file,
 ///         std::invalid_argument if the plotted dof or the tracked point is
 ///         missing (the experiments need a task_pd controller).

@@ -274,7 +274,9 @@ FalsifierResult RandomSearch(const Scenario& scenario, const TorqueMapping& mapp
   std::vector<Evaluation> results(n);
   std::vector<char> done(n, 0);
   std::atomic<long> next{0};
-  std::atomic<long> first_violation{n};  // the lowest violating index so far
+  // Without keep_going: the lowest violating index so far; samples above it
+  // are not needed.
+  std::atomic<long> stop_at{n};
   std::mutex progress_mutex;
   long finished = 0;
   double best_rho = INFINITY;
@@ -282,14 +284,14 @@ FalsifierResult RandomSearch(const Scenario& scenario, const TorqueMapping& mapp
     const model::RobotModel model(scenario.robot);
     for (;;) {
       const long i = next.fetch_add(1);
-      if (i >= n || i > first_violation.load()) return;
+      if (i >= n || i > stop_at.load()) return;
       const Eigen::VectorXd x =
           UniformSample(mapping.dim(), DeriveSeed(o.seed, static_cast<uint64_t>(i)));
       results[i] = EvaluateInput(scenario, mapping, x, &model, o.max_wall_s, o.refine_steps);
       done[i] = 1;
-      if (results[i].robustness.rho <= 0) {
-        long cur = first_violation.load();
-        while (i < cur && !first_violation.compare_exchange_weak(cur, i)) {
+      if (results[i].robustness.rho <= 0 && !o.keep_going) {
+        long cur = stop_at.load();
+        while (i < cur && !stop_at.compare_exchange_weak(cur, i)) {
         }
       }
       if (o.on_progress) {
@@ -307,9 +309,10 @@ FalsifierResult RandomSearch(const Scenario& scenario, const TorqueMapping& mapp
     for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
     for (auto& t : pool) t.join();
   }
-  // Reduce in index order up to the first violation: independent of threads.
+  // Reduce in index order (up to the first violation unless keep_going):
+  // independent of the thread count.
   FalsifierResult out;
-  const long last = std::min(n - 1, first_violation.load());
+  const long last = std::min(n - 1, stop_at.load());
   for (long i = 0; i <= last; ++i) {
     if (!done[i]) throw std::logic_error("RandomSearch: sample " + std::to_string(i) + " missing");
     ++out.simulations;
@@ -318,13 +321,20 @@ FalsifierResult RandomSearch(const Scenario& scenario, const TorqueMapping& mapp
       out.best = results[i];
       out.best_index = i;
     }
-    if (results[i].robustness.rho <= 0) ++out.uniform_violations;
+    if (results[i].robustness.rho <= 0) {
+      ++out.violations;
+      if (out.first_violation_simulations < 0) out.first_violation_simulations = i + 1;
+    }
   }
   out.uniform_samples = out.simulations;
-  out.falsified = out.best.robustness.rho <= 0;
+  out.uniform_violations = out.violations;
+  out.falsified = out.violations > 0;
   out.classification = out.falsified ? out.best.classification : "none";
-  if (!out.falsified && out.uniform_samples > 0)
-    out.violation_probability_upper = ClopperPearsonUpper(out.uniform_samples, 0);
+  // Stopping at the first violation biases the count; the bound is only
+  // reported for an unbiased sample.
+  if (out.uniform_samples > 0 && (o.keep_going || !out.falsified))
+    out.violation_probability_upper =
+        ClopperPearsonUpper(out.uniform_samples, out.uniform_violations);
   return out;
 }
 
@@ -343,23 +353,30 @@ FalsifierResult NloptSearch(const Scenario& scenario, const TorqueMapping& mappi
   const model::RobotModel model(scenario.robot);
   const int n = mapping.dim();
   FalsifierResult out;
-  bool violated = false;
-  auto objective = [&](const std::vector<double>& xv) -> double {
-    if (out.simulations >= o.budget || violated) throw nlopt::forced_stop();
-    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(xv.data(), n);
+  auto stop = [&] { return out.simulations >= o.budget || (!o.keep_going && out.violations > 0); };
+  // One simulation, folded into the result.
+  auto evaluate = [&](const Eigen::VectorXd& x, bool uniform) -> double {
     Evaluation ev = EvaluateInput(scenario, mapping, x, &model, o.max_wall_s, o.refine_steps);
     const long index = out.simulations++;
     if (!ev.completed) ++out.numerical_failures;
     const double rho = ev.robustness.rho;
+    if (uniform) ++out.uniform_samples;
+    if (rho <= 0) {
+      ++out.violations;
+      if (uniform) ++out.uniform_violations;
+      if (out.first_violation_simulations < 0) out.first_violation_simulations = out.simulations;
+    }
     if (out.best_index < 0 || Better(ev, out.best)) {
       out.best = std::move(ev);
       out.best_index = index;
     }
     if (o.on_progress) o.on_progress(out.simulations, out.best.robustness.rho);
-    if (rho <= 0) {
-      violated = true;
-      throw nlopt::forced_stop();
-    }
+    return rho;
+  };
+  auto objective = [&](const std::vector<double>& xv) -> double {
+    if (stop()) throw nlopt::forced_stop();
+    const double rho = evaluate(Eigen::Map<const Eigen::VectorXd>(xv.data(), n), false);
+    if (stop()) throw nlopt::forced_stop();
     // NLopt cannot use a NaN (a failed run without samples): worst value.
     return std::isfinite(rho) ? rho : 1e3;
   };
@@ -368,7 +385,17 @@ FalsifierResult NloptSearch(const Scenario& scenario, const TorqueMapping& mappi
                        void* data) -> double { return (*static_cast<Objective*>(data))(xv); };
 
   const nlopt::algorithm algorithm = AlgorithmOf(o.optimizer);
-  for (uint64_t restart = 0; out.simulations < o.budget && !violated; ++restart) {
+  uint64_t uniform_index = 0;  // the next of random search's samples
+  for (uint64_t restart = 0; !stop(); ++restart) {
+    // Fresh uniform samples first; the optimizer starts from the best.
+    Eigen::VectorXd start;
+    double start_rho = INFINITY;
+    for (long i = 0; i < o.init_samples && !stop(); ++i) {
+      const Eigen::VectorXd x = UniformSample(n, DeriveSeed(o.seed, uniform_index++));
+      const double rho = evaluate(x, true);
+      if (start.size() == 0 || rho < start_rho) start = x, start_rho = rho;
+    }
+    if (stop()) break;
     const uint64_t seed = DeriveSeed(o.seed, restart + (1ull << 32));  // apart from samples
     out.restart_seeds.push_back(seed);
     nlopt::srand(static_cast<unsigned long>(seed));
@@ -376,8 +403,13 @@ FalsifierResult NloptSearch(const Scenario& scenario, const TorqueMapping& mappi
     opt.set_lower_bounds(std::vector<double>(n, 0.0));
     opt.set_upper_bounds(std::vector<double>(n, 1.0));
     opt.set_min_objective(trampoline, &objective);
-    opt.set_maxeval(static_cast<int>(o.budget - out.simulations));
-    opt.set_stopval(0.0);
+    long maxeval = o.budget - out.simulations;
+    if (o.restart_after > 0) maxeval = std::min(maxeval, o.restart_after);
+    opt.set_maxeval(static_cast<int>(maxeval));
+    if (o.initial_step > 0 && algorithm != nlopt::GN_DIRECT_L && algorithm != nlopt::GN_CRS2_LM &&
+        algorithm != nlopt::GN_ISRES && algorithm != nlopt::G_MLSL_LDS)
+      opt.set_initial_step(o.initial_step);
+    opt.set_stopval(o.keep_going ? -HUGE_VAL : 0.0);
     opt.set_xtol_rel(1e-4);
     if (algorithm == nlopt::G_MLSL_LDS) {
       nlopt::opt local(nlopt::LN_BOBYQA, n);
@@ -385,7 +417,7 @@ FalsifierResult NloptSearch(const Scenario& scenario, const TorqueMapping& mappi
       local.set_maxeval(std::max(2 * n + 2, 50));
       opt.set_local_optimizer(local);
     }
-    const Eigen::VectorXd x0e = UniformSample(n, seed);
+    const Eigen::VectorXd x0e = start.size() == n ? start : UniformSample(n, seed);
     std::vector<double> x0(x0e.data(), x0e.data() + n);
     const long before = out.simulations;
     double f = 0;
@@ -396,11 +428,15 @@ FalsifierResult NloptSearch(const Scenario& scenario, const TorqueMapping& mappi
     } catch (const std::runtime_error&) {
       // NLOPT_FAILURE: counted, restarted from another point.
     }
-    if (out.simulations == before) break;       // made no progress
-    if (algorithm == nlopt::GN_DIRECT_L) break;  // deterministic: a restart repeats it
+    if (out.simulations == before && o.init_samples == 0) break;  // made no progress
+    if (algorithm == nlopt::GN_DIRECT_L) break;  // ignores the start: a restart repeats it
   }
-  out.falsified = violated;
-  out.classification = violated ? out.best.classification : "none";
+  out.falsified = out.violations > 0;
+  out.classification = out.falsified ? out.best.classification : "none";
+  // The uniform part is unbiased unless a violation in it stopped the search.
+  if (out.uniform_samples > 0 && (o.keep_going || out.uniform_violations == 0))
+    out.violation_probability_upper =
+        ClopperPearsonUpper(out.uniform_samples, out.uniform_violations);
   return out;
 }
 

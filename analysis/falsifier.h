@@ -134,6 +134,20 @@ struct FalsifierOptions {
   int threads{1};          ///< for "random" (results do not depend on it)
   double max_wall_s{60};   ///< per simulation [s]; 0 = none
   int refine_steps{12};    ///< golden-section steps per refined segment
+  /// False stops at the first violation; true spends the whole budget
+  /// searching for the smallest rho (the worst violation).
+  bool keep_going{false};
+  /// Uniform samples evaluated before each NLopt optimizer run (restart),
+  /// which then starts from the best of them; 0: every run starts from one
+  /// uniform point. They are the samples random search draws, in the same
+  /// order, and count in the budget and in the Clopper-Pearson bound.
+  long init_samples{0};
+  /// Simulations of one NLopt optimizer run before it is restarted (fresh
+  /// uniform samples, a new start); 0: run until it converges.
+  long restart_after{0};
+  /// The NLopt local optimizers' initial step, a fraction of each
+  /// coordinate's [0, 1] range; 0: NLopt's own choice.
+  double initial_step{0};
   /// Called after every simulation (serial optimizers) or in index order
   /// (random search) with the count so far and the best rho; may be empty.
   std::function<void(long simulations, double best_rho)> on_progress;
@@ -147,12 +161,17 @@ struct FalsifierResult {
   long simulations{0};
   Evaluation best;               ///< the smallest rho seen (the violation if falsified)
   long best_index{-1};           ///< its simulation index (0-based)
+  /// Simulations up to and including the first violation (-1 if none): the
+  /// benchmark's "simulations to falsify", also with keep_going.
+  long first_violation_simulations{-1};
+  long violations{0};            ///< runs with rho <= 0
   std::string classification{"none"};
   long numerical_failures{0};    ///< runs that did not complete
   long uniform_samples{0};       ///< uniformly sampled runs (for the bound)
   long uniform_violations{0};
   /// Clopper-Pearson 95% upper bound on the violation probability of a
-  /// uniform input, from the uniform samples (NaN if there were none).
+  /// uniform input, from the uniform samples (NaN if there were none, or if
+  /// the search stopped at a violation, which biases the count).
   double violation_probability_upper{NAN};
   std::vector<uint64_t> restart_seeds;  ///< the seed of each optimizer run
 };

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "analysis/method_block.h"
 #include "model/robot_model.h"
 #include "model/yaml_reader.h"
 
@@ -35,13 +36,15 @@ class ScenarioParser {
     s.source = r_.path();
     const YAML::Node& root = r_.root();
     if (!r_.CheckMap(root, "", {"name", "robot", "duration", "control_rate", "trace_rate",
-                                "integrator", "initial", "controller", "method"}))
+                                "integrator", "initial", "controller", "method",
+                                "actuator_scale"}))
       return s;
     s.name = r_.String(root, "", "name");
     Robot(root, &s);
     s.duration = Positive(root, "", "duration", std::nullopt);
     ControlRate(root, &s);
     s.trace_rate = Positive(root, "", "trace_rate", 100.0);
+    ActuatorScale(root, &s);
     Integrator(root, &s);
     Initial(root, &s);
     Controller(root, &s);
@@ -128,6 +131,15 @@ class ScenarioParser {
     s->control_rate = Positive(root, "", "control_rate", 1000.0);
   }
 
+  // actuator_scale: a number > 0 multiplying every joint's effort limit.
+  void ActuatorScale(const YAML::Node& root, Scenario* s) {
+    if (!root["actuator_scale"].IsDefined()) return;
+    const double v = Positive(root, "", "actuator_scale", 1.0);
+    if (!(std::isfinite(v) && v > 0)) return;  // reported
+    s->actuator_scale = v;
+    for (model::JointDescription& j : s->robot.joints) j.effort *= v;
+  }
+
   void Integrator(const YAML::Node& root, Scenario* s) {
     const YAML::Node n = r_.Child(root, "", "integrator", false);
     if (!n.IsDefined()) return;
@@ -136,11 +148,18 @@ class ScenarioParser {
     IntegratorSpec& spec = s->integrator;
     spec.type = r_.String(n, k, "type", spec.type);
     bool known = false;
-    for (const char* t : {"rk-merson", "rk3", "rk2", "verlet", "explicit-euler", "cpodes"})
+    for (const char* t : {"rk-merson", "rk3", "rk2", "verlet", "explicit-euler", "cpodes",
+                          "eigen-rk-merson", "eigen-rk4"})
       known = known || spec.type == t;
     if (!known && n["type"].IsDefined())
       r_.Error(n["type"], Dot(k, "type"),
-               "must be rk-merson, rk3, rk2, verlet, explicit-euler or cpodes");
+               "must be rk-merson, rk3, rk2, verlet, explicit-euler, cpodes (the Simbody "
+               "plant), eigen-rk-merson or eigen-rk4 (the fast plant)");
+    // The fast plant integrates between control ticks only.
+    if (known && spec.type.rfind("eigen-", 0) == 0 && s->control_rate == 0)
+      r_.Error(n["type"], Dot(k, "type"),
+               "the fast plant needs a sampled controller (control_rate > 0); continuous "
+               "control runs on the Simbody plant (rk-merson, ...)");
     spec.accuracy = r_.Number(n, k, "accuracy", spec.accuracy);
     if (std::isfinite(spec.accuracy) && !(spec.accuracy > 0 && spec.accuracy < 1))
       r_.Error(n["accuracy"], Dot(k, "accuracy"), "must be > 0 and < 1 (a relative accuracy)");
@@ -363,78 +382,7 @@ class ScenarioParser {
   void MethodAndParams(const YAML::Node& root, Scenario* s) {
     const YAML::Node n = r_.Child(root, "", "method", true);
     if (!n.IsDefined()) return;
-    const std::string k = "method";
-    if (!n.IsMap()) {
-      r_.Error(n, k, "must be a mapping of keys to values");
-      return;
-    }
-    const std::string name = r_.String(n, k, "name");
-    if (name.empty()) return;
-    if (!ParseMethod(name, &s->method)) {
-      r_.Error(n["name"], Dot(k, "name"), "must be none, ap, ap+ or ap+switch");
-      return;
-    }
-    const size_t before = r_.errors().size();
-    switch (s->method) {
-      case Method::kNone:
-        r_.CheckMap(n, k, {"name"});
-        break;
-      case Method::kAp: {
-        r_.CheckMap(n, k, {"name", "d0", "alpha", "kappa", "enable_damping"});
-        ApParams& p = s->params.ap;
-        p.d0 = r_.Number(n, k, "d0", p.d0);
-        p.alpha = r_.Number(n, k, "alpha", p.alpha);
-        p.kappa = r_.Number(n, k, "kappa", p.kappa);
-        p.enable_damping = r_.Bool(n, k, "enable_damping", p.enable_damping);
-        break;
-      }
-      case Method::kApPlus:
-      case Method::kApPlusSwitch: {
-        r_.CheckMap(n, k, {"name", "d0", "d_start", "d_end", "alpha", "kappa", "epsilon",
-                           "E_A_trans", "E_A_max", "a_max", "f_max", "gamma", "enable_damping",
-                           "hold_omega_one", "enable_limiting"});
-        ApPlusParams& p = s->params.ap_plus;
-        p.d0 = r_.Number(n, k, "d0", p.d0);
-        p.d_start = r_.Number(n, k, "d_start", p.d_start);
-        p.d_end = r_.Number(n, k, "d_end", p.d_end);
-        p.alpha = r_.Number(n, k, "alpha", p.alpha);
-        p.kappa = r_.Number(n, k, "kappa", p.kappa);
-        p.epsilon = r_.Number(n, k, "epsilon", p.epsilon);
-        p.E_A_trans = r_.Number(n, k, "E_A_trans", p.E_A_trans);
-        p.E_A_max = r_.Number(n, k, "E_A_max", p.E_A_max);
-        p.a_max = r_.Number(n, k, "a_max", p.a_max);
-        p.f_max = r_.Number(n, k, "f_max", p.f_max);
-        p.gamma = r_.Number(n, k, "gamma", p.gamma);
-        p.enable_damping = r_.Bool(n, k, "enable_damping", p.enable_damping);
-        p.hold_omega_one = r_.Bool(n, k, "hold_omega_one", p.hold_omega_one);
-        p.enable_limiting = r_.Bool(n, k, "enable_limiting", p.enable_limiting);
-        break;
-      }
-    }
-    // Values already reported (not numbers, not finite) would be reported twice.
-    if (r_.errors().size() != before) return;
-    for (const std::string& m : s->params.Validate(s->method)) ParamRule(n, k, m);
-    s->warnings = s->params.Warnings(s->method);
-  }
-
-  // Maps "ApPlusParams.d_start = 0.2 violates 0 < d_end < d_start (...)" onto
-  // the method's node: at the field's own node if the file sets it, else at
-  // the method (the value is then the default).
-  void ParamRule(const YAML::Node& n, const std::string& k, const std::string& m) {
-    const size_t dot = m.find('.'), eq = m.find(" = "), vio = m.find(" violates ");
-    if (dot == std::string::npos || eq == std::string::npos || vio == std::string::npos ||
-        !(dot < eq && eq < vio)) {
-      r_.Error(n, k, m);
-      return;
-    }
-    const std::string field = m.substr(dot + 1, eq - dot - 1);
-    const std::string value = m.substr(eq + 3, vio - eq - 3);
-    const std::string rule = m.substr(vio + 1);
-    const YAML::Node at = n[field];
-    if (at.IsDefined())
-      r_.Error(at, Dot(k, field), rule);
-    else
-      r_.ErrorAt(n.Mark(), Dot(k, field), value + " (default)", rule);
+    ReadMethodBlock(r_, n, "method", &s->method, &s->params, &s->warnings);
   }
 
   YamlReader& r_;

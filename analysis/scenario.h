@@ -22,7 +22,10 @@ const char* ToString(ControllerSpec::Type type);
 
 /// Numerical integration of the plant.
 struct IntegratorSpec {
-  std::string type{"rk-merson"};  ///< rk-merson | rk3 | rk2 | verlet | explicit-euler | cpodes
+  /// Simbody plant (the reference): rk-merson | rk3 | rk2 | verlet |
+  /// explicit-euler | cpodes. Fast plant (analysis/plant.h, the project's own
+  /// dynamics, sampled control only): eigen-rk-merson | eigen-rk4.
+  std::string type{"rk-merson"};
   double accuracy{1e-6};          ///< relative accuracy
   double max_step{0};             ///< [s]; 0 = the integrator's choice
 };
@@ -42,6 +45,9 @@ struct Scenario {
   double control_rate{1000}; ///< [Hz] > 0; 0 = evaluated continuously
   IntegratorSpec integrator;
   double trace_rate{100};    ///< [Hz] > 0: rows of the trace per second
+  /// > 0: every joint's effort limit in `robot` is this times the
+  /// description's (1 = as described; < 1 weakens the actuators).
+  double actuator_scale{1};
   std::vector<std::string> warnings;  ///< e.g. E_A,max >= V_c_hat (unsafe by design)
 };
 

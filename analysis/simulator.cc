@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "analysis/control_loop.h"
+#include "analysis/plant.h"
 #include "model/simbody_access.h"
 
 namespace apverify::analysis {
@@ -24,7 +25,8 @@ std::unique_ptr<SimTK::Integrator> MakeIntegrator(const IntegratorSpec& spec,
   else if (spec.type == "cpodes") integ = std::make_unique<SimTK::CPodesIntegrator>(system);
   else
     throw std::invalid_argument("integrator.type = " + spec.type +
-                                "; must be rk-merson, rk3, rk2, verlet, explicit-euler or cpodes");
+                                "; must be rk-merson, rk3, rk2, verlet, explicit-euler, cpodes, "
+                                "eigen-rk-merson or eigen-rk4");
   integ->setAccuracy(spec.accuracy);
   if (spec.max_step > 0) integ->setMaximumStepSize(spec.max_step);
   return integ;
@@ -76,11 +78,23 @@ void Observe(const ControlLoop& loop, double t, const Eigen::VectorXd& q, TraceR
   }
 }
 
+// The integrator types of the fast plant (analysis/plant.h) start with "eigen-".
+bool IsFastPlant(const IntegratorSpec& spec) { return spec.type.rfind("eigen-", 0) == 0; }
+
 }  // namespace
 
 SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   if (!(scenario.duration > 0)) throw std::invalid_argument("Simulate: duration must be > 0");
+  const bool fast = IsFastPlant(scenario.integrator);
+  if (fast && scenario.integrator.type != "eigen-rk-merson" &&
+      scenario.integrator.type != "eigen-rk4")
+    throw std::invalid_argument("integrator.type = " + scenario.integrator.type +
+                                "; the fast plant's methods are eigen-rk-merson and eigen-rk4");
+  if (fast && scenario.control_rate == 0)
+    throw std::invalid_argument("integrator.type = " + scenario.integrator.type +
+                                " needs a sampled controller (control_rate > 0); continuous "
+                                "control runs on the Simbody plant");
   std::unique_ptr<NominalController> own;
   const NominalController* controller = options.controller;
   const int n_guess = static_cast<int>(scenario.q0.size());
@@ -95,29 +109,40 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
 
   SimulationResult r;
   r.energy_bound = loop.energy_bound();
-  SimTK::State state = s.default_state;
-  for (int i = 0; i < n; ++i) {
-    state.updQ()[s.q_index[i]] = scenario.q0[i];
-    state.updU()[s.q_index[i]] = scenario.qdot0[i];
-  }
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   };
   std::unique_ptr<SimTK::Integrator> integ;
+  std::unique_ptr<FastPlant> plant;
   try {
-    integ = MakeIntegrator(scenario.integrator, s.system);
-    // Without a zero-order hold to stop at, return after every internal
-    // step so that a crawling integrator can be stopped by the wall clock.
-    if (scenario.control_rate == 0 && options.max_wall_s > 0)
-      integ->setReturnEveryInternalStep(true);
-    integ->setFinalTime(scenario.duration);
-    integ->initialize(state);
+    if (fast) {
+      plant = std::make_unique<FastPlant>(
+          model,
+          scenario.integrator.type == "eigen-rk4" ? FastPlant::Method::kRk4
+                                                  : FastPlant::Method::kRkMerson,
+          scenario.integrator.accuracy, scenario.integrator.max_step);
+      plant->Reset(0, scenario.q0, scenario.qdot0);
+    } else {
+      SimTK::State state = s.default_state;
+      for (int i = 0; i < n; ++i) {
+        state.updQ()[s.q_index[i]] = scenario.q0[i];
+        state.updU()[s.q_index[i]] = scenario.qdot0[i];
+      }
+      integ = MakeIntegrator(scenario.integrator, s.system);
+      // Without a zero-order hold to stop at, return after every internal
+      // step so that a crawling integrator can be stopped by the wall clock.
+      if (scenario.control_rate == 0 && options.max_wall_s > 0)
+        integ->setReturnEveryInternalStep(true);
+      integ->setFinalTime(scenario.duration);
+      integ->initialize(state);
+    }
   } catch (const std::invalid_argument&) {
     throw;
   } catch (const std::exception& e) {
     r.failure = std::string("integrator initialization failed: ") + e.what();
     return r;
   }
+  const auto plant_time = [&] { return fast ? plant->time() : integ->getTime(); };
 
   const bool sampled = scenario.control_rate > 0;
   // Ticks happen at the control rate; in continuous mode the state is
@@ -135,11 +160,18 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
   TraceRow row;
   try {
     for (long k = 0;; ++k) {
-      const SimTK::State& cur = integ->getState();
-      const double t = cur.getTime();
-      for (int i = 0; i < n; ++i) {
-        q[i] = cur.getQ()[s.q_index[i]];
-        qdot[i] = cur.getU()[s.q_index[i]];
+      double t = 0;
+      if (fast) {
+        t = plant->time();
+        q = plant->q();
+        qdot = plant->qdot();
+      } else {
+        const SimTK::State& cur = integ->getState();
+        t = cur.getTime();
+        for (int i = 0; i < n; ++i) {
+          q[i] = cur.getQ()[s.q_index[i]];
+          qdot[i] = cur.getU()[s.q_index[i]];
+        }
       }
       loop.Tick(t, q, qdot);
       const bool want_trace = options.record_trace && t >= next_trace - 1e-9;
@@ -156,12 +188,20 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
                     " s reached at t = " + std::to_string(t) + " s (integrator crawling)";
         break;
       }
+      const double t_next = std::min(scenario.duration, (k + 1) * tick_dt);
+      if (fast) {
+        // The fast plant: steps end on the tick, the command is held over it.
+        if (!plant->AdvanceTo(t_next, loop.f_applied())) {
+          r.failure = "integrator failed: " + plant->failure();
+          break;
+        }
+        continue;
+      }
       if (sampled) {
         for (int i = 0; i < n; ++i) f_simbody[s.q_index[i]] = loop.f_applied()[i];
         s.actuators->setAllMobilityForces(integ->updAdvancedState(), f_simbody);
         integ->reinitialize(SimTK::Stage::Dynamics, false);
       }
-      const double t_next = std::min(scenario.duration, (k + 1) * tick_dt);
       long steps = 0;
       while (integ->getTime() < t_next - 1e-12) {
         integ->stepTo(t_next, sampled ? t_next : SimTK::Infinity);
@@ -182,13 +222,22 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
       if (!r.failure.empty()) break;
     }
   } catch (const std::exception& e) {
-    r.failure = std::string("integrator failed at t = ") + std::to_string(integ->getTime()) +
+    r.failure = std::string("integrator failed at t = ") + std::to_string(plant_time()) +
                 " s: " + e.what();
   }
   r.completed = r.failure.empty();
   r.saturated = loop.ever_saturated();
   r.max_saturation_ratio = loop.max_saturation_ratio();
-  r.sim_time_s = integ->getTime();
+  r.sim_time_s = plant_time();
+  if (fast) {
+    r.integrator_steps = plant->num_steps_taken();
+    r.integrator_attempts = plant->num_steps_attempted();
+    r.dynamics_evaluations = plant->num_evaluations();
+  } else {
+    r.integrator_steps = integ->getNumStepsTaken();
+    r.integrator_attempts = integ->getNumStepsAttempted();
+    r.dynamics_evaluations = integ->getNumRealizations();
+  }
   r.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return r;

@@ -46,6 +46,10 @@ struct SimulationResult {
   double sim_time_s{0};
   double wall_time_s{0};
   long ticks{0};
+  /// The plant integrator's work: steps taken and attempted (rejected ones
+  /// included) and evaluations of the equation of motion (Simbody's
+  /// realizations for the Simbody plant).
+  long integrator_steps{0}, integrator_attempts{0}, dynamics_evaluations{0};
   std::vector<TraceRow> trace;
 };
 
@@ -64,12 +68,16 @@ struct SimulationOptions {
   double max_wall_s{0};
 };
 
-/// Runs the scenario's closed loop in Simbody: the nominal controller and the
-/// safety module are sampled at the control rate with a zero-order hold (or
+/// Runs the scenario's closed loop: the nominal controller and the safety
+/// module are sampled at the control rate with a zero-order hold (or
 /// evaluated continuously inside the dynamics if control_rate == 0), the
 /// actuators saturate at their effort limits, and the plant is integrated to
-/// the scenario's accuracy. An integrator failure is reported, not thrown.
-/// @throws std::invalid_argument for an invalid scenario (sizes, method).
+/// the scenario's accuracy. The plant is Simbody's (the reference) unless the
+/// integrator type is eigen-rk-merson or eigen-rk4: then it is the fast plant
+/// of analysis/plant.h, same model, sampled control only. An integrator
+/// failure is reported, not thrown.
+/// @throws std::invalid_argument for an invalid scenario (sizes, method, a
+/// fast plant with continuous control).
 SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& options = {});
 
 /// Writes a trace as CSV: time, q, qdot, f_o, f, f_applied, d*, E_A, V_A, T,

@@ -1,16 +1,36 @@
 // The AP/AP+ control tick on the M545 (distance query included) and the
-// closed-loop real-time factor at 1 kHz, against a bare Simbody run of the
-// same plant with a plain joint PD controller.
+// closed-loop real-time factor at 1 kHz on each plant (Simbody, the fast
+// plant with eigen-rk-merson and eigen-rk4), against bare runs of the same
+// plants with a plain joint PD controller.
+#include <time.h>
+
+#include <algorithm>
 #include <random>
 
 #include <benchmark/benchmark.h>
 
 #include "analysis/control_loop.h"
+#include "analysis/plant.h"
 #include "analysis/simulator.h"
 #include "model/simbody_access.h"
 
 namespace apverify::analysis {
 namespace {
+
+// CPU time of the calling thread [s]: the real-time factor "on one core"
+// without the time the thread waits for a core on a shared machine.
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Counters of a real-time benchmark: simulated seconds per wall-clock second
+// and per CPU second of the thread.
+void SetRateCounters(benchmark::State& state, double sim, double cpu) {
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(sim, benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_cpu_s"] = sim / cpu;
+}
 
 const Eigen::VectorXd kQ0 = (Eigen::VectorXd(5) << 0.0, 0.5, -0.2, 0.3, -0.6).finished();
 
@@ -64,17 +84,37 @@ void BM_TickAp(benchmark::State& state) { Tick(state, Method::kAp); }
 BENCHMARK(BM_TickApPlus);
 BENCHMARK(BM_TickAp);
 
-// 2 s of the closed loop at 1 kHz: task-space controller, AP+, Simbody plant.
-void BM_ClosedLoopApPlus1kHz(benchmark::State& state) {
-  const Scenario s = TaskScenario(Method::kApPlus);
+// 2 s of the closed loop at 1 kHz: task-space controller, AP+, on the plant
+// the integrator type selects (Simbody's RK-Merson by default; eigen-*: the
+// fast plant of analysis/plant.h). Counters: the real-time factor, and per
+// 1 ms tick the integrator's steps, attempts and dynamics evaluations.
+void ClosedLoop(benchmark::State& state, const char* integrator) {
+  Scenario s = TaskScenario(Method::kApPlus);
+  s.integrator.type = integrator;
   SimulationOptions o;
   o.record_trace = false;
   double sim = 0;
-  for (auto _ : state) sim += Simulate(s, o).sim_time_s;
-  state.counters["sim_s_per_wall_s"] =
-      benchmark::Counter(sim, benchmark::Counter::kIsRate);
+  SimulationResult last;
+  const double cpu0 = ThreadCpuSeconds();
+  for (auto _ : state) {
+    last = Simulate(s, o);
+    if (!last.completed) state.SkipWithError(last.failure.c_str());
+    sim += last.sim_time_s;
+  }
+  SetRateCounters(state, sim, ThreadCpuSeconds() - cpu0);
+  const double ticks = std::max(1L, last.ticks - 1);
+  state.counters["steps_per_tick"] = last.integrator_steps / ticks;
+  state.counters["attempts_per_tick"] = last.integrator_attempts / ticks;
+  state.counters["evals_per_tick"] = last.dynamics_evaluations / ticks;
 }
+void BM_ClosedLoopApPlus1kHz(benchmark::State& state) { ClosedLoop(state, "rk-merson"); }
+void BM_ClosedLoopApPlus1kHzFastRkMerson(benchmark::State& state) {
+  ClosedLoop(state, "eigen-rk-merson");
+}
+void BM_ClosedLoopApPlus1kHzFastRk4(benchmark::State& state) { ClosedLoop(state, "eigen-rk4"); }
 BENCHMARK(BM_ClosedLoopApPlus1kHz)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ClosedLoopApPlus1kHzFastRkMerson)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ClosedLoopApPlus1kHzFastRk4)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The same plant and integrator, bare: a joint PD with gravity compensation
 // written straight against Simbody, at 1 kHz with a zero-order hold.
@@ -83,6 +123,7 @@ void BM_BareSimbodyPd1kHz(benchmark::State& state) {
   const auto& s = model.impl();
   const int n = model.num_dofs();
   double sim = 0;
+  const double cpu0 = ThreadCpuSeconds();
   for (auto _ : state) {
     SimTK::State st = s.default_state;
     for (int i = 0; i < n; ++i) st.updQ()[s.q_index[i]] = kQ0[i];
@@ -110,10 +151,36 @@ void BM_BareSimbodyPd1kHz(benchmark::State& state) {
     }
     sim += integ.getTime();
   }
-  state.counters["sim_s_per_wall_s"] =
-      benchmark::Counter(sim, benchmark::Counter::kIsRate);
+  SetRateCounters(state, sim, ThreadCpuSeconds() - cpu0);
 }
 BENCHMARK(BM_BareSimbodyPd1kHz)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The fast plant, bare: the same joint PD with the model's gravity
+// compensation, 1 kHz zero-order hold, eigen-rk-merson (the arg 0) or
+// eigen-rk4 (1), accuracy 1e-6, max_step 1e-3.
+void BM_BareFastPlantPd1kHz(benchmark::State& state) {
+  const model::RobotModel model(model::LoadRobotDescription(model::BuiltinRobotPath()));
+  const int n = model.num_dofs();
+  auto data = model.MakeData();
+  FastPlant plant(model, state.range(0) == 0 ? FastPlant::Method::kRkMerson
+                                             : FastPlant::Method::kRk4,
+                  1e-6, 1e-3);
+  Eigen::VectorXd f(n), grav(n);
+  double sim = 0;
+  const double cpu0 = ThreadCpuSeconds();
+  for (auto _ : state) {
+    plant.Reset(0, kQ0, Eigen::VectorXd::Zero(n));
+    for (int k = 1; k <= 2000; ++k) {
+      model.SetState(plant.q(), plant.qdot(), data.get());
+      model.CalcGravityCompensation(*data, &grav);
+      f = 2e5 * (kQ0 - plant.q()) - 5e4 * plant.qdot() + grav;
+      if (!plant.AdvanceTo(1e-3 * k, f)) state.SkipWithError(plant.failure().c_str());
+    }
+    sim += plant.time();
+  }
+  SetRateCounters(state, sim, ThreadCpuSeconds() - cpu0);
+}
+BENCHMARK(BM_BareFastPlantPd1kHz)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace apverify::analysis

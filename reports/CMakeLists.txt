@@ -15,6 +15,7 @@ add_library(apverify_reports
   provenance.cc
   json_report.cc
   counterexample.cc
+  evidence.cc
 )
 target_include_directories(apverify_reports PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_reports PUBLIC apverify_analysis nlohmann_json::nlohmann_json)

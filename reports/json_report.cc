@@ -1,6 +1,7 @@
 #include "reports/json_report.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "reports/atomic_file.h"
 
@@ -39,6 +40,52 @@ json ParamsToJson(analysis::Method method, const analysis::SafetyParams& params)
     j["V_c_hat"] = p.VcHat();
   }
   return j;
+}
+
+namespace {
+void Read(const json& j, const char* key, double* v) {
+  if (!j.contains(key)) return;
+  if (!j[key].is_number())
+    throw std::invalid_argument(std::string("params.") + key + " = " + j[key].dump() +
+                                "; must be a number");
+  *v = j[key].get<double>();
+}
+void Read(const json& j, const char* key, bool* v) {
+  if (!j.contains(key)) return;
+  if (!j[key].is_boolean())
+    throw std::invalid_argument(std::string("params.") + key + " = " + j[key].dump() +
+                                "; must be true or false");
+  *v = j[key].get<bool>();
+}
+}  // namespace
+
+analysis::SafetyParams ParamsFromJson(analysis::Method method, const json& j) {
+  analysis::SafetyParams params;
+  if (!j.is_object()) throw std::invalid_argument("params = " + j.dump() + "; must be an object");
+  if (method == analysis::Method::kAp) {
+    auto& p = params.ap;
+    Read(j, "d0", &p.d0);
+    Read(j, "alpha", &p.alpha);
+    Read(j, "kappa", &p.kappa);
+    Read(j, "enable_damping", &p.enable_damping);
+  } else if (method != analysis::Method::kNone) {
+    auto& p = params.ap_plus;
+    Read(j, "d0", &p.d0);
+    Read(j, "d_start", &p.d_start);
+    Read(j, "d_end", &p.d_end);
+    Read(j, "alpha", &p.alpha);
+    Read(j, "kappa", &p.kappa);
+    Read(j, "epsilon", &p.epsilon);
+    Read(j, "E_A_trans", &p.E_A_trans);
+    Read(j, "E_A_max", &p.E_A_max);
+    Read(j, "a_max", &p.a_max);
+    Read(j, "f_max", &p.f_max);
+    Read(j, "gamma", &p.gamma);
+    Read(j, "enable_damping", &p.enable_damping);
+    Read(j, "hold_omega_one", &p.hold_omega_one);
+    Read(j, "enable_limiting", &p.enable_limiting);
+  }
+  return params;
 }
 
 json ProvenanceToJson(const Provenance& p) {

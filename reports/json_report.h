@@ -12,6 +12,10 @@ namespace apverify::reports {
 
 /// The method's parameters as JSON (the fields of ApParams or ApPlusParams).
 nlohmann::json ParamsToJson(analysis::Method method, const analysis::SafetyParams& params);
+/// The inverse of ParamsToJson: the parameters of `method` read from `j`,
+/// starting from Table 1 (a key ParamsToJson writes but `j` lacks keeps its
+/// default). @throws std::invalid_argument naming a key of the wrong type.
+analysis::SafetyParams ParamsFromJson(analysis::Method method, const nlohmann::json& j);
 nlohmann::json ProvenanceToJson(const Provenance& p);
 /// A simulation's summary: min_distance, max_energy, energy_bound, collided,
 /// saturated, tracking errors, times, with the scenario, parameters and

@@ -9,6 +9,7 @@ packages=(
   libsimbody-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libfcl-dev
   libceres-dev libnlopt-cxx-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox fonts-dejavu-core
+  chromium  # the report's render test (headless)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -4,10 +4,13 @@
 // median simulations to falsify.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -26,8 +29,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The scenario files of a suite: every *.yaml of a folder (sorted), or the
-// non-empty, non-comment lines of a list file (relative to it).
+// The scenario files of a suite: every *.yaml of a folder (sorted), one
+// scenario (.yaml), or the non-empty, non-comment lines of a list file
+// (relative to it).
 std::vector<std::string> SuiteFiles(const std::string& suite) {
   std::vector<std::string> files;
   std::error_code ec;
@@ -35,6 +39,9 @@ std::vector<std::string> SuiteFiles(const std::string& suite) {
     for (const auto& e : fs::directory_iterator(suite))
       if (e.path().extension() == ".yaml") files.push_back(e.path().string());
     std::sort(files.begin(), files.end());
+  } else if (fs::path(suite).extension() == ".yaml") {
+    if (!fs::exists(suite)) throw UsageError(suite + ": no such scenario file");
+    files.push_back(suite);
   } else {
     std::ifstream in(suite);
     if (!in) throw UsageError(suite + ": cannot open the suite (a folder or a list of files)");
@@ -70,6 +77,19 @@ int RunCampaign(const CampaignOptions& o) {
   if (std::find(names.begin(), names.end(), o.optimizer) == names.end())
     throw UsageError("--optimizer = " + o.optimizer +
                      "; must be crs2, isres, direct-l, mlsl, bobyqa, sbplx, neldermead or random");
+  if (o.init_samples < 0)
+    throw UsageError("--init-samples = " + std::to_string(o.init_samples) + "; must be >= 0");
+  if (o.control_points < 1)
+    throw UsageError("--control-points = " + std::to_string(o.control_points) + "; must be >= 1");
+  analysis::Interpolation interpolation = analysis::Interpolation::kLinear;
+  if (!analysis::ParseInterpolation(o.interpolation, &interpolation))
+    throw UsageError("--interpolation = " + o.interpolation +
+                     "; must be constant, linear or pchip");
+  if (!(o.effort_fraction > 0 && o.effort_fraction <= 1))
+    throw UsageError("--effort-fraction = " + std::to_string(o.effort_fraction) +
+                     "; must be > 0 and <= 1");
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const auto campaign_start = std::chrono::steady_clock::now();
   const std::vector<std::string> files = SuiteFiles(o.suite);
   // Validate every scenario before the first simulation.
   std::vector<analysis::Scenario> scenarios;
@@ -86,10 +106,17 @@ int RunCampaign(const CampaignOptions& o) {
   reports::MakeDirectories(o.out);
 
   std::ostringstream csv;
-  csv << "scenario,run,seed,falsified,simulations,best_robustness,classification,wall_time_s\n";
+  csv << "scenario,run,seed,falsified,simulations,best_robustness,classification,wall_time_s,"
+         "simulations_run,violations,max_saturation_ratio,uniform_samples,"
+         "clopper_pearson_upper_95\n";
   nlohmann::json summary;
   summary["protocol"] = {{"runs", o.runs}, {"budget", o.budget}, {"optimizer", o.optimizer},
                          {"seed", o.seed}, {"control_points", o.control_points},
+                         {"interpolation", o.interpolation},
+                         {"effort_fraction", o.effort_fraction},
+                         {"init_samples", o.init_samples}, {"restart_after", o.restart_after},
+                         {"initial_step", o.initial_step}, {"keep_going", o.keep_going},
+                         {"duration_override", o.duration},
                          {"threads", o.threads}};
   summary["provenance"] = reports::ProvenanceToJson(reports::CurrentProvenance());
   for (size_t s = 0; s < scenarios.size(); ++s) {
@@ -99,6 +126,7 @@ int RunCampaign(const CampaignOptions& o) {
     std::vector<double> sims;
     long falsified = 0;
     double wall_total = 0, best_rho = INFINITY;
+    long uniform_total = 0, uniform_violations_total = 0;
     nlohmann::json classes = nlohmann::json::object();
     for (int r = 0; r < o.runs; ++r) {
       analysis::FalsifierOptions fo;
@@ -107,16 +135,41 @@ int RunCampaign(const CampaignOptions& o) {
       fo.seed = analysis::DeriveSeed(o.seed, static_cast<uint64_t>(r));
       fo.threads = o.threads;
       fo.space.control_points = o.control_points;
+      fo.space.interpolation = interpolation;
+      fo.space.effort_fraction = o.effort_fraction;
       fo.max_wall_s = o.max_wall_s;
+      fo.keep_going = o.keep_going;
+      fo.init_samples = o.init_samples;
+      fo.restart_after = o.restart_after;
+      fo.initial_step = o.initial_step;
       const auto start = std::chrono::steady_clock::now();
+      // Within a run: rewritten in place on a terminal, else a line every 10 s.
+      double last_line = 0;
+      fo.on_progress = [&](long done, double best) {
+        const double t =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        char extra[160];
+        std::snprintf(extra, sizeof extra,
+                      " simulations of %s run %d/%d, best rho = %.4f, %.0f s, at most %.0f s "
+                      "left in this run",
+                      sc.name.c_str(), r + 1, o.runs, best, t, t * (o.budget - done) / done);
+        if (tty) {
+          ProgressLine("campaign", done, o.budget, extra);
+        } else if (t - last_line >= 10) {
+          std::fprintf(stderr, "campaign %ld/%ld%s\n", done, o.budget, extra);
+          last_line = t;
+        }
+      };
       const analysis::FalsifierResult res = analysis::Falsify(sc, fo);
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       wall_total += wall;
       best_rho = std::min(best_rho, res.best.robustness.rho);
+      uniform_total += res.uniform_samples;
+      uniform_violations_total += res.uniform_violations;
       if (res.falsified) {
         ++falsified;
-        sims.push_back(static_cast<double>(res.simulations));
+        sims.push_back(static_cast<double>(res.first_violation_simulations));
         classes[res.classification] = classes.value(res.classification, 0) + 1;
         analysis::Counterexample c = analysis::MakeCounterexample(sc, fo, res);
         c.version = reports::VersionString();
@@ -124,12 +177,26 @@ int RunCampaign(const CampaignOptions& o) {
         reports::WriteCounterexample(dir + "/run" + std::to_string(r) + "_counterexample.json", c);
       }
       csv << sc.name << "," << r << "," << fo.seed << "," << (res.falsified ? 1 : 0) << ","
-          << res.simulations << "," << res.best.robustness.rho << "," << res.classification << ","
-          << wall << "\n";
-      char extra[96];
-      std::snprintf(extra, sizeof extra, " runs of %s, %ld falsified", sc.name.c_str(), falsified);
-      ProgressLine("campaign", r + 1, o.runs, extra);
+          << (res.falsified ? res.first_violation_simulations : res.simulations) << ","
+          << res.best.robustness.rho << "," << res.classification << "," << wall << ","
+          << res.simulations << "," << res.violations << "," << res.best.max_saturation_ratio
+          << "," << res.uniform_samples << "," << res.violation_probability_upper << "\n";
+      const double total_t = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                           campaign_start).count();
+      if (tty) std::fprintf(stderr, "\r\033[K");
+      std::fprintf(stderr,
+                   "campaign: %s run %d/%d: %s after %ld simulations, best rho %.4f (%s), "
+                   "%.1f s; %.0f s so far\n",
+                   sc.name.c_str(), r + 1, o.runs, res.falsified ? "falsified" : "not falsified",
+                   res.falsified ? res.first_violation_simulations : res.simulations,
+                   res.best.robustness.rho, res.classification.c_str(), wall, total_t);
+      std::fflush(stderr);
     }
+    // Clopper-Pearson over every run's uniform samples (an unbiased sample
+    // only where runs did not stop at a violation among them).
+    double cp = NAN;
+    if (uniform_total > 0 && (o.keep_going || uniform_violations_total == 0))
+      cp = analysis::ClopperPearsonUpper(uniform_total, uniform_violations_total);
     double mean = NAN;
     if (!sims.empty()) {
       mean = 0;
@@ -145,9 +212,18 @@ int RunCampaign(const CampaignOptions& o) {
         {"median_simulations", reports::Number(Median(sims))},
         {"best_robustness", reports::Number(best_rho)},
         {"classifications", classes},
+        {"actuator_scale", sc.actuator_scale},
+        {"control_rate", sc.control_rate},
+        {"duration", sc.duration},
+        {"uniform_samples", uniform_total},
+        {"uniform_violations", uniform_violations_total},
+        {"clopper_pearson_upper_95", reports::Number(cp)},
         {"wall_time_s", wall_total}};
     std::printf("%-40s falsified %ld/%d  mean %.1f  median %.1f simulations  best rho %.4f  %.1f s\n",
                 sc.name.c_str(), falsified, o.runs, mean, Median(sims), best_rho, wall_total);
+    if (!std::isnan(cp))
+      std::printf("%-40s violation probability <= %.3g (Clopper-Pearson 95%%, %ld uniform "
+                  "samples)\n", "", cp, uniform_total);
   }
   reports::WriteFileAtomically(o.out + "/campaign.csv", csv.str());
   reports::WriteJson(o.out + "/summary.json", summary);

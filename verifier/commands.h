@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "verifier/tune_command.h"  // TuneOptions, RunTune
+
 namespace apverify::verifier {
 
 enum ExitCode { kOk = 0, kFailed = 1, kBadInput = 2 };
@@ -71,6 +73,10 @@ struct FalsifyOptions {
   double max_wall_s{60};              ///< [s] per simulation
   std::string out{"out/falsify"};     ///< folder of result.json and counterexample.json
   bool json{false};
+  bool keep_going{false};             ///< spend the budget searching for the worst violation
+  long init_samples{0};               ///< uniform samples before an NLopt optimizer starts
+  long restart_after{0};              ///< simulations per NLopt run before a restart; 0 = none
+  double initial_step{0};             ///< NLopt local initial step in [0,1] units; 0 = NLopt's
 };
 /// Exit 0: nothing found; 1: a violation found.
 int RunFalsify(const FalsifyOptions& o);
@@ -95,8 +101,33 @@ struct CampaignOptions {
   double duration{0};                 ///< [s] > 0 overrides every scenario's duration
   double max_wall_s{60};
   std::string out{"out/campaign"};
+  std::string interpolation{"linear"};  ///< constant | linear | pchip
+  double effort_fraction{0.5};        ///< of the actuator limits, (0, 1]
+  long init_samples{0};               ///< uniform samples before an NLopt optimizer starts
+  long restart_after{0};              ///< simulations per NLopt run before a restart; 0 = none
+  double initial_step{0};             ///< NLopt local initial step in [0,1] units; 0 = NLopt's
+  bool keep_going{false};             ///< spend each run's budget searching for the worst
 };
 /// Exit 0 always when the campaign ran (its findings are in the summary).
 int RunCampaign(const CampaignOptions& o);
+
+struct CertifyOptions {
+  std::string config;               ///< certification config (YAML); empty = DefaultCertifyConfig()
+  std::string out{"out/certify"};   ///< folder of report.html, evidence.json, junit.xml
+  bool plots{true};                 ///< figures (gnuplot) in the report
+  bool json{false};                 ///< print evidence.json
+};
+/// The shipped config: the built-in M545 with AP+ (Table 1).
+std::string DefaultCertifyConfig();
+/// Exit 0: verdict pass; 1: fail (a violation, a broken precondition).
+int RunCertify(const CertifyOptions& o);
+
+struct CheckOptions {
+  std::string config;               ///< as for certify
+  std::string out{"out/check"};     ///< folder of evidence.json and counterexamples
+  std::string junit;                ///< JUnit file; empty = OUT/junit.xml
+};
+/// The CI gate. Exit 0: the invariants hold; 1: violated; 2: bad input.
+int RunCheck(const CheckOptions& o);
 
 }  // namespace apverify::verifier

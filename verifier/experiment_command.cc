@@ -13,6 +13,7 @@
 #include "reports/plots.h"
 #include "verifier/commands.h"
 #include "verifier/common.h"
+#include "verifier/experiment_outputs.h"
 
 #ifndef APVERIFY_SCENARIO_DIR
 #define APVERIFY_SCENARIO_DIR "analysis/scenarios"
@@ -37,37 +38,6 @@ const char* const kXsDefinition =
     "reference's x_S uses the same formula";
 const char* const kDeflectionDefinition =
     "peak_deflection: max over the trace of |x_S - x_S,ref| [m]";
-
-json MetricsJson(const ExperimentRun& run, bool passage) {
-  const analysis::ExperimentMetrics& m = run.metrics;
-  json j;
-  j["method"] = analysis::ToString(run.method);
-  j["min_distance"] = Number(m.min_distance);
-  j["final_distance"] = Number(m.final_distance);
-  j["max_energy"] = Number(m.max_energy);
-  j["energy_bound"] = Number(run.result.energy_bound);
-  j["collided"] = m.collided;
-  j["first_contact_time"] = Number(m.first_contact_time);
-  j["max_tracking_error"] = Number(m.max_tracking_error);
-  j["final_tracking_error"] = Number(m.final_tracking_error);
-  j["peak_deflection"] = Number(m.peak_deflection);
-  j["min_x_s"] = Number(m.min_x_s);
-  j["final_x_s"] = Number(m.final_x_s);
-  j["final_x_s_ref"] = Number(m.final_x_s_ref);
-  j["pull_back_time"] = Number(m.pull_back_time);
-  j["resumed_tracking"] = m.resumed_tracking;
-  if (passage) {
-    j["entered_passage"] = m.entered_passage;
-    j["final_in_passage"] = m.final_in_passage;
-  }
-  j["saturated"] = m.saturated;
-  j["completed"] = m.completed;
-  j["failure"] = run.result.failure;
-  j["duration"] = run.scenario.duration;
-  j["wall_time_s"] = run.result.wall_time_s;
-  j["parameters"] = reports::ParamsToJson(run.method, run.scenario.params);
-  return j;
-}
 
 std::vector<double> Column(const ExperimentRun& run, double (*get)(const analysis::TraceRow&)) {
   std::vector<double> v;
@@ -107,9 +77,42 @@ std::vector<std::string> Header(const ExperimentResult& e, const reports::Proven
           "provenance: " + reports::ProvenanceToJson(p).dump()};
 }
 
+}  // namespace
+
+json ExperimentRunJson(const ExperimentRun& run, bool passage) {
+  const analysis::ExperimentMetrics& m = run.metrics;
+  json j;
+  j["method"] = analysis::ToString(run.method);
+  j["min_distance"] = Number(m.min_distance);
+  j["final_distance"] = Number(m.final_distance);
+  j["max_energy"] = Number(m.max_energy);
+  j["energy_bound"] = Number(run.result.energy_bound);
+  j["collided"] = m.collided;
+  j["first_contact_time"] = Number(m.first_contact_time);
+  j["max_tracking_error"] = Number(m.max_tracking_error);
+  j["final_tracking_error"] = Number(m.final_tracking_error);
+  j["peak_deflection"] = Number(m.peak_deflection);
+  j["min_x_s"] = Number(m.min_x_s);
+  j["final_x_s"] = Number(m.final_x_s);
+  j["final_x_s_ref"] = Number(m.final_x_s_ref);
+  j["pull_back_time"] = Number(m.pull_back_time);
+  j["resumed_tracking"] = m.resumed_tracking;
+  if (passage) {
+    j["entered_passage"] = m.entered_passage;
+    j["final_in_passage"] = m.final_in_passage;
+  }
+  j["saturated"] = m.saturated;
+  j["completed"] = m.completed;
+  j["failure"] = run.result.failure;
+  j["duration"] = run.scenario.duration;
+  j["wall_time_s"] = run.result.wall_time_s;
+  j["parameters"] = reports::ParamsToJson(run.method, run.scenario.params);
+  return j;
+}
+
 // Figs. 3-5: the plotted joint's nominal (dashed) and applied (solid)
 // force/torque, and d*(t) or x_S(t) with its reference.
-void PlotTimeFigure(const ExperimentResult& e, const std::string& dir,
+void PlotExperimentTimeFigure(const ExperimentResult& e, const std::string& dir,
                     const reports::Provenance& prov) {
   const int dof = e.plotted_dof_index;
   const bool revolute = e.spec.plotted_dof != "telescope";
@@ -149,7 +152,7 @@ void PlotTimeFigure(const ExperimentResult& e, const std::string& dir,
 
 // Fig. 2: the zones of the d*-E_A plane for AP+ (Table 1) with both runs'
 // paths drawn over them.
-void PlotZoneFigure(const ExperimentResult& e, const std::string& dir,
+void PlotExperimentZoneFigure(const ExperimentResult& e, const std::string& dir,
                     const reports::Provenance& prov) {
   const analysis::ApPlusParams& p = e.ap_plus.scenario.params.ap_plus;
   double e_top = 1.25 * p.VcHat();
@@ -159,7 +162,7 @@ void PlotZoneFigure(const ExperimentResult& e, const std::string& dir,
   const double d_right = 1.2;
   reports::PlotFigure fig;
   fig.title = "Experiment " + std::to_string(e.spec.number) +
-              ": paths in the d*-E_A plane over the AP+ zones (Table 1); AP's E_A uses its own "
+              ": paths in the d*-E_A plane over the zones of the AP+ run's parameters; AP's E_A uses its own "
               "potential (sum over pairs)";
   fig.header_comments = Header(e, prov);
   fig.height_px_per_panel = 560;
@@ -190,8 +193,6 @@ void PlotZoneFigure(const ExperimentResult& e, const std::string& dir,
   fig.panels = {z};
   reports::RenderPlot(fig, dir, "fig2_zones_" + e.spec.key);
 }
-
-}  // namespace
 
 int RunExperimentCommand(const ExperimentCommandOptions& o) {
   std::vector<int> numbers;
@@ -238,8 +239,8 @@ int RunExperimentCommand(const ExperimentCommandOptions& o) {
                          reports::SimulationSummaryJson(run->scenario, run->result, prov));
     }
     if (o.plots) {
-      PlotTimeFigure(e, o.out, prov);
-      PlotZoneFigure(e, o.out, prov);
+      PlotExperimentTimeFigure(e, o.out, prov);
+      PlotExperimentZoneFigure(e, o.out, prov);
     }
   }
 
@@ -267,8 +268,8 @@ int RunExperimentCommand(const ExperimentCommandOptions& o) {
     j["plotted_joint"] = e.spec.plotted_dof;
     if (e.spec.has_passage) j["passage_tolerance"] = e.spec.passage_tolerance;
     j["resume_tolerance"] = e.spec.resume_tolerance;
-    j["ap"] = MetricsJson(e.ap, e.spec.has_passage);
-    j["ap+"] = MetricsJson(e.ap_plus, e.spec.has_passage);
+    j["ap"] = ExperimentRunJson(e.ap, e.spec.has_passage);
+    j["ap+"] = ExperimentRunJson(e.ap_plus, e.spec.has_passage);
     summary[e.spec.key] = j;
   }
   reports::WriteJson(o.out + "/summary.json", summary);

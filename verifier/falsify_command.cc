@@ -8,6 +8,10 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <utility>
+
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -21,6 +25,44 @@
 #include "verifier/common.h"
 
 namespace apverify::verifier {
+namespace {
+
+// Falsification progress on stderr: simulations done, best rho and the time
+// left if the whole budget is spent. Rewritten in place on a terminal;
+// otherwise (a log, a pipe) one line every 25 simulations or 5 s.
+class FalsifyProgress {
+ public:
+  FalsifyProgress(std::string label, long total)
+      : label_(std::move(label)), total_(total), start_(std::chrono::steady_clock::now()),
+        tty_(::isatty(STDERR_FILENO) != 0) {}
+  void Update(long done, double best_rho) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double left = done > 0 ? elapsed * static_cast<double>(total_ - done) / done : NAN;
+    char extra[128];
+    std::snprintf(extra, sizeof extra, " simulations, best rho = %.4f, %.0f s, at most %.0f s left",
+                  best_rho, elapsed, left);
+    if (tty_) {
+      ProgressLine(label_, done, total_, extra);
+    } else if (done - last_done_ >= 25 || elapsed - last_elapsed_ >= 5 || done >= total_) {
+      std::fprintf(stderr, "%s %ld/%ld%s\n", label_.c_str(), done, total_, extra);
+      std::fflush(stderr);
+      last_done_ = done;
+      last_elapsed_ = elapsed;
+    }
+  }
+  bool tty() const { return tty_; }
+
+ private:
+  std::string label_;
+  long total_;
+  std::chrono::steady_clock::time_point start_;
+  bool tty_;
+  long last_done_{0};
+  double last_elapsed_{0};
+};
+
+}  // namespace
 
 int RunFalsify(const FalsifyOptions& o) {
   if (o.budget < 1) throw UsageError("--budget = " + std::to_string(o.budget) + "; must be >= 1");
@@ -52,11 +94,14 @@ int RunFalsify(const FalsifyOptions& o) {
     throw UsageError("--interpolation = " + o.interpolation +
                      "; must be constant, linear or pchip");
   fo.max_wall_s = o.max_wall_s;
-  fo.on_progress = [&](long done, double best) {
-    char extra[64];
-    std::snprintf(extra, sizeof extra, " simulations, best rho = %.4f", best);
-    ProgressLine("falsifying", done, o.budget, extra);
-  };
+  fo.keep_going = o.keep_going;
+  if (o.init_samples < 0)
+    throw UsageError("--init-samples = " + std::to_string(o.init_samples) + "; must be >= 0");
+  fo.init_samples = o.init_samples;
+  fo.restart_after = o.restart_after;
+  fo.initial_step = o.initial_step;
+  FalsifyProgress progress("falsifying", o.budget);
+  fo.on_progress = [&](long done, double best) { progress.Update(done, best); };
   const auto start = std::chrono::steady_clock::now();
   const analysis::FalsifierResult r = analysis::Falsify(scenario, fo);
   const double wall =
@@ -82,6 +127,15 @@ int RunFalsify(const FalsifyOptions& o) {
   j["max_energy"] = reports::Number(b.max_energy);
   j["energy_bound"] = reports::Number(b.energy_bound);
   j["best_index"] = r.best_index;
+  j["first_violation_simulations"] = r.first_violation_simulations;
+  j["violations"] = r.violations;
+  j["keep_going"] = o.keep_going;
+  j["init_samples"] = o.init_samples;
+  j["restart_after"] = o.restart_after;
+  j["initial_step"] = o.initial_step;
+  j["restarts"] = r.restart_seeds.size();
+  j["max_saturation_ratio"] = r.best.max_saturation_ratio;
+  j["actuator_scale"] = scenario.actuator_scale;
   j["classification"] = r.classification;
   j["counterexample"] = cex_path;
   j["seed"] = o.seed;
@@ -94,13 +148,14 @@ int RunFalsify(const FalsifyOptions& o) {
   j["duration"] = scenario.duration;
   j["numerical_failures"] = r.numerical_failures;
   j["uniform_samples"] = r.uniform_samples;
+  j["uniform_violations"] = r.uniform_violations;
   j["clopper_pearson_upper_95"] = reports::Number(r.violation_probability_upper);
   j["wall_time_s"] = wall;
   j["scenario"] = o.scenario;
   j["method"] = analysis::ToString(scenario.method);
   j["provenance"] = reports::ProvenanceToJson(reports::CurrentProvenance());
   reports::WriteJson(o.out + "/result.json", j);
-  std::fprintf(stderr, "\n");
+  if (progress.tty()) std::fprintf(stderr, "\n");
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -110,6 +165,10 @@ int RunFalsify(const FalsifyOptions& o) {
                 r.falsified ? "FALSIFIED" : "no violation found", r.simulations, wall);
     std::printf("  best rho = %.4f (energy margin %.4f, distance margin %.4f), %s\n", b.rho,
                 b.energy_margin, b.distance_margin, r.classification.c_str());
+    if (r.falsified)
+      std::printf("  first violation at simulation %ld; %ld violating simulation(s)%s\n",
+                  r.first_violation_simulations, r.violations,
+                  o.keep_going ? "" : " (stopped at the first)");
     if (!std::isnan(r.violation_probability_upper))
       std::printf("  violation probability <= %.4g (Clopper-Pearson 95%%, %ld uniform samples)\n",
                   r.violation_probability_upper, r.uniform_samples);
@@ -132,8 +191,9 @@ int RunReplay(const ReplayOptions& o) {
   scenario.control_rate = c.control_rate;
   scenario.integrator.accuracy = c.integrator_accuracy / 10;  // 10x tighter
 
-  // The scenario file may have changed since: its parameters must be the ones
-  // the counterexample was found with.
+  // The run is replayed with the parameters the counterexample was found with
+  // (a certification may have set them over the scenario file's); a scenario
+  // file whose parameters changed since is named.
   bool params_match = true;
   {
     std::ifstream in(o.file);
@@ -142,11 +202,16 @@ int RunReplay(const ReplayOptions& o) {
     const nlohmann::json raw = nlohmann::json::parse(text.str(), nullptr, false);
     if (raw.is_object() && raw.contains("scenario") && raw["scenario"].is_object() &&
         raw["scenario"].contains("params")) {
-      params_match =
-          raw["scenario"]["params"] == reports::ParamsToJson(scenario.method, scenario.params);
+      const nlohmann::json& recorded = raw["scenario"]["params"];
+      params_match = recorded == reports::ParamsToJson(scenario.method, scenario.params);
+      try {
+        scenario.params = reports::ParamsFromJson(scenario.method, recorded);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(o.file + ": key scenario." + e.what());
+      }
       if (!params_match)
         std::fprintf(stderr,
-                     "warning: %s: key scenario.params differs from the parameters of %s now\n",
+                     "note: %s: replaying with its own scenario.params; those of %s differ\n",
                      o.file.c_str(), c.scenario_path.c_str());
     }
   }
@@ -178,7 +243,7 @@ int RunReplay(const ReplayOptions& o) {
   }
   const bool sign_agrees = (b.rho <= 0) == (c.expected_rho <= 0);
   const bool close = std::abs(b.rho - c.expected_rho) <= o.tolerance;
-  const bool reproduced = within && params_match && sign_agrees && close;
+  const bool reproduced = within && sign_agrees && close;
   nlohmann::json j;
   j["reproduced"] = reproduced;
   j["robustness"] = reports::Number(b.rho);

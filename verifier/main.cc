@@ -149,6 +149,22 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   fal_cmd->add_option("--out", fal.out, "Output folder")->capture_default_str();
   fal_cmd->add_flag("--json", fal.json, "Print result.json");
+  fal_cmd->add_flag("--keep-going", fal.keep_going,
+                    "Spend the whole budget searching for the smallest rho instead of stopping "
+                    "at the first violation");
+  fal_cmd->add_option("--init-samples", fal.init_samples,
+                      "Uniform samples before an NLopt optimizer starts (from the best of them)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  fal_cmd->add_option("--restart-after", fal.restart_after,
+                      "Simulations per NLopt optimizer run before a restart (0: until converged)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  fal_cmd->add_option("--initial-step", fal.initial_step,
+                      "Initial step of the NLopt local optimizers, fraction of each coordinate's "
+                      "range (0: NLopt's choice)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
 
   ReplayOptions rep;
   auto* rep_cmd = app.add_subcommand(
@@ -183,6 +199,83 @@ int main(int argc, char** argv) {
   camp_cmd->add_option("--max-wall", camp.max_wall_s, "Wall-clock limit per simulation [s]")
       ->capture_default_str();
   camp_cmd->add_option("--out", camp.out, "Output folder")->capture_default_str();
+  camp_cmd->add_option("--interpolation", camp.interpolation, "Between control points")
+      ->check(CLI::IsMember({"constant", "linear", "pchip"}))
+      ->capture_default_str();
+  camp_cmd->add_option("--effort-fraction", camp.effort_fraction,
+                       "Half-width of the torque box, fraction of the actuator limits")
+      ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
+  camp_cmd->add_option("--init-samples", camp.init_samples,
+                       "Uniform samples before an NLopt optimizer starts (from the best of them)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  camp_cmd->add_option("--restart-after", camp.restart_after,
+                      "Simulations per NLopt optimizer run before a restart (0: until converged)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  camp_cmd->add_option("--initial-step", camp.initial_step,
+                      "Initial step of the NLopt local optimizers, fraction of each coordinate's "
+                      "range (0: NLopt's choice)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  camp_cmd->add_flag("--keep-going", camp.keep_going,
+                     "Spend each run's budget searching for the smallest rho; simulations to "
+                     "falsify still count to the first violation");
+
+  // ---- tune -----------------------------------------------------------------
+  TuneOptions tune;
+  auto* tune_cmd = app.add_subcommand(
+      "tune",
+      "Fit AP+ parameters (any of E_A_max, E_A_trans, d0, alpha, kappa, d_start, d_end, "
+      "f_max, a_max, within bounds) to targets on workspace-reachability metrics with Ceres, "
+      "keeping the guarantee's preconditions (E_A_max <= alpha d0 - margin, E_A_trans < "
+      "E_A_max, d_end < d_start). Metrics: config_access and position_access (fraction of "
+      "sampled configurations and shovel positions with d* > d_end and V_A < E_A_trans), "
+      "speed_budget (E_A_trans - V_A covering the task's kinetic energy along reference "
+      "paths), dynamic_reach (targets reached under AP+), tracking_lag (time off the "
+      "reference near obstacles). Prints and writes the fitted parameters, the metrics before "
+      "and after, Ceres's summary and a sweep figure of the main metric against the main "
+      "parameter, then falsifies the fitted parameters. Writes OUT/tune.json, "
+      "OUT/fitted_scenario.yaml (read by simulate), OUT/fitted_falsify.yaml (read by "
+      "falsify), OUT/ceres_summary.txt and OUT/sweep_PARAM.png. Exit 0: fitted and no "
+      "violation found; 1: a violation (or no usable fit); 2: bad input");
+  tune_cmd->add_option("config", tune.config,
+                       "Tune config (YAML), e.g. analysis/scenarios/tune/m545_tune.yaml")
+      ->required();
+  tune_cmd->add_option("--out", tune.out, "Output folder")->capture_default_str();
+  tune_cmd->add_flag("!--no-plots", tune.plots, "Skip the sweep figure (no gnuplot needed)");
+  tune_cmd->add_flag("--json", tune.json, "Print tune.json");
+
+  // ---- certify / check --------------------------------------------------------
+  CertifyOptions cert;
+  auto* cert_cmd = app.add_subcommand(
+      "certify",
+      "The main job: certification evidence for a config (robot, method and parameters, "
+      "scenarios, falsification budget and seed). Validates the model and the parameters, runs "
+      "the scenario suite and the comparison experiments monitoring every invariant, a "
+      "falsification campaign, the exact (CGAL) check of every run's closest approach and a "
+      "sweep of control rates; writes OUT/report.html (self-contained), OUT/evidence.json and "
+      "OUT/junit.xml. Exit 0 if the verdict is pass, 1 if not, 2 for bad input");
+  cert_cmd->add_option("config", cert.config,
+                       "Certification config (YAML); default: the built-in M545 with AP+ (" +
+                           DefaultCertifyConfig() + ")");
+  cert_cmd->add_option("--out", cert.out, "Output folder")->capture_default_str();
+  cert_cmd->add_flag("!--no-plots", cert.plots, "Skip the figures (no gnuplot needed)");
+  cert_cmd->add_flag("--json", cert.json, "Print evidence.json");
+
+  CheckOptions chk;
+  auto* chk_cmd = app.add_subcommand(
+      "check",
+      "CI gate on the energy-bound invariant: runs the config's scenario suite and its "
+      "budgeted falsification, checking E_A < V_c_hat, d* > 0, dissipation while E_A > "
+      "E_A,max and f_o^L = 0 above E_A,max. Exit 0: the invariants hold; 1: violated (prints "
+      "the counterexample and its replay command); 2: bad input. Writes a JUnit file");
+  chk_cmd->add_option("config", chk.config,
+                      "Certification config (YAML); default: the built-in M545 with AP+");
+  chk_cmd->add_option("--out", chk.out, "Output folder (evidence.json, counterexamples/)")
+      ->capture_default_str();
+  chk_cmd->add_option("--junit", chk.junit, "JUnit XML file; default: OUT/junit.xml");
 
   try {
     app.parse(argc, argv);
@@ -202,6 +295,9 @@ int main(int argc, char** argv) {
     if (*exp_cmd) return RunExperimentCommand(exp);
     if (*fal_cmd) return RunFalsify(fal);
     if (*rep_cmd) return RunReplay(rep);
+    if (*tune_cmd) return RunTune(tune);
+    if (*cert_cmd) return RunCertify(cert);
+    if (*chk_cmd) return RunCheck(chk);
   } catch (const apverify::model::InputError& e) {
     for (const auto& m : e.messages()) std::fprintf(stderr, "error: %s\n", m.c_str());
     return kBadInput;

@@ -14,6 +14,12 @@ target_compile_definitions(scenario_test PRIVATE
 # Closed-loop simulation of the M545 (Simbody plant).
 apverify_test(simulator_test SOURCES simulator_test.cc LIBS apverify_analysis)
 
+# The fast plant against hand-computed cases and the Simbody plant; its
+# integration allocates nothing (counting allocator: the only file here).
+apverify_test(plant_test SOURCES plant_test.cc LIBS apverify_analysis
+  apverify_counting_allocator SimTKsimbody SimTKmath SimTKcommon)
+apverify_simbody_sources(plant_test.cc)
+
 # The control tick allocates nothing (counting allocator: its own executable).
 apverify_test(tick_alloc_test SOURCES tick_alloc_test.cc LIBS apverify_analysis
   apverify_counting_allocator)
@@ -26,4 +32,14 @@ target_compile_definitions(experiments_test PRIVATE
 # The falsifier: search space, robustness, refinement, optimizers, mutants.
 apverify_test(falsifier_test SOURCES falsifier_test.cc LIBS apverify_analysis)
 target_compile_definitions(falsifier_test PRIVATE
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+
+# Reachability metrics and Ceres parameter tuning (small problems, a short M545 fit).
+apverify_test(tuning_test SOURCES tuning_test.cc LIBS apverify_analysis)
+target_compile_definitions(tuning_test PRIVATE
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+
+# Certification: the invariant monitor, the exact distance check, the config.
+apverify_test(certification_test SOURCES certification_test.cc LIBS apverify_analysis)
+target_compile_definitions(certification_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")

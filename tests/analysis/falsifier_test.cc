@@ -7,11 +7,13 @@
 #include <set>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "analysis/falsifier.h"
 #include "analysis/scenario.h"
 #include "model/robot_model.h"
+#include "model/yaml_reader.h"
 
 namespace apverify::analysis {
 namespace {
@@ -210,10 +212,20 @@ FalsifierOptions MutantOptions() {
   return o;
 }
 
-// Each shipped mutant is falsified by random search within 30 simulations.
+// The benchmark's NLopt configuration (README, falsification benchmark).
+constexpr const char* kBenchOptimizer = "neldermead";
+FalsifierOptions BenchOptions() {
+  FalsifierOptions o;
+  o.space.control_points = kBenchControlPoints;
+  o.space.effort_fraction = 0.5;
+  o.init_samples = 10;
+  o.restart_after = 40;
+  return o;
+}
+
+// The easy mutants are falsified by random search within 30 simulations.
 TEST(Falsify, MutantsFalsified) {
-  for (const char* file :
-       {"ap_plus_energy_ceiling_above_bound.yaml", "ap_plus_ablated.yaml"}) {
+  for (const char* file : {"ap_plus_low_rate.yaml", "ap_plus_ablated.yaml"}) {
     const Scenario s = LoadScenario(MutantPath(file));
     const FalsifierOptions o = MutantOptions();
     const FalsifierResult r = Falsify(s, o);
@@ -229,7 +241,7 @@ TEST(Falsify, MutantsFalsified) {
 
 // With a violation, 1 and 3 threads stop at the same (lowest) index.
 TEST(Falsify, FirstViolationIndependentOfThreads) {
-  const Scenario s = LoadScenario(MutantPath("ap_plus_energy_ceiling_above_bound.yaml"));
+  const Scenario s = LoadScenario(MutantPath("ap_plus_low_rate.yaml"));
   FalsifierOptions o = MutantOptions();
   o.budget = 6;
   o.seed = 3;
@@ -241,7 +253,8 @@ TEST(Falsify, FirstViolationIndependentOfThreads) {
   EXPECT_EQ(r1.simulations, r3.simulations) << "seed " << o.seed;
   EXPECT_EQ(r1.best_index, r3.best_index) << "seed " << o.seed;
   EXPECT_EQ(r1.best.robustness.rho, r3.best.robustness.rho) << "seed " << o.seed;
-  if (r1.falsified) {
+  ASSERT_TRUE(r1.falsified) << "seed " << o.seed;
+  {
     EXPECT_EQ(r1.simulations, r1.best_index + 1) << "seed " << o.seed;
     EXPECT_TRUE(std::isnan(r1.violation_probability_upper));
   }
@@ -285,6 +298,156 @@ TEST(Falsify, ControlCaseNotFalsified) {
   EXPECT_GT(r.violation_probability_upper, 0);
   std::printf("control: best rho %.4f after %ld simulations\n", r.best.robustness.rho,
               r.simulations);
+}
+
+// actuator_scale multiplies every joint's effort limit; a value that is not
+// > 0 is an error naming file:line:column, the key, the value and the rule.
+TEST(Scenario, ActuatorScale) {
+  const std::string head = "name: weak\nduration: 1\n";
+  const std::string rest =
+      "initial:\n  q: [-0.41, 1.2172, -1.0082, -0.0067, -0.5966]\n"
+      "controller:\n  type: torque_schedule\n  schedule:\n    points:\n"
+      "      - {t: 0, f: [0, 0, 0, 0, 0]}\nmethod:\n  name: ap+\n";
+  const Scenario plain = ParseScenario("weak.yaml", head + rest);
+  EXPECT_EQ(plain.actuator_scale, 1.0);
+  const Scenario weak = ParseScenario("weak.yaml", head + "actuator_scale: 0.25\n" + rest);
+  EXPECT_EQ(weak.actuator_scale, 0.25);
+  ASSERT_EQ(weak.robot.joints.size(), plain.robot.joints.size());
+  const model::RobotModel m_plain(plain.robot), m_weak(weak.robot);
+  // The M545's boom limit is 240 kN m (model/data/m545.yaml): 60 kN m at 0.25.
+  EXPECT_NEAR(m_plain.effort_limits()[1], 240000, 1e-9);
+  EXPECT_NEAR(m_weak.effort_limits()[1], 60000, 1e-9);
+  EXPECT_TRUE(m_weak.effort_limits().isApprox(0.25 * m_plain.effort_limits()));
+  for (const char* bad : {"0", "-0.5", ".nan", "weak"}) {
+    try {
+      ParseScenario("weak.yaml", head + "actuator_scale: " + bad + "\n" + rest);
+      ADD_FAILURE() << "actuator_scale: " << bad << " accepted";
+    } catch (const model::InputError& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("weak.yaml:3:17: actuator_scale")) << bad;
+      EXPECT_THAT(e.what(), ::testing::HasSubstr(bad)) << bad;
+    }
+  }
+  try {
+    ParseScenario("weak.yaml", head + "actuator_scale: -2\n" + rest);
+    ADD_FAILURE();
+  } catch (const model::InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("actuator_scale = -2; must be > 0"));
+  }
+}
+
+// keep_going spends the whole budget: every sample is drawn, the first
+// violation is remembered, the best is the smallest rho, and the bound counts
+// the violations (an unbiased sample). 1 and 2 threads agree.
+TEST(Falsify, KeepGoingSearchesForTheWorst) {
+  const Scenario s = LoadScenario(MutantPath("ap_plus_low_rate.yaml"));
+  FalsifierOptions o = MutantOptions();
+  o.budget = 4;
+  o.seed = 5;
+  o.keep_going = true;
+  const FalsifierResult r1 = Falsify(s, o);
+  EXPECT_EQ(r1.simulations, 4) << "seed " << o.seed;
+  ASSERT_TRUE(r1.falsified) << "seed " << o.seed;
+  EXPECT_GE(r1.first_violation_simulations, 1);
+  EXPECT_LE(r1.first_violation_simulations, r1.best_index + 1);
+  EXPECT_GE(r1.violations, 1);
+  EXPECT_EQ(r1.uniform_violations, r1.violations);
+  EXPECT_NEAR(r1.violation_probability_upper, ClopperPearsonUpper(4, r1.violations), 1e-12);
+  // Stopping at the first violation finds the same first one.
+  FalsifierOptions first = o;
+  first.keep_going = false;
+  const FalsifierResult rf = Falsify(s, first);
+  EXPECT_EQ(rf.simulations, r1.first_violation_simulations) << "seed " << o.seed;
+  EXPECT_LE(r1.best.robustness.rho, rf.best.robustness.rho);
+  o.threads = 2;
+  const FalsifierResult r2 = Falsify(s, o);
+  EXPECT_EQ(r2.simulations, r1.simulations);
+  EXPECT_EQ(r2.best_index, r1.best_index);
+  EXPECT_EQ(r2.violations, r1.violations);
+  EXPECT_EQ(r2.best.robustness.rho, r1.best.robustness.rho);
+}
+
+// An NLopt run with init_samples first evaluates random search's own samples
+// (same seed, same order), and with keep_going uses its whole budget.
+TEST(Falsify, NloptInitSamplesAreRandomSearchSamples) {
+  const Scenario s = ShortScenario(0.3);
+  FalsifierOptions o;
+  o.optimizer = "random";
+  o.budget = 3;
+  o.seed = 21;
+  o.space.control_points = 2;
+  o.keep_going = true;
+  const FalsifierResult rnd = Falsify(s, o);
+  o.optimizer = "neldermead";
+  o.init_samples = 3;
+  o.budget = 5;
+  const FalsifierResult nm = Falsify(s, o);
+  EXPECT_EQ(nm.simulations, 5) << "seed " << o.seed;
+  EXPECT_EQ(nm.uniform_samples, 3);
+  EXPECT_LE(nm.best.robustness.rho, rnd.best.robustness.rho) << "seed " << o.seed;
+  if (nm.best_index < 3) {
+    EXPECT_EQ(nm.best_index, rnd.best_index);
+    EXPECT_EQ(nm.best.x, rnd.best.x);
+  }
+  EXPECT_FALSE(std::isnan(nm.violation_probability_upper));
+}
+
+// The graded mutants are each falsified within a small budget by the
+// benchmark's NLopt configuration (seeds of campaign runs that are quick);
+// the replay at 10x tighter integrator accuracy reproduces rho within 0.01
+// and its sign, and the exact tier confirms the distance at the critical
+// configuration. The weak-actuator mutant's violations are "assumption"
+// (saturated forces), the others "guarantee".
+struct MutantCase {
+  const char* file;
+  const char* optimizer;
+  int run;       // campaign run: seed DeriveSeed(1, run)
+  long budget;
+  const char* classification;
+};
+
+TEST(Falsify, EveryMutantFalsifiedAndReplayed) {
+  const MutantCase cases[] = {
+      {"ap_baseline.yaml", "random", 0, 5, "guarantee"},
+      {"ap_plus_ablated.yaml", "random", 0, 5, "guarantee"},
+      {"ap_plus_no_limiting.yaml", "random", 0, 5, "guarantee"},
+      {"ap_plus_low_rate.yaml", "random", 0, 5, "guarantee"},
+      {"ap_plus_energy_ceiling_above_bound.yaml", kBenchOptimizer, kCeilingRun, kCeilingBudget,
+       "guarantee"},
+      {"ap_plus_moderate_rate.yaml", kBenchOptimizer, kRateRun, kRateBudget, "guarantee"},
+      {"ap_plus_weak_actuators.yaml", kBenchOptimizer, kWeakRun, kWeakBudget, "assumption"},
+  };
+  for (const MutantCase& c : cases) {
+    const Scenario s = LoadScenario(MutantPath(c.file));
+    FalsifierOptions o = BenchOptions();
+    o.optimizer = c.optimizer;
+    o.seed = DeriveSeed(1, static_cast<uint64_t>(c.run));
+    o.budget = c.budget;
+    const FalsifierResult r = Falsify(s, o);
+    ASSERT_TRUE(r.falsified) << c.file << " seed " << o.seed << " best rho "
+                             << r.best.robustness.rho;
+    EXPECT_EQ(r.classification, c.classification) << c.file;
+    EXPECT_EQ(r.first_violation_simulations, r.simulations) << c.file;
+    std::printf("%s: falsified after %ld simulations (%s), rho %.4f (%s)\n", c.file,
+                r.simulations, c.optimizer, r.best.robustness.rho, r.classification.c_str());
+
+    // Replay.
+    Scenario tight = s;
+    tight.integrator.accuracy = s.integrator.accuracy / 10;
+    const model::RobotModel model(s.robot);
+    const TorqueMapping mapping(s, model, o.space);
+    const Counterexample cex = MakeCounterexample(s, o, r);
+    EXPECT_TRUE(mapping.WithinBounds(cex.torques)) << c.file;
+    const Evaluation replay = EvaluateInput(tight, mapping, cex.x, &model, 60);
+    EXPECT_LE(replay.robustness.rho, 0) << c.file;
+    EXPECT_NEAR(replay.robustness.rho, cex.expected_rho, 0.01) << c.file;
+    EXPECT_EQ(replay.classification, c.classification) << c.file;
+    ASSERT_EQ(replay.robustness.q_at_min_distance.size(), 5) << c.file;
+    auto data = model.MakeData();
+    model::Proximity prox = model.MakeProximity();
+    model.SetState(replay.robustness.q_at_min_distance, Eigen::VectorXd::Zero(5), data.get());
+    model.CalcProximity(data.get(), s.params.ap_plus.d0, geometry::Backend::kExact, &prox);
+    EXPECT_NEAR(prox.closest.distance, replay.robustness.min_distance, 1e-6) << c.file;
+  }
 }
 
 }  // namespace

@@ -60,6 +60,24 @@ TEST(Simulator, JointPdReachesTargetSampledAndContinuous) {
   }
 }
 
+// On the Simbody plant at 1 kHz with max_step 1 ms, restarting RK-Merson
+// after each zero-order-hold update costs nothing extra: one step and one
+// attempt per tick, five realizations each (the integrator's work is
+// reported in the result).
+TEST(Simulator, SimbodyTakesOneStepPerTick) {
+  const Eigen::VectorXd target = (Eigen::VectorXd(5) << 0.2, 0.6, -0.3, 0.8, -0.5).finished();
+  Scenario s = JointPdScenario(target);
+  s.duration = 0.5;
+  s.integrator.max_step = 1e-3;
+  const SimulationResult r = Simulate(s);
+  ASSERT_TRUE(r.completed) << r.failure;
+  EXPECT_EQ(r.ticks, 501);
+  EXPECT_EQ(r.integrator_steps, 500);
+  EXPECT_EQ(r.integrator_attempts, 500);
+  EXPECT_LE(r.dynamics_evaluations, 5 * 500 + 5);
+  EXPECT_GE(r.dynamics_evaluations, 5 * 500);
+}
+
 // Forces beyond the actuator limits are saturated in the plant and reported.
 TEST(Simulator, SaturationIsRecorded) {
   Scenario s = BaseScenario();
@@ -137,7 +155,8 @@ TEST(Simulator, ApPlusGuaranteeOverRandomSchedules) {
     s.duration = 3.0;
     s.control_rate = 0;  // continuous: the setting of the paper's proof
     s.trace_rate = 50;
-    // 1e-5: where the law slides along a switching surface, a tighter\n    // accuracy costs minutes; the energy margin (6800 J against 8000 J)\n    // dwarfs the integration error.\n    s.integrator.accuracy = 1e-5;
+    // The scenario's accuracy (1e-6) is kept: the energy margin (6800 J
+    // against 8000 J) dwarfs the integration error at that accuracy.
     s.controller.type = ControllerSpec::Type::kTorqueSchedule;
     s.controller.torque_schedule = RandomAttack(rng, model, s.duration);
     s.method = Method::kApPlus;

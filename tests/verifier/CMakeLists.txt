@@ -5,3 +5,12 @@ target_compile_definitions(cli_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify
   APVERIFY_DATA_DIR="${APVERIFY_DATA_DIR}")
 add_dependencies(cli_test apverify)
 target_compile_definitions(cli_test PRIVATE APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+
+# certify and check end to end, and the report rendered in headless Chromium
+# (Debian package chromium; the screenshot is kept in test-output/).
+apverify_test(certify_test SOURCES certify_test.cc LIBS nlohmann_json::nlohmann_json)
+target_include_directories(certify_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(certify_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>"
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios"
+  APVERIFY_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
+add_dependencies(certify_test apverify)

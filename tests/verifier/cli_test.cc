@@ -434,5 +434,50 @@ TEST_F(CliTest, FalsifyReplayAndCampaign) {
   EXPECT_EQ(Apverify("campaign '" + (dir_ / "nothing.txt").string() + "'").exit_code, 2);
 }
 
+// apverify tune on a small static problem: exit 0, the fitted parameters
+// within their bounds, metrics before and after, Ceres's summary, the
+// falsification verdict; the fitted scenario is read by falsify; a bad config
+// exits 2 naming the key.
+TEST_F(CliTest, TuneSmallStaticProblem) {
+  const std::string dir = APVERIFY_SCENARIO_DIR;
+  const fs::path config = dir_ / "tune.yaml";
+  std::ofstream(config) << "name: cli_tune\nseed: 2\nbase: " << dir
+                        << "/exp2_narrow_passage.yaml\n"
+                           "parameters:\n  E_A_trans: {lower: 3000, upper: 7000}\n"
+                           "objectives: [{metric: position_access, target: 1.0}]\n"
+                           "static: {samples: 200, voxel: 0.5}\n"
+                           "plot: {points: 3}\n"
+                           "falsify: {scenario: "
+                        << dir << "/mutants/ap_plus_control.yaml, budget: 2}\n";
+  const fs::path out = dir_ / "tune";
+  const CommandResult t =
+      Apverify("tune '" + config.string() + "' --no-plots --json --out '" + out.string() + "'");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  const json j = ParseJson(t);
+  const double fitted = j.at("tuned").at("E_A_trans").at("fitted").get<double>();
+  EXPECT_GE(fitted, 3000.0);
+  EXPECT_LE(fitted, 6600.0);  // E_A,max - gap
+  EXPECT_GE(j.at("metrics_after").at("position_access").at("value").get<double>(),
+            j.at("metrics_before").at("position_access").at("value").get<double>());
+  EXPECT_TRUE(j.at("falsification").at("held").get<bool>());
+  EXPECT_EQ(j.at("falsification").at("simulations").get<long>(), 2);
+  EXPECT_EQ(j.at("sweep").at("points").size(), 3u);
+  for (const char* key : {"seed", "provenance", "ceres", "fitted_parameters"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_THAT(ReadFile(out / "ceres_summary.txt"), HasSubstr("Termination"));
+  const CommandResult f = Apverify("falsify '" + (out / "fitted_falsify.yaml").string() +
+                                   "' --budget 1 --duration 0.5 --out '" +
+                                   (dir_ / "fal").string() + "' --json");
+  EXPECT_EQ(f.exit_code, 0) << f.err;
+
+  std::ofstream(dir_ / "bad.yaml") << "base: " << dir << "/exp2_narrow_passage.yaml\n"
+                                   << "parameters: {E_A_max: {lower: 9000, upper: 8000}}\n";
+  const CommandResult bad = Apverify("tune '" + (dir_ / "bad.yaml").string() + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("bad.yaml:2:"));
+  EXPECT_THAT(bad.err, HasSubstr("parameters.E_A_max.upper = 8000; must be > lower (9000)"));
+  EXPECT_THAT(bad.err, HasSubstr("objectives"));
+}
+
 }  // namespace
 }  // namespace apverify::verifier

@@ -1,0 +1,82 @@
+#pragma once
+#include <memory>
+#include <string>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "model/robot_model.h"
+
+namespace apverify::analysis {
+
+/// The fast plant tier: the same multibody model as the Simbody plant, its
+/// forward dynamics computed by the project's own recursive dynamics
+/// (model::RobotModel's M, c, g) and integrated by an explicit Runge-Kutta
+/// method in Eigen whose steps end on the control ticks. Between two calls of
+/// AdvanceTo the generalized forces are held (zero-order hold); joint damping
+/// is the description's viscous damping, as in the Simbody plant, and there
+/// are no joint stops in either. Once built it allocates nothing.
+class FastPlant {
+ public:
+  enum class Method {
+    /// Merson's embedded 4(3) pair with error control (the method of Simbody's
+    /// default integrator): relative accuracy, at most max_step per step.
+    kRkMerson,
+    /// The classic fourth-order Runge-Kutta method at a fixed step: every
+    /// interval AdvanceTo is given is split into equal steps of at most
+    /// max_step (1 ms if max_step is 0). No error control.
+    kRk4,
+  };
+
+  /// @throws std::invalid_argument unless accuracy is in (0, 1) and
+  /// max_step >= 0.
+  FastPlant(const model::RobotModel& model, Method method, double accuracy, double max_step);
+  ~FastPlant();
+  FastPlant(const FastPlant&) = delete;
+  FastPlant& operator=(const FastPlant&) = delete;
+
+  /// Sets time [s] and state (q, qdot).
+  /// @throws std::invalid_argument if the sizes are not the model's.
+  void Reset(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot);
+
+  /// Integrates from time() to t_end with the generalized forces f held.
+  /// Returns false, leaving the state at the last accepted step and the
+  /// reason in failure(), if the step size underflows or the state stops
+  /// being finite.
+  bool AdvanceTo(double t_end, const Eigen::VectorXd& f);
+
+  /// The plant's equation of motion, M(q) qddot + c(q, qdot) + g(q) = f - D qdot
+  /// (D the diagonal joint damping), solved for qddot.
+  void CalcAcceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                        const Eigen::VectorXd& f, Eigen::VectorXd* qddot);
+
+  double time() const { return t_; }
+  const Eigen::VectorXd& q() const { return q_; }
+  const Eigen::VectorXd& qdot() const { return v_; }
+  const std::string& failure() const { return failure_; }
+  long num_steps_taken() const { return steps_taken_; }
+  long num_steps_attempted() const { return steps_attempted_; }
+  /// Evaluations of the equation of motion.
+  long num_evaluations() const { return evaluations_; }
+
+ private:
+  // One step of size h from (q_, v_) into (q1_, v1_); the error norm of an
+  // embedded method (0 for RK4).
+  double AttemptStep(double h, const Eigen::VectorXd& f);
+  void Stage(int i, const Eigen::VectorXd& f);
+
+  const model::RobotModel& model_;
+  std::unique_ptr<model::ModelData> data_;
+  Method method_;
+  double accuracy_, max_step_;
+  double t_{0}, h_next_{0};
+  Eigen::VectorXd q_, v_, q1_, v1_, qs_, vs_;
+  Eigen::MatrixXd kq_, kv_;  // stage derivatives, one column per stage
+  Eigen::VectorXd damping_, g_, c_, rhs_, acc_;
+  Eigen::MatrixXd M_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  std::string failure_;
+  long steps_taken_{0}, steps_attempted_{0}, evaluations_{0};
+};
+
+}  // namespace apverify::analysis

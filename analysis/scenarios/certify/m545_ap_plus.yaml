@@ -1,0 +1,30 @@
+# The default certification: the built-in M545 with AP+ and the Table 1
+# parameters. `apverify certify` (no argument) runs this file; paths are
+# relative to it. Sized to finish within a few minutes on 2 cores.
+name: m545_ap_plus
+seed: 1                   # master seed: every random choice derives from it
+robot: builtin
+method:
+  name: ap+               # Table 1 defaults; set d0, alpha, E_A_max, ... here to certify others
+scenarios:                # closed-loop runs, each monitored at every control tick
+  - ../m545_task_pd.yaml
+  - ../m545_joint_pd.yaml
+  - ../m545_torque_schedule.yaml
+  - ../m545_overspeed.yaml      # starts above E_A,max: exercises dissipation and limiting
+experiments:
+  enabled: true           # the three comparison experiments, AP against AP+
+falsification:            # adversarial nominal torque schedules
+  scenarios: [../mutants/ap_plus_control.yaml]   # start posture near the chassis, 2.5 s
+  optimizers: [crs2, random]   # random also gives the Clopper-Pearson bound
+  runs: 1
+  budget: 60              # simulations per run
+  control_points: 4
+  effort_fraction: 0.5    # torque box: gravity holding +- 50 % of the actuator limits
+rate_sweep:               # the falsification scenario at other control rates
+  rates: [50, 100, 200, 500, 1000, 2000]   # [Hz]
+  optimizer: random
+  budget: 16
+invariants:
+  energy_rise_tolerance: 1.0e-4        # x V_c_hat per tick while E_A > E_A,max
+  limited_nominal_tolerance: 1.0e-9    # |f_o^L| above E_A,max [N, N m]
+  distance_agreement_tolerance: 1.0e-9 # |d*_fast - d*_exact| [m]

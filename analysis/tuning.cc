@@ -1,0 +1,806 @@
+#include "analysis/tuning.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include <ceres/ceres.h>
+#include <ceres/dynamic_numeric_diff_cost_function.h>
+#include <yaml-cpp/yaml.h>
+
+#include "model/yaml_reader.h"
+
+namespace apverify::analysis {
+namespace {
+
+constexpr TunedParam kAllParams[] = {TunedParam::kEAMax,  TunedParam::kEATrans, TunedParam::kD0,
+                                     TunedParam::kAlpha,  TunedParam::kKappa,   TunedParam::kDStart,
+                                     TunedParam::kDEnd,   TunedParam::kFMax,    TunedParam::kAMax};
+
+std::string Num(double v) {
+  std::ostringstream out;
+  out.precision(12);
+  out << v;
+  return out.str();
+}
+
+const FreeParam* FindFree(const TuningProblem& problem, TunedParam p) {
+  for (const FreeParam& f : problem.free)
+    if (f.param == p) return &f;
+  return nullptr;
+}
+
+double Clamp(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
+
+// The scale of each picked parameter's solver variable z = value / scale.
+std::vector<double> Scales(const TuningProblem& problem) {
+  std::vector<double> s;
+  for (const FreeParam& f : problem.free) {
+    const double v = std::abs(GetParam(problem.initial, f.param));
+    s.push_back(v > 0 ? v : 0.5 * (f.lower + f.upper));
+  }
+  return s;
+}
+
+Eigen::VectorXd FreeValues(const TuningProblem& problem, const ApPlusParams& p) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(problem.free.size()));
+  for (size_t i = 0; i < problem.free.size(); ++i)
+    v[static_cast<Eigen::Index>(i)] = GetParam(p, problem.free[i].param);
+  return v;
+}
+
+// What the cost functions share: the metric, the problem, the counter.
+struct Model {
+  const TuningProblem* problem;
+  const MetricFunction* metric;
+  std::vector<double> scale;
+  mutable long evaluations{0};
+
+  ApPlusParams Params(const double* z) const {
+    Eigen::VectorXd v(static_cast<Eigen::Index>(scale.size()));
+    for (size_t i = 0; i < scale.size(); ++i) v[static_cast<Eigen::Index>(i)] = z[i] * scale[i];
+    return ProjectFeasible(*problem, v);
+  }
+};
+
+// weight * (smooth metric - target) at the projected candidate.
+struct ObjectiveResidual {
+  const Model* model;
+  Objective objective;
+  bool operator()(double const* const* z, double* r) const {
+    const double value = (*model->metric)(objective.metric, model->Params(z[0]));
+    ++model->evaluations;
+    if (!std::isfinite(value)) return false;
+    r[0] = objective.weight * (value - objective.target);
+    return true;
+  }
+};
+
+// constraint_weight * (z - P(z)) and prior_weight * (z - z_initial).
+struct RegularizationResidual {
+  const Model* model;
+  bool operator()(double const* const* z, double* r) const {
+    const TuningProblem& p = *model->problem;
+    const ApPlusParams projected = model->Params(z[0]);
+    const size_t k = model->scale.size();
+    for (size_t i = 0; i < k; ++i) {
+      const double zp = GetParam(projected, p.free[i].param) / model->scale[i];
+      const double z0 = GetParam(p.initial, p.free[i].param) / model->scale[i];
+      r[i] = p.constraint_weight * (z[0][i] - zp);
+      r[k + i] = p.prior_weight * (z[0][i] - z0);
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+const char* ToString(TunedParam p) {
+  switch (p) {
+    case TunedParam::kEAMax: return "E_A_max";
+    case TunedParam::kEATrans: return "E_A_trans";
+    case TunedParam::kD0: return "d0";
+    case TunedParam::kAlpha: return "alpha";
+    case TunedParam::kKappa: return "kappa";
+    case TunedParam::kDStart: return "d_start";
+    case TunedParam::kDEnd: return "d_end";
+    case TunedParam::kFMax: return "f_max";
+    case TunedParam::kAMax: return "a_max";
+  }
+  return "?";
+}
+
+bool ParseTunedParam(const std::string& name, TunedParam* p) {
+  for (TunedParam t : kAllParams) {
+    if (name == ToString(t)) {
+      *p = t;
+      return true;
+    }
+  }
+  return false;
+}
+
+double GetParam(const ApPlusParams& q, TunedParam p) {
+  switch (p) {
+    case TunedParam::kEAMax: return q.E_A_max;
+    case TunedParam::kEATrans: return q.E_A_trans;
+    case TunedParam::kD0: return q.d0;
+    case TunedParam::kAlpha: return q.alpha;
+    case TunedParam::kKappa: return q.kappa;
+    case TunedParam::kDStart: return q.d_start;
+    case TunedParam::kDEnd: return q.d_end;
+    case TunedParam::kFMax: return q.f_max;
+    case TunedParam::kAMax: return q.a_max;
+  }
+  return NAN;
+}
+
+void SetParam(ApPlusParams* q, TunedParam p, double v) {
+  switch (p) {
+    case TunedParam::kEAMax: q->E_A_max = v; break;
+    case TunedParam::kEATrans: q->E_A_trans = v; break;
+    case TunedParam::kD0: q->d0 = v; break;
+    case TunedParam::kAlpha: q->alpha = v; break;
+    case TunedParam::kKappa: q->kappa = v; break;
+    case TunedParam::kDStart: q->d_start = v; break;
+    case TunedParam::kDEnd: q->d_end = v; break;
+    case TunedParam::kFMax: q->f_max = v; break;
+    case TunedParam::kAMax: q->a_max = v; break;
+  }
+}
+
+std::vector<std::string> ValidateProblem(const TuningProblem& p) {
+  std::vector<std::string> m;
+  const auto positive = [&](const char* field, double v) {
+    if (!(std::isfinite(v) && v > 0))
+      m.push_back(std::string("TuningProblem.") + field + " = " + Num(v) + " violates " + field +
+                  " > 0");
+  };
+  const auto non_negative = [&](const char* field, double v) {
+    if (!(std::isfinite(v) && v >= 0))
+      m.push_back(std::string("TuningProblem.") + field + " = " + Num(v) + " violates " + field +
+                  " >= 0");
+  };
+  positive("energy_margin", p.energy_margin);
+  positive("energy_gap", p.energy_gap);
+  positive("distance_gap", p.distance_gap);
+  positive("constraint_weight", p.constraint_weight);
+  non_negative("prior_weight", p.prior_weight);
+  positive("fd_step", p.fd_step);
+  positive("static_fd_step", p.static_fd_step);
+  if (p.max_iterations < 1)
+    m.push_back("TuningProblem.max_iterations = " + std::to_string(p.max_iterations) +
+                " violates max_iterations >= 1");
+  if (p.free.empty()) m.push_back("TuningProblem.free = [] violates at least one parameter");
+  if (p.objectives.empty())
+    m.push_back("TuningProblem.objectives = [] violates at least one objective");
+  std::set<TunedParam> seen;
+  for (const FreeParam& f : p.free) {
+    const std::string name = std::string("TuningProblem.free.") + ToString(f.param);
+    if (!seen.insert(f.param).second) m.push_back(name + " violates each parameter once");
+    if (!(std::isfinite(f.lower) && f.lower > 0))
+      m.push_back(name + ".lower = " + Num(f.lower) + " violates lower > 0");
+    if (!(std::isfinite(f.upper) && f.upper > f.lower))
+      m.push_back(name + ".upper = " + Num(f.upper) + " violates upper > lower (" +
+                  Num(f.lower) + ")");
+  }
+  for (const Objective& o : p.objectives) {
+    const std::string name = std::string("TuningProblem.objectives.") + ToString(o.metric);
+    if (!(std::isfinite(o.weight) && o.weight > 0))
+      m.push_back(name + ".weight = " + Num(o.weight) + " violates weight > 0");
+    if (!std::isfinite(o.target)) m.push_back(name + ".target = " + Num(o.target) + " violates finite");
+  }
+  for (const std::string& v : p.initial.Validate()) m.push_back("initial: " + v);
+  return m;
+}
+
+ApPlusParams ProjectFeasible(const TuningProblem& problem, const Eigen::VectorXd& values) {
+  ApPlusParams p = problem.initial;
+  if (values.size() != static_cast<Eigen::Index>(problem.free.size()))
+    throw std::invalid_argument("ProjectFeasible: " + std::to_string(values.size()) +
+                                " values for " + std::to_string(problem.free.size()) +
+                                " parameters");
+  for (size_t i = 0; i < problem.free.size(); ++i) {
+    const FreeParam& f = problem.free[i];
+    SetParam(&p, f.param, Clamp(values[static_cast<Eigen::Index>(i)], f.lower, f.upper));
+  }
+  const FreeParam* ds = FindFree(problem, TunedParam::kDStart);
+  const FreeParam* de = FindFree(problem, TunedParam::kDEnd);
+  const FreeParam* d0 = FindFree(problem, TunedParam::kD0);
+  const FreeParam* al = FindFree(problem, TunedParam::kAlpha);
+  const FreeParam* em = FindFree(problem, TunedParam::kEAMax);
+  const FreeParam* et = FindFree(problem, TunedParam::kEATrans);
+
+  // eq. (23): d_end <= d_start - gap.
+  if (ds) {
+    const double lo = std::max(ds->lower, (de ? de->lower : p.d_end) + problem.distance_gap);
+    p.d_start = Clamp(p.d_start, std::min(lo, ds->upper), ds->upper);
+  }
+  if (de) p.d_end = Clamp(p.d_end, de->lower, std::max(de->lower, std::min(de->upper,
+                                                  p.d_start - problem.distance_gap)));
+
+  // eqs. (11), (14), (19): E_A,trans + gap <= E_A,max <= alpha d0 - margin.
+  const double e_max_lo = std::max(em ? em->lower : 0.0,
+                                   (et ? et->lower : p.E_A_trans) + problem.energy_gap);
+  const double need_v = (em ? e_max_lo : p.E_A_max) + problem.energy_margin;
+  if (al && p.alpha * p.d0 < need_v) p.alpha = Clamp(need_v / p.d0, al->lower, al->upper);
+  if (d0 && p.alpha * p.d0 < need_v) p.d0 = Clamp(need_v / p.alpha, d0->lower, d0->upper);
+  if (em) {
+    const double hi = std::min(em->upper, p.alpha * p.d0 - problem.energy_margin);
+    p.E_A_max = Clamp(p.E_A_max, std::min(e_max_lo, hi), hi);
+  }
+  if (et) {
+    const double hi = std::min(et->upper, p.E_A_max - problem.energy_gap);
+    p.E_A_trans = Clamp(p.E_A_trans, std::min(et->lower, hi), hi);
+  }
+  return p;
+}
+
+std::vector<std::string> CheckFeasible(const TuningProblem& problem, const ApPlusParams& p) {
+  std::vector<std::string> m;
+  const double tol = 1e-9;
+  for (const FreeParam& f : problem.free) {
+    const double v = GetParam(p, f.param);
+    if (!(v >= f.lower * (1 - tol) && v <= f.upper * (1 + tol)))
+      m.push_back(std::string(ToString(f.param)) + " = " + Num(v) + " violates its bounds [" +
+                  Num(f.lower) + ", " + Num(f.upper) + "]");
+  }
+  const double vc = p.VcHat();
+  if (!(p.E_A_max <= vc - problem.energy_margin + tol * vc))
+    m.push_back("E_A_max = " + Num(p.E_A_max) + " violates E_A_max <= alpha d0 - margin = " +
+                Num(vc) + " - " + Num(problem.energy_margin));
+  if (!(p.E_A_trans <= p.E_A_max - problem.energy_gap + tol * p.E_A_max))
+    m.push_back("E_A_trans = " + Num(p.E_A_trans) + " violates E_A_trans <= E_A_max - gap = " +
+                Num(p.E_A_max) + " - " + Num(problem.energy_gap));
+  if (!(p.d_end <= p.d_start - problem.distance_gap + tol))
+    m.push_back("d_end = " + Num(p.d_end) + " violates d_end <= d_start - gap = " +
+                Num(p.d_start) + " - " + Num(problem.distance_gap));
+  for (const std::string& v : p.Validate()) m.push_back(v);
+  for (const std::string& w : p.Warnings()) m.push_back(w);
+  return m;
+}
+
+TuneResult Tune(const TuningProblem& problem, const MetricFunction& metric) {
+  const std::vector<std::string> bad = ValidateProblem(problem);
+  if (!bad.empty()) {
+    std::string all;
+    for (const auto& b : bad) all += (all.empty() ? "" : "; ") + b;
+    throw std::invalid_argument(all);
+  }
+  TuneResult result;
+  result.initial = problem.initial;
+  result.start = ProjectFeasible(problem, FreeValues(problem, problem.initial));
+  const std::vector<std::string> infeasible = CheckFeasible(problem, result.start);
+  if (!infeasible.empty())
+    throw std::invalid_argument("no parameters within the bounds meet the preconditions: " +
+                                infeasible.front());
+
+  Model model{&problem, &metric, Scales(problem)};
+  const int k = static_cast<int>(problem.free.size());
+  std::vector<double> z(static_cast<size_t>(k));
+  for (int i = 0; i < k; ++i)
+    z[i] = GetParam(result.start, problem.free[i].param) / model.scale[i];
+
+  ceres::Problem cp;
+  for (const Objective& o : problem.objectives) {
+    ceres::NumericDiffOptions nd;
+    nd.relative_step_size = IsSimulated(o.metric) ? problem.fd_step : problem.static_fd_step;
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<ObjectiveResidual, ceres::CENTRAL>(
+        new ObjectiveResidual{&model, o}, ceres::TAKE_OWNERSHIP, nd);
+    cost->AddParameterBlock(k);
+    cost->SetNumResiduals(1);
+    cp.AddResidualBlock(cost, nullptr, z.data());
+  }
+  {
+    ceres::NumericDiffOptions nd;
+    nd.relative_step_size = problem.static_fd_step;
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<RegularizationResidual, ceres::CENTRAL>(
+        new RegularizationResidual{&model}, ceres::TAKE_OWNERSHIP, nd);
+    cost->AddParameterBlock(k);
+    cost->SetNumResiduals(2 * k);
+    cp.AddResidualBlock(cost, nullptr, z.data());
+  }
+  for (int i = 0; i < k; ++i) {
+    cp.SetParameterLowerBound(z.data(), i, problem.free[i].lower / model.scale[i]);
+    cp.SetParameterUpperBound(z.data(), i, problem.free[i].upper / model.scale[i]);
+  }
+
+  ceres::Solver::Options options;
+  options.minimizer_type = ceres::TRUST_REGION;
+  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = problem.max_iterations;
+  options.num_threads = 1;  // the metric owns no thread-safe state; results do not depend on it
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  options.function_tolerance = 1e-8;
+  options.parameter_tolerance = 1e-8;
+  options.gradient_tolerance = 1e-12;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &cp, &summary);
+
+  result.fitted = model.Params(z.data());
+  result.initial_cost = summary.initial_cost;
+  result.final_cost = summary.final_cost;
+  result.usable = summary.IsSolutionUsable();
+  result.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  result.evaluations = model.evaluations;
+  result.termination = ceres::TerminationTypeToString(summary.termination_type) +
+                       std::string(": ") + summary.message;
+  result.brief_report = summary.BriefReport();
+  result.full_report = summary.FullReport();
+  const std::vector<std::string> after = CheckFeasible(problem, result.fitted);
+  if (!after.empty())  // the projection guarantees feasibility: a bug otherwise
+    throw std::logic_error("Tune: the fitted parameters break a precondition: " + after.front());
+  return result;
+}
+
+// ---- the tune config ------------------------------------------------------------
+
+namespace {
+
+using model::Dot;
+using model::Index;
+using model::InputError;
+using model::YamlReader;
+
+std::string Resolve(const std::string& config_path, const std::string& file) {
+  std::filesystem::path p(file);
+  if (p.is_relative()) p = std::filesystem::path(config_path).parent_path() / p;
+  return p.lexically_normal().string();
+}
+
+class TuneParser {
+ public:
+  explicit TuneParser(YamlReader* reader) : r_(*reader) {}
+
+  TuneConfig Parse() {
+    TuneConfig c;
+    c.path = r_.path();
+    const YAML::Node& root = r_.root();
+    if (!r_.CheckMap(root, "", {"name", "seed", "base", "parameters", "constraints",
+                                "objectives", "prior_weight", "static", "paths", "targets",
+                                "lag", "smoothing", "solver", "plot", "falsify"}))
+      return c;
+    c.name = r_.String(root, "", "name", std::string("tune"));
+    const int seed = r_.Integer(root, "", "seed", 1);
+    if (seed < 0) r_.Error(root["seed"], "seed", "must be >= 0");
+    c.seed = static_cast<uint64_t>(std::max(0, seed));
+    Base(root, &c);
+    Parameters(root, &c);
+    Constraints(root, &c);
+    Objectives(root, &c);
+    c.problem.prior_weight = r_.Number(root, "", "prior_weight", c.problem.prior_weight);
+    if (c.problem.prior_weight < 0) r_.Error(root["prior_weight"], "prior_weight", "must be >= 0");
+    Static(root, &c);
+    Paths(root, &c);
+    Targets(root, &c);
+    Lags(root, &c);
+    Smoothing(root, &c);
+    Solver(root, &c);
+    Plot(root, &c);
+    Falsify(root, &c);
+    CrossChecks(root, &c);
+    return c;
+  }
+
+ private:
+  // Loads a scenario named at `at`; its problems are listed after one line here.
+  bool LoadScenarioAt(const YAML::Node& at, const std::string& key, const std::string& file,
+                      Scenario* out) {
+    const std::string path = Resolve(r_.path(), file);
+    try {
+      *out = LoadScenario(path);
+      return true;
+    } catch (const InputError& e) {
+      r_.Error(at, key,
+               "the scenario " + path + " has " + std::to_string(e.messages().size()) +
+                   " error(s), listed below");
+      for (const auto& m : e.messages()) extra_.push_back(m);
+    }
+    return false;
+  }
+
+  double PositiveNumber(const YAML::Node& map, const std::string& key, const char* name,
+                        double fallback) {
+    const double v = r_.Number(map, key, name, fallback);
+    if (std::isfinite(v) && !(v > 0)) r_.Error(map[name], Dot(key, name), "must be > 0");
+    return v;
+  }
+
+  void Base(const YAML::Node& root, TuneConfig* c) {
+    const YAML::Node n = r_.Child(root, "", "base", true);
+    if (!n.IsDefined()) return;
+    const std::string file = r_.String(root, "", "base");
+    if (file.empty()) return;
+    c->base_path = Resolve(r_.path(), file);
+    base_ok_ = LoadScenarioAt(n, "base", file, &c->base);
+    if (base_ok_) {
+      c->problem.initial = c->base.params.ap_plus;
+      if (c->base.method != Method::kApPlus)
+        r_.Error(n, "base",
+                 std::string("its method is ") + ToString(c->base.method) +
+                     "; must be ap+ (its parameters are the start of the fit)");
+    }
+  }
+
+  void Parameters(const YAML::Node& root, TuneConfig* c) {
+    const YAML::Node n = r_.Child(root, "", "parameters", true);
+    if (!n.IsDefined()) return;
+    if (!n.IsMap() || n.size() == 0) {
+      r_.Error(n, "parameters",
+               "must map parameter names (E_A_max, E_A_trans, d0, alpha, kappa, d_start, d_end, "
+               "f_max, a_max) to {lower, upper}");
+      return;
+    }
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      const std::string k = Dot("parameters", name);
+      FreeParam f;
+      if (!ParseTunedParam(name, &f.param)) {
+        r_.Error(it->first, k,
+                 "unknown parameter; must be E_A_max, E_A_trans, d0, alpha, kappa, d_start, "
+                 "d_end, f_max or a_max");
+        continue;
+      }
+      if (!r_.CheckMap(it->second, k, {"lower", "upper"})) continue;
+      f.lower = r_.Number(it->second, k, "lower");
+      f.upper = r_.Number(it->second, k, "upper");
+      if (std::isfinite(f.lower) && !(f.lower > 0))
+        r_.Error(it->second["lower"], Dot(k, "lower"), "must be > 0");
+      if (std::isfinite(f.lower) && std::isfinite(f.upper) && !(f.upper > f.lower))
+        r_.Error(it->second["upper"], Dot(k, "upper"),
+                 "must be > lower (" + Num(f.lower) + ")");
+      c->problem.free.push_back(f);
+    }
+    parameters_node_ = n;
+  }
+
+  void Constraints(const YAML::Node& root, TuneConfig* c) {
+    const YAML::Node n = r_.Child(root, "", "constraints", false);
+    if (!n.IsDefined()) return;
+    const std::string k = "constraints";
+    if (!r_.CheckMap(n, k, {"energy_margin", "energy_gap", "distance_gap"})) return;
+    c->problem.energy_margin = PositiveNumber(n, k, "energy_margin", c->problem.energy_margin);
+    c->problem.energy_gap = PositiveNumber(n, k, "energy_gap", c->problem.energy_gap);
+    c->problem.distance_gap = PositiveNumber(n, k, "distance_gap", c->problem.distance_gap);
+  }
+
+  void Objectives(const YAML::Node& root, TuneConfig* c) {
+    const YAML::Node n = r_.Child(root, "", "objectives", true);
+    if (!n.IsDefined()) return;
+    if (!n.IsSequence() || n.size() == 0) {
+      r_.Error(n, "objectives", "must be a non-empty list of {metric, target, weight}");
+      return;
+    }
+    for (size_t i = 0; i < n.size(); ++i) {
+      const std::string k = Index("objectives", i);
+      if (!r_.CheckMap(n[i], k, {"metric", "target", "weight"})) continue;
+      Objective o;
+      const std::string name = r_.String(n[i], k, "metric");
+      if (!name.empty() && !ParseMetric(name, &o.metric)) {
+        r_.Error(n[i]["metric"], Dot(k, "metric"),
+                 "must be config_access, position_access, speed_budget, dynamic_reach or "
+                 "tracking_lag");
+        continue;
+      }
+      o.target = r_.Number(n[i], k, "target", o.metric == Metric::kTrackingLag ? 0.0 : 1.0);
+      o.weight = PositiveNumber(n[i], k, "weight", 1.0);
+      c->problem.objectives.push_back(o);
+      objective_nodes_.push_back(n[i]);
+      objective_index_.push_back(i);
+    }
+  }
+
+  void Static(const YAML::Node& root, TuneConfig* c) {
+    const YAML::Node n = r_.Child(root, "", "static", false);
+    const std::string k = "static";
+    if (n.IsDefined() && r_.CheckMap(n, k, {"samples", "voxel", "body", "point"})) {
+      c->samples = r_.Integer(n, k, "samples", c->samples);
+      if (c->samples < 1) r_.Error(n["samples"], Dot(k, "samples"), "must be >= 1");
+      c->voxel = PositiveNumber(n, k, "voxel", c->voxel);
+      if (n["body"].IsDefined()) {
+        const std::string body = r_.String(n, k, "body");
+        if (base_ok_ && !body.empty()) {
+          c->body = c->base.robot.FindBody(body);
+          if (c->body < 0)
+            r_.Error(n["body"], Dot(k, "body"), "names no body of robot " + c->base.robot.name);
+        }
+        c->point = r_.Vec3(n, k, "point", Eigen::Vector3d::Zero());
+        return;
+      }
+      if (n["point"].IsDefined())
+        r_.Error(n["point"], Dot(k, "point"), "needs static.body (the body the point is on)");
+    }
+    // Default: the base scenario's tracked point.
+    if (base_ok_) {
+      if (c->base.controller.type == ControllerSpec::Type::kTaskPd) {
+        c->body = c->base.controller.task_pd.body;
+        c->point = c->base.controller.task_pd.p_B;
+      } else {
+        r_.ErrorAt(root.Mark(), "static.body", "(none)",
+                   "must be given: the base scenario's controller tracks no point");
+      }
+    }
+  }
+
+  void Paths(const YAML::Node& root, TuneConfig* c) {
+    const YAML::Node n = r_.Child(root, "", "paths", false);
+    if (!n.IsDefined()) return;
+    if (!n.IsSequence()) {
+      r_.Error(n, "paths", "must be a list of scenario files");
+      return;
+    }
+    for (size_t i = 0; i < n.size(); ++i) {
+      const std::string k = Index("paths", i);
+      if (!n[i].IsScalar() || n[i].Scalar().empty()) {
+        r_.Error(n[i], k, "must be a scenario file");
+        continue;
+      }
+      const std::string file = n[i].Scalar();
+      Scenario s;
+      if (LoadScenarioAt(n[i], k, file, &s)) {
+        c->path_files.push_back(Resolve(r_.path(), file));
+        c->paths.push_back(std::move(s));
+      }
+    }
+  }
+
+  // {scenario, name, duration, tolerance, p}; p replaces the reference's last
+  // waypoint (task_pd only).
+  bool RunSpec(const YAML::Node& node, const std::string& k, bool allow_point, std::string* name,
+               Scenario* s, double* tolerance) {
+    if (allow_point) {
+      if (!r_.CheckMap(node, k, {"scenario", "name", "duration", "tolerance", "p"})) return false;
+    } else if (!r_.CheckMap(node, k, {"scenario", "name", "duration", "tolerance"})) {
+      return false;
+    }
+    const std::string file = r_.String(node, k, "scenario");
+    if (file.empty()) return false;
+    *name = r_.String(node, k, "name", std::filesystem::path(file).stem().string());
+    *tolerance = PositiveNumber(node, k, "tolerance", 0.05);
+    const bool has_duration = node["duration"].IsDefined();
+    const double duration = has_duration ? PositiveNumber(node, k, "duration", 1.0) : 0.0;
+    if (!LoadScenarioAt(node["scenario"], Dot(k, "scenario"), file, s)) return false;
+    if (s->controller.type != ControllerSpec::Type::kTaskPd) {
+      r_.Error(node["scenario"], Dot(k, "scenario"),
+               "its controller must be task_pd (a tracked point with a reference)");
+      return false;
+    }
+    if (has_duration && duration > 0) s->duration = duration;
+    if (allow_point && node["p"].IsDefined()) {
+      const Eigen::Vector3d p = r_.Vec3(node, k, "p");
+      if (!p.allFinite()) return false;
+      const Trajectory& ref = s->controller.task_pd.reference;
+      std::vector<Eigen::VectorXd> values = ref.values();
+      values.back() = p;
+      s->controller.task_pd.reference = Trajectory(ref.times(), values, ref.interpolation());
+    }
+    return true;
+  }
+
+  void Targets(const YAML::Node& root, TuneConfig* c) {
+    const YAML::Node n = r_.Child(root, "", "targets", false);
+    if (!n.IsDefined()) return;
+    if (!n.IsSequence()) {
+      r_.Error(n, "targets", "must be a list of {scenario, p, duration, tolerance, name}");
+      return;
+    }
+    for (size_t i = 0; i < n.size(); ++i) {
+      ReachTarget t;
+      if (RunSpec(n[i], Index("targets", i), true, &t.name, &t.scenario, &t.tolerance))
+        c->targets.push_back(std::move(t));
+    }
+  }
+
+  void Lags(const YAML::Node& root, TuneConfig* c) {
+    const YAML::Node n = r_.Child(root, "", "lag", false);
+    if (!n.IsDefined()) return;
+    if (!n.IsSequence()) {
+      r_.Error(n, "lag", "must be a list of {scenario, duration, tolerance, name}");
+      return;
+    }
+    for (size_t i = 0; i < n.size(); ++i) {
+      LagCase l;
+      if (RunSpec(n[i], Index("lag", i), false, &l.name, &l.scenario, &l.tolerance))
+        c->lags.push_back(std::move(l));
+    }
+  }
+
+  void Smoothing(const YAML::Node& root, TuneConfig* c) {
+    const YAML::Node n = r_.Child(root, "", "smoothing", false);
+    if (!n.IsDefined()) return;
+    const std::string k = "smoothing";
+    if (!r_.CheckMap(n, k, {"distance", "energy", "error"})) return;
+    c->widths.distance = PositiveNumber(n, k, "distance", c->widths.distance);
+    c->widths.energy = PositiveNumber(n, k, "energy", c->widths.energy);
+    c->widths.error = PositiveNumber(n, k, "error", c->widths.error);
+  }
+
+  void Solver(const YAML::Node& root, TuneConfig* c) {
+    const YAML::Node n = r_.Child(root, "", "solver", false);
+    if (!n.IsDefined()) return;
+    const std::string k = "solver";
+    if (!r_.CheckMap(n, k, {"max_iterations", "fd_step", "static_fd_step", "constraint_weight",
+                            "max_wall_s"}))
+      return;
+    TuningProblem& p = c->problem;
+    p.max_iterations = r_.Integer(n, k, "max_iterations", p.max_iterations);
+    if (p.max_iterations < 1) r_.Error(n["max_iterations"], Dot(k, "max_iterations"), "must be >= 1");
+    p.fd_step = PositiveNumber(n, k, "fd_step", p.fd_step);
+    if (p.fd_step >= 0.5) r_.Error(n["fd_step"], Dot(k, "fd_step"), "must be < 0.5 (relative)");
+    p.static_fd_step = PositiveNumber(n, k, "static_fd_step", p.static_fd_step);
+    if (p.static_fd_step >= 0.5)
+      r_.Error(n["static_fd_step"], Dot(k, "static_fd_step"), "must be < 0.5 (relative)");
+    p.constraint_weight = PositiveNumber(n, k, "constraint_weight", p.constraint_weight);
+    c->max_wall_s = PositiveNumber(n, k, "max_wall_s", c->max_wall_s);
+  }
+
+  void Plot(const YAML::Node& root, TuneConfig* c) {
+    if (!c->problem.free.empty()) c->plot_param = c->problem.free.front().param;
+    const YAML::Node n = r_.Child(root, "", "plot", false);
+    if (!n.IsDefined()) return;
+    const std::string k = "plot";
+    if (!r_.CheckMap(n, k, {"param", "points"})) return;
+    if (n["param"].IsDefined()) {
+      const std::string name = r_.String(n, k, "param");
+      if (!ParseTunedParam(name, &c->plot_param) || !FindFree(c->problem, c->plot_param))
+        r_.Error(n["param"], Dot(k, "param"), "must be one of the tuned parameters");
+    }
+    c->plot_points = r_.Integer(n, k, "points", c->plot_points);
+    if (c->plot_points < 2) r_.Error(n["points"], Dot(k, "points"), "must be >= 2");
+  }
+
+  void Falsify(const YAML::Node& root, TuneConfig* c) {
+    const YAML::Node n = r_.Child(root, "", "falsify", true);
+    if (!n.IsDefined()) return;
+    const std::string k = "falsify";
+    if (!r_.CheckMap(n, k, {"scenario", "budget", "optimizer", "control_points",
+                            "effort_fraction", "interpolation", "max_wall_s"}))
+      return;
+    TuneFalsifySpec& f = c->falsify;
+    const std::string file = r_.String(n, k, "scenario");
+    if (!file.empty() && LoadScenarioAt(n["scenario"], Dot(k, "scenario"), file, &f.scenario))
+      f.scenario_path = Resolve(r_.path(), file);
+    f.options.budget = r_.Integer(n, k, "budget", 30);
+    if (f.options.budget < 1) r_.Error(n["budget"], Dot(k, "budget"), "must be >= 1");
+    f.options.optimizer = r_.String(n, k, "optimizer", f.options.optimizer);
+    const auto& names = FalsifierOptimizers();
+    if (std::find(names.begin(), names.end(), f.options.optimizer) == names.end())
+      r_.Error(n["optimizer"], Dot(k, "optimizer"),
+               "must be crs2, isres, direct-l, mlsl, bobyqa, sbplx, neldermead or random");
+    f.options.space.control_points =
+        r_.Integer(n, k, "control_points", f.options.space.control_points);
+    if (f.options.space.control_points < 1)
+      r_.Error(n["control_points"], Dot(k, "control_points"), "must be >= 1");
+    f.options.space.effort_fraction =
+        r_.Number(n, k, "effort_fraction", f.options.space.effort_fraction);
+    if (!(f.options.space.effort_fraction > 0 && f.options.space.effort_fraction <= 1))
+      r_.Error(n["effort_fraction"], Dot(k, "effort_fraction"), "must be > 0 and <= 1");
+    const std::string interp = r_.String(n, k, "interpolation", "linear");
+    if (!ParseInterpolation(interp, &f.options.space.interpolation))
+      r_.Error(n["interpolation"], Dot(k, "interpolation"), "must be constant, linear or pchip");
+    f.options.max_wall_s = PositiveNumber(n, k, "max_wall_s", f.options.max_wall_s);
+    f.options.seed = DeriveSeed(c->seed, 1);
+  }
+
+  // Rules across sections: every objective has its data, the start is feasible.
+  void CrossChecks(const YAML::Node& root, TuneConfig* c) {
+    for (size_t i = 0; i < c->problem.objectives.size(); ++i) {
+      const Metric m = c->problem.objectives[i].metric;
+      const YAML::Node& at = objective_nodes_[i]["metric"];
+      const std::string key = Dot(Index("objectives", objective_index_[i]), "metric");
+      if (m == Metric::kSpeedBudget && c->paths.empty())
+        r_.Error(at, key, "needs paths (scenario files of reference paths)");
+      if (m == Metric::kDynamicReach && c->targets.empty())
+        r_.Error(at, key, "needs targets");
+      if (m == Metric::kTrackingLag && c->lags.empty()) r_.Error(at, key, "needs lag cases");
+    }
+    if (!r_.ok() || !base_ok_) return;
+    for (const std::string& m : ValidateProblem(c->problem))
+      r_.ErrorAt(root.Mark(), "parameters", "(problem)", m);
+    if (!r_.ok()) return;
+    const ApPlusParams start =
+        ProjectFeasible(c->problem, FreeValues(c->problem, c->problem.initial));
+    for (const std::string& m : CheckFeasible(c->problem, start))
+      r_.ErrorAt(parameters_node_.Mark(), "parameters", "(bounds)",
+                 "no parameters within the bounds meet the preconditions: " + m);
+  }
+
+ public:
+  std::vector<std::string> extra_;
+
+ private:
+  YamlReader& r_;
+  bool base_ok_{false};
+  YAML::Node parameters_node_;
+  std::vector<YAML::Node> objective_nodes_;
+  std::vector<size_t> objective_index_;  // each objective's index in the file's list
+};
+
+TuneConfig ParseWith(YamlReader& reader) {
+  reader.ThrowIfErrors();
+  TuneParser parser(&reader);
+  TuneConfig c = parser.Parse();
+  if (!reader.ok() || !parser.extra_.empty()) {
+    std::vector<std::string> all = reader.errors();
+    all.insert(all.end(), parser.extra_.begin(), parser.extra_.end());
+    throw InputError(std::move(all));
+  }
+  return c;
+}
+
+}  // namespace
+
+TuneConfig LoadTuneConfig(const std::string& path) {
+  YamlReader reader(path);
+  return ParseWith(reader);
+}
+
+TuneConfig ParseTuneConfig(const std::string& path, const std::string& text) {
+  YamlReader reader(path, text);
+  return ParseWith(reader);
+}
+
+ReachabilitySetup BuildReachabilitySetup(const TuneConfig& c) {
+  ReachabilitySetup s;
+  s.widths = c.widths;
+  s.max_wall_s = c.max_wall_s;
+  const model::RobotModel model(c.base.robot);
+  s.statics = SampleConfigurations(model, c.body, c.point, c.samples, c.voxel, DeriveSeed(c.seed, 0));
+  for (const Scenario& p : c.paths) s.paths.push_back(SampleReferencePath(p, c.max_wall_s));
+  s.targets = c.targets;
+  s.lags = c.lags;
+  return s;
+}
+
+std::string ScenarioWithParamsYaml(const std::string& base_path, const ApPlusParams& p,
+                                   const std::string& comment) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(base_path);
+  } catch (const YAML::Exception& e) {
+    throw InputError({base_path + ": cannot read the scenario: " + e.what()});
+  }
+  if (root["robot"].IsDefined() && root["robot"].IsScalar() &&
+      root["robot"].Scalar() != "builtin") {
+    std::filesystem::path rp(root["robot"].Scalar());
+    if (rp.is_relative())
+      root["robot"] = std::filesystem::absolute(std::filesystem::path(base_path).parent_path() / rp)
+                          .lexically_normal()
+                          .string();
+  }
+  if (root["name"].IsDefined() && root["name"].IsScalar())
+    root["name"] = root["name"].Scalar() + "_tuned";
+  YAML::Node m;
+  m["name"] = "ap+";
+  m["d0"] = p.d0;
+  m["d_start"] = p.d_start;
+  m["d_end"] = p.d_end;
+  m["alpha"] = p.alpha;
+  m["kappa"] = p.kappa;
+  m["epsilon"] = p.epsilon;
+  m["E_A_trans"] = p.E_A_trans;
+  m["E_A_max"] = p.E_A_max;
+  m["a_max"] = p.a_max;
+  m["f_max"] = p.f_max;
+  m["gamma"] = p.gamma;
+  m["enable_damping"] = p.enable_damping;
+  m["hold_omega_one"] = p.hold_omega_one;
+  m["enable_limiting"] = p.enable_limiting;
+  root["method"] = m;
+  YAML::Emitter out;
+  out.SetDoublePrecision(12);
+  out << root;
+  std::string text;
+  std::istringstream lines(comment);
+  for (std::string line; std::getline(lines, line);) text += "# " + line + "\n";
+  return text + out.c_str() + "\n";
+}
+
+}  // namespace apverify::analysis

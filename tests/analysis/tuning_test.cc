@@ -1,0 +1,329 @@
+// Reachability metrics and parameter tuning: hand-computed metric cases, the
+// feasible projection's guarantees over random inputs, fits with known
+// optima (inside the bounds, on a precondition, on a box), the tune
+// config's errors, the fitted scenario file, and a small M545 fit followed
+// by a falsification run.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "analysis/falsifier.h"
+#include "analysis/reachability.h"
+#include "analysis/scenario.h"
+#include "analysis/tuning.h"
+#include "model/yaml_reader.h"
+
+namespace apverify::analysis {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kScenarioDir = APVERIFY_SCENARIO_DIR;
+
+std::string AllMessages(const model::InputError& e) {
+  std::string all;
+  for (const auto& m : e.messages()) all += m + "\n";
+  return all;
+}
+
+// Table 1: d_req = max(d_end, d0 - E_A,trans / alpha) = max(0.144, 0.8 - 0.48) = 0.32 m.
+TEST(ReachabilityTest, RequiredDistanceHandComputed) {
+  ApPlusParams p;
+  EXPECT_NEAR(RequiredDistance(p), 0.32, 1e-12);
+  p.E_A_trans = 7000;  // 0.8 - 0.7 = 0.1 < d_end
+  EXPECT_NEAR(RequiredDistance(p), 0.144, 1e-12);
+  EXPECT_DOUBLE_EQ(SmoothStep(0, 0.1), 0.5);
+  EXPECT_NEAR(SmoothStep(0.2, 0.1) + SmoothStep(-0.2, 0.1), 1.0, 1e-15);
+  EXPECT_NEAR(SmoothStep(0.2, 0.1), 1 / (1 + std::exp(-2.0)), 1e-15);
+  EXPECT_GT(SmoothStep(-1000, 0.1), 0.0 - 1e-300);  // no overflow
+}
+
+// Metrics (a) and (b) on hand-made samples with Table 1 (d_req = 0.32 m).
+TEST(ReachabilityTest, StaticAndSpeedBudgetHandComputed) {
+  ReachabilitySetup s;
+  s.statics.d_star = {0.1, 0.3, 0.5, 0.9};
+  s.statics.voxel_max_d_star = {0.3, 0.9};
+  // V_A(0.9) = 0: 4800 J left >= 100 J; V_A(0.4) = 4000 J: 800 J left < 1000 J.
+  s.paths = {{PathSample{0.9, 100}, PathSample{0.4, 1000}}};
+  s.widths.distance = 1e-4;
+  s.widths.energy = 1e-3;
+  const ReachabilityMetrics m = EvaluateReachability(s, ApPlusParams{});
+  EXPECT_DOUBLE_EQ(m.Hard(Metric::kConfigAccess), 0.5);
+  EXPECT_NEAR(m.Smooth(Metric::kConfigAccess), 0.5, 1e-6);
+  EXPECT_DOUBLE_EQ(m.Hard(Metric::kPositionAccess), 0.5);
+  EXPECT_DOUBLE_EQ(m.Hard(Metric::kSpeedBudget), 0.5);
+  EXPECT_NEAR(m.Smooth(Metric::kSpeedBudget), 0.5, 1e-6);
+  EXPECT_NEAR(m.min_speed_scale, std::sqrt(800.0 / 1000.0), 1e-12);
+  EXPECT_TRUE(std::isnan(m.Hard(Metric::kDynamicReach)));  // no targets
+  EXPECT_TRUE(std::isnan(m.Hard(Metric::kTrackingLag)));
+}
+
+// Seeded configuration sampling is reproducible and its voxels' largest d*
+// are among the samples.
+TEST(ReachabilityTest, SamplingIsSeeded) {
+  const model::RobotModel model(model::LoadRobotDescription(model::BuiltinRobotPath()));
+  const int shovel = model.description().FindBody("shovel");
+  const Eigen::Vector3d p(0.35, -0.3, 0);
+  const StaticSamples a = SampleConfigurations(model, shovel, p, 200, 0.5, 7);
+  const StaticSamples b = SampleConfigurations(model, shovel, p, 200, 0.5, 7);
+  const StaticSamples c = SampleConfigurations(model, shovel, p, 200, 0.5, 8);
+  EXPECT_EQ(a.d_star, b.d_star);
+  EXPECT_EQ(a.voxel_max_d_star, b.voxel_max_d_star);
+  EXPECT_NE(a.d_star, c.d_star);
+  ASSERT_EQ(a.d_star.size(), 200u);
+  EXPECT_GT(a.voxel_max_d_star.size(), 1u);
+  const double best = *std::max_element(a.d_star.begin(), a.d_star.end());
+  EXPECT_EQ(*std::max_element(a.voxel_max_d_star.begin(), a.voxel_max_d_star.end()), best);
+  EXPECT_THROW(SampleConfigurations(model, shovel, p, 0, 0.5, 7), std::invalid_argument);
+}
+
+TuningProblem AllFree() {
+  TuningProblem p;
+  p.free = {{TunedParam::kEAMax, 1000, 20000},   {TunedParam::kEATrans, 500, 20000},
+            {TunedParam::kD0, 0.2, 2.0},         {TunedParam::kAlpha, 2000, 40000},
+            {TunedParam::kKappa, 100, 10000},    {TunedParam::kDStart, 0.05, 0.5},
+            {TunedParam::kDEnd, 0.02, 0.5},      {TunedParam::kFMax, 1000, 1e5},
+            {TunedParam::kAMax, 0.5, 20}};
+  p.objectives = {{Metric::kConfigAccess, 1, 1}};
+  return p;
+}
+
+// The projection's output always meets the boxes and the preconditions
+// (E_A,max <= alpha d0 - margin, E_A,trans <= E_A,max - gap, d_end <=
+// d_start - gap) and leaves feasible points where they are.
+TEST(TuningTest, ProjectionRespectsBoundsAndPreconditions) {
+  const TuningProblem p = AllFree();
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-0.5, 1.5);  // also outside the boxes
+    Eigen::VectorXd v(9);
+    for (int i = 0; i < 9; ++i) {
+      const FreeParam& f = p.free[i];
+      v[i] = f.lower + u(rng) * (f.upper - f.lower);
+    }
+    const ApPlusParams q = ProjectFeasible(p, v);
+    const auto broken = CheckFeasible(p, q);
+    ASSERT_TRUE(broken.empty()) << "seed " << seed << ": " << broken.front();
+    // Idempotent: a feasible point is its own projection.
+    Eigen::VectorXd w(9);
+    for (int i = 0; i < 9; ++i) w[i] = GetParam(q, p.free[i].param);
+    const ApPlusParams q2 = ProjectFeasible(p, w);
+    for (int i = 0; i < 9; ++i)
+      ASSERT_NEAR(GetParam(q2, p.free[i].param), w[i], 1e-9 * std::abs(w[i])) << "seed " << seed;
+  }
+}
+
+// Hand-computed projections of single parameters (Table 1 elsewhere).
+TEST(TuningTest, ProjectionHandComputed) {
+  TuningProblem p;
+  p.energy_margin = 500;
+  p.energy_gap = 200;
+  p.distance_gap = 0.02;
+  p.free = {{TunedParam::kEAMax, 1000, 9000}};
+  EXPECT_DOUBLE_EQ(ProjectFeasible(p, Eigen::VectorXd::Constant(1, 9000)).E_A_max, 7500);
+  p.free = {{TunedParam::kEATrans, 1000, 9000}};
+  EXPECT_DOUBLE_EQ(ProjectFeasible(p, Eigen::VectorXd::Constant(1, 7400)).E_A_trans, 6600);
+  EXPECT_DOUBLE_EQ(ProjectFeasible(p, Eigen::VectorXd::Constant(1, 10)).E_A_trans, 1000);
+  p.free = {{TunedParam::kDEnd, 0.01, 0.5}};
+  EXPECT_DOUBLE_EQ(ProjectFeasible(p, Eigen::VectorXd::Constant(1, 0.25)).d_end, 0.18);
+  // alpha free, E_A,max fixed at 6800: alpha d0 >= 7300 J, so alpha >= 9125 N.
+  p.free = {{TunedParam::kAlpha, 1000, 50000}};
+  EXPECT_DOUBLE_EQ(ProjectFeasible(p, Eigen::VectorXd::Constant(1, 5000)).alpha, 9125);
+}
+
+// A fit with a known interior optimum: the metric peaks at E_A,trans = 5500 J.
+TEST(TuningTest, FitsKnownInteriorOptimum) {
+  TuningProblem p;
+  p.free = {{TunedParam::kEATrans, 1000, 6500}};
+  p.objectives = {{Metric::kConfigAccess, 1.0, 1.0}};
+  const MetricFunction f = [](Metric, const ApPlusParams& q) {
+    const double z = (q.E_A_trans - 5500) / 1000;
+    return std::exp(-z * z);
+  };
+  const TuneResult r = Tune(p, f);
+  EXPECT_TRUE(r.usable) << r.termination;
+  EXPECT_NEAR(r.fitted.E_A_trans, 5500, 1.0) << r.brief_report;
+  EXPECT_LT(r.final_cost, r.initial_cost);
+  EXPECT_GT(r.evaluations, 2);
+  EXPECT_THAT(r.full_report, HasSubstr("Solver Summary"));
+}
+
+// The real static metric on synthetic samples: d* spread evenly over [0, 1]
+// m, target fraction 0.75, so d_req = 0.25 m = d0 - E_A,trans / alpha and
+// E_A,trans = (0.8 - 0.25) 10000 = 5500 J.
+TEST(TuningTest, FitsStaticAccessToKnownThreshold) {
+  ReachabilitySetup s;
+  for (int i = 0; i <= 2000; ++i) s.statics.d_star.push_back(i / 2000.0);
+  s.widths.distance = 0.005;
+  TuningProblem p;
+  p.free = {{TunedParam::kEATrans, 1000, 6500}};
+  p.objectives = {{Metric::kConfigAccess, 0.75, 1.0}};
+  const MetricFunction f = [&](Metric m, const ApPlusParams& q) {
+    return EvaluateReachability(s, q, {m}).Smooth(m);
+  };
+  const TuneResult r = Tune(p, f);
+  EXPECT_NEAR(r.fitted.E_A_trans, 5500, 10.0) << r.brief_report;
+  EXPECT_NEAR(EvaluateReachability(s, r.fitted).Hard(Metric::kConfigAccess), 0.75, 0.002);
+}
+
+// Optima beyond a precondition or a box end on it, never past it.
+TEST(TuningTest, OptimumOutsideLandsOnTheBound) {
+  TuningProblem p;
+  p.free = {{TunedParam::kEATrans, 1000, 9000}};  // E_A,max = 6800 fixed, gap 200
+  p.objectives = {{Metric::kConfigAccess, 1.0, 1.0}};
+  const MetricFunction wants_7000 = [](Metric, const ApPlusParams& q) {
+    const double z = (q.E_A_trans - 7000) / 1000;
+    return std::exp(-z * z);
+  };
+  TuneResult r = Tune(p, wants_7000);
+  EXPECT_NEAR(r.fitted.E_A_trans, 6600, 1e-6) << r.brief_report;
+  EXPECT_TRUE(CheckFeasible(p, r.fitted).empty());
+
+  p.free = {{TunedParam::kDEnd, 0.1, 0.18}};
+  const MetricFunction wants_005 = [](Metric, const ApPlusParams& q) {
+    return -std::abs(q.d_end - 0.05);
+  };
+  p.objectives = {{Metric::kConfigAccess, 0.0, 1.0}};
+  r = Tune(p, wants_005);
+  EXPECT_NEAR(r.fitted.d_end, 0.1, 1e-9) << r.brief_report;
+}
+
+// The problem's own rules name the field.
+TEST(TuningTest, InvalidProblemIsRejected) {
+  TuningProblem p;
+  EXPECT_THAT(ValidateProblem(p), testing::Contains(HasSubstr("free")));
+  p.free = {{TunedParam::kEATrans, 5000, 4000}};
+  p.objectives = {{Metric::kConfigAccess, 1, -1}};
+  p.energy_margin = 0;
+  const auto m = ValidateProblem(p);
+  EXPECT_THAT(m, testing::Contains(HasSubstr("E_A_trans.upper = 4000")));
+  EXPECT_THAT(m, testing::Contains(HasSubstr("weight = -1")));
+  EXPECT_THAT(m, testing::Contains(HasSubstr("energy_margin = 0")));
+  EXPECT_THROW(Tune(p, [](Metric, const ApPlusParams&) { return 0.0; }), std::invalid_argument);
+}
+
+std::string Config(const std::string& body) {
+  return "base: " + kScenarioDir + "/exp2_narrow_passage.yaml\n" + body;
+}
+
+// Bad configs: every problem reported at once, with file:line:col and key.
+TEST(TuneConfigTest, ErrorsNameFileLineKeyAndRule) {
+  const std::string text = Config(
+      "parameters:\n"
+      "  E_A_trans: {lower: 5000, upper: 4000}\n"
+      "  gamma: {lower: 2, upper: 9}\n"
+      "objectives:\n"
+      "  - {metric: reach_everything, target: 1}\n"
+      "  - {metric: dynamic_reach, weight: -2}\n"
+      "static: {samples: 0}\n"
+      "falsify: {scenario: " + kScenarioDir + "/mutants/ap_plus_control.yaml, budget: 0}\n"
+      "typo: 1\n");
+  try {
+    ParseTuneConfig("bad.yaml", text);
+    FAIL() << "no error";
+  } catch (const model::InputError& e) {
+    const std::string all = AllMessages(e);
+    EXPECT_THAT(all, HasSubstr("bad.yaml:3:"));
+    EXPECT_THAT(all, HasSubstr("parameters.E_A_trans.upper = 4000; must be > lower (5000)"));
+    EXPECT_THAT(all, HasSubstr("parameters.gamma = gamma; unknown parameter"));
+    EXPECT_THAT(all, HasSubstr("objectives[0].metric = reach_everything"));
+    EXPECT_THAT(all, HasSubstr("objectives[1].weight = -2; must be > 0"));
+    EXPECT_THAT(all, HasSubstr("objectives[1].metric = dynamic_reach; needs targets"));
+    EXPECT_THAT(all, HasSubstr("static.samples = 0"));
+    EXPECT_THAT(all, HasSubstr("falsify.budget = 0"));
+    EXPECT_THAT(all, HasSubstr("typo"));
+  }
+  // A scenario with errors is named, and its own messages follow.
+  try {
+    ParseTuneConfig("bad.yaml", "base: /nonexistent/x.yaml\nparameters: {d_end: {lower: 0.1, "
+                                "upper: 0.19}}\nobjectives: [{metric: config_access}]\n"
+                                "falsify: {scenario: /nonexistent/y.yaml}\n");
+    FAIL() << "no error";
+  } catch (const model::InputError& e) {
+    const std::string all = AllMessages(e);
+    EXPECT_THAT(all, HasSubstr("base = /nonexistent/x.yaml; the scenario"));
+    EXPECT_THAT(all, HasSubstr("falsify.scenario = /nonexistent/y.yaml"));
+    EXPECT_THAT(all, HasSubstr("cannot open the file"));
+  }
+  // Bounds that no point meets: d_end >= 0.3 with d_start = 0.2.
+  try {
+    ParseTuneConfig("bad.yaml", Config("parameters: {d_end: {lower: 0.3, upper: 0.4}}\n"
+                                       "objectives: [{metric: config_access}]\n"
+                                       "falsify: {scenario: " + kScenarioDir +
+                                       "/mutants/ap_plus_control.yaml}\n"));
+    FAIL() << "no error";
+  } catch (const model::InputError& e) {
+    EXPECT_THAT(AllMessages(e), HasSubstr("no parameters within the bounds meet"));
+  }
+}
+
+// The shipped config loads.
+TEST(TuneConfigTest, ShippedConfigLoads) {
+  const TuneConfig c = LoadTuneConfig(kScenarioDir + "/tune/m545_tune.yaml");
+  EXPECT_FALSE(c.problem.free.empty());
+  EXPECT_FALSE(c.problem.objectives.empty());
+  EXPECT_FALSE(c.targets.empty());
+  EXPECT_GE(c.falsify.options.budget, 1);
+}
+
+// The fitted scenario file reads back with the fitted parameters.
+TEST(TuneConfigTest, FittedScenarioRoundTrips) {
+  ApPlusParams p;
+  p.E_A_trans = 5123.25;
+  p.E_A_max = 7012.5;
+  p.d_end = 0.101;
+  const std::string base = kScenarioDir + "/exp2_narrow_passage.yaml";
+  const std::string text = ScenarioWithParamsYaml(base, p, "fitted\nby a test");
+  EXPECT_EQ(text.rfind("# fitted\n# by a test\n", 0), 0u);
+  const Scenario s = ParseScenario(kScenarioDir + "/fitted.yaml", text);
+  EXPECT_EQ(s.method, Method::kApPlus);
+  EXPECT_DOUBLE_EQ(s.params.ap_plus.E_A_trans, 5123.25);
+  EXPECT_DOUBLE_EQ(s.params.ap_plus.E_A_max, 7012.5);
+  EXPECT_DOUBLE_EQ(s.params.ap_plus.d_end, 0.101);
+  EXPECT_DOUBLE_EQ(s.params.ap_plus.alpha, 10000);
+  EXPECT_EQ(s.name, "exp2_narrow_passage_tuned");
+  const Scenario original = LoadScenario(base);
+  EXPECT_EQ(s.q0, original.q0);
+  EXPECT_EQ(s.duration, original.duration);
+}
+
+// On the M545, a small static fit (position accessibility, E_A,trans and
+// d_end) improves the metric over Table 1, keeps the preconditions, and a
+// short falsification run with the fitted parameters finds no violation.
+TEST(TuningM545Test, StaticFitImprovesAndHolds) {
+  const TuneConfig c = ParseTuneConfig(
+      kScenarioDir + "/tune/test.yaml",
+      Config("seed: 3\n"
+             "parameters:\n"
+             "  E_A_trans: {lower: 3000, upper: 7000}\n"
+             "  d_end: {lower: 0.08, upper: 0.18}\n"
+             "objectives: [{metric: position_access, target: 1.0, weight: 1.0}]\n"
+             "static: {samples: 400, voxel: 0.5}\n"
+             "solver: {max_iterations: 10}\n"
+             "falsify: {scenario: " + kScenarioDir + "/mutants/ap_plus_control.yaml, budget: 4}\n"));
+  const ReachabilitySetup setup = BuildReachabilitySetup(c);
+  const MetricFunction f = [&](Metric m, const ApPlusParams& q) {
+    return EvaluateReachability(setup, q, {m}).Smooth(m);
+  };
+  const TuneResult r = Tune(c.problem, f);
+  const auto before = EvaluateReachability(setup, ApPlusParams{});
+  const auto after = EvaluateReachability(setup, r.fitted);
+  EXPECT_GT(after.Hard(Metric::kPositionAccess), before.Hard(Metric::kPositionAccess))
+      << r.brief_report;
+  EXPECT_TRUE(CheckFeasible(c.problem, r.fitted).empty());
+  EXPECT_TRUE(r.fitted.Warnings().empty());
+  Scenario s = c.falsify.scenario;
+  s.params.ap_plus = r.fitted;
+  const FalsifierResult fr = Falsify(s, c.falsify.options);
+  EXPECT_FALSE(fr.falsified) << "rho " << fr.best.robustness.rho;
+  EXPECT_EQ(fr.simulations, 4);
+}
+
+}  // namespace
+}  // namespace apverify::analysis

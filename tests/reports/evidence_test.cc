@@ -1,0 +1,117 @@
+// The evidence's verdict rule and its JSON, JUnit and HTML renderings.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "reports/evidence.h"
+
+namespace apverify::reports {
+namespace {
+
+using analysis::InvariantResult;
+using analysis::Verdict;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+TEST(Base64, Rfc4648TestVectors) {
+  EXPECT_EQ(Base64(""), "");
+  EXPECT_EQ(Base64("f"), "Zg==");
+  EXPECT_EQ(Base64("fo"), "Zm8=");
+  EXPECT_EQ(Base64("foo"), "Zm9v");
+  EXPECT_EQ(Base64("foob"), "Zm9vYg==");
+  EXPECT_EQ(Base64("fooba"), "Zm9vYmE=");
+  EXPECT_EQ(Base64("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(Base64(std::string("\xff\x00\x80", 3)), "/wCA");
+}
+
+TEST(EscapeXml, EscapesMarkup) {
+  EXPECT_EQ(EscapeXml("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;");
+}
+
+RunEvidence MakeRun(const std::string& name, bool counts, Verdict energy) {
+  RunEvidence r;
+  r.group = "scenario";
+  r.name = name;
+  r.counts = counts;
+  InvariantResult i;
+  i.id = "energy_bound";
+  i.verdict = energy;
+  i.detail = "max E_A = 9000 J";
+  r.invariants = {i};
+  r.exact.verdict = Verdict::kPass;
+  return r;
+}
+
+TEST(DecideVerdict, ComparisonRunsDoNotDecideButCountedRunsAndViolationsDo) {
+  Evidence e;
+  e.runs = {MakeRun("a", true, Verdict::kPass), MakeRun("ap baseline", false, Verdict::kFail)};
+  DecideVerdict(&e);
+  EXPECT_TRUE(e.pass);
+
+  e.runs.push_back(MakeRun("b", true, Verdict::kFail));
+  DecideVerdict(&e);
+  EXPECT_FALSE(e.pass);
+  ASSERT_EQ(e.reasons.size(), 1u);
+  EXPECT_THAT(e.reasons[0], HasSubstr("scenario b: energy_bound violated: max E_A = 9000 J"));
+
+  e.runs.pop_back();
+  FalsificationEvidence f;
+  f.scenario = "s";
+  f.optimizer = "crs2";
+  f.falsified = true;
+  f.classification = "assumption";
+  f.replay_command = "apverify replay x.json";
+  e.falsification = {f};
+  e.warnings = {"UNSAFE: E_A_max >= V_c_hat"};
+  DecideVerdict(&e);
+  EXPECT_FALSE(e.pass);
+  ASSERT_EQ(e.reasons.size(), 2u);
+  EXPECT_THAT(e.reasons[0], HasSubstr("parameters: UNSAFE"));
+  EXPECT_THAT(e.reasons[1], HasSubstr("assumption violation"));
+  EXPECT_THAT(e.reasons[1], HasSubstr("replay: apverify replay x.json"));
+}
+
+TEST(EvidenceToJUnit, OneCasePerInvariantAndComparisonFailuresSkipped) {
+  Evidence e;
+  e.command = "check";
+  e.config_name = "cfg<1>";
+  e.runs = {MakeRun("a", true, Verdict::kPass), MakeRun("ap", false, Verdict::kFail),
+            MakeRun("b", true, Verdict::kFail)};
+  FalsificationEvidence f;
+  f.scenario = "s";
+  f.optimizer = "random";
+  e.falsification = {f};
+  DecideVerdict(&e);
+  const std::string x = EvidenceToJUnit(e);
+  // 1 precondition + 3 runs x (1 invariant + exact) + 1 falsification run.
+  EXPECT_THAT(x, HasSubstr("<testsuites name=\"apverify check cfg&lt;1&gt;\" tests=\"8\" "
+                           "failures=\"1\" skipped=\"1\""));
+  EXPECT_THAT(x, HasSubstr("classname=\"apverify.scenario.b\" name=\"energy_bound\""));
+  EXPECT_THAT(x, HasSubstr("<skipped message=\"comparison run"));
+  EXPECT_THAT(x, HasSubstr("<failure message=\"max E_A = 9000 J\">"));
+}
+
+TEST(EvidenceToHtml, SelfContainedWithVerdictAndEmbeddedFigures) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "apverify_html_test";
+  std::filesystem::create_directories(dir / "figures");
+  std::ofstream(dir / "figures" / "a.png", std::ios::binary) << "foobar";
+  Evidence e;
+  e.command = "certify";
+  e.config_name = "m545 <test>";
+  e.runs = {MakeRun("a", true, Verdict::kPass)};
+  e.figures = {{"figures/a.png", "a figure"}, {"figures/missing.png", "gone"}};
+  DecideVerdict(&e);
+  const std::string h = EvidenceToHtml(e, dir.string());
+  EXPECT_THAT(h, HasSubstr("data-verdict=\"pass\""));
+  EXPECT_THAT(h, HasSubstr("m545 &lt;test&gt;"));
+  EXPECT_THAT(h, HasSubstr("src=\"data:image/png;base64,Zm9vYmFy\""));
+  EXPECT_THAT(h, HasSubstr("figure figures/missing.png is missing"));
+  EXPECT_THAT(h, Not(HasSubstr("src=\"http")));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace apverify::reports

@@ -1,0 +1,207 @@
+// End-to-end tests of `apverify certify` and `apverify check` on the built-in
+// M545: verdicts and exit codes on the default AP+ config and on a mutant,
+// the evidence files, and the report rendered in headless Chromium.
+#include <unistd.h>
+
+#include <filesystem>
+#include <regex>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/run_command.h"
+
+namespace apverify::verifier {
+namespace {
+
+using nlohmann::json;
+using test::ReadFile;
+using ::testing::HasSubstr;
+using ::testing::Not;
+namespace fs = std::filesystem;
+
+const std::string kQuick = std::string(APVERIFY_TEST_DATA_DIR) + "/certify/quick.yaml";
+const std::string kDefault = std::string(APVERIFY_SCENARIO_DIR) + "/certify/m545_ap_plus.yaml";
+const std::string kMutant =
+    std::string(APVERIFY_SCENARIO_DIR) + "/certify/m545_mutant_energy_ceiling.yaml";
+
+class CertifyTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("apverify_certify_test_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    if (!HasFailure()) fs::remove_all(dir_, ignored);
+  }
+  test::CommandResult Apverify(const std::string& args) const {
+    return test::RunCommand(std::string("'") + APVERIFY_BIN + "' " + args,
+                            (dir_ / "stderr.txt").string());
+  }
+  static json Json(const fs::path& p) { return json::parse(ReadFile(p.string())); }
+  // No temporary file of an atomic write is left behind.
+  static void ExpectNoTemporaries(const fs::path& dir) {
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      EXPECT_THAT(e.path().filename().string(), Not(HasSubstr(".tmp"))) << e.path();
+  }
+  fs::path dir_;
+};
+
+TEST_F(CertifyTest, QuickConfigPassesWithCompleteEvidence) {
+  const fs::path out = dir_ / "out";
+  const auto r = Apverify("certify '" + kQuick + "' --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("verdict: PASS"));
+  // Progress is logged even when stderr is not a terminal.
+  EXPECT_THAT(r.err, HasSubstr("certify: falsification 1/1"));
+
+  const json e = Json(out / "evidence.json");
+  EXPECT_EQ(e["verdict"], "pass");
+  EXPECT_EQ(e["seed"], 7);
+  EXPECT_EQ(e["config"]["hash"].get<std::string>().size(), 16u);
+  EXPECT_FALSE(e["provenance"]["version"].get<std::string>().empty());
+  EXPECT_FALSE(e["provenance"]["git_commit"].get<std::string>().empty());
+  EXPECT_EQ(e["parameters"]["E_A_max"], 6800.0);
+  // 1 scenario, 3 experiments x 2 methods, 1 worst falsification input.
+  ASSERT_EQ(e["runs"].size(), 8u);
+  for (const json& run : e["runs"]) {
+    ASSERT_EQ(run["invariants"].size(), 6u) << run["name"];
+    EXPECT_TRUE(run["exact_distance"]["evaluated"]) << run["name"];
+    if (run["counts_for_verdict"]) {
+      for (const json& i : run["invariants"]) EXPECT_NE(i["verdict"], "fail") << run["name"] << i;
+      EXPECT_EQ(run["exact_distance"]["verdict"], "pass") << run["name"];
+    }
+  }
+  EXPECT_EQ(e["rate_sweep"]["rates"].size(), 2u);
+  EXPECT_EQ(e["falsification"][0]["uniform_samples"], 4);
+  EXPECT_LT(e["falsification"][0]["violation_probability_upper_95"].get<double>(), 1.0);
+
+  const std::string junit = ReadFile((out / "junit.xml").string());
+  EXPECT_THAT(junit, HasSubstr("<testsuites name=\"apverify certify quick_ap_plus\""));
+  EXPECT_THAT(junit, HasSubstr("failures=\"0\""));
+  EXPECT_THAT(junit, HasSubstr("name=\"energy_bound\""));
+  EXPECT_THAT(junit, HasSubstr("name=\"dissipation\""));
+  // 1 precondition + 8 runs x 7 cases + 1 falsification run.
+  EXPECT_THAT(junit, HasSubstr("tests=\"58\""));
+
+  const std::string html = ReadFile((out / "report.html").string());
+  EXPECT_THAT(html, HasSubstr("data-verdict=\"pass\""));
+  EXPECT_THAT(html, Not(HasSubstr("http://")));  // self-contained: nothing to fetch
+  EXPECT_THAT(html, Not(HasSubstr("https://")));
+  EXPECT_THAT(html, Not(HasSubstr("is missing")));
+  EXPECT_EQ(std::count(html.begin(), html.end(), '\n') > 50, true);
+  ExpectNoTemporaries(out);
+
+  // The report in a real browser: it loads, shows the verdict and every
+  // embedded figure decodes. The screenshot is kept in the build tree.
+  const fs::path shots = fs::path(APVERIFY_TEST_OUTPUT_DIR);
+  fs::create_directories(shots);
+  const std::string chrome =
+      "chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage "
+      "--disable-background-networking --no-first-run --enable-logging=stderr --v=0 "
+      "--virtual-time-budget=10000 --window-size=1200,4000 ";
+  const std::string url = "file://" + fs::absolute(out / "report.html").string();
+  const auto dom = test::RunCommand("timeout 120 " + chrome + "--dump-dom '" + url + "'",
+                                    (dir_ / "chromium_dom.txt").string());
+  ASSERT_EQ(dom.exit_code, 0) << "chromium (Debian package chromium) failed:\n" << dom.err;
+  EXPECT_THAT(dom.out, HasSubstr("data-verdict=\"pass\""));
+  EXPECT_THAT(dom.out, HasSubstr("Verdict: <strong>PASS</strong>"));
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(dom.out, m, std::regex("data-images-loaded=\"(\\d+)/(\\d+)\"")))
+      << "the page's load handler did not run";
+  EXPECT_EQ(m[1], m[2]) << "figures that did not decode";
+  EXPECT_GE(std::stoi(m[2]), 7);  // the certified zones + 2 per experiment
+  EXPECT_THAT(dom.err, Not(HasSubstr("Uncaught")));
+  EXPECT_THAT(dom.err, Not(HasSubstr("net::ERR_")));
+  const fs::path shot = shots / "report_screenshot.png";
+  const auto s = test::RunCommand(
+      "timeout 120 " + chrome + "--screenshot='" + shot.string() + "' '" + url + "'",
+      (dir_ / "chromium_shot.txt").string());
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_GT(fs::file_size(shot), 50000u) << shot;
+  std::printf("report screenshot: %s\n", shot.c_str());
+}
+
+TEST_F(CertifyTest, MutantConfigFailsWithReplayableCounterexample) {
+  const fs::path out = dir_ / "out";
+  const auto r = Apverify("certify '" + kMutant + "' --no-plots --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("verdict: FAIL"));
+  EXPECT_THAT(r.out, HasSubstr("E_A_max = 9000"));
+  const json e = Json(out / "evidence.json");
+  EXPECT_EQ(e["verdict"], "fail");
+  ASSERT_EQ(e["falsification"].size(), 1u);
+  const json& f = e["falsification"][0];
+  EXPECT_TRUE(f["falsified"]);
+  EXPECT_EQ(f["classification"], "guarantee");
+  const std::string junit = ReadFile((out / "junit.xml").string());
+  EXPECT_THAT(junit, HasSubstr("<failure message="));
+  EXPECT_THAT(ReadFile((out / "report.html").string()), HasSubstr("data-verdict=\"fail\""));
+  // The counterexample replays (with the config's parameters, not the
+  // scenario file's) and the exact tier confirms the contact.
+  const fs::path cx = out / f["counterexample"].get<std::string>();
+  ASSERT_TRUE(fs::exists(cx)) << cx;
+  const auto rep = Apverify("replay '" + cx.string() + "' --json");
+  ASSERT_EQ(rep.exit_code, 0) << rep.out << rep.err;
+  const json j = json::parse(rep.out);
+  EXPECT_TRUE(j["reproduced"]);
+  EXPECT_LE(j["robustness"].get<double>(), 0.0);
+  EXPECT_LE(j["exact_min_distance"].get<double>(), 1e-9);
+}
+
+TEST_F(CertifyTest, CheckGatesTheDefaultAndTheMutant) {
+  const fs::path bad = dir_ / "bad";
+  const auto m = Apverify("check '" + kMutant + "' --out '" + bad.string() + "' --junit '" +
+                          (dir_ / "mutant.xml").string() + "'");
+  ASSERT_EQ(m.exit_code, 1) << m.out << m.err;
+  EXPECT_THAT(m.out, HasSubstr("replay: apverify replay "));
+  EXPECT_THAT(ReadFile((dir_ / "mutant.xml").string()), HasSubstr("<failure"));
+
+  const fs::path good = dir_ / "good";
+  const auto g = Apverify("check --out '" + good.string() + "'");
+  ASSERT_EQ(g.exit_code, 0) << g.out << g.err;
+  EXPECT_THAT(g.out, HasSubstr("verdict: PASS"));
+  const std::string junit = ReadFile((good / "junit.xml").string());
+  EXPECT_THAT(junit, HasSubstr("failures=\"0\""));
+  const json e = Json(good / "evidence.json");
+  EXPECT_EQ(e["config"]["file"], kDefault);
+  // The overspeed scenario starts above E_A,max: dissipation and limiting
+  // were checked on real ticks, not vacuously.
+  bool exercised = false;
+  for (const json& run : e["runs"])
+    for (const json& i : run["invariants"])
+      if (i["id"] == "dissipation" && i["ticks_checked"].get<long>() > 10) exercised = true;
+  EXPECT_TRUE(exercised);
+  ExpectNoTemporaries(good);
+}
+
+TEST_F(CertifyTest, BadConfigIsRejectedWithEveryProblemAndNoOutput) {
+  const fs::path cfg = dir_ / "bad.yaml";
+  std::ofstream(cfg) << "name: bad\nmethod: {name: ap+, E_A_trans: 7000, E_A_max: 6000}\n"
+                        "scenarios: [missing.yaml]\nfalsification:\n  scenarios: []\n"
+                        "  optimizers: [simplex]\n  budget: 0\nrate_sweep: {rates: [100, 50]}\n"
+                        "colour: red\n";
+  const fs::path out = dir_ / "out";
+  const auto r = Apverify("certify '" + cfg.string() + "' --out '" + out.string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  const std::string f = cfg.string();
+  EXPECT_THAT(r.err, HasSubstr(f + ":2:"));                     // the method's rule
+  EXPECT_THAT(r.err, HasSubstr("method.E_A_max = 6000; violates 0 < E_A_trans < E_A_max"));
+  EXPECT_THAT(r.err, HasSubstr(f + ":3:"));
+  EXPECT_THAT(r.err, HasSubstr("scenarios[0] = missing.yaml; no such file"));
+  EXPECT_THAT(r.err, HasSubstr("falsification.scenarios"));
+  EXPECT_THAT(r.err, HasSubstr("falsification.optimizers[0] = simplex; must be one of"));
+  EXPECT_THAT(r.err, HasSubstr("falsification.budget = 0; must be an integer >= 1"));
+  EXPECT_THAT(r.err, HasSubstr("rate_sweep.rates[1] = 50; rates must be strictly ascending"));
+  EXPECT_THAT(r.err, HasSubstr("colour"));
+  EXPECT_FALSE(fs::exists(out)) << "nothing is written for bad input";
+}
+
+}  // namespace
+}  // namespace apverify::verifier

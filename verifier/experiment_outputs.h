@@ -1,0 +1,24 @@
+#pragma once
+// What `apverify experiment` writes of one experiment, shared with
+// `apverify certify`.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/experiments.h"
+#include "reports/provenance.h"
+
+namespace apverify::verifier {
+
+/// One run's metrics, its parameters and how it ended.
+nlohmann::json ExperimentRunJson(const analysis::ExperimentRun& run, bool passage);
+/// DIR/figN_expN.png: the plotted joint's nominal and applied force, and
+/// d*(t) or x_S(t) with its reference (Figs. 3-5).
+void PlotExperimentTimeFigure(const analysis::ExperimentResult& e, const std::string& dir,
+                              const reports::Provenance& prov);
+/// DIR/fig2_zones_expN.png: both runs' paths over the AP+ zones of the
+/// d*-E_A plane (Fig. 2), for the AP+ run's parameters.
+void PlotExperimentZoneFigure(const analysis::ExperimentResult& e, const std::string& dir,
+                              const reports::Provenance& prov);
+
+}  // namespace apverify::verifier
