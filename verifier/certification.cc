@@ -115,35 +115,18 @@ void PlotCertifiedZones(const Evidence& e, const std::string& dir) {
   for (const RunEvidence& r : e.runs)
     if (r.counts && std::isfinite(r.max_energy))
       e_top = std::max(e_top, std::min(1.05 * r.max_energy, 4 * p.VcHat()));
-  const double d_right = 1.5 * p.d0;
+  double d_right = 1.5 * p.d0;  // wide enough for the paths, at most 3 d0
+  for (const RunEvidence& r : e.runs)
+    for (double d : r.path_d)
+      if (r.counts && std::isfinite(d)) d_right = std::max(d_right, std::min(1.05 * d, 3 * p.d0));
   reports::PlotFigure fig;
   fig.title = "Zones of the d*-E_A plane (Fig. 2) for the certified parameters, with every run's path";
   fig.header_comments = {"parameters: " + reports::ParamsToJson(e.method, e.params).dump(),
                          "config: " + e.config_file + " hash " + e.config_hash,
                          "provenance: " + reports::ProvenanceToJson(e.provenance).dump()};
   fig.height_px_per_panel = 560;
-  reports::PlotPanel z;
-  z.xlabel = "shortest distance d* [m]";
-  z.ylabel = "artificial energy E_A [J]";
-  z.xmin = 0;
-  z.xmax = d_right;
-  z.ymin = 0;
-  z.ymax = e_top;
+  reports::PlotPanel z = ZonePanel(p, d_right, e_top);
   z.legend = "outside right top";
-  z.rects.push_back({p.d_start, 0, d_right, p.E_A_trans, "#8fd18f", 0.35, "nominal"});
-  z.rects.push_back({0, 0, p.d_start, p.E_A_trans, "#f0e060", 0.45, "limited acc."});
-  z.rects.push_back({0, p.E_A_trans, d_right, p.E_A_max, "#f0a040", 0.4, "transitional"});
-  z.rects.push_back({0, p.E_A_max, d_right, e_top, "#e06060", 0.3, "avoidance"});
-  reports::PlotSeries va{"V_A(d*) (eq. 14)", {}, {}, "#404040", 3, 2};
-  reports::PlotSeries vc{"V_c_hat = alpha d0", {}, {}, "#0000c0", 2, 1.5};
-  for (int k = 0; k <= 150; ++k) {
-    const double d = d_right * k / 150.0;
-    va.x.push_back(d);
-    va.y.push_back(p.alpha * std::max(0.0, p.d0 - d));
-    vc.x.push_back(d);
-    vc.y.push_back(p.VcHat());
-  }
-  z.series = {va, vc};
   static const char* colors[] = {"#d00000", "#0050d0", "#008000", "#a000a0", "#c06000",
                                  "#008080", "#505050", "#806000"};
   int k = 0;

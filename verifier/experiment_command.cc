@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/experiments.h"
+#include "analysis/safety_laws.h"
 #include "reports/atomic_file.h"
 #include "reports/json_report.h"
 #include "reports/plots.h"
@@ -150,6 +151,30 @@ void PlotExperimentTimeFigure(const ExperimentResult& e, const std::string& dir,
   reports::RenderPlot(fig, dir, e.spec.figure + "_" + e.spec.key);
 }
 
+reports::PlotPanel ZonePanel(const analysis::ApPlusParams& p, double d_right, double e_top) {
+  reports::PlotPanel z;
+  z.xlabel = "shortest distance d* [m]";
+  z.ylabel = "artificial energy E_A [J]";
+  z.xmin = 0;
+  z.xmax = d_right;
+  z.ymin = 0;
+  z.ymax = e_top;
+  z.rects.push_back({p.d_start, 0, d_right, p.E_A_trans, "#8fd18f", 0.35, "nominal"});
+  z.rects.push_back({0, 0, p.d_start, p.E_A_trans, "#f0e060", 0.45, "limited acc."});
+  z.rects.push_back({0, p.E_A_trans, d_right, p.E_A_max, "#f0a040", 0.4, "transitional"});
+  z.rects.push_back({0, p.E_A_max, d_right, e_top, "#e06060", 0.3, "avoidance"});
+  std::vector<double> dx, va, vc;
+  for (int k = 0; k <= 150; ++k) {
+    const double d = d_right * k / 150.0;
+    dx.push_back(d);
+    va.push_back(analysis::ApPlusPotential(d, p.d0, p.alpha));  // eq. (14)
+    vc.push_back(p.VcHat());
+  }
+  z.series.push_back(Series("V_A(d*) (eq. 14; E_A >= V_A)", dx, va, "#404040", 3, 2));
+  z.series.push_back(Series("V_c_hat = alpha d0", dx, vc, "#0000c0", 2, 1));
+  return z;
+}
+
 // Fig. 2: the zones of the d*-E_A plane for AP+ (Table 1) with both runs'
 // paths drawn over them.
 void PlotExperimentZoneFigure(const ExperimentResult& e, const std::string& dir,
@@ -166,26 +191,7 @@ void PlotExperimentZoneFigure(const ExperimentResult& e, const std::string& dir,
               "potential (sum over pairs)";
   fig.header_comments = Header(e, prov);
   fig.height_px_per_panel = 560;
-  reports::PlotPanel z;
-  z.xlabel = "shortest distance d* [m]";
-  z.ylabel = "artificial energy E_A [J]";
-  z.xmin = 0;
-  z.xmax = d_right;
-  z.ymin = 0;
-  z.ymax = e_top;
-  z.rects.push_back({p.d_start, 0, d_right, p.E_A_trans, "#8fd18f", 0.35, "nominal"});
-  z.rects.push_back({0, 0, p.d_start, p.E_A_trans, "#f0e060", 0.45, "limited acc."});
-  z.rects.push_back({0, p.E_A_trans, d_right, p.E_A_max, "#f0a040", 0.4, "transitional"});
-  z.rects.push_back({0, p.E_A_max, d_right, e_top, "#e06060", 0.3, "avoidance"});
-  std::vector<double> dx, va, vc;
-  for (int k = 0; k <= 120; ++k) {
-    const double d = d_right * k / 120.0;
-    dx.push_back(d);
-    va.push_back(p.alpha * std::max(0.0, p.d0 - d));
-    vc.push_back(p.VcHat());
-  }
-  z.series.push_back(Series("V_A(d*) of AP+ (E_A >= V_A)", dx, va, "#404040", 3, 2));
-  z.series.push_back(Series("V_c_hat = alpha d0", dx, vc, "#0000c0", 2, 1));
+  reports::PlotPanel z = ZonePanel(p, d_right, e_top);
   auto d = [](const analysis::TraceRow& r) { return r.diag.d_star; };
   auto en = [](const analysis::TraceRow& r) { return r.diag.E_A; };
   z.series.push_back(Series("AP", Column(e.ap, d), Column(e.ap, en), kApColor, 1, 2));
