@@ -39,11 +39,19 @@ InvariantMonitor::InvariantMonitor(Method method, const SafetyParams& params,
 void InvariantMonitor::Observe(const TraceRow& row) {
   ++ticks_;
   const SafetyDiagnostics& d = row.diag;
-  if (d.d_star < min_d_) {
+  // d* = +inf (no pair) is a valid distance; NaN is not.
+  if (std::isnan(d.d_star)) {
+    if (nonfinite_d_++ == 0) t_nonfinite_ = row.t;
+  } else if (d.d_star < min_d_) {
     min_d_ = d.d_star;
     t_min_d_ = row.t;
   }
-  if (!energy_law_ || !std::isfinite(d.E_A)) return;
+  if (!energy_law_) return;
+  if (!std::isfinite(d.E_A)) {
+    if (nonfinite_E_++ == 0 && std::isnan(t_nonfinite_)) t_nonfinite_ = row.t;
+    have_prev_ = false;  // the next step has no valid start
+    return;
+  }
   if (d.E_A > max_E_) {
     max_E_ = d.E_A;
     t_max_E_ = row.t;
@@ -57,8 +65,10 @@ void InvariantMonitor::Observe(const TraceRow& row) {
       t_rise_ = row.t;
     }
   }
-  // Limiting: f_o^L = 0 for E_A >= E_A,max (eqs. 18, 19: lambda_E = 0).
-  if (d.E_A >= p_.E_A_max) {
+  // Limiting: f_o^L = 0 for E_A >= E_A,max (eqs. 18, 19: lambda_E = 0); the
+  // switching law (13) drops f_o only for E_A > E_A,max.
+  const bool cut = method_ == Method::kApPlusSwitch ? d.E_A > p_.E_A_max : d.E_A >= p_.E_A_max;
+  if (cut) {
     ++fol_ticks_;
     const double fol = std::isfinite(d.f_o_L_norm) ? d.f_o_L_norm : INFINITY;
     if (fol > max_fol_) {
@@ -81,12 +91,19 @@ std::vector<InvariantResult> InvariantMonitor::Finish(const SimulationResult& re
     r.ticks_checked = energy_law_ ? ticks_ : 0;
     if (!energy_law_) {
       r.detail = std::string("no energy bound for method ") + ToString(method_);
-    } else {
+    } else if (nonfinite_E_ > 0) {
+      r.verdict = Verdict::kFail;
+      r.time = t_nonfinite_;
+      r.detail = "E_A not finite on " + std::to_string(nonfinite_E_) + " ticks (first at t = " +
+                 Format("%.3f s)", t_nonfinite_, 0.0, 0.0);
+    } else if (ticks_ > 0) {
       r.worst = max_E_;
       r.time = t_max_E_;
       r.verdict = max_E_ < vc ? Verdict::kPass : Verdict::kFail;
       r.detail = Format("max E_A = %.6g J against V_c_hat = %.6g J (t = %.3f s)", max_E_, vc,
                         t_max_E_);
+    } else {
+      r.detail = "no control tick";
     }
     out.push_back(r);
   }
@@ -99,8 +116,11 @@ std::vector<InvariantResult> InvariantMonitor::Finish(const SimulationResult& re
     r.time = t_min_d_;
     r.ticks_checked = ticks_;
     r.verdict = ticks_ == 0 ? Verdict::kNotApplicable
-                            : (min_d_ > 0 ? Verdict::kPass : Verdict::kFail);
-    r.detail = Format("min d* = %.6g m (t = %.3f s)", min_d_, t_min_d_, 0.0);
+                            : (min_d_ > 0 && nonfinite_d_ == 0 ? Verdict::kPass : Verdict::kFail);
+    r.detail = ticks_ == 0 ? "no control tick"
+                           : Format("min d* = %.6g m (t = %.3f s)", min_d_, t_min_d_, 0.0);
+    if (nonfinite_d_ > 0)
+      r.detail += "; d* not a number on " + std::to_string(nonfinite_d_) + " ticks";
     out.push_back(r);
   }
   {

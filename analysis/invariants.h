@@ -64,7 +64,9 @@ class InvariantMonitor {
  public:
   InvariantMonitor(Method method, const SafetyParams& params, InvariantTolerances tol = {});
   void Observe(const TraceRow& row);
-  /// The results, one per InvariantIds() entry.
+  /// The results, one per InvariantIds() entry. A tick whose d* (or, for
+  /// the energy laws, E_A) is not finite fails no_collision (energy_bound):
+  /// nothing is certified about it. No ticks at all: n/a.
   std::vector<InvariantResult> Finish(const SimulationResult& result) const;
 
  private:
@@ -79,6 +81,8 @@ class InvariantMonitor {
   double max_fol_{-INFINITY}, t_fol_{NAN};
   long fol_ticks_{0};
   long ticks_{0};
+  long nonfinite_d_{0}, nonfinite_E_{0};  // ticks whose d* or E_A was not finite
+  double t_nonfinite_{NAN};
   bool have_prev_{false};
   double prev_E_{NAN};
 };

@@ -9,6 +9,7 @@ namespace {
 
 // RK4's step when the scenario leaves max_step to the integrator [s].
 constexpr double kRk4DefaultStep = 1e-3;
+constexpr long kMaxAttemptsPerInterval = 1000000;  // Merson attempts per AdvanceTo
 
 // RMS of e_i / max(1, |y0_i|, |y1_i|): relative error with a unit floor [rad,
 // m, rad/s, m/s], as Simbody's integrators weigh q and u.
@@ -160,7 +161,16 @@ bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f) {
   // Error-controlled steps; the last one of the interval ends on t_end. The
   // predicted step size carries over from interval to interval.
   if (!(h_next_ > 0)) h_next_ = max_step_ > 0 ? max_step_ : std::max(t_end - t_, 1e-3);
+  long attempts = 0;
   while (t_end - t_ > tiny) {
+    // A step size that shrinks without underflowing could otherwise crawl
+    // through one interval for hours.
+    if (++attempts > kMaxAttemptsPerInterval) {
+      failure_ = "more than " + std::to_string(kMaxAttemptsPerInterval) +
+                 " step attempts between t = " + std::to_string(t_) + " s and t_end = " +
+                 std::to_string(t_end) + " s";
+      return false;
+    }
     double h = h_next_;
     if (max_step_ > 0) h = std::min(h, max_step_);
     const double remaining = t_end - t_;

@@ -22,6 +22,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <map>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -50,6 +52,12 @@ double SmoothStep(double x, double width);
 /// and V_A = max(0, alpha (d0 - d*)) < E_A,trans (eq. 14) hold together iff
 /// d* > max(d_end, d0 - E_A,trans / alpha) [m].
 double RequiredDistance(const ApPlusParams& p);
+
+/// The smooth surrogate of RequiredDistance: the softplus maximum
+/// a + w ln(1 + exp((b - a) / w)) of a = d_end and b = d0 - E_A,trans / alpha
+/// with temperature w = `width` [m] (>= the hard maximum, within w ln 2 of it),
+/// so that E_A,trans keeps a gradient where d_end takes over.
+double SmoothRequiredDistance(const ApPlusParams& p, double width);
 
 /// (a)'s samples, independent of the parameters.
 struct StaticSamples {
@@ -108,7 +116,17 @@ struct ReachabilitySetup {
   std::vector<LagCase> lags;
   SmoothingWidths widths;
   double max_wall_s{60};  ///< per simulation [s]
+  /// Threads for the simulations of one evaluation (>= 1); the figures do not
+  /// depend on it (every run builds its own model and data, and the results
+  /// are reduced in a fixed order).
+  int threads{1};
 };
+
+/// The scenario on another plant: `type` one of the integrator types of
+/// IntegratorSpec (its accuracy and max_step kept). A scenario with
+/// continuous control (control_rate 0) stays on its own (Simbody) plant,
+/// which is the only one that supports it; "" keeps the scenario's.
+Scenario OnPlant(const Scenario& scenario, const std::string& type);
 
 /// The figures of one parameter set; a metric without data is NaN.
 struct ReachabilityMetrics {
@@ -122,9 +140,47 @@ struct ReachabilityMetrics {
   double Smooth(Metric m) const { return smooth[static_cast<int>(m)]; }
 };
 
-/// Computes the metrics in `which` (all if empty) for AP+ with `params`.
+/// Computes the metrics in `which` (all if empty) for AP+ with `params`
+/// (the simulations in setup.threads threads, nothing cached).
 ReachabilityMetrics EvaluateReachability(const ReachabilitySetup& setup,
                                          const ApPlusParams& params,
                                          const std::vector<Metric>& which = {});
+
+/// One evaluation of a batch: the metrics `which` (all if empty) at `params`.
+struct MetricRequest {
+  ApPlusParams params;
+  std::vector<Metric> which;
+};
+
+/// Evaluates batches of parameter sets (a finite-difference stencil, a
+/// sweep): every simulation the batch needs ((c) one run per target, (d) one
+/// per lag case, per distinct parameter set) runs once, in `setup.threads`
+/// threads, and is cached by the exact bits of the parameters, so a point
+/// seen before (Ceres evaluates each accepted point twice; stencil points
+/// that coincide) costs nothing. The figures are those of
+/// EvaluateReachability, bit for bit, whatever the thread count.
+class ReachabilityEvaluator {
+ public:
+  explicit ReachabilityEvaluator(ReachabilitySetup setup);
+  const ReachabilitySetup& setup() const { return setup_; }
+  std::vector<ReachabilityMetrics> Evaluate(const std::vector<MetricRequest>& requests);
+  ReachabilityMetrics Evaluate(const ApPlusParams& params, const std::vector<Metric>& which = {});
+  long simulations_run() const { return simulations_run_; }  ///< distinct runs so far
+  long cache_hits() const { return cache_hits_; }            ///< runs taken from the cache
+  double simulation_cpu_s() const { return simulation_s_; }  ///< summed wall time of the runs
+
+  /// The outcome of one run: what (c) and (d) read.
+  struct RunOutcome {
+    bool completed{false};
+    double final_error{NAN};          ///< (c) [m]
+    double lag_hard{0}, lag_smooth{0};  ///< (d) [s]
+  };
+
+ private:
+  ReachabilitySetup setup_;
+  std::map<std::pair<int, std::vector<double>>, RunOutcome> cache_;  // (run, params) -> outcome
+  long simulations_run_{0}, cache_hits_{0};
+  double simulation_s_{0};
+};
 
 }  // namespace apverify::analysis

@@ -183,7 +183,9 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
       }
       if (options.on_tick) options.on_tick(row);
       if (k >= num_ticks) break;
-      if (options.max_wall_s > 0 && k % 64 == 0 && elapsed() > options.max_wall_s) {
+      // The fast plant may crawl inside one long tick: look at the clock on
+      // every tick there.
+      if (options.max_wall_s > 0 && (fast || k % 64 == 0) && elapsed() > options.max_wall_s) {
         r.failure = "wall-clock limit of " + std::to_string(options.max_wall_s) +
                     " s reached at t = " + std::to_string(t) + " s (integrator crawling)";
         break;

@@ -1,6 +1,7 @@
 #include "analysis/tuning.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -37,16 +38,6 @@ const FreeParam* FindFree(const TuningProblem& problem, TunedParam p) {
 
 double Clamp(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
 
-// The scale of each picked parameter's solver variable z = value / scale.
-std::vector<double> Scales(const TuningProblem& problem) {
-  std::vector<double> s;
-  for (const FreeParam& f : problem.free) {
-    const double v = std::abs(GetParam(problem.initial, f.param));
-    s.push_back(v > 0 ? v : 0.5 * (f.lower + f.upper));
-  }
-  return s;
-}
-
 Eigen::VectorXd FreeValues(const TuningProblem& problem, const ApPlusParams& p) {
   Eigen::VectorXd v(static_cast<Eigen::Index>(problem.free.size()));
   for (size_t i = 0; i < problem.free.size(); ++i)
@@ -54,48 +45,180 @@ Eigen::VectorXd FreeValues(const TuningProblem& problem, const ApPlusParams& p) 
   return v;
 }
 
-// What the cost functions share: the metric, the problem, the counter.
-struct Model {
-  const TuningProblem* problem;
-  const MetricFunction* metric;
-  std::vector<double> scale;
-  mutable long evaluations{0};
-
-  ApPlusParams Params(const double* z) const {
-    Eigen::VectorXd v(static_cast<Eigen::Index>(scale.size()));
-    for (size_t i = 0; i < scale.size(); ++i) v[static_cast<Eigen::Index>(i)] = z[i] * scale[i];
-    return ProjectFeasible(*problem, v);
-  }
+// The interval [lo, hi] a parameter may take given the ones before it (an
+// empty one collapses onto hi, as ProjectFeasible does).
+struct Interval {
+  double lo, hi;
+  double At(double s) const { return lo + s * (hi - lo); }
+  double FractionOf(double v) const { return hi > lo ? Clamp((v - lo) / (hi - lo), 0, 1) : 0; }
 };
+Interval MakeInterval(double lo, double hi) { return {std::min(lo, hi), hi}; }
 
-// weight * (smooth metric - target) at the projected candidate.
-struct ObjectiveResidual {
-  const Model* model;
-  Objective objective;
-  bool operator()(double const* const* z, double* r) const {
-    const double value = (*model->metric)(objective.metric, model->Params(z[0]));
-    ++model->evaluations;
-    if (!std::isfinite(value)) return false;
-    r[0] = objective.weight * (value - objective.target);
-    return true;
+// Walks the picked parameters in dependency order (the plain boxes, d0,
+// alpha, E_A,max, E_A,trans, d_start, d_end), giving each its interval
+// given the values set so far; `visit(i, interval)` sets parameter i.
+template <typename Visit>
+void WalkIntervals(const TuningProblem& problem, ApPlusParams* p, Visit visit) {
+  const auto index = [&](TunedParam t) {
+    for (size_t i = 0; i < problem.free.size(); ++i)
+      if (problem.free[i].param == t) return static_cast<int>(i);
+    return -1;
+  };
+  const auto box = [&](int i) {
+    return MakeInterval(problem.free[i].lower, problem.free[i].upper);
+  };
+  for (TunedParam t : {TunedParam::kKappa, TunedParam::kFMax, TunedParam::kAMax}) {
+    const int i = index(t);
+    if (i >= 0) visit(i, box(i));
   }
-};
+  const int ds = index(TunedParam::kDStart), de = index(TunedParam::kDEnd);
+  const int d0 = index(TunedParam::kD0), al = index(TunedParam::kAlpha);
+  const int em = index(TunedParam::kEAMax), et = index(TunedParam::kEATrans);
+  // eq. (23): d_end <= d_start - gap.
+  if (ds >= 0) {
+    const double lo = std::max(problem.free[ds].lower,
+                               (de >= 0 ? problem.free[de].lower : p->d_end) + problem.distance_gap);
+    visit(ds, MakeInterval(lo, problem.free[ds].upper));
+  }
+  if (de >= 0) {
+    const double hi = std::min(problem.free[de].upper, p->d_start - problem.distance_gap);
+    visit(de, Interval{problem.free[de].lower, std::max(problem.free[de].lower, hi)});
+  }
+  // eqs. (11), (14), (19): E_A,trans + gap <= E_A,max <= alpha d0 - margin.
+  const double e_max_lo =
+      std::max(em >= 0 ? problem.free[em].lower : 0.0,
+               (et >= 0 ? problem.free[et].lower : p->E_A_trans) + problem.energy_gap);
+  const double need_v = (em >= 0 ? e_max_lo : p->E_A_max) + problem.energy_margin;
+  if (d0 >= 0) {
+    const FreeParam& f = problem.free[d0];
+    visit(d0, al >= 0 ? box(d0) : MakeInterval(std::max(f.lower, need_v / p->alpha), f.upper));
+  }
+  if (al >= 0) {
+    const FreeParam& f = problem.free[al];
+    visit(al, MakeInterval(std::max(f.lower, need_v / p->d0), f.upper));
+  }
+  if (em >= 0) {
+    const double hi = std::min(problem.free[em].upper, p->alpha * p->d0 - problem.energy_margin);
+    visit(em, MakeInterval(e_max_lo, hi));
+  }
+  if (et >= 0) {
+    const double hi = std::min(problem.free[et].upper, p->E_A_max - problem.energy_gap);
+    visit(et, MakeInterval(problem.free[et].lower, hi));
+  }
+}
 
-// constraint_weight * (z - P(z)) and prior_weight * (z - z_initial).
-struct RegularizationResidual {
-  const Model* model;
-  bool operator()(double const* const* z, double* r) const {
-    const TuningProblem& p = *model->problem;
-    const ApPlusParams projected = model->Params(z[0]);
-    const size_t k = model->scale.size();
-    for (size_t i = 0; i < k; ++i) {
-      const double zp = GetParam(projected, p.free[i].param) / model->scale[i];
-      const double z0 = GetParam(p.initial, p.free[i].param) / model->scale[i];
-      r[i] = p.constraint_weight * (z[0][i] - zp);
-      r[k + i] = p.prior_weight * (z[0][i] - z0);
+// The fit: residuals weight * (metric - target) per objective and
+// prior_weight * (p - p_start) / p_start per picked parameter, as functions
+// of the fractions s in [0, 1]^k; the Jacobian by differences over one
+// stencil whose metric evaluations go to the batch function together
+// (central, one-sided at the box's faces; step fd_step for the simulated
+// metrics, static_fd_step for the rest).
+class FitCost : public ceres::CostFunction {
+ public:
+  FitCost(const TuningProblem& problem, const MetricBatchFunction& metric, long* evaluations)
+      : problem_(problem), metric_(metric), evaluations_(evaluations) {
+    k_ = static_cast<int>(problem.free.size());
+    m_ = static_cast<int>(problem.objectives.size());
+    mutable_parameter_block_sizes()->push_back(k_);
+    set_num_residuals(m_ + k_);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const Eigen::Map<const Eigen::VectorXd> s(parameters[0], k_);
+    // Stencil: the centre, then per parameter and step kind (0 static, 1
+    // simulated) the two points (or one point and the centre).
+    struct Point {
+      Eigen::VectorXd s;
+      ApPlusParams p;
+    };
+    std::vector<Point> points{{s, FromFractions(problem_, s)}};
+    struct Diff {
+      int lo, hi;      // indices into points
+      double width;    // s_hi - s_lo
+    };
+    std::vector<std::array<Diff, 2>> diffs;
+    const bool want_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
+    if (want_jacobian) {
+      diffs.resize(static_cast<size_t>(k_));
+      for (int i = 0; i < k_; ++i) {
+        for (int kind = 0; kind < 2; ++kind) {
+          const double h = kind == 0 ? problem_.static_fd_step : problem_.fd_step;
+          double lo = s[i] - h, hi = s[i] + h;  // central; one-sided at a face
+          if (lo < 0) {
+            lo = s[i];
+            hi = std::min(1.0, s[i] + h);
+          } else if (hi > 1) {
+            hi = s[i];
+            lo = std::max(0.0, s[i] - h);
+          }
+          Diff d{0, 0, hi - lo};
+          for (int end = 0; end < 2; ++end) {
+            Eigen::VectorXd x = s;
+            x[i] = end == 0 ? lo : hi;
+            int index = 0;
+            if (x[i] != s[i]) {
+              index = static_cast<int>(points.size());
+              points.push_back({x, FromFractions(problem_, x)});
+            }
+            (end == 0 ? d.lo : d.hi) = index;
+          }
+          diffs[i][kind] = d;
+        }
+      }
+    }
+    // The metric evaluations: all objectives at the centre, each objective
+    // at its kind's stencil points.
+    std::vector<MetricPoint> requests;
+    std::vector<std::vector<int>> slot(points.size(), std::vector<int>(m_, -1));
+    for (int j = 0; j < m_; ++j) {
+      slot[0][j] = static_cast<int>(requests.size());
+      requests.push_back({problem_.objectives[j].metric, points[0].p});
+    }
+    if (want_jacobian) {
+      for (int i = 0; i < k_; ++i) {
+        for (int j = 0; j < m_; ++j) {
+          const Diff& d = diffs[i][IsSimulated(problem_.objectives[j].metric) ? 1 : 0];
+          for (int index : {d.lo, d.hi}) {
+            if (slot[index][j] >= 0) continue;
+            slot[index][j] = static_cast<int>(requests.size());
+            requests.push_back({problem_.objectives[j].metric, points[index].p});
+          }
+        }
+      }
+    }
+    const std::vector<double> values = metric_(requests);
+    *evaluations_ += static_cast<long>(requests.size());
+    if (values.size() != requests.size()) return false;
+    for (double v : values)
+      if (!std::isfinite(v)) return false;
+
+    const auto residual = [&](int point, int row) {
+      if (row < m_) {
+        const Objective& o = problem_.objectives[row];
+        return o.weight * (values[slot[point][row]] - o.target);
+      }
+      const TunedParam t = problem_.free[row - m_].param;
+      const double p0 = GetParam(problem_.initial, t);
+      return problem_.prior_weight * (GetParam(points[point].p, t) - p0) / p0;
+    };
+    for (int row = 0; row < m_ + k_; ++row) residuals[row] = residual(0, row);
+    if (!want_jacobian) return true;
+    for (int row = 0; row < m_ + k_; ++row) {
+      const bool simulated = row < m_ && IsSimulated(problem_.objectives[row].metric);
+      for (int i = 0; i < k_; ++i) {
+        const Diff& d = diffs[i][simulated ? 1 : 0];
+        jacobians[0][row * k_ + i] = (residual(d.hi, row) - residual(d.lo, row)) / d.width;
+      }
     }
     return true;
   }
+
+ private:
+  const TuningProblem& problem_;
+  const MetricBatchFunction& metric_;
+  long* evaluations_;
+  int k_{0}, m_{0};
 };
 
 }  // namespace
@@ -169,7 +292,7 @@ std::vector<std::string> ValidateProblem(const TuningProblem& p) {
   positive("energy_margin", p.energy_margin);
   positive("energy_gap", p.energy_gap);
   positive("distance_gap", p.distance_gap);
-  positive("constraint_weight", p.constraint_weight);
+  positive("function_tolerance", p.function_tolerance);
   non_negative("prior_weight", p.prior_weight);
   positive("fd_step", p.fd_step);
   positive("static_fd_step", p.static_fd_step);
@@ -265,7 +388,38 @@ std::vector<std::string> CheckFeasible(const TuningProblem& problem, const ApPlu
   return m;
 }
 
+ApPlusParams FromFractions(const TuningProblem& problem, const Eigen::VectorXd& s) {
+  if (s.size() != static_cast<Eigen::Index>(problem.free.size()))
+    throw std::invalid_argument("FromFractions: " + std::to_string(s.size()) + " values for " +
+                                std::to_string(problem.free.size()) + " parameters");
+  ApPlusParams p = problem.initial;
+  WalkIntervals(problem, &p, [&](int i, const Interval& in) {
+    SetParam(&p, problem.free[i].param, in.At(s[i]));
+  });
+  return p;
+}
+
+Eigen::VectorXd ToFractions(const TuningProblem& problem, const ApPlusParams& params) {
+  Eigen::VectorXd s(static_cast<Eigen::Index>(problem.free.size()));
+  ApPlusParams p = problem.initial;
+  WalkIntervals(problem, &p, [&](int i, const Interval& in) {
+    const TunedParam t = problem.free[i].param;
+    s[i] = in.FractionOf(GetParam(params, t));
+    SetParam(&p, t, in.At(s[i]));
+  });
+  return s;
+}
+
 TuneResult Tune(const TuningProblem& problem, const MetricFunction& metric) {
+  return Tune(problem, MetricBatchFunction([&](const std::vector<MetricPoint>& points) {
+                std::vector<double> values;
+                values.reserve(points.size());
+                for (const MetricPoint& q : points) values.push_back(metric(q.metric, q.params));
+                return values;
+              }));
+}
+
+TuneResult Tune(const TuningProblem& problem, const MetricBatchFunction& metric) {
   const std::vector<std::string> bad = ValidateProblem(problem);
   if (!bad.empty()) {
     std::string all;
@@ -280,34 +434,16 @@ TuneResult Tune(const TuningProblem& problem, const MetricFunction& metric) {
     throw std::invalid_argument("no parameters within the bounds meet the preconditions: " +
                                 infeasible.front());
 
-  Model model{&problem, &metric, Scales(problem)};
   const int k = static_cast<int>(problem.free.size());
-  std::vector<double> z(static_cast<size_t>(k));
-  for (int i = 0; i < k; ++i)
-    z[i] = GetParam(result.start, problem.free[i].param) / model.scale[i];
+  const Eigen::VectorXd s0 = ToFractions(problem, result.start);
+  std::vector<double> s(s0.data(), s0.data() + k);
+  result.start_fractions.assign(s.begin(), s.end());
 
   ceres::Problem cp;
-  for (const Objective& o : problem.objectives) {
-    ceres::NumericDiffOptions nd;
-    nd.relative_step_size = IsSimulated(o.metric) ? problem.fd_step : problem.static_fd_step;
-    auto* cost = new ceres::DynamicNumericDiffCostFunction<ObjectiveResidual, ceres::CENTRAL>(
-        new ObjectiveResidual{&model, o}, ceres::TAKE_OWNERSHIP, nd);
-    cost->AddParameterBlock(k);
-    cost->SetNumResiduals(1);
-    cp.AddResidualBlock(cost, nullptr, z.data());
-  }
-  {
-    ceres::NumericDiffOptions nd;
-    nd.relative_step_size = problem.static_fd_step;
-    auto* cost = new ceres::DynamicNumericDiffCostFunction<RegularizationResidual, ceres::CENTRAL>(
-        new RegularizationResidual{&model}, ceres::TAKE_OWNERSHIP, nd);
-    cost->AddParameterBlock(k);
-    cost->SetNumResiduals(2 * k);
-    cp.AddResidualBlock(cost, nullptr, z.data());
-  }
+  cp.AddResidualBlock(new FitCost(problem, metric, &result.evaluations), nullptr, s.data());
   for (int i = 0; i < k; ++i) {
-    cp.SetParameterLowerBound(z.data(), i, problem.free[i].lower / model.scale[i]);
-    cp.SetParameterUpperBound(z.data(), i, problem.free[i].upper / model.scale[i]);
+    cp.SetParameterLowerBound(s.data(), i, 0.0);
+    cp.SetParameterUpperBound(s.data(), i, 1.0);
   }
 
   ceres::Solver::Options options;
@@ -315,27 +451,28 @@ TuneResult Tune(const TuningProblem& problem, const MetricFunction& metric) {
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = problem.max_iterations;
-  options.num_threads = 1;  // the metric owns no thread-safe state; results do not depend on it
+  options.num_threads = 1;  // the batch function runs its simulations in parallel itself
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
-  options.function_tolerance = 1e-8;
+  options.function_tolerance = problem.function_tolerance;
   options.parameter_tolerance = 1e-8;
-  options.gradient_tolerance = 1e-12;
+  options.gradient_tolerance = 1e-10;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &cp, &summary);
 
-  result.fitted = model.Params(z.data());
+  result.fitted = FromFractions(problem, Eigen::Map<const Eigen::VectorXd>(s.data(), k));
+  result.fitted_fractions.assign(s.begin(), s.end());
   result.initial_cost = summary.initial_cost;
   result.final_cost = summary.final_cost;
   result.usable = summary.IsSolutionUsable();
+  result.converged = summary.termination_type == ceres::CONVERGENCE;
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  result.evaluations = model.evaluations;
   result.termination = ceres::TerminationTypeToString(summary.termination_type) +
                        std::string(": ") + summary.message;
   result.brief_report = summary.BriefReport();
   result.full_report = summary.FullReport();
   const std::vector<std::string> after = CheckFeasible(problem, result.fitted);
-  if (!after.empty())  // the projection guarantees feasibility: a bug otherwise
+  if (!after.empty())  // the parametrisation guarantees feasibility: a bug otherwise
     throw std::logic_error("Tune: the fitted parameters break a precondition: " + after.front());
   return result;
 }
@@ -626,18 +763,27 @@ class TuneParser {
     const YAML::Node n = r_.Child(root, "", "solver", false);
     if (!n.IsDefined()) return;
     const std::string k = "solver";
-    if (!r_.CheckMap(n, k, {"max_iterations", "fd_step", "static_fd_step", "constraint_weight",
-                            "max_wall_s"}))
+    if (!r_.CheckMap(n, k, {"max_iterations", "fd_step", "static_fd_step",
+                            "function_tolerance", "max_wall_s", "threads", "plant"}))
       return;
     TuningProblem& p = c->problem;
     p.max_iterations = r_.Integer(n, k, "max_iterations", p.max_iterations);
     if (p.max_iterations < 1) r_.Error(n["max_iterations"], Dot(k, "max_iterations"), "must be >= 1");
     p.fd_step = PositiveNumber(n, k, "fd_step", p.fd_step);
-    if (p.fd_step >= 0.5) r_.Error(n["fd_step"], Dot(k, "fd_step"), "must be < 0.5 (relative)");
+    if (p.fd_step >= 0.5)
+      r_.Error(n["fd_step"], Dot(k, "fd_step"), "must be < 0.5 (of the parameter's interval)");
     p.static_fd_step = PositiveNumber(n, k, "static_fd_step", p.static_fd_step);
     if (p.static_fd_step >= 0.5)
-      r_.Error(n["static_fd_step"], Dot(k, "static_fd_step"), "must be < 0.5 (relative)");
-    p.constraint_weight = PositiveNumber(n, k, "constraint_weight", p.constraint_weight);
+      r_.Error(n["static_fd_step"], Dot(k, "static_fd_step"),
+               "must be < 0.5 (of the parameter's interval)");
+    p.function_tolerance = PositiveNumber(n, k, "function_tolerance", p.function_tolerance);
+    c->threads = r_.Integer(n, k, "threads", c->threads);
+    if (c->threads < 1) r_.Error(n["threads"], Dot(k, "threads"), "must be >= 1");
+    c->plant = r_.String(n, k, "plant", c->plant);
+    if (c->plant != "eigen-rk-merson" && c->plant != "eigen-rk4" && c->plant != "scenario")
+      r_.Error(n["plant"], Dot(k, "plant"),
+               "must be eigen-rk-merson, eigen-rk4 (the fast plant) or scenario (each "
+               "scenario's own integrator)");
     c->max_wall_s = PositiveNumber(n, k, "max_wall_s", c->max_wall_s);
   }
 
@@ -687,6 +833,7 @@ class TuneParser {
       r_.Error(n["interpolation"], Dot(k, "interpolation"), "must be constant, linear or pchip");
     f.options.max_wall_s = PositiveNumber(n, k, "max_wall_s", f.options.max_wall_s);
     f.options.seed = DeriveSeed(c->seed, 1);
+    f.options.threads = c->threads;  // random search gives the same result with any count
   }
 
   // Rules across sections: every objective has its data, the start is feasible.
@@ -751,11 +898,16 @@ ReachabilitySetup BuildReachabilitySetup(const TuneConfig& c) {
   ReachabilitySetup s;
   s.widths = c.widths;
   s.max_wall_s = c.max_wall_s;
+  s.threads = c.threads;
+  const std::string plant = c.plant == "scenario" ? "" : c.plant;
   const model::RobotModel model(c.base.robot);
   s.statics = SampleConfigurations(model, c.body, c.point, c.samples, c.voxel, DeriveSeed(c.seed, 0));
-  for (const Scenario& p : c.paths) s.paths.push_back(SampleReferencePath(p, c.max_wall_s));
+  for (const Scenario& p : c.paths)
+    s.paths.push_back(SampleReferencePath(OnPlant(p, plant), c.max_wall_s));
   s.targets = c.targets;
+  for (ReachTarget& t : s.targets) t.scenario = OnPlant(t.scenario, plant);
   s.lags = c.lags;
+  for (LagCase& l : s.lags) l.scenario = OnPlant(l.scenario, plant);
   return s;
 }
 

@@ -6,13 +6,20 @@
 ///   E_A,max <= V_c_hat - margin, V_c_hat = alpha d0 (eqs. 11, 14),
 ///   E_A,trans <= E_A,max - energy_gap (so 0 < E_A,trans < E_A,max),
 ///   d_end <= d_start - distance_gap, and every parameter positive.
-/// The solver moves the picked parameters within their boxes (Ceres's
-/// bounds); every candidate is first mapped onto the feasible set by a
-/// continuous projection (ProjectFeasible), and a penalty residual pulls the
-/// iterate back to where the projection is the identity. Residuals are
-/// weight * (smooth metric - target); derivatives are central differences,
+/// The solver's variables are fractions s in [0, 1] (Ceres's box bounds), one
+/// per picked parameter, each placing its parameter within the interval the
+/// boxes and the preconditions leave it given the parameters before it
+/// (FromFractions): d0 and alpha such that alpha d0 covers the energies,
+/// E_A,max in [lower, min(upper, alpha d0 - margin)], E_A,trans in [lower,
+/// min(upper, E_A,max - gap)], d_end in [lower, min(upper, d_start - gap)].
+/// Every s is feasible, so the solver needs no penalty, and raising E_A,max
+/// raises E_A,trans with it (the static metrics feel E_A,max through it).
+/// Residuals are weight * (smooth metric - target); derivatives are
+/// differences over one stencil (central; one-sided at a face of the box)
 /// with a tiny step for the closed-form metrics (a), (b) and a coarse one
-/// (fd_step) where a simulation is involved ((c), (d)).
+/// (fd_step) where a simulation is involved ((c), (d)); the stencil's metric
+/// evaluations go to the metric function as one batch (its simulations run
+/// in parallel).
 
 #include <cstdint>
 #include <functional>
@@ -61,9 +68,10 @@ struct TuningProblem {
   /// Residual prior_weight * (p - p_initial) / p_initial per picked parameter
   /// (0: none): keeps the fit near the start where the metrics are flat.
   double prior_weight{0};
-  double constraint_weight{10};      ///< of the residual pulling back to the feasible set
-  double fd_step{0.02};              ///< relative step of the simulated metrics' differences
-  double static_fd_step{1e-6};       ///< relative step of the closed-form metrics'
+  /// Steps of the differences, in fractions of each parameter's interval.
+  double fd_step{0.02};              ///< of the simulated metrics
+  double static_fd_step{1e-6};       ///< of the closed-form metrics
+  double function_tolerance{1e-6};   ///< Ceres's: relative cost change that ends the fit
   int max_iterations{20};
 };
 
@@ -78,11 +86,24 @@ std::vector<std::string> ValidateProblem(const TuningProblem& problem);
 /// as needed to meet the preconditions above. Continuous in `values`.
 ApPlusParams ProjectFeasible(const TuningProblem& problem, const Eigen::VectorXd& values);
 
+/// The fit's parametrisation: fractions s in [0, 1]^k (problem.free's order)
+/// to parameters that meet the boxes and the preconditions (any s, by
+/// construction; continuous in s), and back (the inverse on the feasible set).
+ApPlusParams FromFractions(const TuningProblem& problem, const Eigen::VectorXd& s);
+Eigen::VectorXd ToFractions(const TuningProblem& problem, const ApPlusParams& params);
+
 /// The preconditions and boxes `params` breaks (empty: none).
 std::vector<std::string> CheckFeasible(const TuningProblem& problem, const ApPlusParams& params);
 
 /// The smooth value of a metric at a parameter set (the tuner's model).
 using MetricFunction = std::function<double(Metric, const ApPlusParams&)>;
+/// One metric at one parameter set, and a batch of them: returns the smooth
+/// value of each, in order.
+struct MetricPoint {
+  Metric metric;
+  ApPlusParams params;
+};
+using MetricBatchFunction = std::function<std::vector<double>(const std::vector<MetricPoint>&)>;
 
 /// What a fit gave.
 struct TuneResult {
@@ -90,7 +111,9 @@ struct TuneResult {
   ApPlusParams start;          ///< its projection (the solver's start)
   ApPlusParams fitted;         ///< projection of the solver's result
   double initial_cost{NAN}, final_cost{NAN};  ///< Ceres's 1/2 |r|^2
+  std::vector<double> start_fractions, fitted_fractions;  ///< the solver's variables
   bool usable{false};          ///< Ceres's summary.IsSolutionUsable()
+  bool converged{false};       ///< Ceres's termination type is CONVERGENCE
   int iterations{0};
   long evaluations{0};         ///< metric evaluations, finite differences included
   std::string termination;     ///< Ceres's termination type and message
@@ -101,6 +124,9 @@ struct TuneResult {
 /// @throws std::invalid_argument listing ValidateProblem's messages, or if
 ///         no point within the boxes meets the preconditions.
 TuneResult Tune(const TuningProblem& problem, const MetricFunction& metric);
+/// The same with batches (one per Ceres evaluation: the centre and, for the
+/// Jacobian, the stencil).
+TuneResult Tune(const TuningProblem& problem, const MetricBatchFunction& metric);
 
 // ---- the tune config (YAML) ----------------------------------------------------
 
@@ -131,6 +157,12 @@ struct TuneConfig {
   std::vector<LagCase> lags;
   SmoothingWidths widths;
   double max_wall_s{60};
+  /// The plant of the tuning's own simulations (reference paths, targets,
+  /// lag cases): eigen-rk-merson (default) or eigen-rk4, the fast plant, or
+  /// "scenario" (each scenario's integrator). The falsification keeps its
+  /// scenario's.
+  std::string plant{"eigen-rk-merson"};
+  int threads{1};                    ///< for the simulations of one evaluation
   // the plot
   TunedParam plot_param{TunedParam::kEATrans};
   int plot_points{7};

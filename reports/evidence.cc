@@ -47,14 +47,27 @@ json ExactJson(const analysis::ExactDistanceCheck& c) {
           {"detail", c.detail}};
 }
 
-// The precondition of the guarantee that the parameters themselves must meet.
-bool PreconditionsMet(const Evidence& e) { return e.warnings.empty(); }
+// A warning that voids the guarantee ("UNSAFE: ..."), as opposed to a
+// deviation from the method that keeps it ("ABLATION: ...", a note).
+bool BreaksPrecondition(const std::string& warning) { return warning.rfind("UNSAFE", 0) == 0; }
+
+bool PreconditionsMet(const Evidence& e) {
+  for (const auto& w : e.warnings)
+    if (BreaksPrecondition(w)) return false;
+  return true;
+}
+
+std::string Seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", std::isfinite(t) && t > 0 ? t : 0.0);
+  return buf;
+}
 
 std::string XmlCase(const std::string& classname, const std::string& name, Verdict v,
                     const std::string& message, double time) {
   std::ostringstream x;
   x << "    <testcase classname=\"" << EscapeXml(classname) << "\" name=\"" << EscapeXml(name)
-    << "\" time=\"" << (std::isfinite(time) ? time : 0.0) << "\"";
+    << "\" time=\"" << Seconds(time) << "\"";
   if (v == Verdict::kPass) {
     x << "/>\n";
   } else if (v == Verdict::kFail) {
@@ -110,7 +123,8 @@ std::string MarkdownTableToHtml(const std::string& md) {
 
 void DecideVerdict(Evidence* e) {
   e->reasons.clear();
-  for (const auto& w : e->warnings) e->reasons.push_back("parameters: " + w);
+  for (const auto& w : e->warnings)
+    if (BreaksPrecondition(w)) e->reasons.push_back("parameters: " + w);
   for (const RunEvidence& r : e->runs) {
     if (!r.counts) continue;
     for (const InvariantResult& i : r.invariants)
@@ -120,13 +134,19 @@ void DecideVerdict(Evidence* e) {
       e->reasons.push_back(r.group + " " + r.name + ": exact distance check failed: " +
                            r.exact.detail);
   }
-  for (const FalsificationEvidence& f : e->falsification)
+  for (const FalsificationEvidence& f : e->falsification) {
+    if (f.numerical_failures > 0)
+      e->reasons.push_back("falsification of " + f.scenario + " (" + f.optimizer + ", run " +
+                           std::to_string(f.run) + "): " + std::to_string(f.numerical_failures) +
+                           " simulations did not complete (integrator failure or wall-clock "
+                           "limit): inconclusive");
     if (f.falsified)
       e->reasons.push_back("falsification of " + f.scenario + " (" + f.optimizer + ", run " +
                            std::to_string(f.run) + "): " + f.classification +
                            " violation, rho = " + Sci(f.best_rho) + " after " +
                            std::to_string(f.simulations) + " simulations; replay: " +
                            f.replay_command);
+  }
   e->pass = e->reasons.empty();
 }
 
@@ -164,6 +184,8 @@ json EvidenceToJson(const Evidence& e) {
                     {"counts_for_verdict", r.counts},
                     {"duration", r.duration},
                     {"control_rate", r.control_rate},
+                    {"integrator", r.integrator},
+                    {"min_distance_refined_between_ticks", r.refined},
                     {"min_distance", Number(r.min_distance)},
                     {"max_energy", Number(r.max_energy)},
                     {"energy_bound", Number(r.energy_bound)},
@@ -281,7 +303,7 @@ std::string EvidenceToJUnit(const Evidence& e) {
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<testsuites name=\"apverify " << EscapeXml(e.command) << " " << EscapeXml(e.config_name)
     << "\" tests=\"" << tests << "\" failures=\"" << failures << "\" skipped=\"" << skipped
-    << "\" time=\"" << e.wall_time_s << "\">\n"
+    << "\" time=\"" << Seconds(e.wall_time_s) << "\">\n"
     << suites.str() << "</testsuites>\n";
   return x.str();
 }
@@ -296,7 +318,12 @@ std::string EscapeXml(const std::string& text) {
       case '>': out += "&gt;"; break;
       case '"': out += "&quot;"; break;
       case '\'': out += "&#39;"; break;
-      default: out += c;
+      default:
+        // XML 1.0 allows no control characters but tab, LF and CR.
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r')
+          out += '?';
+        else
+          out += c;
     }
   }
   return out;
@@ -380,7 +407,9 @@ std::string EvidenceToHtml(const Evidence& e, const std::string& dir) {
     h << "<tr><td>" << esc(k) << "</td><td>" << esc(v.dump()) << "</td></tr>\n";
   h << "</table>\n";
   if (!e.warnings.empty()) {
-    h << "<p class=\"fail\">Preconditions of the guarantee broken:</p><ul>\n";
+    h << "<p" << (PreconditionsMet(e) ? "" : " class=\"fail\"")
+      << ">Warnings of the parameters (UNSAFE ones break a precondition of the guarantee and "
+         "fail the verdict; ABLATION ones deviate from the method and are noted):</p><ul>\n";
     for (const auto& w : e.warnings) h << "<li>" << esc(w) << "</li>\n";
     h << "</ul>\n";
   }
@@ -397,13 +426,15 @@ std::string EvidenceToHtml(const Evidence& e, const std::string& dir) {
        "d* refined between samples; a run with rho ≤ 0 is a violation, classified as guarantee "
        "(forces feasible), assumption (actuators saturated) or numerical</td></tr>\n</table>\n"
     << "<p>Each run is a closed-loop simulation of the nominal controller, the safety module "
-       "sampled with a zero-order hold, and the Simbody plant with saturating actuators; every "
+       "sampled with a zero-order hold, and the plant its scenario names (column integrator: Simbody's "
+       "integrators, or the fast plant's eigen-*) with saturating actuators; every "
        "invariant is evaluated at every control tick. Tolerances: energy rise "
     << Sci(e.tolerances.energy_rise) << " × V_c_hat per tick, |f_o^L| ≤ "
     << Sci(e.tolerances.limited_nominal) << ".</p>\n";
 
   // Per-run results.
   h << "<h2>Results per scenario</h2>\n<table><tr><th>group</th><th>run</th><th>method</th>"
+       "<th>integrator</th>"
        "<th>min d* [m]</th><th>exact d* [m]</th><th>max E_A [J]</th><th>V_c_hat [J]</th>";
   const std::vector<std::string>& ids = analysis::InvariantIds();
   for (const auto& id : ids) {  // "energy_bound" -> "energy bound", so headers wrap
@@ -416,6 +447,7 @@ std::string EvidenceToHtml(const Evidence& e, const std::string& dir) {
   for (const RunEvidence& r : e.runs) {
     h << "<tr><td>" << esc(r.group) << "</td><td>" << esc(r.name)
       << (r.counts ? "" : " <em>(comparison)</em>") << "</td><td>" << esc(r.method) << "</td><td>"
+      << esc(r.integrator) << " " << Fixed(r.control_rate, 0) << " Hz</td><td>"
       << Fixed(r.min_distance, 4) << "</td><td>" << Fixed(r.exact.exact, 6) << "</td><td>"
       << Fixed(r.max_energy, 0) << "</td><td>" << Fixed(r.energy_bound, 0) << "</td>";
     for (const auto& id : ids) {

@@ -29,7 +29,11 @@ struct RunEvidence {
   /// are reported but do not decide the verdict.
   bool counts{true};
   double duration{0}, control_rate{0};
+  std::string integrator;        ///< the plant's integrator type (rk-merson, eigen-rk4, ...)
   double min_distance{NAN}, max_energy{NAN}, energy_bound{NAN};
+  /// True if min_distance / the exact check include the refinement of d*
+  /// between control ticks (dense in time), not only the ticks.
+  bool refined{false};
   bool collided{false}, saturated{false}, completed{false};
   std::string failure;
   double wall_time_s{0};

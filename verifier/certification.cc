@@ -1,6 +1,7 @@
 #include "verifier/certification.h"
 
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -42,13 +43,44 @@ void Stage(const std::string& command, const std::string& text) {
 
 bool EnergyLaw(Method m) { return m == Method::kApPlus || m == Method::kApPlusSwitch; }
 
-// Watches a run: the invariants, a thinned (d*, E_A) path, progress.
+// Watches a run: the invariants, d* refined between the ticks around each of
+// its local minima below d0 (golden section on the straight segments, as the
+// falsifier's robustness does), a thinned (d*, E_A) path, progress.
 struct RunWatch {
   RunWatch(Method method, const analysis::SafetyParams& params,
-           const analysis::InvariantTolerances& tol, std::string label, double duration)
-      : monitor(method, params, tol), label(std::move(label)), duration(duration) {}
+           const analysis::InvariantTolerances& tol, std::string label, double duration,
+           const model::RobotModel& model)
+      : monitor(method, params, tol),
+        label(std::move(label)),
+        duration(duration),
+        model(model),
+        data(model.MakeData()),
+        d0(method == Method::kAp ? params.ap.d0 : params.ap_plus.d0) {}
   void Observe(const analysis::TraceRow& row) {
     monitor.Observe(row);
+    const double d = row.diag.d_star;
+    if (std::isfinite(d)) {
+      if (d < min_d) {
+        min_d = d;
+        q_min = row.q;
+      }
+      if (seen >= 2 && d1 < d0 && d1 <= d2 && d1 <= d) {
+        const std::pair<const Eigen::VectorXd*, double> ends[] = {{&q2, d2}, {&row.q, d}};
+        for (const auto& [qa, da] : ends) {
+          const double m =
+              analysis::RefineSegmentMinDistance(model, data.get(), *qa, da, q1, d1, 12, &q_ref);
+          if (m < min_d) {
+            min_d = m;
+            q_min = q_ref;
+          }
+        }
+      }
+      q2 = q1;
+      d2 = d1;
+      q1 = row.q;
+      d1 = d;
+      ++seen;
+    }
     if (ticks++ % 10 == 0 && std::isfinite(row.diag.d_star) && std::isfinite(row.diag.E_A)) {
       path_d.push_back(row.diag.d_star);
       path_E.push_back(row.diag.E_A);
@@ -65,9 +97,37 @@ struct RunWatch {
   InvariantMonitor monitor;
   std::string label;
   double duration;
-  long ticks{0}, last_tenth{-1};
+  const model::RobotModel& model;
+  std::unique_ptr<model::ModelData> data;
+  double d0;
+  long ticks{0}, last_tenth{-1}, seen{0};
+  double d1{INFINITY}, d2{INFINITY};      // d* at the last two ticks
+  Eigen::VectorXd q1, q2, q_ref;
+  double min_d{INFINITY};                 // refined
+  Eigen::VectorXd q_min;
   std::vector<double> path_d, path_E;
 };
+
+// A file name of [A-Za-z0-9_.-] only.
+std::string Sanitize(std::string name) {
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '.' && ch != '-')
+      ch = '_';
+  return name;
+}
+
+// Quoted for a POSIX shell.
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+uint64_t HashName(const std::string& s) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : s) h = (h ^ ch) * 1099511628211ull;
+  return h;
+}
 
 RunEvidence MakeRun(const std::string& group, const std::string& name,
                     const analysis::Scenario& s, const analysis::SimulationResult& r,
@@ -81,7 +141,9 @@ RunEvidence MakeRun(const std::string& group, const std::string& name,
   e.counts = counts;
   e.duration = s.duration;
   e.control_rate = s.control_rate;
-  e.min_distance = r.min_distance;
+  e.integrator = s.integrator.type;
+  e.min_distance = std::min(r.min_distance, watch.min_d);
+  e.refined = watch.min_d < r.min_distance;
   e.max_energy = r.max_energy;
   e.energy_bound = r.energy_bound;
   e.collided = r.collided;
@@ -90,7 +152,7 @@ RunEvidence MakeRun(const std::string& group, const std::string& name,
   e.failure = r.failure;
   e.wall_time_s = r.wall_time_s;
   e.invariants = watch.monitor.Finish(r);
-  e.exact = analysis::CertifyDistance(model, r.q_at_min_distance, tol);
+  e.exact = analysis::CertifyDistance(model, e.refined ? watch.q_min : r.q_at_min_distance, tol);
   e.path_d = std::move(watch.path_d);
   e.path_E = std::move(watch.path_E);
   return e;
@@ -179,7 +241,7 @@ Evidence RunCertification(const analysis::CertifyConfig& c, const CertificationO
     const analysis::Scenario& s = c.scenarios[i];
     Stage(cmd, "scenario " + std::to_string(i + 1) + "/" + std::to_string(c.scenarios.size()) +
                    ": " + s.name + " (" + std::to_string(s.duration) + " s)");
-    RunWatch watch(s.method, s.params, c.tolerances, s.name, s.duration);
+    RunWatch watch(s.method, s.params, c.tolerances, s.name, s.duration, model);
     analysis::SimulationOptions so;
     so.record_trace = false;
     so.on_tick = [&](const analysis::TraceRow& row) { watch.Observe(row); };
@@ -200,14 +262,16 @@ Evidence RunCertification(const analysis::CertifyConfig& c, const CertificationO
       analysis::ExperimentOptions opt;
       opt.params = c.params;
       opt.duration = c.experiment_duration;
-      RunWatch ap_watch(Method::kAp, c.params, c.tolerances, spec.key + " ap", 1);
-      RunWatch plus_watch(Method::kApPlus, c.params, c.tolerances, spec.key + " ap+", 1);
+      RunWatch ap_watch(Method::kAp, c.params, c.tolerances, spec.key + " ap", 1, model);
+      RunWatch plus_watch(Method::kApPlus, c.params, c.tolerances, spec.key + " ap+", 1, model);
       opt.on_tick = [&](Method m, const analysis::TraceRow& row) {
         (m == Method::kAp ? ap_watch : plus_watch).Observe(row);
       };
       results.push_back(analysis::RunExperiment(spec, APVERIFY_SCENARIO_DIR, opt));
       const analysis::ExperimentResult& x = results.back();
-      const bool plus_counts = EnergyLaw(c.method);
+      // The experiments run AP and AP+ (eqs. 14-28): a run is evidence for the
+      // config only if it runs the config's method.
+      const bool plus_counts = c.method == Method::kApPlus;
       e.runs.push_back(MakeRun("experiment", spec.key + " ap", x.ap.scenario, x.ap.result,
                                ap_watch, model, c.tolerances, c.method == Method::kAp));
       e.runs.push_back(MakeRun("experiment", spec.key + " ap+", x.ap_plus.scenario,
@@ -240,11 +304,12 @@ Evidence RunCertification(const analysis::CertifyConfig& c, const CertificationO
   // ---- 4. falsification -----------------------------------------------------------
   const analysis::FalsificationPlan& fp = c.falsification;
   const std::string cx_dir = o.out + "/counterexamples";
-  uint64_t seed_index = 0;
+  size_t scenario_index = 0;
   const long total_runs =
       static_cast<long>(fp.scenarios.size() * fp.optimizers.size()) * fp.runs;
   long run_no = 0;
   for (const analysis::Scenario& base : fp.scenarios) {
+    ++scenario_index;
     analysis::Scenario s = base;
     if (fp.duration > 0) s.duration = fp.duration;
     for (const std::string& optimizer : fp.optimizers) {
@@ -253,7 +318,10 @@ Evidence RunCertification(const analysis::CertifyConfig& c, const CertificationO
         analysis::FalsifierOptions fo;
         fo.optimizer = optimizer;
         fo.budget = fp.budget;
-        fo.seed = analysis::DeriveSeed(c.seed, seed_index++);
+        // Seeded by what the run is, not by its position: adding a scenario or
+        // an optimizer to the config leaves the other runs' seeds alone.
+        fo.seed = analysis::DeriveSeed(
+            c.seed, HashName(s.name + "/" + optimizer) + static_cast<uint64_t>(r));
         fo.threads = fp.threads;
         fo.max_wall_s = fp.max_wall_s;
         fo.space.control_points = fp.control_points;
@@ -297,11 +365,12 @@ Evidence RunCertification(const analysis::CertifyConfig& c, const CertificationO
           cx.version = reports::VersionString();
           cx.scenario_path = fs::absolute(s.source).string();
           reports::MakeDirectories(cx_dir);
-          const std::string file =
-              "counterexamples/" + s.name + "_" + optimizer + "_run" + std::to_string(r) + ".json";
+          const std::string file = "counterexamples/" + std::to_string(scenario_index) + "_" +
+                                   Sanitize(s.name) + "_" + optimizer + "_run" +
+                                   std::to_string(r) + ".json";
           reports::WriteCounterexample(o.out + "/" + file, cx);
           f.counterexample_file = file;
-          f.replay_command = "apverify replay " + o.out + "/" + file;
+          f.replay_command = "apverify replay " + ShellQuote(o.out + "/" + file);
         }
         char line[200];
         std::snprintf(line, sizeof line, "  %s after %ld simulations, best rho %.4f (%s)",
@@ -319,18 +388,24 @@ Evidence RunCertification(const analysis::CertifyConfig& c, const CertificationO
           auto controller = analysis::MakeTorqueScheduleController(mapping.Schedule(res.best.x));
           const std::string name = s.name + " worst input (" + optimizer + " run " +
                                    std::to_string(r) + ")";
-          RunWatch watch(s.method, s.params, c.tolerances, name, s.duration);
+          RunWatch watch(s.method, s.params, c.tolerances, name, s.duration, model);
           analysis::SimulationOptions so;
           so.record_trace = false;
           so.controller = controller.get();
-          so.max_wall_s = fp.max_wall_s;
+          // It completed inside the falsifier: a busy machine must not stop it here.
+          so.max_wall_s = 5 * fp.max_wall_s;
           so.on_tick = [&](const analysis::TraceRow& row) { watch.Observe(row); };
           const analysis::SimulationResult sr = analysis::Simulate(s, so);
           e.runs.push_back(MakeRun("falsification", name, s, sr, watch, model, c.tolerances, true));
-          // The dense-time minimum is at least as low as the ticks': certify it.
-          if (res.best.robustness.q_at_min_distance.size() == model.num_dofs())
-            e.runs.back().exact = analysis::CertifyDistance(
-                model, res.best.robustness.q_at_min_distance, c.tolerances);
+          // Certify the lower of the two dense-time minima (the falsifier's and
+          // the re-run's; they differ only by the integrator's round-off).
+          const analysis::Robustness& rb = res.best.robustness;
+          RunEvidence& last = e.runs.back();
+          if (rb.q_at_min_distance.size() == model.num_dofs() && rb.min_distance < last.min_distance) {
+            last.min_distance = rb.min_distance;
+            last.refined = true;
+            last.exact = analysis::CertifyDistance(model, rb.q_at_min_distance, c.tolerances);
+          }
           Stage(cmd, RunLine(e.runs.back()));
         }
       }
@@ -346,7 +421,8 @@ Evidence RunCertification(const analysis::CertifyConfig& c, const CertificationO
       analysis::FalsifierOptions fo;
       fo.optimizer = c.rate_sweep.optimizer;
       fo.budget = c.rate_sweep.budget;
-      fo.seed = analysis::DeriveSeed(c.seed, 1000000 + i);
+      // The same seed at every rate: the rates are compared on the same inputs.
+      fo.seed = analysis::DeriveSeed(c.seed, HashName("rate_sweep"));
       fo.threads = fp.threads;
       fo.max_wall_s = fp.max_wall_s;
       fo.space.control_points = fp.control_points;

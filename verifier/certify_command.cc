@@ -2,6 +2,8 @@
 // junit.xml) of a config; apverify check: the CI gate on the energy-bound
 // invariant (the scenario suite and a budgeted falsification, JUnit output).
 #include <cstdio>
+#include <filesystem>
+#include <vector>
 #include <iostream>
 
 #include "analysis/certify_config.h"
@@ -35,6 +37,14 @@ void PrintVerdict(const reports::Evidence& e) {
                   f.replay_command.c_str());
 }
 
+// Removes what an earlier run left in OUT, so that a run that fails midway
+// cannot leave an old verdict (or old counterexamples) behind.
+void ClearOutputs(const std::string& out, const std::vector<std::string>& files) {
+  std::error_code ec;
+  for (const auto& f : files) std::filesystem::remove(f, ec);
+  std::filesystem::remove_all(out + "/counterexamples", ec);
+}
+
 }  // namespace
 
 std::string DefaultCertifyConfig() {
@@ -48,16 +58,23 @@ int RunCertify(const CertifyOptions& o) {
         "gnuplot-nox), or pass --no-plots");
   const analysis::CertifyConfig config = analysis::LoadCertifyConfig(ConfigPath(o.config));
   reports::MakeDirectories(o.out);
+  const std::string evidence = o.out + "/evidence.json", junit = o.out + "/junit.xml",
+                    report = o.out + "/report.html";
+  ClearOutputs(o.out, {evidence, junit, report});
   CertificationOptions co;
   co.command = "certify";
   co.out = o.out;
   co.plots = o.plots;
   const reports::Evidence e = RunCertification(config, co);
-  // Written last, each atomically: a killed run leaves the previous files or none.
-  reports::WriteJson(o.out + "/evidence.json", reports::EvidenceToJson(e));
-  reports::WriteFileAtomically(o.out + "/junit.xml", reports::EvidenceToJUnit(e));
-  reports::WriteFileAtomically(o.out + "/report.html", reports::EvidenceToHtml(e, o.out));
-  if (o.json) std::cout << reports::EvidenceToJson(e).dump(2) << "\n";
+  // Rendered first, then written, each atomically, evidence.json last: a run
+  // killed before the end leaves no evidence.json.
+  const std::string junit_text = reports::EvidenceToJUnit(e);
+  const std::string html = reports::EvidenceToHtml(e, o.out);
+  const std::string json = reports::EvidenceToJson(e).dump(2) + "\n";
+  reports::WriteFileAtomically(junit, junit_text);
+  reports::WriteFileAtomically(report, html);
+  reports::WriteFileAtomically(evidence, json);
+  if (o.json) std::cout << json;
   PrintVerdict(e);
   std::printf("wrote %s/report.html, %s/evidence.json and %s/junit.xml\n", o.out.c_str(),
               o.out.c_str(), o.out.c_str());
@@ -67,6 +84,9 @@ int RunCertify(const CertifyOptions& o) {
 int RunCheck(const CheckOptions& o) {
   const analysis::CertifyConfig config = analysis::LoadCertifyConfig(ConfigPath(o.config));
   reports::MakeDirectories(o.out);
+  const std::string junit = o.junit.empty() ? o.out + "/junit.xml" : o.junit;
+  const std::string evidence = o.out + "/evidence.json";
+  ClearOutputs(o.out, {evidence, junit});
   CertificationOptions co;
   co.command = "check";
   co.out = o.out;
@@ -74,9 +94,8 @@ int RunCheck(const CheckOptions& o) {
   co.rate_sweep = false;
   co.plots = false;
   const reports::Evidence e = RunCertification(config, co);
-  const std::string junit = o.junit.empty() ? o.out + "/junit.xml" : o.junit;
-  reports::WriteJson(o.out + "/evidence.json", reports::EvidenceToJson(e));
   reports::WriteFileAtomically(junit, reports::EvidenceToJUnit(e));
+  reports::WriteFileAtomically(evidence, reports::EvidenceToJson(e).dump(2) + "\n");
   PrintVerdict(e);
   std::printf("wrote %s and %s/evidence.json\n", junit.c_str(), o.out.c_str());
   return e.pass ? kOk : kFailed;

@@ -63,22 +63,35 @@ int RunTune(const TuneOptions& o) {
                c.base_path.c_str(), static_cast<unsigned long long>(c.seed));
   std::fprintf(stderr, "  sampling %d configurations and %zu reference paths...\n", c.samples,
                c.paths.size());
-  const analysis::ReachabilitySetup setup = analysis::BuildReachabilitySetup(c);
+  analysis::ReachabilityEvaluator evaluator(analysis::BuildReachabilitySetup(c));
+  const analysis::ReachabilitySetup& setup = evaluator.setup();
   const double setup_s = Seconds(start);
+  const std::string plant = c.plant == "scenario" ? "each scenario's own integrator"
+                                                  : c.plant + " (the fast plant)";
+  std::fprintf(stderr, "  the tuning's simulations run on %s, %d thread(s)\n", plant.c_str(),
+               c.threads);
 
-  long metric_calls = 0;
-  const analysis::MetricFunction metric = [&](Metric m, const analysis::ApPlusParams& p) {
-    ++metric_calls;
-    return analysis::EvaluateReachability(setup, p, {m}).Smooth(m);
+  const analysis::MetricBatchFunction metric = [&](const std::vector<analysis::MetricPoint>& pts) {
+    std::vector<analysis::MetricRequest> requests;
+    requests.reserve(pts.size());
+    for (const auto& q : pts) requests.push_back({q.params, {q.metric}});
+    const std::vector<analysis::ReachabilityMetrics> m = evaluator.Evaluate(requests);
+    std::vector<double> values;
+    values.reserve(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) values.push_back(m[i].Smooth(pts[i].metric));
+    return values;
   };
   std::fprintf(stderr, "  metrics with the start parameters...\n");
-  const analysis::ReachabilityMetrics before =
-      analysis::EvaluateReachability(setup, problem.initial);
+  const analysis::ReachabilityMetrics before = evaluator.Evaluate(problem.initial);
   std::fprintf(stderr, "  fitting with Ceres (up to %d iterations)...\n", problem.max_iterations);
   const auto fit_start = std::chrono::steady_clock::now();
+  const long sims_before_fit = evaluator.simulations_run();
+  const long hits_before_fit = evaluator.cache_hits();
   const analysis::TuneResult r = analysis::Tune(problem, metric);
   const double fit_s = Seconds(fit_start);
-  const analysis::ReachabilityMetrics after = analysis::EvaluateReachability(setup, r.fitted);
+  const long fit_simulations = evaluator.simulations_run() - sims_before_fit;
+  const long fit_cache_hits = evaluator.cache_hits() - hits_before_fit;
+  const analysis::ReachabilityMetrics after = evaluator.Evaluate(r.fitted);
 
   // The main metric against the main parameter, the others held at the fit.
   std::fprintf(stderr, "  sweeping %s over %d points...\n", analysis::ToString(c.plot_param),
@@ -95,16 +108,25 @@ int RunTune(const TuneOptions& o) {
   }
   json sweep = json::array();
   reports::PlotSeries smooth_series, hard_series;
+  std::vector<double> sweep_values;
+  std::vector<analysis::MetricRequest> sweep_requests;
   for (int k = 0; k < c.plot_points; ++k) {
     const double v =
         plot_free->lower + (plot_free->upper - plot_free->lower) * k / (c.plot_points - 1);
     Eigen::VectorXd values = fitted_values;
     values[plot_index] = v;
-    const analysis::ApPlusParams p = analysis::ProjectFeasible(problem, values);
+    sweep_values.push_back(v);
+    sweep_requests.push_back({analysis::ProjectFeasible(problem, values), {main_metric}});
+  }
+  const std::vector<analysis::ReachabilityMetrics> sweep_metrics =
+      evaluator.Evaluate(sweep_requests);  // one batch: its simulations in parallel
+  for (int k = 0; k < c.plot_points; ++k) {
+    const double v = sweep_values[k];
+    const analysis::ApPlusParams& p = sweep_requests[k].params;
     const bool feasible = std::abs(GetParam(p, c.plot_param) - v) <= 1e-9 * std::abs(v);
     json point = {{"value", v}, {"feasible", feasible}};
     if (feasible) {
-      const auto m = analysis::EvaluateReachability(setup, p, {main_metric});
+      const auto& m = sweep_metrics[k];
       point["metric"] = reports::Number(m.Hard(main_metric));
       point["smooth"] = reports::Number(m.Smooth(main_metric));
       smooth_series.x.push_back(v);
@@ -221,6 +243,13 @@ int RunTune(const TuneOptions& o) {
   j["samples"] = c.samples;
   j["voxel"] = c.voxel;
   j["voxels"] = setup.statics.voxel_max_d_star.size();
+  j["simulation"] = {{"plant", c.plant},
+                     {"threads", c.threads},
+                     {"max_wall_s", c.max_wall_s},
+                     {"simulations", evaluator.simulations_run()},
+                     {"from_cache", evaluator.cache_hits()},
+                     {"simulation_wall_s", evaluator.simulation_cpu_s()},
+                     {"falsification_plant", c.falsify.scenario.integrator.type}};
   j["smoothing"] = {{"distance", c.widths.distance},
                     {"energy", c.widths.energy},
                     {"error", c.widths.error}};
@@ -230,7 +259,13 @@ int RunTune(const TuneOptions& o) {
                 {"final_cost", reports::Number(r.final_cost)},
                 {"iterations", r.iterations},
                 {"metric_evaluations", r.evaluations},
+                {"simulations", fit_simulations},
+                {"simulations_from_cache", fit_cache_hits},
                 {"usable", r.usable},
+                {"converged", r.converged},
+                {"start_fractions", r.start_fractions},
+                {"fitted_fractions", r.fitted_fractions},
+                {"function_tolerance", problem.function_tolerance},
                 {"termination", r.termination},
                 {"brief_report", r.brief_report},
                 {"fd_step", problem.fd_step},
@@ -268,8 +303,11 @@ int RunTune(const TuneOptions& o) {
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else {
-    std::printf("%s: %s after %d iterations, %ld metric evaluations (%.1f s)\n", c.name.c_str(),
-                r.usable ? "fitted" : "NO USABLE SOLUTION", r.iterations, r.evaluations, fit_s);
+    std::printf("%s: %s after %d iterations, %ld metric evaluations, %ld simulations (+%ld "
+                "from the cache) on %s, %d thread(s) (%.1f s)\n",
+                c.name.c_str(), r.usable ? "fitted" : "NO USABLE SOLUTION", r.iterations,
+                r.evaluations, fit_simulations, fit_cache_hits, plant.c_str(), c.threads, fit_s);
+    std::printf("  Ceres: %s\n", r.termination.c_str());
     std::printf("  Ceres: %s\n", r.brief_report.c_str());
     std::printf("  %-10s %12s %12s %12s\n", "parameter", "start", "fitted", "bounds");
     for (const auto& f : problem.free) {
@@ -289,9 +327,9 @@ int RunTune(const TuneOptions& o) {
       std::printf("  %-16s %10.4f %10.4f%s%s\n", analysis::ToString(m), before.Hard(m),
                   after.Hard(m), MetricUnit(m), objective ? "  (objective)" : "");
     }
-    std::printf("  falsification (%s, %s, %ld simulations): %s, best rho = %.4f\n",
-                c.falsify.scenario_path.c_str(), c.falsify.options.optimizer.c_str(),
-                fr.simulations,
+    std::printf("  falsification (%s on its %s plant, %s, %ld simulations): %s, best rho = %.4f\n",
+                c.falsify.scenario_path.c_str(), c.falsify.scenario.integrator.type.c_str(),
+                c.falsify.options.optimizer.c_str(), fr.simulations,
                 held ? "no violation, the fitted parameters held" : "VIOLATION FOUND",
                 b.rho);
     std::printf("  wrote %s/tune.json, fitted_scenario.yaml, fitted_falsify.yaml, "

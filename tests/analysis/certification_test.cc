@@ -112,6 +112,41 @@ TEST(InvariantMonitor, EnergyInvariantsDoNotApplyToAp) {
   EXPECT_EQ(Find(r, "no_collision").verdict, Verdict::kPass);
 }
 
+TEST(InvariantMonitor, NonFiniteValuesAreFailuresNotPasses) {
+  InvariantMonitor m(Method::kApPlus, SafetyParams{});
+  m.Observe(Row(0.0, 7000, 0.3));
+  m.Observe(Row(0.1, NAN, NAN));
+  m.Observe(Row(0.2, 7100, 0.3));  // no step from the NaN tick is judged
+  const auto r = m.Finish(Completed());
+  EXPECT_EQ(Find(r, "energy_bound").verdict, Verdict::kFail);
+  EXPECT_DOUBLE_EQ(Find(r, "energy_bound").time, 0.1);
+  EXPECT_EQ(Find(r, "no_collision").verdict, Verdict::kFail);
+  EXPECT_THAT(Find(r, "no_collision").detail, HasSubstr("not a number on 1 ticks"));
+  EXPECT_EQ(Find(r, "dissipation").ticks_checked, 0);
+  // No pair at all (d* = +inf) is a valid distance.
+  InvariantMonitor free(Method::kApPlus, SafetyParams{});
+  free.Observe(Row(0.0, 0, INFINITY));
+  EXPECT_EQ(Find(free.Finish(Completed()), "no_collision").verdict, Verdict::kPass);
+  // No tick: nothing is certified.
+  InvariantMonitor none(Method::kApPlus, SafetyParams{});
+  const auto n = none.Finish(SimulationResult{});
+  EXPECT_EQ(Find(n, "energy_bound").verdict, Verdict::kNotApplicable);
+  EXPECT_EQ(Find(n, "no_collision").verdict, Verdict::kNotApplicable);
+}
+
+// Eq. (13) drops f_o only for E_A > E_A,max; eq. (19) gives lambda_E = 0
+// already at E_A = E_A,max.
+TEST(InvariantMonitor, LimitingThresholdFollowsTheLaw) {
+  for (Method method : {Method::kApPlus, Method::kApPlusSwitch}) {
+    InvariantMonitor m(method, SafetyParams{});
+    m.Observe(Row(0.0, 6800, 0.5, 3.0));  // exactly E_A,max, f_o^L = 3
+    const auto r = m.Finish(Completed());
+    EXPECT_EQ(Find(r, "limiting").verdict,
+              method == Method::kApPlus ? Verdict::kFail : Verdict::kPass)
+        << ToString(method);
+  }
+}
+
 Scenario Load(const std::string& file) { return LoadScenario(kScenarios + "/" + file); }
 
 // On the M545: the overspeed scenario starts at E_A = 7746 J > E_A,max with a

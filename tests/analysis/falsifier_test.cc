@@ -6,6 +6,7 @@
 #include <random>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -212,8 +213,13 @@ FalsifierOptions MutantOptions() {
   return o;
 }
 
-// The benchmark's NLopt configuration (README, falsification benchmark).
+// The benchmark's NLopt configuration (README, falsification benchmark;
+// scripts/campaign_bench.sh) and campaign runs of it that falsify quickly
+// (run r uses seed DeriveSeed(1, r); found after 16, 14 and 12 simulations).
 constexpr const char* kBenchOptimizer = "neldermead";
+constexpr int kBenchControlPoints = 3;
+constexpr int kCeilingRun = 3, kRateRun = 1, kWeakRun = 2;
+constexpr long kCeilingBudget = 30, kRateBudget = 30, kWeakBudget = 30;
 FalsifierOptions BenchOptions() {
   FalsifierOptions o;
   o.space.control_points = kBenchControlPoints;
@@ -405,17 +411,7 @@ struct MutantCase {
   const char* classification;
 };
 
-TEST(Falsify, EveryMutantFalsifiedAndReplayed) {
-  const MutantCase cases[] = {
-      {"ap_baseline.yaml", "random", 0, 5, "guarantee"},
-      {"ap_plus_ablated.yaml", "random", 0, 5, "guarantee"},
-      {"ap_plus_no_limiting.yaml", "random", 0, 5, "guarantee"},
-      {"ap_plus_low_rate.yaml", "random", 0, 5, "guarantee"},
-      {"ap_plus_energy_ceiling_above_bound.yaml", kBenchOptimizer, kCeilingRun, kCeilingBudget,
-       "guarantee"},
-      {"ap_plus_moderate_rate.yaml", kBenchOptimizer, kRateRun, kRateBudget, "guarantee"},
-      {"ap_plus_weak_actuators.yaml", kBenchOptimizer, kWeakRun, kWeakBudget, "assumption"},
-  };
+void FalsifyAndReplay(const std::vector<MutantCase>& cases) {
   for (const MutantCase& c : cases) {
     const Scenario s = LoadScenario(MutantPath(c.file));
     FalsifierOptions o = BenchOptions();
@@ -448,6 +444,24 @@ TEST(Falsify, EveryMutantFalsifiedAndReplayed) {
     model.CalcProximity(data.get(), s.params.ap_plus.d0, geometry::Backend::kExact, &prox);
     EXPECT_NEAR(prox.closest.distance, replay.robustness.min_distance, 1e-6) << c.file;
   }
+}
+
+TEST(Falsify, EasyMutantsFalsifiedAndReplayed) {
+  FalsifyAndReplay({
+      {"ap_baseline.yaml", "random", 0, 5, "guarantee"},
+      {"ap_plus_ablated.yaml", "random", 0, 5, "guarantee"},
+      {"ap_plus_no_limiting.yaml", "random", 0, 5, "guarantee"},
+      {"ap_plus_low_rate.yaml", "random", 0, 5, "guarantee"},
+  });
+}
+
+TEST(Falsify, GradedMutantsFalsifiedAndReplayed) {
+  FalsifyAndReplay({
+      {"ap_plus_energy_ceiling_above_bound.yaml", kBenchOptimizer, kCeilingRun, kCeilingBudget,
+       "guarantee"},
+      {"ap_plus_moderate_rate.yaml", kBenchOptimizer, kRateRun, kRateBudget, "guarantee"},
+      {"ap_plus_weak_actuators.yaml", kBenchOptimizer, kWeakRun, kWeakBudget, "assumption"},
+  });
 }
 
 }  // namespace

@@ -29,6 +29,7 @@ TEST(Base64, Rfc4648TestVectors) {
 
 TEST(EscapeXml, EscapesMarkup) {
   EXPECT_EQ(EscapeXml("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;");
+  EXPECT_EQ(EscapeXml(std::string("x\x01y\tz\n", 6)), "x?y\tz\n");  // XML 1.0 has no \x01
 }
 
 RunEvidence MakeRun(const std::string& name, bool counts, Verdict energy) {
@@ -72,6 +73,24 @@ TEST(DecideVerdict, ComparisonRunsDoNotDecideButCountedRunsAndViolationsDo) {
   EXPECT_THAT(e.reasons[0], HasSubstr("parameters: UNSAFE"));
   EXPECT_THAT(e.reasons[1], HasSubstr("assumption violation"));
   EXPECT_THAT(e.reasons[1], HasSubstr("replay: apverify replay x.json"));
+}
+
+TEST(DecideVerdict, AblationNotesDoNotFailButIncompleteSimulationsDo) {
+  Evidence e;
+  e.runs = {MakeRun("a", true, Verdict::kPass)};
+  e.warnings = {"ABLATION: ApPlusParams.hold_omega_one = true"};
+  DecideVerdict(&e);
+  EXPECT_TRUE(e.pass);
+  FalsificationEvidence f;
+  f.scenario = "s";
+  f.optimizer = "random";
+  f.numerical_failures = 2;
+  e.falsification = {f};
+  DecideVerdict(&e);
+  EXPECT_FALSE(e.pass);
+  ASSERT_EQ(e.reasons.size(), 1u);
+  EXPECT_THAT(e.reasons[0], HasSubstr("2 simulations did not complete"));
+  EXPECT_THAT(e.reasons[0], HasSubstr("inconclusive"));
 }
 
 TEST(EvidenceToJUnit, OneCasePerInvariantAndComparisonFailuresSkipped) {

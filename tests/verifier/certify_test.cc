@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <regex>
 #include <string>
 
@@ -157,11 +158,17 @@ TEST_F(CertifyTest, MutantConfigFailsWithReplayableCounterexample) {
 
 TEST_F(CertifyTest, CheckGatesTheDefaultAndTheMutant) {
   const fs::path bad = dir_ / "bad";
+  // What an earlier run left there must not survive as if this run wrote it.
+  fs::create_directories(bad / "counterexamples");
+  std::ofstream(bad / "counterexamples" / "stale.json") << "{}";
+  std::ofstream(bad / "evidence.json") << "{\"verdict\": \"pass\"}";
   const auto m = Apverify("check '" + kMutant + "' --out '" + bad.string() + "' --junit '" +
                           (dir_ / "mutant.xml").string() + "'");
   ASSERT_EQ(m.exit_code, 1) << m.out << m.err;
   EXPECT_THAT(m.out, HasSubstr("replay: apverify replay "));
   EXPECT_THAT(ReadFile((dir_ / "mutant.xml").string()), HasSubstr("<failure"));
+  EXPECT_FALSE(fs::exists(bad / "counterexamples" / "stale.json"));
+  EXPECT_EQ(Json(bad / "evidence.json")["verdict"], "fail");
 
   const fs::path good = dir_ / "good";
   const auto g = Apverify("check --out '" + good.string() + "'");
