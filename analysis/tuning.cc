@@ -457,6 +457,11 @@ TuneResult Tune(const TuningProblem& problem, const MetricBatchFunction& metric)
   options.function_tolerance = problem.function_tolerance;
   options.parameter_tolerance = 1e-8;
   options.gradient_tolerance = 1e-10;
+  // With bounds, Ceres follows each trust-region step by a projected line
+  // search whose every trial point needs the Jacobian (the whole stencil):
+  // most of the fit's simulations. The step projected onto the box, accepted
+  // or rejected by the trust region's own test, converges as well.
+  options.max_num_line_search_step_size_iterations = 0;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &cp, &summary);
 

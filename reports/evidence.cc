@@ -362,7 +362,7 @@ std::string EvidenceToHtml(const Evidence& e, const std::string& dir) {
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
     << "<title>apverify " << esc(e.command) << ": " << esc(e.config_name) << " — "
     << (e.pass ? "PASS" : "FAIL") << "</title>\n<style>\n"
-    << "body{font-family:sans-serif;max-width:1100px;margin:1.5em auto;padding:0 1em;color:#111}\n"
+    << "body{font-family:sans-serif;max-width:1300px;margin:1.5em auto;padding:0 1em;color:#111}\n"
     << "h1{font-size:1.6em}h2{border-bottom:1px solid #bbb;margin-top:1.6em}\n"
     << "table{border-collapse:collapse;margin:.6em 0;font-size:.92em}\n"
     << "td,th{border:1px solid #ccc;padding:.25em .5em;text-align:left;vertical-align:top}\n"
@@ -385,12 +385,16 @@ std::string EvidenceToHtml(const Evidence& e, const std::string& dir) {
     for (const auto& r : e.reasons) h << "<li>" << esc(r) << "</li>\n";
     h << "</ul>\n";
   }
+  h << "<nav>Contents: <a href=\"#robot\">robot</a> · <a href=\"#parameters\">parameters</a> · "
+       "<a href=\"#invariants\">invariants</a> · <a href=\"#results\">results</a> · "
+       "<a href=\"#figures\">figures</a> · <a href=\"#falsification\">falsification</a> · "
+       "<a href=\"#rate-sweep\">control-rate sweep</a> · <a href=\"#provenance\">provenance</a></nav>\n";
   h << "<p>Method <strong>" << esc(analysis::ToString(e.method)) << "</strong> on the robot <strong>"
     << esc(e.robot.name) << "</strong>; config <code>" << esc(e.config_file)
     << "</code> (hash " << esc(e.config_hash) << "), master seed " << e.seed << ".</p>\n";
 
   // Robot.
-  h << "<h2>Robot</h2>\n<p>" << esc(e.robot.file) << ": total mass " << Fixed(e.robot.total_mass, 0)
+  h << "<h2 id=\"robot\">Robot</h2>\n<p>" << esc(e.robot.file) << ": total mass " << Fixed(e.robot.total_mass, 0)
     << " kg, moving mass " << Fixed(e.robot.moving_mass, 0) << " kg, "
     << e.robot.collision_pairs << " collision pairs.</p>\n"
     << "<table><tr><th>dof</th><th>type</th><th>lower</th><th>upper</th><th>effort</th></tr>\n";
@@ -401,7 +405,7 @@ std::string EvidenceToHtml(const Evidence& e, const std::string& dir) {
   h << "</table>\n";
 
   // Parameters.
-  h << "<h2>Parameters</h2>\n<table><tr><th>parameter</th><th>value</th></tr>\n";
+  h << "<h2 id=\"parameters\">Parameters</h2>\n<table><tr><th>parameter</th><th>value</th></tr>\n";
   const json params = ParamsToJson(e.method, e.params);
   for (const auto& [k, v] : params.items())
     h << "<tr><td>" << esc(k) << "</td><td>" << esc(v.dump()) << "</td></tr>\n";
@@ -415,7 +419,7 @@ std::string EvidenceToHtml(const Evidence& e, const std::string& dir) {
   }
 
   // Invariants.
-  h << "<h2>Invariants checked, and how</h2>\n<table><tr><th>id</th><th>rule</th></tr>\n";
+  h << "<h2 id=\"invariants\">Invariants checked, and how</h2>\n<table><tr><th>id</th><th>rule</th></tr>\n";
   if (!e.runs.empty())
     for (const auto& i : e.runs.front().invariants)
       h << "<tr><td>" << esc(i.id) << "</td><td>" << esc(i.rule) << "</td></tr>\n";
@@ -433,7 +437,7 @@ std::string EvidenceToHtml(const Evidence& e, const std::string& dir) {
     << Sci(e.tolerances.limited_nominal) << ".</p>\n";
 
   // Per-run results.
-  h << "<h2>Results per scenario</h2>\n<table><tr><th>group</th><th>run</th><th>method</th>"
+  h << "<h2 id=\"results\">Results per scenario</h2>\n<table><tr><th>group</th><th>run</th><th>method</th>"
        "<th>integrator</th>"
        "<th>min d* [m]</th><th>exact d* [m]</th><th>max E_A [J]</th><th>V_c_hat [J]</th>";
   const std::vector<std::string>& ids = analysis::InvariantIds();
@@ -467,7 +471,7 @@ std::string EvidenceToHtml(const Evidence& e, const std::string& dir) {
 
   // Figures.
   if (!e.figures.empty()) {
-    h << "<h2>Figures</h2>\n";
+    h << "<h2 id=\"figures\">Figures</h2>\n";
     if (!e.experiments_table.empty()) h << MarkdownTableToHtml(e.experiments_table);
     for (const auto& [file, caption] : e.figures) {
       std::ifstream in(dir + "/" + file, std::ios::binary);
@@ -484,7 +488,7 @@ std::string EvidenceToHtml(const Evidence& e, const std::string& dir) {
   }
 
   // Falsification.
-  h << "<h2>Falsification</h2>\n<table><tr><th>scenario</th><th>optimizer</th><th>run</th>"
+  h << "<h2 id=\"falsification\">Falsification</h2>\n<table><tr><th>scenario</th><th>optimizer</th><th>run</th>"
        "<th>seed</th><th>simulations</th><th>best rho</th><th>energy margin</th>"
        "<th>distance margin</th><th>classification</th><th>uniform samples</th>"
        "<th>violation probability (95% upper)</th></tr>\n";
@@ -511,7 +515,7 @@ std::string EvidenceToHtml(const Evidence& e, const std::string& dir) {
 
   // Rate sweep.
   if (!e.rate_sweep.empty()) {
-    h << "<h2>Control-rate sweep</h2>\n<table><tr><th>rate [Hz]</th><th>simulations</th>"
+    h << "<h2 id=\"rate-sweep\">Control-rate sweep</h2>\n<table><tr><th>rate [Hz]</th><th>simulations</th>"
          "<th>best rho</th><th>violation</th><th>95% upper bound</th></tr>\n";
     for (const RateEvidence& r : e.rate_sweep)
       h << "<tr><td>" << Fixed(r.rate, 0) << "</td><td>" << r.simulations << "</td><td>"
@@ -527,7 +531,7 @@ std::string EvidenceToHtml(const Evidence& e, const std::string& dir) {
 
   // Provenance.
   const Provenance& p = e.provenance;
-  h << "<h2>Provenance</h2>\n<table>"
+  h << "<h2 id=\"provenance\">Provenance</h2>\n<table>"
     << "<tr><td>tool</td><td>" << esc(p.tool) << " " << esc(p.version) << "</td></tr>"
     << "<tr><td>git commit</td><td>" << esc(p.git_commit) << "</td></tr>"
     << "<tr><td>seed</td><td>" << e.seed << "</td></tr>"
