@@ -16,6 +16,7 @@
 #include "analysis/falsifier.h"
 #include "analysis/reachability.h"
 #include "analysis/scenario.h"
+#include "analysis/simulator.h"
 #include "analysis/tuning.h"
 #include "model/yaml_reader.h"
 
@@ -42,6 +43,19 @@ TEST(ReachabilityTest, RequiredDistanceHandComputed) {
   EXPECT_NEAR(SmoothStep(0.2, 0.1) + SmoothStep(-0.2, 0.1), 1.0, 1e-15);
   EXPECT_NEAR(SmoothStep(0.2, 0.1), 1 / (1 + std::exp(-2.0)), 1e-15);
   EXPECT_GT(SmoothStep(-1000, 0.1), 0.0 - 1e-300);  // no overflow
+}
+
+// The softplus maximum of d_end and d0 - E_A,trans / alpha: equal arguments
+// give the maximum plus w ln 2, distant ones the maximum.
+TEST(ReachabilityTest, SmoothRequiredDistanceHandComputed) {
+  ApPlusParams p;
+  p.E_A_trans = 6560;  // 0.8 - 0.656 = 0.144 = d_end
+  EXPECT_NEAR(SmoothRequiredDistance(p, 0.02), 0.144 + 0.02 * std::log(2.0), 1e-12);
+  p.E_A_trans = 4800;  // b = 0.32, a = 0.144: 0.32 + 0.001 ln(1 + e^-176)
+  EXPECT_NEAR(SmoothRequiredDistance(p, 0.001), 0.32, 1e-15);
+  p.E_A_trans = 7800;  // b = 0.02 < a: 0.144 + 0.01 ln(1 + e^-12.4)
+  EXPECT_NEAR(SmoothRequiredDistance(p, 0.01), 0.144 + 0.01 * std::log1p(std::exp(-12.4)), 1e-15);
+  EXPECT_GE(SmoothRequiredDistance(p, 0.01), RequiredDistance(p));
 }
 
 // Metrics (a) and (b) on hand-made samples with Table 1 (d_req = 0.32 m).
@@ -137,6 +151,49 @@ TEST(TuningTest, ProjectionHandComputed) {
   EXPECT_DOUBLE_EQ(ProjectFeasible(p, Eigen::VectorXd::Constant(1, 5000)).alpha, 9125);
 }
 
+// The fit's variables: every s in [0, 1]^9 is feasible, and ToFractions
+// inverts FromFractions.
+TEST(TuningTest, FractionsAreFeasibleAndInvertible) {
+  const TuningProblem p = AllFree();
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Eigen::VectorXd s(9);
+    for (int i = 0; i < 9; ++i) s[i] = u(rng);
+    const ApPlusParams q = FromFractions(p, s);
+    const auto broken = CheckFeasible(p, q);
+    ASSERT_TRUE(broken.empty()) << "seed " << seed << ": " << broken.front();
+    const ApPlusParams q2 = FromFractions(p, ToFractions(p, q));
+    for (int i = 0; i < 9; ++i)
+      ASSERT_NEAR(GetParam(q2, p.free[i].param), GetParam(q, p.free[i].param),
+                  1e-9 * std::abs(GetParam(q, p.free[i].param)))
+          << "seed " << seed;
+  }
+}
+
+// Hand-computed: E_A,max in [5000, min(7500, 8000 - 500)], E_A,trans in
+// [3000, min(7300, E_A,max - 200)], d_end in [0.05, min(0.18, 0.2 - 0.02)].
+TEST(TuningTest, FractionsHandComputed) {
+  TuningProblem p;
+  p.free = {{TunedParam::kEAMax, 5000, 7500},
+            {TunedParam::kEATrans, 3000, 7300},
+            {TunedParam::kDEnd, 0.05, 0.18}};
+  ApPlusParams q = FromFractions(p, Eigen::Vector3d(1, 1, 1));
+  EXPECT_DOUBLE_EQ(q.E_A_max, 7500);
+  EXPECT_DOUBLE_EQ(q.E_A_trans, 7300);
+  EXPECT_DOUBLE_EQ(q.d_end, 0.18);
+  q = FromFractions(p, Eigen::Vector3d(0.5, 0.5, 0));
+  EXPECT_DOUBLE_EQ(q.E_A_max, 6250);
+  EXPECT_DOUBLE_EQ(q.E_A_trans, 3000 + 0.5 * (6050 - 3000));  // follows E_A,max
+  EXPECT_DOUBLE_EQ(q.d_end, 0.05);
+  // Table 1 sits at E_A,max 6800 = 5000 + 0.72 * 2500, E_A,trans 4800 =
+  // 3000 + 0.5 * (6600 - 3000).
+  const Eigen::VectorXd s = ToFractions(p, ApPlusParams{});
+  EXPECT_NEAR(s[0], 0.72, 1e-12);
+  EXPECT_NEAR(s[1], 0.5, 1e-12);
+  EXPECT_NEAR(s[2], (0.144 - 0.05) / 0.13, 1e-12);
+}
+
 // A fit with a known interior optimum: the metric peaks at E_A,trans = 5500 J.
 TEST(TuningTest, FitsKnownInteriorOptimum) {
   TuningProblem p;
@@ -148,6 +205,7 @@ TEST(TuningTest, FitsKnownInteriorOptimum) {
   };
   const TuneResult r = Tune(p, f);
   EXPECT_TRUE(r.usable) << r.termination;
+  EXPECT_TRUE(r.converged) << r.termination;
   EXPECT_NEAR(r.fitted.E_A_trans, 5500, 1.0) << r.brief_report;
   EXPECT_LT(r.final_cost, r.initial_cost);
   EXPECT_GT(r.evaluations, 2);
@@ -183,6 +241,7 @@ TEST(TuningTest, OptimumOutsideLandsOnTheBound) {
   };
   TuneResult r = Tune(p, wants_7000);
   EXPECT_NEAR(r.fitted.E_A_trans, 6600, 1e-6) << r.brief_report;
+  EXPECT_TRUE(r.converged) << r.termination;
   EXPECT_TRUE(CheckFeasible(p, r.fitted).empty());
 
   p.free = {{TunedParam::kDEnd, 0.1, 0.18}};
@@ -270,6 +329,41 @@ TEST(TuneConfigTest, ShippedConfigLoads) {
   EXPECT_FALSE(c.problem.objectives.empty());
   EXPECT_FALSE(c.targets.empty());
   EXPECT_GE(c.falsify.options.budget, 1);
+  const TuneConfig d = LoadTuneConfig(kScenarioDir + "/tune/m545_tune_dynamic.yaml");
+  EXPECT_TRUE(IsSimulated(d.problem.objectives.front().metric));
+  EXPECT_EQ(d.plant, "eigen-rk-merson");
+  EXPECT_EQ(d.threads, 2);
+  EXPECT_EQ(d.falsify.options.threads, 2);
+}
+
+// The tuning's simulations run on the configured plant; the falsification
+// keeps its scenario's. Bad plant and thread settings are named.
+TEST(TuneConfigTest, PlantAndThreads) {
+  const std::string body =
+      "parameters: {d_end: {lower: 0.1, upper: 0.18}}\n"
+      "objectives: [{metric: dynamic_reach}]\n"
+      "static: {samples: 10}\n"
+      "targets: [{scenario: " + kScenarioDir + "/exp2_narrow_passage.yaml, duration: 0.05}]\n"
+      "lag: [{scenario: " + kScenarioDir + "/exp3_scratching.yaml, duration: 0.05}]\n"
+      "falsify: {scenario: " + kScenarioDir + "/mutants/ap_plus_control.yaml}\n";
+  TuneConfig c = ParseTuneConfig("t.yaml", Config(body));
+  EXPECT_EQ(c.plant, "eigen-rk-merson");
+  ReachabilitySetup s = BuildReachabilitySetup(c);
+  EXPECT_EQ(s.targets[0].scenario.integrator.type, "eigen-rk-merson");
+  EXPECT_EQ(s.lags[0].scenario.integrator.type, "eigen-rk-merson");
+  EXPECT_EQ(c.falsify.scenario.integrator.type, "rk-merson");
+  c = ParseTuneConfig("t.yaml", Config(body + "solver: {plant: scenario}\n"));
+  s = BuildReachabilitySetup(c);
+  EXPECT_EQ(s.targets[0].scenario.integrator.type, "rk-merson");
+  try {
+    ParseTuneConfig("t.yaml", Config(body + "solver: {plant: simbody, threads: 0}\n"));
+    FAIL() << "no error";
+  } catch (const model::InputError& e) {
+    const std::string all = AllMessages(e);
+    EXPECT_THAT(all, HasSubstr("t.yaml:8:"));
+    EXPECT_THAT(all, HasSubstr("solver.plant = simbody; must be eigen-rk-merson, eigen-rk4"));
+    EXPECT_THAT(all, HasSubstr("solver.threads = 0; must be >= 1"));
+  }
 }
 
 // The fitted scenario file reads back with the fitted parameters.
@@ -312,6 +406,8 @@ TEST(TuningM545Test, StaticFitImprovesAndHolds) {
     return EvaluateReachability(setup, q, {m}).Smooth(m);
   };
   const TuneResult r = Tune(c.problem, f);
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_LE(r.iterations, 10);
   const auto before = EvaluateReachability(setup, ApPlusParams{});
   const auto after = EvaluateReachability(setup, r.fitted);
   EXPECT_GT(after.Hard(Metric::kPositionAccess), before.Hard(Metric::kPositionAccess))
@@ -323,6 +419,102 @@ TEST(TuningM545Test, StaticFitImprovesAndHolds) {
   const FalsifierResult fr = Falsify(s, c.falsify.options);
   EXPECT_FALSE(fr.falsified) << "rho " << fr.best.robustness.rho;
   EXPECT_EQ(fr.simulations, 4);
+}
+
+// A small M545 case of the simulated metrics on the fast plant: experiment 2
+// ending 0.15 m deeper in the passage (1.60 m), 9 s. With Table 1 AP+ stops
+// about 20 mm short (tolerance 10 mm: missed); with E_A,trans = 7300 J and
+// E_A,max = 7500 J (V_c_hat - 500 J) it gets there. The metric's figures are
+// those of the run itself (final error against the tolerance, the logistic
+// step of width error * tolerance); the lag case (experiment 3, 4 s) counts
+// the trace's samples above its tolerance.
+TEST(TuningM545Test, DynamicMetricOnFastPlant) {
+  const TuneConfig c = ParseTuneConfig(
+      kScenarioDir + "/tune/test.yaml",
+      Config("parameters: {E_A_trans: {lower: 3000, upper: 7300}, "
+             "E_A_max: {lower: 5000, upper: 7500}}\n"
+             "objectives: [{metric: dynamic_reach}, {metric: tracking_lag, weight: 0.1}]\n"
+             "static: {samples: 10}\n"
+             "targets: [{name: passage_1.60, scenario: " + kScenarioDir +
+             "/exp2_narrow_passage.yaml, p: [1.60, 0.0, -0.45], duration: 9, tolerance: 0.01}]\n"
+             "lag: [{scenario: " + kScenarioDir + "/exp3_scratching.yaml, duration: 4, "
+             "tolerance: 0.05}]\n"
+             "smoothing: {error: 0.5}\n"
+             "falsify: {scenario: " + kScenarioDir + "/mutants/ap_plus_control.yaml}\n"));
+  const ReachabilitySetup setup = BuildReachabilitySetup(c);
+  ApPlusParams tuned;
+  tuned.E_A_trans = 7300;
+  tuned.E_A_max = 7500;
+  for (const ApPlusParams& p : {ApPlusParams{}, tuned}) {
+    const ReachabilityMetrics m = EvaluateReachability(setup, p);
+    Scenario s = setup.targets[0].scenario;
+    s.params.ap_plus = p;
+    SimulationOptions no_trace;
+    no_trace.record_trace = false;
+    const SimulationResult r = Simulate(s, no_trace);
+    ASSERT_TRUE(r.completed);
+    EXPECT_EQ(m.Hard(Metric::kDynamicReach), r.final_tracking_error <= 0.01 ? 1.0 : 0.0);
+    EXPECT_EQ(m.Smooth(Metric::kDynamicReach), SmoothStep(0.01 - r.final_tracking_error, 0.005));
+    Scenario l = setup.lags[0].scenario;
+    l.params.ap_plus = p;
+    const SimulationResult lr = Simulate(l);
+    double lag = 0;
+    for (const TraceRow& row : lr.trace) lag += row.tracking_error > 0.05 ? 0.01 : 0;
+    EXPECT_NEAR(m.Hard(Metric::kTrackingLag), lag, 1e-12);
+    EXPECT_EQ(m.simulations, 2);
+  }
+  EXPECT_EQ(EvaluateReachability(setup, ApPlusParams{}).Hard(Metric::kDynamicReach), 0.0);
+  EXPECT_EQ(EvaluateReachability(setup, tuned).Hard(Metric::kDynamicReach), 1.0);
+}
+
+// The batch evaluator gives the same figures bit for bit with 1 and 2
+// threads, and as EvaluateReachability; a repeated point comes from the cache.
+TEST(TuningM545Test, ThreadedEvaluationIsBitIdentical) {
+  const TuneConfig c = ParseTuneConfig(
+      kScenarioDir + "/tune/test.yaml",
+      Config("parameters: {d_end: {lower: 0.05, upper: 0.18}}\n"
+             "objectives: [{metric: dynamic_reach}]\n"
+             "static: {samples: 50}\n"
+             "paths: [" + kScenarioDir + "/exp2_narrow_passage.yaml]\n"
+             "targets:\n"
+             "  - {scenario: " + kScenarioDir + "/exp2_narrow_passage.yaml, duration: 2.5}\n"
+             "  - {scenario: " + kScenarioDir + "/exp2_narrow_passage.yaml, p: [1.6, 0, -0.45], "
+             "duration: 2}\n"
+             "lag: [{scenario: " + kScenarioDir + "/exp3_scratching.yaml, duration: 2.5, "
+             "tolerance: 0.005}]\n"
+             "falsify: {scenario: " + kScenarioDir + "/mutants/ap_plus_control.yaml}\n"));
+  ReachabilitySetup setup = BuildReachabilitySetup(c);
+  std::vector<MetricRequest> batch;
+  for (double d_end : {0.06, 0.12, 0.18}) {
+    ApPlusParams p;
+    p.d_end = d_end;
+    p.E_A_trans = 3000 + 10000 * d_end;
+    batch.push_back({p, {}});
+  }
+  batch.push_back(batch[1]);  // a repeat within the batch
+  setup.threads = 1;
+  ReachabilityEvaluator one(setup);
+  setup.threads = 2;
+  ReachabilityEvaluator two(setup);
+  const auto a = one.Evaluate(batch);
+  const auto b = two.Evaluate(batch);
+  EXPECT_EQ(one.simulations_run(), 9);  // 3 distinct points x 3 runs
+  EXPECT_EQ(one.cache_hits(), 3);
+  ASSERT_EQ(a.size(), 4u);
+  for (size_t k = 0; k < a.size(); ++k) {
+    const ReachabilityMetrics direct = EvaluateReachability(setup, batch[k].params);
+    for (int i = 0; i < kNumMetrics; ++i) {
+      EXPECT_EQ(a[k].hard[i], b[k].hard[i]) << k << " " << i;
+      EXPECT_EQ(a[k].smooth[i], b[k].smooth[i]) << k << " " << i;
+      EXPECT_EQ(a[k].smooth[i], direct.smooth[i]) << k << " " << i;
+      EXPECT_FALSE(std::isnan(a[k].smooth[i])) << k << " " << i;
+    }
+  }
+  // The lag differs between the points (the metric sees the parameters).
+  EXPECT_NE(a[0].smooth[4], a[2].smooth[4]);
+  const auto again = two.Evaluate(batch);
+  EXPECT_EQ(two.simulations_run(), 9);
+  EXPECT_EQ(again[2].smooth[3], b[2].smooth[3]);
 }
 
 }  // namespace

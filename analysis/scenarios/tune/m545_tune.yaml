@@ -10,9 +10,8 @@
 # seconds). The targets (deeper in experiment 2's narrow passage than its own
 # end point: the nominal path comes within d* = 0.12 m and 0.07 m of the
 # chassis there; with Table 1 AP+ stops near d_end = 0.144 m, 19 mm and 65 mm
-# short) and the lag case are measured before and after; listing
-# dynamic_reach or tracking_lag as an objective fits them too, at two
-# simulations per metric evaluation.
+# short) and the lag case are measured before and after, on the fast plant
+# (solver.plant); m545_tune_dynamic.yaml fits them as objectives.
 name: m545_tune
 seed: 1
 base: ../exp2_narrow_passage.yaml
@@ -33,6 +32,6 @@ targets:
 lag:
   - {name: scratching, scenario: ../exp3_scratching.yaml, duration: 10, tolerance: 0.05}
 smoothing: {distance: 0.02, energy: 200, error: 0.25}
-solver: {max_iterations: 25, fd_step: 0.02, max_wall_s: 30}
+solver: {max_iterations: 25, fd_step: 0.02, max_wall_s: 30, plant: eigen-rk-merson, threads: 2}
 plot: {param: E_A_trans, points: 9}
 falsify: {scenario: ../mutants/ap_plus_control.yaml, budget: 20}

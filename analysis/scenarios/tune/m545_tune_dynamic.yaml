@@ -29,7 +29,7 @@ targets:
   - {name: passage_1.55, scenario: ../exp2_narrow_passage.yaml, p: [1.55, 0.0, -0.45], duration: 9, tolerance: 0.02}
 lag:
   - {name: scratching, scenario: ../exp3_scratching.yaml, duration: 8, tolerance: 0.05}
-smoothing: {distance: 0.02, energy: 200, error: 1.0}
+smoothing: {distance: 0.02, energy: 200, error: 0.5}
 solver: {max_iterations: 25, fd_step: 0.02, max_wall_s: 30, plant: eigen-rk-merson, threads: 2}
 plot: {param: d_end, points: 9}
 falsify: {scenario: ../mutants/ap_plus_control.yaml, budget: 20}
