@@ -916,24 +916,10 @@ ReachabilitySetup BuildReachabilitySetup(const TuneConfig& c) {
   return s;
 }
 
-std::string ScenarioWithParamsYaml(const std::string& base_path, const ApPlusParams& p,
-                                   const std::string& comment) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(base_path);
-  } catch (const YAML::Exception& e) {
-    throw InputError({base_path + ": cannot read the scenario: " + e.what()});
-  }
-  if (root["robot"].IsDefined() && root["robot"].IsScalar() &&
-      root["robot"].Scalar() != "builtin") {
-    std::filesystem::path rp(root["robot"].Scalar());
-    if (rp.is_relative())
-      root["robot"] = std::filesystem::absolute(std::filesystem::path(base_path).parent_path() / rp)
-                          .lexically_normal()
-                          .string();
-  }
-  if (root["name"].IsDefined() && root["name"].IsScalar())
-    root["name"] = root["name"].Scalar() + "_tuned";
+namespace {
+
+// The AP+ method block of `p`, every key written.
+YAML::Node MethodNode(const ApPlusParams& p) {
   YAML::Node m;
   m["name"] = "ap+";
   m["d0"] = p.d0;
@@ -950,7 +936,28 @@ std::string ScenarioWithParamsYaml(const std::string& base_path, const ApPlusPar
   m["enable_damping"] = p.enable_damping;
   m["hold_omega_one"] = p.hold_omega_one;
   m["enable_limiting"] = p.enable_limiting;
-  root["method"] = m;
+  return m;
+}
+
+YAML::Node LoadYamlFile(const std::string& path, const char* what) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError({path + ": cannot read the " + std::string(what) + ": " + e.what()});
+  }
+}
+
+// A relative file name of `base_path`'s folder made absolute (in place).
+void Absolute(YAML::Node node, const std::string& base_path) {
+  if (!node.IsDefined() || !node.IsScalar() || node.Scalar() == "builtin") return;
+  std::filesystem::path p(node.Scalar());
+  if (p.is_relative())
+    node = std::filesystem::absolute(std::filesystem::path(base_path).parent_path() / p)
+               .lexically_normal()
+               .string();
+}
+
+std::string Emit(const YAML::Node& root, const std::string& comment) {
   YAML::Emitter out;
   out.SetDoublePrecision(12);
   out << root;
@@ -958,6 +965,31 @@ std::string ScenarioWithParamsYaml(const std::string& base_path, const ApPlusPar
   std::istringstream lines(comment);
   for (std::string line; std::getline(lines, line);) text += "# " + line + "\n";
   return text + out.c_str() + "\n";
+}
+
+}  // namespace
+
+std::string ScenarioWithParamsYaml(const std::string& base_path, const ApPlusParams& p,
+                                   const std::string& comment) {
+  YAML::Node root = LoadYamlFile(base_path, "scenario");
+  Absolute(root["robot"], base_path);
+  if (root["name"].IsDefined() && root["name"].IsScalar())
+    root["name"] = root["name"].Scalar() + "_tuned";
+  root["method"] = MethodNode(p);
+  return Emit(root, comment);
+}
+
+std::string CertifyConfigWithParamsYaml(const std::string& config_path, const ApPlusParams& p,
+                                        const std::string& comment) {
+  YAML::Node root = LoadYamlFile(config_path, "certification config");
+  Absolute(root["robot"], config_path);
+  for (YAML::Node list : {root["scenarios"], root["falsification"]["scenarios"]})
+    if (list.IsDefined() && list.IsSequence())
+      for (size_t i = 0; i < list.size(); ++i) Absolute(list[i], config_path);
+  if (root["name"].IsDefined() && root["name"].IsScalar())
+    root["name"] = root["name"].Scalar() + "_tuned";
+  root["method"] = MethodNode(p);
+  return Emit(root, comment);
 }
 
 }  // namespace apverify::analysis

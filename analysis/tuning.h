@@ -187,4 +187,11 @@ ReachabilitySetup BuildReachabilitySetup(const TuneConfig& config);
 std::string ScenarioWithParamsYaml(const std::string& base_path, const ApPlusParams& params,
                                    const std::string& comment);
 
+/// The text of a certification config that is `config_path`'s with its
+/// method replaced by AP+ with `params` and its relative paths (robot,
+/// scenarios) made absolute; `apverify certify` and `check` read it.
+/// @throws model::InputError if the file cannot be read.
+std::string CertifyConfigWithParamsYaml(const std::string& config_path, const ApPlusParams& params,
+                                        const std::string& comment);
+
 }  // namespace apverify::analysis

@@ -212,6 +212,9 @@ int RunTune(const TuneOptions& o) {
   reports::WriteFileAtomically(
       o.out + "/fitted_falsify.yaml",
       analysis::ScenarioWithParamsYaml(c.falsify.scenario_path, r.fitted, comment.str()));
+  reports::WriteFileAtomically(
+      o.out + "/fitted_certify.yaml",
+      analysis::CertifyConfigWithParamsYaml(DefaultCertifyConfig(), r.fitted, comment.str()));
   reports::WriteFileAtomically(o.out + "/ceres_summary.txt", r.full_report);
 
   analysis::SafetyParams initial_params, fitted_params;
@@ -294,6 +297,7 @@ int RunTune(const TuneOptions& o) {
                         {"counterexample", cex}};
   j["outputs"] = {{"fitted_scenario", o.out + "/fitted_scenario.yaml"},
                   {"fitted_falsify", o.out + "/fitted_falsify.yaml"},
+                  {"fitted_certify", o.out + "/fitted_certify.yaml"},
                   {"ceres_summary", o.out + "/ceres_summary.txt"}};
   j["wall_time_s"] = {{"setup", setup_s}, {"fit", fit_s}, {"falsify", fal_s},
                       {"total", Seconds(start)}};
@@ -332,7 +336,7 @@ int RunTune(const TuneOptions& o) {
                 c.falsify.options.optimizer.c_str(), fr.simulations,
                 held ? "no violation, the fitted parameters held" : "VIOLATION FOUND",
                 b.rho);
-    std::printf("  wrote %s/tune.json, fitted_scenario.yaml, fitted_falsify.yaml, "
+    std::printf("  wrote %s/tune.json, fitted_scenario.yaml, fitted_falsify.yaml, fitted_certify.yaml, "
                 "ceres_summary.txt%s\n",
                 o.out.c_str(), plot_file.empty() ? "" : (", " + plot_file).c_str());
   }

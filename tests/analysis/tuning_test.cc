@@ -5,6 +5,7 @@
 // by a falsification run.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "analysis/certify_config.h"
 #include "analysis/falsifier.h"
 #include "analysis/reachability.h"
 #include "analysis/scenario.h"
@@ -515,6 +517,41 @@ TEST(TuningM545Test, ThreadedEvaluationIsBitIdentical) {
   const auto again = two.Evaluate(batch);
   EXPECT_EQ(two.simulations_run(), 9);
   EXPECT_EQ(again[2].smooth[3], b[2].smooth[3]);
+}
+
+}  // namespace
+}  // namespace apverify::analysis
+
+namespace apverify::analysis {
+namespace {
+
+// The fitted parameters as a certification config that certify and check
+// read: every scenario of the shipped config, the method replaced.
+TEST(TuneOutputs, FittedCertifyConfigLoadsWithTheFittedParameters) {
+  ApPlusParams p;
+  p.E_A_trans = 7300;
+  p.E_A_max = 7500;
+  p.d_end = 0.05;
+  const std::string text = CertifyConfigWithParamsYaml(
+      std::string(APVERIFY_SCENARIO_DIR) + "/certify/m545_ap_plus.yaml", p, "fitted\nfor a test");
+  EXPECT_EQ(text.rfind("# fitted\n# for a test\n", 0), 0u);
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "apverify_tune_certify_test";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / "fitted_certify.yaml";  // elsewhere: paths absolute
+  std::ofstream(file) << text;
+  const CertifyConfig c = LoadCertifyConfig(file.string());
+  EXPECT_EQ(c.name, "m545_ap_plus_tuned");
+  EXPECT_EQ(c.method, Method::kApPlus);
+  EXPECT_TRUE(c.warnings.empty());
+  ASSERT_EQ(c.scenarios.size(), 4u);
+  for (const Scenario& s : c.scenarios) {
+    EXPECT_DOUBLE_EQ(s.params.ap_plus.E_A_max, 7500);
+    EXPECT_DOUBLE_EQ(s.params.ap_plus.E_A_trans, 7300);
+    EXPECT_DOUBLE_EQ(s.params.ap_plus.d_end, 0.05);
+  }
+  EXPECT_DOUBLE_EQ(c.falsification.scenarios.at(0).params.ap_plus.E_A_max, 7500);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
