@@ -316,7 +316,10 @@ FalsifierResult RandomSearch(const Scenario& scenario, const TorqueMapping& mapp
   for (long i = 0; i <= last; ++i) {
     if (!done[i]) throw std::logic_error("RandomSearch: sample " + std::to_string(i) + " missing");
     ++out.simulations;
-    if (!results[i].completed) ++out.numerical_failures;
+    if (!results[i].completed) {
+      ++out.numerical_failures;
+      if (results[i].robustness.rho > 0) ++out.uniform_incomplete;
+    }
     if (out.best_index < 0 || Better(results[i], out.best)) {
       out.best = results[i];
       out.best_index = i;
@@ -333,8 +336,8 @@ FalsifierResult RandomSearch(const Scenario& scenario, const TorqueMapping& mapp
   // Stopping at the first violation biases the count; the bound is only
   // reported for an unbiased sample.
   if (out.uniform_samples > 0 && (o.keep_going || !out.falsified))
-    out.violation_probability_upper =
-        ClopperPearsonUpper(out.uniform_samples, out.uniform_violations);
+    out.violation_probability_upper = ClopperPearsonUpper(
+        out.uniform_samples, out.uniform_violations + out.uniform_incomplete);
   return out;
 }
 
@@ -361,6 +364,7 @@ FalsifierResult NloptSearch(const Scenario& scenario, const TorqueMapping& mappi
     if (!ev.completed) ++out.numerical_failures;
     const double rho = ev.robustness.rho;
     if (uniform) ++out.uniform_samples;
+    if (uniform && !ev.completed && rho > 0) ++out.uniform_incomplete;
     if (rho <= 0) {
       ++out.violations;
       if (uniform) ++out.uniform_violations;
@@ -435,8 +439,8 @@ FalsifierResult NloptSearch(const Scenario& scenario, const TorqueMapping& mappi
   out.classification = out.falsified ? out.best.classification : "none";
   // The uniform part is unbiased unless a violation in it stopped the search.
   if (out.uniform_samples > 0 && (o.keep_going || out.uniform_violations == 0))
-    out.violation_probability_upper =
-        ClopperPearsonUpper(out.uniform_samples, out.uniform_violations);
+    out.violation_probability_upper = ClopperPearsonUpper(
+        out.uniform_samples, out.uniform_violations + out.uniform_incomplete);
   return out;
 }
 

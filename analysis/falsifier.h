@@ -169,6 +169,10 @@ struct FalsifierResult {
   long numerical_failures{0};    ///< runs that did not complete
   long uniform_samples{0};       ///< uniformly sampled runs (for the bound)
   long uniform_violations{0};
+  /// Uniform samples that did not complete (integrator failure, wall-clock
+  /// limit) without a violation before they stopped: nothing is known of
+  /// their end, so the bound counts them as violations (conservative).
+  long uniform_incomplete{0};
   /// Clopper-Pearson 95% upper bound on the violation probability of a
   /// uniform input, from the uniform samples (NaN if there were none, or if
   /// the search stopped at a violation, which biases the count).

@@ -9,7 +9,8 @@
 #   scripts/campaign_bench.sh [BUILD_DIR] [OUT] [RUNS] [BUDGET]
 #
 # The two searches run as two processes at once (one thread each); set
-# PARALLEL=0 to run them one after the other.
+# PARALLEL=0 to run them one after the other, ONLY=nlopt or ONLY=random to
+# run one of them, ONLY=table to rewrite the table from existing results.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
@@ -21,14 +22,21 @@ bin="$build/bin/apverify"
 command -v jq >/dev/null || { echo "error: jq is needed to write the table" >&2; exit 2; }
 suite="$here/analysis/scenarios/mutants"
 mkdir -p "$out"
-# The NLopt configuration: Nelder-Mead from the best of 10 uniform samples,
-# restarted (10 fresh samples, a new start) after 40 simulations.
+# The NLopt configuration: Nelder-Mead from the best of 5 uniform samples,
+# initial simplex step 0.25 of each coordinate's range, restarted (5 fresh
+# samples, a new start) after 25 simulations.
 common=(--runs "$runs" --budget "$budget" --seed 1 --control-points 3 --interpolation linear
         --effort-fraction 0.5)
-nlopt=(--optimizer neldermead --init-samples 10 --restart-after 40)
+nlopt=(--optimizer neldermead --init-samples 5 --restart-after 25 --initial-step 0.25)
 random=(--optimizer random)
 start=$(date +%s)
-if [ "${PARALLEL:-1}" = 1 ]; then
+if [ "${ONLY:-}" = nlopt ]; then
+  "$bin" campaign "$suite" "${common[@]}" "${nlopt[@]}" --out "$out/nlopt" > "$out/nlopt.log" 2> "$out/nlopt.err"
+elif [ "${ONLY:-}" = random ]; then
+  "$bin" campaign "$suite" "${common[@]}" "${random[@]}" --out "$out/random" > "$out/random.log" 2> "$out/random.err"
+elif [ "${ONLY:-}" = table ]; then
+  :
+elif [ "${PARALLEL:-1}" = 1 ]; then
   "$bin" campaign "$suite" "${common[@]}" "${nlopt[@]}" --out "$out/nlopt" > "$out/nlopt.log" 2> "$out/nlopt.err" &
   p1=$!
   "$bin" campaign "$suite" "${common[@]}" "${random[@]}" --out "$out/random" > "$out/random.log" 2> "$out/random.err" &

@@ -215,17 +215,18 @@ FalsifierOptions MutantOptions() {
 
 // The benchmark's NLopt configuration (README, falsification benchmark;
 // scripts/campaign_bench.sh) and campaign runs of it that falsify quickly
-// (run r uses seed DeriveSeed(1, r); found after 16, 14 and 12 simulations).
+// (run r uses seed DeriveSeed(1, r); found after 7, 10 and 7 simulations).
 constexpr const char* kBenchOptimizer = "neldermead";
 constexpr int kBenchControlPoints = 3;
-constexpr int kCeilingRun = 3, kRateRun = 1, kWeakRun = 2;
-constexpr long kCeilingBudget = 30, kRateBudget = 30, kWeakBudget = 30;
+constexpr int kCeilingRun = 1, kRateRun = 0, kWeakRun = 2;
+constexpr long kCeilingBudget = 20, kRateBudget = 20, kWeakBudget = 20;
 FalsifierOptions BenchOptions() {
   FalsifierOptions o;
   o.space.control_points = kBenchControlPoints;
   o.space.effort_fraction = 0.5;
-  o.init_samples = 10;
-  o.restart_after = 40;
+  o.init_samples = 5;
+  o.restart_after = 25;
+  o.initial_step = 0.25;
   return o;
 }
 
@@ -304,6 +305,21 @@ TEST(Falsify, ControlCaseNotFalsified) {
   EXPECT_GT(r.violation_probability_upper, 0);
   std::printf("control: best rho %.4f after %ld simulations\n", r.best.robustness.rho,
               r.simulations);
+}
+
+// A run stopped before its end (here by a wall-clock limit far below one
+// tick's cost) certifies nothing: the bound counts it as a violation.
+TEST(Falsify, IncompleteRunsCountAgainstTheBound) {
+  const Scenario s = LoadScenario(MutantPath("ap_plus_control.yaml"));
+  FalsifierOptions o = MutantOptions();
+  o.optimizer = "random";
+  o.budget = 3;
+  o.max_wall_s = 1e-9;
+  const FalsifierResult r = Falsify(s, o);
+  EXPECT_EQ(r.numerical_failures, 3);
+  EXPECT_EQ(r.uniform_samples, 3);
+  EXPECT_EQ(r.uniform_incomplete, 3);
+  EXPECT_DOUBLE_EQ(r.violation_probability_upper, 1.0);  // k = n: nothing excluded
 }
 
 // actuator_scale multiplies every joint's effort limit; a value that is not

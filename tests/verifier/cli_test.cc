@@ -393,12 +393,12 @@ TEST_F(CliTest, ExperimentWritesSummaryTableAndFigures) {
   EXPECT_GT(fs::file_size(out / "fig2_zones_exp3.png"), 1000u);
 }
 
-// falsify finds the energy-ceiling mutant's violation, writes the
-// counterexample, and replay reproduces it and certifies d* with the exact
-// tier; campaign runs the protocol over a list of scenarios.
+// falsify finds the 10 Hz mutant's violation, writes the counterexample, and
+// replay reproduces it and certifies d* with the exact tier; campaign runs
+// the protocol over a list of scenarios.
 TEST_F(CliTest, FalsifyReplayAndCampaign) {
   const std::string mutant = std::string(APVERIFY_SCENARIO_DIR) +
-                             "/mutants/ap_plus_energy_ceiling_above_bound.yaml";
+                             "/mutants/ap_plus_low_rate.yaml";
   const fs::path out = dir_ / "fal";
   const CommandResult f = Apverify("falsify '" + mutant + "' --budget 10 --seed 1 --duration 2.5 --out '" +
                                    out.string() + "' --json");
@@ -426,7 +426,7 @@ TEST_F(CliTest, FalsifyReplayAndCampaign) {
                                    camp.string() + "'");
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const json sj = json::parse(ReadFile(camp / "summary.json"));
-  const json& m = sj.at("scenarios").at("ap_plus_energy_ceiling_above_bound");
+  const json& m = sj.at("scenarios").at("ap_plus_low_rate");
   EXPECT_DOUBLE_EQ(m.at("falsification_rate").get<double>(), 1.0);
   for (const char* key : {"mean_simulations", "median_simulations", "wall_time_s"})
     EXPECT_TRUE(m.contains(key)) << key;
@@ -477,6 +477,52 @@ TEST_F(CliTest, TuneSmallStaticProblem) {
   EXPECT_THAT(bad.err, HasSubstr("bad.yaml:2:"));
   EXPECT_THAT(bad.err, HasSubstr("parameters.E_A_max.upper = 8000; must be > lower (9000)"));
   EXPECT_THAT(bad.err, HasSubstr("objectives"));
+}
+
+// falsify --keep-going spends the budget and reports every violation and the
+// bound; progress goes to a non-terminal stderr as plain lines; campaign
+// takes one scenario file and the NLopt options; a bad actuator_scale exits
+// 2 naming the file, the key, the value and the rule.
+TEST_F(CliTest, FalsifyKeepGoingProgressAndActuatorScale) {
+  const std::string mutant = std::string(APVERIFY_SCENARIO_DIR) + "/mutants/ap_plus_low_rate.yaml";
+  const fs::path out = dir_ / "keep";
+  const CommandResult f = Apverify("falsify '" + mutant + "' --budget 3 --seed 4 --keep-going --out '" +
+                                   out.string() + "' --json");
+  ASSERT_EQ(f.exit_code, 1) << f.err;
+  const json r = ParseJson(f);
+  EXPECT_EQ(r.at("simulations").get<long>(), 3);
+  EXPECT_GE(r.at("violations").get<long>(), 1);
+  EXPECT_GE(r.at("first_violation_simulations").get<long>(), 1);
+  EXPECT_TRUE(r.at("clopper_pearson_upper_95").is_number());
+  EXPECT_TRUE(r.at("keep_going").get<bool>());
+  EXPECT_THAT(f.err, HasSubstr("falsifying 3/3 simulations, best rho = "));
+  EXPECT_THAT(f.err, HasSubstr("s left"));
+
+  const fs::path camp = dir_ / "camp1";
+  const CommandResult c = Apverify("campaign '" + mutant +
+                                   "' --runs 1 --budget 3 --optimizer neldermead --init-samples 2 "
+                                   "--restart-after 5 --control-points 2 --out '" + camp.string() + "'");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const json sj = json::parse(ReadFile(camp / "summary.json"));
+  EXPECT_EQ(sj.at("protocol").at("init_samples").get<long>(), 2);
+  EXPECT_DOUBLE_EQ(sj.at("scenarios").at("ap_plus_low_rate").at("falsification_rate").get<double>(),
+                   1.0);
+  EXPECT_THAT(c.err, HasSubstr("campaign: ap_plus_low_rate run 1/1: falsified"));
+
+  std::ifstream in(mutant);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string key = "trace_rate: 100         # [Hz]\n";
+  ASSERT_NE(yaml.find(key), std::string::npos);
+  yaml.replace(yaml.find(key), key.size(), key + "actuator_scale: -0.5\n");
+  const fs::path bad = dir_ / "bad_scale.yaml";
+  std::ofstream(bad) << yaml;
+  const CommandResult b = Apverify("falsify '" + bad.string() + "' --budget 1 --out '" +
+                                   (dir_ / "bad").string() + "'");
+  EXPECT_EQ(b.exit_code, 2) << b.err;
+  EXPECT_THAT(b.err, HasSubstr("bad_scale.yaml:"));
+  EXPECT_THAT(b.err, HasSubstr("actuator_scale = -0.5; must be > 0"));
 }
 
 }  // namespace
