@@ -4,6 +4,7 @@ target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>"
   APVERIFY_DATA_DIR="${APVERIFY_DATA_DIR}")
 add_dependencies(cli_test apverify)
+target_include_directories(cli_test PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(cli_test PRIVATE APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
 
 # certify and check end to end, and the report rendered in headless Chromium

@@ -18,6 +18,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/run_command.h"
+
 namespace apverify::verifier {
 namespace {
 
@@ -25,17 +27,8 @@ using nlohmann::json;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code{-1};
-  std::string out, err;
-};
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::CommandResult;
+using test::ReadFile;
 
 // A directory of its own for each test, removed afterwards.
 class CliTest : public ::testing::Test {
@@ -54,19 +47,8 @@ class CliTest : public ::testing::Test {
   // Runs `apverify ARGS` (ARGS as a shell would split them), capturing stdout
   // and stderr.
   CommandResult Apverify(const std::string& args) const {
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string command =
-        std::string("'") + APVERIFY_BIN + "' " + args + " 2>'" + err.string() + "'";
-    CommandResult r;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr) return r;
-    char buffer[4096];
-    size_t n;
-    while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
-    const int status = ::pclose(pipe);
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.err = ReadFile(err);
-    return r;
+    return test::RunCommand(std::string("'") + APVERIFY_BIN + "' " + args,
+                            (dir_ / "stderr.txt").string());
   }
 
   // stdout parsed as JSON (a failed expectation and null if it is not JSON).
