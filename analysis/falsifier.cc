@@ -265,7 +265,19 @@ double ClopperPearsonUpper(long n, long k, double alpha) {
 
 namespace {
 
-bool Better(const Evaluation& a, const Evaluation& b) { return a.robustness.rho < b.robustness.rho; }
+// The run to report: among violations the most severe class first (a real
+// counterexample before a saturated one before a numerical failure), then
+// the smaller rho.
+int Severity(const Evaluation& e) {
+  if (e.classification == "guarantee") return 0;
+  if (e.classification == "assumption") return 1;
+  return 2;
+}
+bool Better(const Evaluation& a, const Evaluation& b) {
+  const bool va = a.robustness.rho <= 0, vb = b.robustness.rho <= 0;
+  if (va && vb && Severity(a) != Severity(b)) return Severity(a) < Severity(b);
+  return a.robustness.rho < b.robustness.rho;
+}
 
 FalsifierResult RandomSearch(const Scenario& scenario, const TorqueMapping& mapping,
                              const FalsifierOptions& o) {
@@ -397,7 +409,7 @@ FalsifierResult NloptSearch(const Scenario& scenario, const TorqueMapping& mappi
     for (long i = 0; i < o.init_samples && !stop(); ++i) {
       const Eigen::VectorXd x = UniformSample(n, DeriveSeed(o.seed, uniform_index++));
       const double rho = evaluate(x, true);
-      if (start.size() == 0 || rho < start_rho) start = x, start_rho = rho;
+      if (start.size() == 0 || rho < start_rho || std::isnan(start_rho)) start = x, start_rho = rho;
     }
     if (stop()) break;
     const uint64_t seed = DeriveSeed(o.seed, restart + (1ull << 32));  // apart from samples

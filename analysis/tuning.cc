@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -91,7 +92,10 @@ void WalkIntervals(const TuningProblem& problem, ApPlusParams* p, Visit visit) {
   const double need_v = (em >= 0 ? e_max_lo : p->E_A_max) + problem.energy_margin;
   if (d0 >= 0) {
     const FreeParam& f = problem.free[d0];
-    visit(d0, al >= 0 ? box(d0) : MakeInterval(std::max(f.lower, need_v / p->alpha), f.upper));
+    // alpha d0 >= need_v must stay reachable: with alpha tuned too, d0 may go
+    // only as low as alpha's upper bound allows.
+    const double alpha_max = al >= 0 ? problem.free[al].upper : p->alpha;
+    visit(d0, MakeInterval(std::max(f.lower, need_v / alpha_max), f.upper));
   }
   if (al >= 0) {
     const FreeParam& f = problem.free[al];
@@ -918,21 +922,28 @@ ReachabilitySetup BuildReachabilitySetup(const TuneConfig& c) {
 
 namespace {
 
-// The AP+ method block of `p`, every key written.
+// The shortest text that reads back as exactly x (std::to_chars).
+std::string Shortest(double x) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
+// The AP+ method block of `p`, every key written, every number exact.
 YAML::Node MethodNode(const ApPlusParams& p) {
   YAML::Node m;
   m["name"] = "ap+";
-  m["d0"] = p.d0;
-  m["d_start"] = p.d_start;
-  m["d_end"] = p.d_end;
-  m["alpha"] = p.alpha;
-  m["kappa"] = p.kappa;
-  m["epsilon"] = p.epsilon;
-  m["E_A_trans"] = p.E_A_trans;
-  m["E_A_max"] = p.E_A_max;
-  m["a_max"] = p.a_max;
-  m["f_max"] = p.f_max;
-  m["gamma"] = p.gamma;
+  m["d0"] = Shortest(p.d0);
+  m["d_start"] = Shortest(p.d_start);
+  m["d_end"] = Shortest(p.d_end);
+  m["alpha"] = Shortest(p.alpha);
+  m["kappa"] = Shortest(p.kappa);
+  m["epsilon"] = Shortest(p.epsilon);
+  m["E_A_trans"] = Shortest(p.E_A_trans);
+  m["E_A_max"] = Shortest(p.E_A_max);
+  m["a_max"] = Shortest(p.a_max);
+  m["f_max"] = Shortest(p.f_max);
+  m["gamma"] = Shortest(p.gamma);
   m["enable_damping"] = p.enable_damping;
   m["hold_omega_one"] = p.hold_omega_one;
   m["enable_limiting"] = p.enable_limiting;
@@ -959,8 +970,7 @@ void Absolute(YAML::Node node, const std::string& base_path) {
 
 std::string Emit(const YAML::Node& root, const std::string& comment) {
   YAML::Emitter out;
-  out.SetDoublePrecision(12);
-  out << root;
+    out << root;
   std::string text;
   std::istringstream lines(comment);
   for (std::string line; std::getline(lines, line);) text += "# " + line + "\n";

@@ -126,7 +126,7 @@ int RunCampaign(const CampaignOptions& o) {
     std::vector<double> sims;
     long falsified = 0;
     double wall_total = 0, best_rho = INFINITY;
-    long uniform_total = 0, uniform_violations_total = 0;
+    long uniform_total = 0, uniform_violations_total = 0, uniform_incomplete_total = 0;
     nlohmann::json classes = nlohmann::json::object();
     for (int r = 0; r < o.runs; ++r) {
       analysis::FalsifierOptions fo;
@@ -167,6 +167,7 @@ int RunCampaign(const CampaignOptions& o) {
       best_rho = std::min(best_rho, res.best.robustness.rho);
       uniform_total += res.uniform_samples;
       uniform_violations_total += res.uniform_violations;
+      uniform_incomplete_total += res.uniform_incomplete;
       if (res.falsified) {
         ++falsified;
         sims.push_back(static_cast<double>(res.first_violation_simulations));
@@ -196,7 +197,9 @@ int RunCampaign(const CampaignOptions& o) {
     // only where runs did not stop at a violation among them).
     double cp = NAN;
     if (uniform_total > 0 && (o.keep_going || uniform_violations_total == 0))
-      cp = analysis::ClopperPearsonUpper(uniform_total, uniform_violations_total);
+      // Incomplete samples count as violations, as in each run's own bound.
+      cp = analysis::ClopperPearsonUpper(uniform_total,
+                                         uniform_violations_total + uniform_incomplete_total);
     double mean = NAN;
     if (!sims.empty()) {
       mean = 0;
@@ -217,6 +220,7 @@ int RunCampaign(const CampaignOptions& o) {
         {"duration", sc.duration},
         {"uniform_samples", uniform_total},
         {"uniform_violations", uniform_violations_total},
+        {"uniform_incomplete", uniform_incomplete_total},
         {"clopper_pearson_upper_95", reports::Number(cp)},
         {"wall_time_s", wall_total}};
     std::printf("%-40s falsified %ld/%d  mean %.1f  median %.1f simulations  best rho %.4f  %.1f s\n",

@@ -190,6 +190,10 @@ int RunReplay(const ReplayOptions& o) {
   scenario.duration = c.duration;
   scenario.control_rate = c.control_rate;
   scenario.integrator.accuracy = c.integrator_accuracy / 10;  // 10x tighter
+  // RK4 has no error control: its step is what tightens.
+  if (scenario.integrator.type == "eigen-rk4")
+    scenario.integrator.max_step =
+        (scenario.integrator.max_step > 0 ? scenario.integrator.max_step : 1e-3) / 10;
 
   // The run is replayed with the parameters the counterexample was found with
   // (a certification may have set them over the scenario file's); a scenario

@@ -20,6 +20,7 @@
 #include "reports/json_report.h"
 #include "reports/plots.h"
 #include "reports/provenance.h"
+#include "model/description.h"
 #include "verifier/commands.h"
 
 namespace apverify::verifier {
@@ -212,9 +213,20 @@ int RunTune(const TuneOptions& o) {
   reports::WriteFileAtomically(
       o.out + "/fitted_falsify.yaml",
       analysis::ScenarioWithParamsYaml(c.falsify.scenario_path, r.fitted, comment.str()));
-  reports::WriteFileAtomically(
-      o.out + "/fitted_certify.yaml",
-      analysis::CertifyConfigWithParamsYaml(DefaultCertifyConfig(), r.fitted, comment.str()));
+  // The shipped certification is of the built-in M545: only parameters
+  // fitted for that robot go into it.
+  std::error_code ec;
+  const bool builtin = std::filesystem::equivalent(c.base.robot_path,
+                                                   model::BuiltinRobotPath(), ec);
+  if (builtin)
+    reports::WriteFileAtomically(
+        o.out + "/fitted_certify.yaml",
+        analysis::CertifyConfigWithParamsYaml(DefaultCertifyConfig(), r.fitted, comment.str()));
+  else
+    std::fprintf(stderr,
+                 "note: no fitted_certify.yaml: the shipped certification config is of the "
+                 "built-in M545, the tuned robot is %s\n",
+                 c.base.robot_path.c_str());
   reports::WriteFileAtomically(o.out + "/ceres_summary.txt", r.full_report);
 
   analysis::SafetyParams initial_params, fitted_params;
