@@ -131,6 +131,10 @@ std::vector<PathSample> SampleReferencePath(const Scenario& scenario, double max
   SimulationOptions options;
   options.max_wall_s = max_wall_s;
   const SimulationResult r = Simulate(s, options);
+  // A path cut short would silently shrink the speed-budget sample.
+  if (!r.completed)
+    throw std::runtime_error(scenario.source + ": the reference path run (scenario " +
+                             scenario.name + ") did not complete: " + r.failure);
   std::vector<PathSample> out;
   out.reserve(r.trace.size());
   for (const TraceRow& row : r.trace)
@@ -163,8 +167,12 @@ RunOutcome Run(const ReachabilitySetup& setup, int run, const ApPlusParams& para
   const Scenario s = WithApPlus(lag.scenario, params);
   const SimulationResult r = Simulate(s, options);
   out.completed = r.completed;
-  const double dt = 1.0 / s.trace_rate;
-  for (const TraceRow& row : r.trace) {
+  // Each row stands for the time until the next one (rows fall on control
+  // ticks, so their spacing need not be 1 / trace_rate).
+  for (size_t i = 0; i < r.trace.size(); ++i) {
+    const TraceRow& row = r.trace[i];
+    const double t_next = i + 1 < r.trace.size() ? r.trace[i + 1].t : r.sim_time_s;
+    const double dt = std::max(0.0, t_next - row.t);
     if (std::isnan(row.tracking_error)) continue;
     const double margin = row.tracking_error - lag.tolerance;
     out.lag_hard += margin > 0 ? dt : 0;

@@ -460,8 +460,10 @@ TEST(TuningM545Test, DynamicMetricOnFastPlant) {
     Scenario l = setup.lags[0].scenario;
     l.params.ap_plus = p;
     const SimulationResult lr = Simulate(l);
+    // Each row holds until the next one; the last (t = duration) adds nothing.
     double lag = 0;
-    for (const TraceRow& row : lr.trace) lag += row.tracking_error > 0.05 ? 0.01 : 0;
+    for (size_t i = 0; i + 1 < lr.trace.size(); ++i)
+      lag += lr.trace[i].tracking_error > 0.05 ? lr.trace[i + 1].t - lr.trace[i].t : 0;
     EXPECT_NEAR(m.Hard(Metric::kTrackingLag), lag, 1e-12);
     EXPECT_EQ(m.simulations, 2);
   }
