@@ -80,6 +80,31 @@ void InvariantMonitor::Observe(const TraceRow& row) {
   prev_E_ = d.E_A;
 }
 
+InvariantResult InvariantMonitor::AboveCeiling(const char* id, const char* rule,
+                                               const char* no_law, const char* never,
+                                               const char* worst_format, const char* ticks_unit,
+                                               double limit, long ticks, double worst,
+                                               double time) const {
+  InvariantResult r;
+  r.id = id;
+  r.rule = rule;
+  r.limit = limit;
+  r.ticks_checked = ticks;
+  if (!energy_law_) {
+    r.detail = std::string(no_law) + ToString(method_);
+  } else if (ticks == 0) {
+    r.verdict = Verdict::kPass;
+    r.detail = never;
+  } else {
+    r.worst = worst;
+    r.time = time;
+    r.verdict = worst <= limit ? Verdict::kPass : Verdict::kFail;
+    r.detail = Format(worst_format, worst, limit, time) + " over " + std::to_string(ticks) +
+               ticks_unit;
+  }
+  return r;
+}
+
 std::vector<InvariantResult> InvariantMonitor::Finish(const SimulationResult& result) const {
   std::vector<InvariantResult> out;
   const double vc = p_.VcHat();
@@ -123,48 +148,16 @@ std::vector<InvariantResult> InvariantMonitor::Finish(const SimulationResult& re
       r.detail += "; d* not a number on " + std::to_string(nonfinite_d_) + " ticks";
     out.push_back(r);
   }
-  {
-    InvariantResult r;
-    r.id = "dissipation";
-    r.rule = "while E_A > E_A,max, E_A rises by at most tol * V_c_hat per tick (eqs. 19-22)";
-    r.limit = tol_.energy_rise * vc;
-    r.ticks_checked = rise_ticks_;
-    if (!energy_law_) {
-      r.detail = std::string("no energy regulation for method ") + ToString(method_);
-    } else if (rise_ticks_ == 0) {
-      r.verdict = Verdict::kPass;
-      r.detail = "E_A never exceeded E_A,max: nothing to dissipate";
-    } else {
-      r.worst = max_rise_;
-      r.time = t_rise_;
-      r.verdict = max_rise_ <= r.limit ? Verdict::kPass : Verdict::kFail;
-      r.detail = Format("largest rise %.3g J (allowed %.3g J, t = %.3f s)", max_rise_, r.limit,
-                        t_rise_) +
-                 " over " + std::to_string(rise_ticks_) + " ticks above E_A,max";
-    }
-    out.push_back(r);
-  }
-  {
-    InvariantResult r;
-    r.id = "limiting";
-    r.rule = "|f_o^L| = 0 whenever E_A >= E_A,max (eqs. 18, 19)";
-    r.limit = tol_.limited_nominal;
-    r.ticks_checked = fol_ticks_;
-    if (!energy_law_) {
-      r.detail = std::string("no nominal limiting for method ") + ToString(method_);
-    } else if (fol_ticks_ == 0) {
-      r.verdict = Verdict::kPass;
-      r.detail = "E_A never reached E_A,max";
-    } else {
-      r.worst = max_fol_;
-      r.time = t_fol_;
-      r.verdict = max_fol_ <= r.limit ? Verdict::kPass : Verdict::kFail;
-      r.detail = Format("largest |f_o^L| %.3g (allowed %.3g, t = %.3f s)", max_fol_, r.limit,
-                        t_fol_) +
-                 " over " + std::to_string(fol_ticks_) + " ticks";
-    }
-    out.push_back(r);
-  }
+  out.push_back(AboveCeiling(
+      "dissipation",
+      "while E_A > E_A,max, E_A rises by at most tol * V_c_hat per tick (eqs. 19-22)",
+      "no energy regulation for method ", "E_A never exceeded E_A,max: nothing to dissipate",
+      "largest rise %.3g J (allowed %.3g J, t = %.3f s)", " ticks above E_A,max",
+      tol_.energy_rise * vc, rise_ticks_, max_rise_, t_rise_));
+  out.push_back(AboveCeiling("limiting", "|f_o^L| = 0 whenever E_A >= E_A,max (eqs. 18, 19)",
+                             "no nominal limiting for method ", "E_A never reached E_A,max",
+                             "largest |f_o^L| %.3g (allowed %.3g, t = %.3f s)", " ticks",
+                             tol_.limited_nominal, fol_ticks_, max_fol_, t_fol_));
   {
     InvariantResult r;
     r.id = "feasible_forces";

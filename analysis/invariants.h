@@ -70,6 +70,13 @@ class InvariantMonitor {
   std::vector<InvariantResult> Finish(const SimulationResult& result) const;
 
  private:
+  // A rule that applies on the ticks above E_A,max: the worst value seen
+  // there against `limit` (pass if it never applied).
+  InvariantResult AboveCeiling(const char* id, const char* rule, const char* no_law,
+                               const char* never, const char* worst_format,
+                               const char* ticks_unit, double limit, long ticks, double worst,
+                               double time) const;
+
   Method method_;
   ApPlusParams p_;
   InvariantTolerances tol_;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <unistd.h>
@@ -144,22 +145,11 @@ int RunCampaign(const CampaignOptions& o) {
       fo.initial_step = o.initial_step;
       const auto start = std::chrono::steady_clock::now();
       // Within a run: rewritten in place on a terminal, else a line every 10 s.
-      double last_line = 0;
-      fo.on_progress = [&](long done, double best) {
-        const double t =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        char extra[160];
-        std::snprintf(extra, sizeof extra,
-                      " simulations of %s run %d/%d, best rho = %.4f, %.0f s, at most %.0f s "
-                      "left in this run",
-                      sc.name.c_str(), r + 1, o.runs, best, t, t * (o.budget - done) / done);
-        if (tty) {
-          ProgressLine("campaign", done, o.budget, extra);
-        } else if (t - last_line >= 10) {
-          std::fprintf(stderr, "campaign %ld/%ld%s\n", done, o.budget, extra);
-          last_line = t;
-        }
-      };
+      SearchProgress progress("campaign", o.budget,
+                              sc.name + " run " + std::to_string(r + 1) + "/" +
+                                  std::to_string(o.runs),
+                              std::numeric_limits<long>::max(), 10, false);
+      fo.on_progress = [&](long done, double best) { progress.Update(done, best); };
       const analysis::FalsifierResult res = analysis::Falsify(sc, fo);
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

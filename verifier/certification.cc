@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "analysis/experiments.h"
 #include "analysis/falsifier.h"
@@ -40,6 +41,8 @@ void Stage(const std::string& command, const std::string& text) {
   std::fprintf(stderr, "%s: %s\n", command.c_str(), text.c_str());
   std::fflush(stderr);
 }
+
+constexpr long kNever = std::numeric_limits<long>::max();
 
 bool EnergyLaw(Method m) { return m == Method::kApPlus || m == Method::kApPlusSwitch; }
 
@@ -332,13 +335,9 @@ Evidence RunCertification(const analysis::CertifyConfig& c, const CertificationO
                        std::to_string(fp.budget) + " simulations, seed " +
                        std::to_string(fo.seed));
         const auto t0 = std::chrono::steady_clock::now();
-        fo.on_progress = [&](long done, double best) {
-          char extra[96];
-          const double per = Seconds(t0) / std::max(1L, done);
-          std::snprintf(extra, sizeof extra, "simulations, best rho %.4f, ~%.0f s left", best,
-                        per * (fp.budget - done));
-          ProgressLine(label, done, fp.budget, extra);
-        };
+        // On a terminal only: the stage lines are the log otherwise.
+        SearchProgress progress(label, fp.budget, "", kNever, INFINITY, false);
+        fo.on_progress = [&](long done, double best) { progress.Update(done, best); };
         const analysis::FalsifierResult res = analysis::Falsify(s, fo);
         reports::FalsificationEvidence f;
         f.scenario = s.name;
@@ -431,11 +430,8 @@ Evidence RunCertification(const analysis::CertifyConfig& c, const CertificationO
       std::snprintf(label, sizeof label, "rate %.0f Hz", s.control_rate);
       Stage(cmd, std::string("control-rate sweep: ") + label + ", " +
                      std::to_string(fo.budget) + " simulations with " + fo.optimizer);
-      fo.on_progress = [&](long done, double best) {
-        char extra[64];
-        std::snprintf(extra, sizeof extra, "simulations, best rho %.4f", best);
-        ProgressLine(label, done, fo.budget, extra);
-      };
+      SearchProgress progress(label, fo.budget, "", kNever, INFINITY, false);
+      fo.on_progress = [&](long done, double best) { progress.Update(done, best); };
       const analysis::FalsifierResult res = analysis::Falsify(s, fo);
       reports::RateEvidence re;
       re.rate = s.control_rate;

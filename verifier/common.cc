@@ -1,6 +1,8 @@
 #include "verifier/common.h"
 
+#include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include <unistd.h>
 
@@ -17,6 +19,35 @@ void ProgressLine(const std::string& label, long done, long total, const std::st
   std::fprintf(stderr, "\r%s %ld/%ld %s\033[K", label.c_str(), done, total, extra.c_str());
   if (done >= total) std::fprintf(stderr, "\n");
   std::fflush(stderr);
+}
+
+SearchProgress::SearchProgress(std::string label, long total, std::string context,
+                               long every_sims, double every_s, bool line_at_end)
+    : label_(std::move(label)),
+      context_(std::move(context)),
+      total_(total),
+      every_sims_(every_sims),
+      every_s_(every_s),
+      line_at_end_(line_at_end),
+      tty_(::isatty(STDERR_FILENO) != 0),
+      start_(std::chrono::steady_clock::now()) {}
+
+void SearchProgress::Update(long done, double best_rho) {
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double left = done > 0 ? elapsed * static_cast<double>(total_ - done) / done : NAN;
+  char extra[256];
+  std::snprintf(extra, sizeof extra, " simulations%s%s, best rho = %.4f, %.0f s, at most %.0f s left",
+                context_.empty() ? "" : " of ", context_.c_str(), best_rho, elapsed, left);
+  if (tty_) {
+    ProgressLine(label_, done, total_, extra);
+  } else if (done - last_done_ >= every_sims_ || elapsed - last_elapsed_ >= every_s_ ||
+             (line_at_end_ && done >= total_)) {
+    std::fprintf(stderr, "%s %ld/%ld%s\n", label_.c_str(), done, total_, extra);
+    std::fflush(stderr);
+    last_done_ = done;
+    last_elapsed_ = elapsed;
+  }
 }
 
 }  // namespace apverify::verifier

@@ -1,4 +1,5 @@
 #pragma once
+#include <chrono>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -19,5 +20,27 @@ std::unique_ptr<model::RobotModel> LoadModel(const std::string& path);
 
 /// Rewrites one progress line on stderr when it is a terminal ("label 3/10").
 void ProgressLine(const std::string& label, long done, long total, const std::string& extra = "");
+
+/// The progress of a budgeted search (falsify, campaign, certify) on stderr:
+/// "LABEL done/total simulations[ of CONTEXT], best rho = R, T s, at most L s
+/// left". On a terminal one line rewritten in place; otherwise a new line
+/// whenever `every_sims` simulations or `every_s` seconds have passed since
+/// the last one, and (if `line_at_end`) when the budget is spent.
+class SearchProgress {
+ public:
+  SearchProgress(std::string label, long total, std::string context = "",
+                 long every_sims = 25, double every_s = 5, bool line_at_end = true);
+  void Update(long done, double best_rho);
+  bool tty() const { return tty_; }
+
+ private:
+  std::string label_, context_;
+  long total_, every_sims_;
+  double every_s_;
+  bool line_at_end_, tty_;
+  std::chrono::steady_clock::time_point start_;
+  long last_done_{0};
+  double last_elapsed_{0};
+};
 
 }  // namespace apverify::verifier

@@ -11,7 +11,6 @@
 #include <string>
 #include <utility>
 
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -25,45 +24,6 @@
 #include "verifier/common.h"
 
 namespace apverify::verifier {
-namespace {
-
-// Falsification progress on stderr: simulations done, best rho and the time
-// left if the whole budget is spent. Rewritten in place on a terminal;
-// otherwise (a log, a pipe) one line every 25 simulations or 5 s.
-class FalsifyProgress {
- public:
-  FalsifyProgress(std::string label, long total)
-      : label_(std::move(label)), total_(total), start_(std::chrono::steady_clock::now()),
-        tty_(::isatty(STDERR_FILENO) != 0) {}
-  void Update(long done, double best_rho) {
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double left = done > 0 ? elapsed * static_cast<double>(total_ - done) / done : NAN;
-    char extra[128];
-    std::snprintf(extra, sizeof extra, " simulations, best rho = %.4f, %.0f s, at most %.0f s left",
-                  best_rho, elapsed, left);
-    if (tty_) {
-      ProgressLine(label_, done, total_, extra);
-    } else if (done - last_done_ >= 25 || elapsed - last_elapsed_ >= 5 || done >= total_) {
-      std::fprintf(stderr, "%s %ld/%ld%s\n", label_.c_str(), done, total_, extra);
-      std::fflush(stderr);
-      last_done_ = done;
-      last_elapsed_ = elapsed;
-    }
-  }
-  bool tty() const { return tty_; }
-
- private:
-  std::string label_;
-  long total_;
-  std::chrono::steady_clock::time_point start_;
-  bool tty_;
-  long last_done_{0};
-  double last_elapsed_{0};
-};
-
-}  // namespace
-
 int RunFalsify(const FalsifyOptions& o) {
   if (o.budget < 1) throw UsageError("--budget = " + std::to_string(o.budget) + "; must be >= 1");
   if (o.threads < 1) throw UsageError("--threads = " + std::to_string(o.threads) + "; must be >= 1");
@@ -100,7 +60,7 @@ int RunFalsify(const FalsifyOptions& o) {
   fo.init_samples = o.init_samples;
   fo.restart_after = o.restart_after;
   fo.initial_step = o.initial_step;
-  FalsifyProgress progress("falsifying", o.budget);
+  SearchProgress progress("falsifying", o.budget);
   fo.on_progress = [&](long done, double best) { progress.Update(done, best); };
   const auto start = std::chrono::steady_clock::now();
   const analysis::FalsifierResult r = analysis::Falsify(scenario, fo);
