@@ -11,6 +11,8 @@
 
 #include <nlopt.hpp>
 
+#include "analysis/safety_laws.h"
+
 namespace apverify::analysis {
 
 uint64_t SplitMix64(uint64_t x) {
@@ -48,73 +50,188 @@ double DistanceAt(const model::RobotModel& model, model::ModelData* data, model:
 
 }  // namespace
 
-TorqueMapping::TorqueMapping(const Scenario& scenario, const model::RobotModel& model,
-                             const SearchSpace& space)
-    : K_(space.control_points), N_(model.num_dofs()), interpolation_(space.interpolation) {
-  if (K_ < 1)
-    throw std::invalid_argument("SearchSpace.control_points = " + std::to_string(K_) +
-                                " violates control_points >= 1");
-  if (!(space.effort_fraction > 0 && space.effort_fraction <= 1))
-    throw std::invalid_argument("SearchSpace.effort_fraction = " +
-                                std::to_string(space.effort_fraction) +
-                                " violates 0 < effort_fraction <= 1");
+InputMapping::InputMapping(const Scenario& scenario, const model::RobotModel& model,
+                           const SearchSpace& space)
+    : K_(space.control_points),
+      N_(model.num_dofs()),
+      P_(model.num_dofs()),
+      interpolation_(space.interpolation),
+      search_reference_(space.search_reference),
+      search_start_(space.search_start) {
   if (!(scenario.duration > 0))
     throw std::invalid_argument("Scenario.duration = " + std::to_string(scenario.duration) +
                                 " violates duration > 0");
-  const Eigen::VectorXd effort = model.effort_limits();
-  Eigen::VectorXd center = Eigen::VectorXd::Zero(N_);
-  if (space.center_on_gravity && scenario.q0.size() == N_) {
-    auto data = model.MakeData();
-    model.SetState(scenario.q0, Eigen::VectorXd::Zero(N_), data.get());
-    model.CalcGravityCompensation(*data, &center);
+  if (search_reference_) {
+    if (!(space.reference_radius > 0 && std::isfinite(space.reference_radius)))
+      throw std::invalid_argument("SearchSpace.reference_radius = " +
+                                  std::to_string(space.reference_radius) +
+                                  " violates reference_radius > 0");
+    controller_ = scenario.controller;
+    const Trajectory* ref = nullptr;
+    if (controller_.type == ControllerSpec::Type::kTaskPd) ref = &controller_.task_pd.reference;
+    if (controller_.type == ControllerSpec::Type::kJointPd) ref = &controller_.joint_pd.reference;
+    if (!ref || ref->empty())
+      throw std::invalid_argument(
+          std::string("SearchSpace.search_reference needs a task_pd or joint_pd controller "
+                      "with a reference; the scenario's controller is ") +
+          ToString(controller_.type));
+    K_ = static_cast<int>(ref->times().size());
+    P_ = ref->dim();
+    times_ = ref->times();
+    interpolation_ = ref->interpolation();
+    if (controller_.type == ControllerSpec::Type::kJointPd) {
+      lower_ = model.lower_limits();
+      upper_ = model.upper_limits();
+    } else {  // the box spanned by the waypoints, widened by the radius
+      lower_ = upper_ = ref->values().front();
+      for (const auto& v : ref->values()) {
+        lower_ = lower_.cwiseMin(v);
+        upper_ = upper_.cwiseMax(v);
+      }
+      lower_.array() -= space.reference_radius;
+      upper_.array() += space.reference_radius;
+    }
+  } else {
+    if (K_ < 1)
+      throw std::invalid_argument("SearchSpace.control_points = " + std::to_string(K_) +
+                                  " violates control_points >= 1");
+    if (!(space.effort_fraction > 0 && space.effort_fraction <= 1))
+      throw std::invalid_argument("SearchSpace.effort_fraction = " +
+                                  std::to_string(space.effort_fraction) +
+                                  " violates 0 < effort_fraction <= 1");
+    const Eigen::VectorXd effort = model.effort_limits();
+    Eigen::VectorXd center = Eigen::VectorXd::Zero(N_);
+    if (space.center_on_gravity && scenario.q0.size() == N_) {
+      auto data = model.MakeData();
+      model.SetState(scenario.q0, Eigen::VectorXd::Zero(N_), data.get());
+      model.CalcGravityCompensation(*data, &center);
+    }
+    lower_.resize(N_);
+    upper_.resize(N_);
+    for (int i = 0; i < N_; ++i) {
+      const double c = std::clamp(center[i], -effort[i], effort[i]);
+      const double half = space.effort_fraction * effort[i];
+      lower_[i] = std::max(-effort[i], c - half);
+      upper_[i] = std::min(effort[i], c + half);
+    }
+    times_.resize(K_);
+    for (int k = 0; k < K_; ++k)
+      times_[k] = K_ == 1 ? 0.0 : scenario.duration * k / (K_ - 1);
   }
-  lower_.resize(N_);
-  upper_.resize(N_);
-  for (int i = 0; i < N_; ++i) {
-    const double c = std::clamp(center[i], -effort[i], effort[i]);
-    const double half = space.effort_fraction * effort[i];
-    lower_[i] = std::max(-effort[i], c - half);
-    upper_[i] = std::min(effort[i], c + half);
+  q0_ = scenario.q0;
+  qdot0_ = scenario.qdot0;
+  if (search_start_) {
+    if (!(space.start_speed > 0 && space.start_speed <= 1))
+      throw std::invalid_argument("SearchSpace.start_speed = " +
+                                  std::to_string(space.start_speed) +
+                                  " violates 0 < start_speed <= 1");
+    q_lower_ = model.lower_limits();
+    q_upper_ = model.upper_limits();
+    start_speed_ = space.start_speed;
+    const ApPlusParams& p = scenario.params.ap_plus;
+    d0_ = p.d0;
+    d_end_ = p.d_end;
+    alpha_ = p.alpha;
+    E_A_max_ = p.E_A_max;
   }
-  times_.resize(K_);
-  for (int k = 0; k < K_; ++k)
-    times_[k] = K_ == 1 ? 0.0 : scenario.duration * k / (K_ - 1);
 }
 
-std::vector<Eigen::VectorXd> TorqueMapping::ControlPoints(const Eigen::VectorXd& x) const {
+std::vector<Eigen::VectorXd> InputMapping::ControlPoints(const Eigen::VectorXd& x) const {
   if (x.size() != dim())
-    throw std::invalid_argument("TorqueMapping: decision vector of size " +
-                                std::to_string(x.size()) + ", expected K*N = " +
-                                std::to_string(dim()));
-  std::vector<Eigen::VectorXd> points(K_, Eigen::VectorXd(N_));
+    throw std::invalid_argument("InputMapping: decision vector of size " +
+                                std::to_string(x.size()) + ", expected " + std::to_string(dim()) +
+                                " (control points * coordinates + start dims)");
+  std::vector<Eigen::VectorXd> points(K_, Eigen::VectorXd(P_));
   for (int k = 0; k < K_; ++k)
-    for (int i = 0; i < N_; ++i) {
-      const double u = std::clamp(x[k * N_ + i], 0.0, 1.0);
+    for (int i = 0; i < P_; ++i) {
+      const double u = std::clamp(x[k * P_ + i], 0.0, 1.0);
       points[k][i] = lower_[i] + u * (upper_[i] - lower_[i]);
     }
   return points;
 }
 
-Trajectory TorqueMapping::Schedule(const Eigen::VectorXd& x) const {
+Trajectory InputMapping::Schedule(const Eigen::VectorXd& x) const {
   std::vector<Eigen::VectorXd> points = ControlPoints(x);
   std::vector<double> times = times_;
-  if (K_ == 1) {  // a trajectory needs strictly increasing times: hold the value
+  if (K_ == 1 && !search_reference_) {  // a schedule needs increasing times: hold the value
     times.push_back(times_[0] + 1.0);
     points.push_back(points[0]);
   }
   return Trajectory(std::move(times), std::move(points), interpolation_);
 }
 
-bool TorqueMapping::WithinBounds(const std::vector<Eigen::VectorXd>& points, double tol) const {
+std::unique_ptr<NominalController> InputMapping::MakeController(const Eigen::VectorXd& x) const {
+  if (!search_reference_) return MakeTorqueScheduleController(Schedule(x));
+  if (controller_.type == ControllerSpec::Type::kJointPd) {
+    JointPdParams p = controller_.joint_pd;
+    p.reference = Schedule(x);
+    return MakeJointPdController(p);
+  }
+  TaskPdParams p = controller_.task_pd;
+  p.reference = Schedule(x);
+  return MakeTaskPdController(p, N_);
+}
+
+bool InputMapping::WithinBounds(const std::vector<Eigen::VectorXd>& points, double tol) const {
   if (static_cast<int>(points.size()) != K_) return false;
   for (const auto& p : points) {
-    if (p.size() != N_) return false;
-    for (int i = 0; i < N_; ++i) {
+    if (p.size() != P_) return false;
+    for (int i = 0; i < P_; ++i) {
       const double slack = tol * (upper_[i] - lower_[i]);
       if (!(p[i] >= lower_[i] - slack && p[i] <= upper_[i] + slack)) return false;
     }
   }
   return true;
+}
+
+double InputMapping::StartState(const Eigen::VectorXd& x, const model::RobotModel& model,
+                                model::ModelData* data, Eigen::VectorXd* q0,
+                                Eigen::VectorXd* qdot0, std::string* why) const {
+  if (!search_start_) {
+    *q0 = q0_;
+    *qdot0 = qdot0_;
+    return 0;
+  }
+  if (x.size() != dim())
+    throw std::invalid_argument("InputMapping: decision vector of size " +
+                                std::to_string(x.size()) + ", expected " + std::to_string(dim()));
+  const int o = input_dim();
+  auto unit = [&](int j) { return std::clamp(x[o + j], 0.0, 1.0); };
+  Eigen::VectorXd q(N_), u(N_);
+  for (int i = 0; i < N_; ++i) {
+    q[i] = q_lower_[i] + unit(i) * (q_upper_[i] - q_lower_[i]);
+    u[i] = 2 * unit(N_ + i) - 1;
+  }
+  model.SetState(q, Eigen::VectorXd::Zero(N_), data);
+  model::Proximity prox = model.MakeProximity();
+  model.CalcProximity(data, 0.0, geometry::Backend::kFast, &prox);
+  const double d = prox.closest.distance;
+  const double V_A = ApPlusPotential(d, d0_, alpha_);  // eq. (14)
+  double outside = 0;
+  std::string rules;
+  if (!(d > d_end_)) {
+    outside += std::max(1e-9, (d_end_ - d) / d0_);
+    rules += "d* = " + std::to_string(d) + " m <= d_end = " + std::to_string(d_end_) + " m";
+  }
+  if (!(V_A < E_A_max_)) {
+    outside += std::max(1e-9, (V_A - E_A_max_) / E_A_max_);
+    rules += std::string(rules.empty() ? "" : "; ") + "V_A = " + std::to_string(V_A) +
+             " J >= E_A_max = " + std::to_string(E_A_max_) + " J";
+  }
+  *q0 = q;
+  if (outside > 0) {
+    *qdot0 = Eigen::VectorXd::Zero(N_);
+    if (why) *why = rules;
+    return outside;
+  }
+  // E_A = T + V_A <= E_A,max (eq. 10 with eq. 14): T = s * start_speed *
+  // (E_A,max - V_A), shaved by 1e-12 so that round-off cannot cross it.
+  Eigen::MatrixXd M;
+  model.CalcMassMatrix(*data, &M);
+  const double T = unit(2 * N_) * start_speed_ * (E_A_max_ - V_A) * (1 - 1e-12);
+  const double uMu = u.dot(M * u);
+  *qdot0 = uMu > 0 ? Eigen::VectorXd(u * std::sqrt(2 * T / uMu)) : Eigen::VectorXd::Zero(N_);
+  return 0;
 }
 
 double RefineSegmentMinDistance(const model::RobotModel& model, model::ModelData* data,
@@ -158,16 +275,29 @@ std::string Classify(double rho, const SimulationResult& result) {
   return "guarantee";
 }
 
-Evaluation EvaluateInput(const Scenario& scenario, const TorqueMapping& mapping,
+Evaluation EvaluateInput(const Scenario& scenario, const InputMapping& mapping,
                          const Eigen::VectorXd& x, const model::RobotModel* refine_model,
                          double max_wall_s, int refine_steps) {
   Evaluation ev;
   ev.x = x;
-  auto controller = MakeTorqueScheduleController(mapping.Schedule(x));
+  auto controller = mapping.MakeController(x);
   const double d0 = MethodD0(scenario);
   Robustness& rb = ev.robustness;
   std::unique_ptr<model::ModelData> data;
   if (refine_model) data = refine_model->MakeData();
+  if (!mapping.searches_start()) {
+    ev.q0 = scenario.q0;
+    ev.qdot0 = scenario.qdot0;
+  } else {
+    std::unique_ptr<model::RobotModel> own;
+    const model::RobotModel* m = refine_model;
+    if (!m) m = (own = std::make_unique<model::RobotModel>(scenario.robot)).get();
+    std::unique_ptr<model::ModelData> start_data = m->MakeData();
+    std::string why;
+    if (mapping.StartState(x, *m, start_data.get(), &ev.q0, &ev.qdot0, &why) > 0)
+      throw std::invalid_argument("EvaluateInput: the start lies outside the safe start set: " +
+                                  why);
+  }
 
   // The last three ticks (k-2, k-1, k): a local minimum of d* at k-1 below
   // d0 has both of its segments refined.
@@ -185,6 +315,8 @@ Evaluation EvaluateInput(const Scenario& scenario, const TorqueMapping& mapping,
   SimulationOptions options;
   options.record_trace = false;
   options.controller = controller.get();
+  options.q0 = &ev.q0;
+  options.qdot0 = &ev.qdot0;
   options.max_wall_s = max_wall_s;
   options.on_tick = [&](const TraceRow& row) {
     const double vc = row.diag.V_c_hat;
@@ -279,12 +411,56 @@ bool Better(const Evaluation& a, const Evaluation& b) {
   return a.robustness.rho < b.robustness.rho;
 }
 
-FalsifierResult RandomSearch(const Scenario& scenario, const TorqueMapping& mapping,
+// The uniform samples of a run, in order: candidate j is
+// UniformSample(dim, DeriveSeed(seed, j)); with a searched start those
+// outside the safe start set are skipped and counted.
+class UniformStream {
+ public:
+  UniformStream(const InputMapping& mapping, const model::RobotModel& model, uint64_t seed,
+                long budget)
+      : mapping_(mapping), model_(model), data_(model.MakeData()), seed_(seed),
+        max_rejections_(1000 * std::max(budget, 10L)) {}
+  Eigen::VectorXd Next() {
+    for (;;) {
+      Eigen::VectorXd x = UniformSample(mapping_.dim(), DeriveSeed(seed_, next_++));
+      if (!mapping_.searches_start() ||
+          mapping_.StartState(x, model_, data_.get(), &q0_, &qdot0_) == 0)
+        return x;
+      if (++rejected_ > max_rejections_)
+        throw std::invalid_argument(
+            "search_start: no start inside the safe start set (d* > d_end, V_A < E_A_max "
+            "within the joint limits) in " + std::to_string(rejected_) + " uniform draws");
+    }
+  }
+  long rejected() const { return rejected_; }
+
+ private:
+  const InputMapping& mapping_;
+  const model::RobotModel& model_;
+  std::unique_ptr<model::ModelData> data_;
+  uint64_t seed_, next_{0};
+  long rejected_{0}, max_rejections_;
+  Eigen::VectorXd q0_, qdot0_;
+};
+
+FalsifierResult RandomSearch(const Scenario& scenario, const InputMapping& mapping,
                              const FalsifierOptions& o) {
   const long n = o.budget;
   const int threads = std::max(1, o.threads);
   std::vector<Evaluation> results(n);
   std::vector<char> done(n, 0);
+  // The samples are drawn serially (cheap: a start check at most), so that
+  // sample i is the same with any number of threads.
+  std::vector<Eigen::VectorXd> samples(n);
+  std::vector<long> rejected_before(n);
+  {
+    const model::RobotModel model(scenario.robot);
+    UniformStream stream(mapping, model, o.seed, n);
+    for (long i = 0; i < n; ++i) {
+      samples[i] = stream.Next();
+      rejected_before[i] = stream.rejected();
+    }
+  }
   std::atomic<long> next{0};
   // Without keep_going: the lowest violating index so far; samples above it
   // are not needed.
@@ -297,9 +473,8 @@ FalsifierResult RandomSearch(const Scenario& scenario, const TorqueMapping& mapp
     for (;;) {
       const long i = next.fetch_add(1);
       if (i >= n || i > stop_at.load()) return;
-      const Eigen::VectorXd x =
-          UniformSample(mapping.dim(), DeriveSeed(o.seed, static_cast<uint64_t>(i)));
-      results[i] = EvaluateInput(scenario, mapping, x, &model, o.max_wall_s, o.refine_steps);
+      results[i] =
+          EvaluateInput(scenario, mapping, samples[i], &model, o.max_wall_s, o.refine_steps);
       done[i] = 1;
       if (results[i].robustness.rho <= 0 && !o.keep_going) {
         long cur = stop_at.load();
@@ -343,6 +518,7 @@ FalsifierResult RandomSearch(const Scenario& scenario, const TorqueMapping& mapp
   }
   out.uniform_samples = out.simulations;
   out.uniform_violations = out.violations;
+  out.rejected_starts = rejected_before[last];
   out.falsified = out.violations > 0;
   out.classification = out.falsified ? out.best.classification : "none";
   // Stopping at the first violation biases the count; the bound is only
@@ -363,18 +539,21 @@ nlopt::algorithm AlgorithmOf(const std::string& name) {
   return nlopt::LN_NELDERMEAD;
 }
 
-FalsifierResult NloptSearch(const Scenario& scenario, const TorqueMapping& mapping,
+FalsifierResult NloptSearch(const Scenario& scenario, const InputMapping& mapping,
                             const FalsifierOptions& o) {
   const model::RobotModel model(scenario.robot);
   const int n = mapping.dim();
   FalsifierResult out;
   auto stop = [&] { return out.simulations >= o.budget || (!o.keep_going && out.violations > 0); };
   // One simulation, folded into the result.
+  // Returns what NLopt minimizes: rho, shaped by the saturation if asked.
   auto evaluate = [&](const Eigen::VectorXd& x, bool uniform) -> double {
     Evaluation ev = EvaluateInput(scenario, mapping, x, &model, o.max_wall_s, o.refine_steps);
     const long index = out.simulations++;
     if (!ev.completed) ++out.numerical_failures;
     const double rho = ev.robustness.rho;
+    const double shaped =
+        rho - o.saturation_weight * std::max(0.0, ev.max_saturation_ratio - 1.0);
     if (uniform) ++out.uniform_samples;
     if (uniform && !ev.completed && rho > 0) ++out.uniform_incomplete;
     if (rho <= 0) {
@@ -387,54 +566,101 @@ FalsifierResult NloptSearch(const Scenario& scenario, const TorqueMapping& mappi
       out.best_index = index;
     }
     if (o.on_progress) o.on_progress(out.simulations, out.best.robustness.rho);
-    return rho;
+    return shaped;
   };
-  auto objective = [&](const std::vector<double>& xv) -> double {
+  // The optimizer's start: its value is known (the best init sample), so
+  // NLopt's first evaluation there is not simulated again.
+  Eigen::VectorXd known_x;
+  double known_value = NAN;
+  UniformStream stream(mapping, model, o.seed, o.budget);
+  auto start_data = model.MakeData();
+  Eigen::VectorXd q0_scratch, qdot0_scratch;
+  const long max_rejections = 1000 * std::max(o.budget, 10L);
+  // A coarse run searches the constant schedules only (every control point
+  // equal): y = [one control point, start dims], embedded into x.
+  const int P = mapping.coordinates(), K = mapping.control_points();
+  const int coarse_dim = P + mapping.start_dim();
+  bool coarse = false;
+  auto embed = [&](const double* y) {
+    Eigen::VectorXd x(n);
+    if (!coarse) {
+      x = Eigen::Map<const Eigen::VectorXd>(y, n);
+    } else {
+      for (int k = 0; k < K; ++k) x.segment(k * P, P) = Eigen::Map<const Eigen::VectorXd>(y, P);
+      x.tail(mapping.start_dim()) =
+          Eigen::Map<const Eigen::VectorXd>(y + P, mapping.start_dim());
+    }
+    return Eigen::VectorXd(x.cwiseMax(0.0).cwiseMin(1.0));
+  };
+  auto objective = [&](const std::vector<double>& yv) -> double {
     if (stop()) throw nlopt::forced_stop();
-    const double rho = evaluate(Eigen::Map<const Eigen::VectorXd>(xv.data(), n), false);
+    const Eigen::VectorXd x = embed(yv.data());
+    if (known_x.size() == n && x == known_x) return std::isfinite(known_value) ? known_value : 1e3;
+    if (mapping.searches_start()) {
+      // Outside the safe start set: not simulated; worse than any run (rho <= 1).
+      const double outside =
+          mapping.StartState(x, model, start_data.get(), &q0_scratch, &qdot0_scratch);
+      if (outside > 0) {
+        if (++out.rejected_starts > max_rejections) throw nlopt::forced_stop();
+        return 2 + outside;
+      }
+    }
+    const double value = evaluate(x, false);
     if (stop()) throw nlopt::forced_stop();
     // NLopt cannot use a NaN (a failed run without samples): worst value.
-    return std::isfinite(rho) ? rho : 1e3;
+    return std::isfinite(value) ? value : 1e3;
   };
   using Objective = decltype(objective);
   auto trampoline = [](const std::vector<double>& xv, std::vector<double>& grad,
                        void* data) -> double { return (*static_cast<Objective*>(data))(xv); };
 
   const nlopt::algorithm algorithm = AlgorithmOf(o.optimizer);
-  uint64_t uniform_index = 0;  // the next of random search's samples
   for (uint64_t restart = 0; !stop(); ++restart) {
-    // Fresh uniform samples first; the optimizer starts from the best.
+    coarse = static_cast<long>(restart) < o.coarse_restarts && K > 1;
+    const int m = coarse ? coarse_dim : n;
+    // Fresh uniform samples first; the optimizer starts from the best. A
+    // coarse run starts from a uniform point of its subspace instead.
     Eigen::VectorXd start;
-    double start_rho = INFINITY;
-    for (long i = 0; i < o.init_samples && !stop(); ++i) {
-      const Eigen::VectorXd x = UniformSample(n, DeriveSeed(o.seed, uniform_index++));
-      const double rho = evaluate(x, true);
-      if (start.size() == 0 || rho < start_rho || std::isnan(start_rho)) start = x, start_rho = rho;
+    double start_value = INFINITY;
+    for (long i = 0; i < o.init_samples && !coarse && !stop(); ++i) {
+      const Eigen::VectorXd x = stream.Next();
+      const double value = evaluate(x, true);
+      if (start.size() == 0 || value < start_value || std::isnan(start_value))
+        start = x, start_value = value;
     }
     if (stop()) break;
     const uint64_t seed = DeriveSeed(o.seed, restart + (1ull << 32));  // apart from samples
     out.restart_seeds.push_back(seed);
     nlopt::srand(static_cast<unsigned long>(seed));
-    nlopt::opt opt(algorithm, n);
-    opt.set_lower_bounds(std::vector<double>(n, 0.0));
-    opt.set_upper_bounds(std::vector<double>(n, 1.0));
+    nlopt::opt opt(algorithm, m);
+    opt.set_lower_bounds(std::vector<double>(m, -o.box_margin));
+    opt.set_upper_bounds(std::vector<double>(m, 1.0 + o.box_margin));
     opt.set_min_objective(trampoline, &objective);
     long maxeval = o.budget - out.simulations;
     if (o.restart_after > 0) maxeval = std::min(maxeval, o.restart_after);
+    // NLopt counts its evaluation of the start, which is not simulated again.
+    if (start.size() == n) ++maxeval;
     opt.set_maxeval(static_cast<int>(maxeval));
     if (o.initial_step > 0 && algorithm != nlopt::GN_DIRECT_L && algorithm != nlopt::GN_CRS2_LM &&
         algorithm != nlopt::GN_ISRES && algorithm != nlopt::G_MLSL_LDS)
       opt.set_initial_step(o.initial_step);
-    opt.set_stopval(o.keep_going ? -HUGE_VAL : 0.0);
+    // A shaped value <= 0 need not be a violation: stop() decides then.
+    opt.set_stopval(o.keep_going || o.saturation_weight > 0 ? -HUGE_VAL : 0.0);
     opt.set_xtol_rel(1e-4);
     if (algorithm == nlopt::G_MLSL_LDS) {
-      nlopt::opt local(nlopt::LN_BOBYQA, n);
+      nlopt::opt local(nlopt::LN_BOBYQA, m);
       local.set_xtol_rel(1e-3);
-      local.set_maxeval(std::max(2 * n + 2, 50));
+      local.set_maxeval(std::max(2 * m + 2, 50));
       opt.set_local_optimizer(local);
     }
-    const Eigen::VectorXd x0e = start.size() == n ? start : UniformSample(n, seed);
-    std::vector<double> x0(x0e.data(), x0e.data() + n);
+    Eigen::VectorXd x0e = start.size() == n ? start : UniformSample(m, seed);
+    if (start.size() != n && mapping.searches_start()) {  // a start inside the safe set
+      const Eigen::VectorXd s = stream.Next();
+      x0e.tail(mapping.start_dim()) = s.tail(mapping.start_dim());
+    }
+    known_x = start;
+    known_value = start_value;
+    std::vector<double> x0(x0e.data(), x0e.data() + m);
     const long before = out.simulations;
     double f = 0;
     try {
@@ -444,9 +670,12 @@ FalsifierResult NloptSearch(const Scenario& scenario, const TorqueMapping& mappi
     } catch (const std::runtime_error&) {
       // NLOPT_FAILURE: counted, restarted from another point.
     }
-    if (out.simulations == before && o.init_samples == 0) break;  // made no progress
+    // No progress: the next (finer) run may make some; a full run without
+    // init samples would repeat itself.
+    if (out.simulations == before && !coarse && o.init_samples == 0) break;
     if (algorithm == nlopt::GN_DIRECT_L) break;  // ignores the start: a restart repeats it
   }
+  out.rejected_starts += stream.rejected();
   out.falsified = out.violations > 0;
   out.classification = out.falsified ? out.best.classification : "none";
   // The uniform part is unbiased unless a violation in it stopped the search.
@@ -468,7 +697,7 @@ FalsifierResult Falsify(const Scenario& scenario, const FalsifierOptions& option
     throw std::invalid_argument("budget = " + std::to_string(options.budget) +
                                 " violates budget >= 1");
   const model::RobotModel model(scenario.robot);
-  const TorqueMapping mapping(scenario, model, options.space);
+  const InputMapping mapping(scenario, model, options.space);
   if (options.optimizer == "random") return RandomSearch(scenario, mapping, options);
   return NloptSearch(scenario, mapping, options);
 }
@@ -476,7 +705,7 @@ FalsifierResult Falsify(const Scenario& scenario, const FalsifierOptions& option
 Counterexample MakeCounterexample(const Scenario& scenario, const FalsifierOptions& options,
                                   const FalsifierResult& result) {
   const model::RobotModel model(scenario.robot);
-  const TorqueMapping mapping(scenario, model, options.space);
+  const InputMapping mapping(scenario, model, options.space);
   Counterexample c;
   c.scenario_path = scenario.source;
   c.scenario_name = scenario.name;
@@ -485,6 +714,7 @@ Counterexample MakeCounterexample(const Scenario& scenario, const FalsifierOptio
   c.duration = scenario.duration;
   c.control_rate = scenario.control_rate;
   c.integrator_accuracy = scenario.integrator.accuracy;
+  c.integrator_type = scenario.integrator.type;
   c.optimizer = options.optimizer;
   c.seed = options.seed;
   c.budget = options.budget;
@@ -495,6 +725,8 @@ Counterexample MakeCounterexample(const Scenario& scenario, const FalsifierOptio
   if (c.x.size() == mapping.dim()) c.torques = mapping.ControlPoints(c.x);
   c.lower = mapping.lower();
   c.upper = mapping.upper();
+  c.q0 = result.best.q0;
+  c.qdot0 = result.best.qdot0;
   c.expected_rho = result.best.robustness.rho;
   c.energy_margin = result.best.robustness.energy_margin;
   c.distance_margin = result.best.robustness.distance_margin;

@@ -8,11 +8,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "analysis/nominal_controller.h"
 #include "analysis/safety_params.h"
 #include "analysis/scenario.h"
 #include "analysis/simulator.h"
@@ -29,9 +31,12 @@ uint64_t SplitMix64(uint64_t x);
 /// sample 1 would be master 4's sample 0).
 uint64_t DeriveSeed(uint64_t master, uint64_t index);
 
-/// The search space: a torque schedule for every dof from K control points
-/// spread evenly over [0, duration], each dof bounded by
-/// center_i +- effort_fraction * effort_i (and always within +-effort_i).
+/// The search space. By default the input is an open-loop torque schedule
+/// for every dof from K control points spread evenly over [0, duration],
+/// each dof bounded by center_i +- effort_fraction * effort_i (and always
+/// within +-effort_i). With search_reference the input is instead the
+/// reference of the scenario's own closed-loop controller; with
+/// search_start the initial state is searched too.
 struct SearchSpace {
   int control_points{4};                 ///< K >= 1
   Interpolation interpolation{Interpolation::kLinear};
@@ -39,38 +44,80 @@ struct SearchSpace {
   /// True centres the box on the gravity-holding forces g(q0) of the initial
   /// posture (clamped into the limits), false on zero.
   bool center_on_gravity{true};
+  /// Search the waypoints of the scenario's reference (its times and
+  /// interpolation kept): for task_pd each waypoint's position within
+  /// +-reference_radius [m] per world axis of the scenario's, for joint_pd
+  /// each waypoint within the joint limits. The nominal controller is the
+  /// scenario's, closed loop; the torque settings above are unused.
+  bool search_reference{false};
+  double reference_radius{0.5};          ///< [m] > 0
+  /// Also search the initial state over the safe start set: q anywhere
+  /// within the joint limits with d*(q) > d_end and V_A(q) < E_A,max, and
+  /// qdot of any direction with E_A = T + V_A <= E_A,max (the AP+
+  /// parameters of the scenario, also for AP). The start dims are
+  /// [q (N), direction u in [-1, 1]^N (N), kinetic-energy share s (1)]:
+  /// T = s * start_speed * (E_A,max - V_A(q)), qdot = u * sqrt(2 T / u'M u).
+  bool search_start{false};
+  double start_speed{1};                 ///< (0, 1]
 };
 
-/// The decision vector x in [0,1]^(K*N) mapped to torques: the bounds and
-/// the schedule. x is ordered control point major: x[k*N + i] is dof i at
-/// control point k.
-class TorqueMapping {
+/// The decision vector x in [0,1]^dim mapped to the inputs of one run: the
+/// control points of the input (torques, or reference waypoints) and, when
+/// searched, the start state. The input part comes first and is ordered
+/// control point major: x[k*P + i] is coordinate i of control point k (P =
+/// N torques, 3 task coordinates or N joint coordinates); the start part
+/// follows.
+class InputMapping {
  public:
-  /// @throws std::invalid_argument for K < 1, a fraction outside (0, 1] or a
-  ///         scenario whose duration is not > 0.
-  TorqueMapping(const Scenario& scenario, const model::RobotModel& model,
-                const SearchSpace& space);
-  int dim() const { return K_ * N_; }
+  /// @throws std::invalid_argument for K < 1, a fraction outside (0, 1], a
+  ///         radius <= 0, a scenario whose duration is not > 0, or
+  ///         search_reference on a scenario without a task_pd or joint_pd
+  ///         controller.
+  InputMapping(const Scenario& scenario, const model::RobotModel& model,
+               const SearchSpace& space);
+  int dim() const { return input_dim() + start_dim(); }
+  int input_dim() const { return K_ * P_; }
+  int start_dim() const { return search_start_ ? 2 * N_ + 1 : 0; }
   int num_dofs() const { return N_; }
   int control_points() const { return K_; }
-  const Eigen::VectorXd& lower() const { return lower_; }  ///< per dof [N m or N]
+  int coordinates() const { return P_; }  ///< of one control point
+  bool searches_reference() const { return search_reference_; }
+  bool searches_start() const { return search_start_; }
+  /// The bounds of one control point's coordinates [N m or N; m; rad or m].
+  const Eigen::VectorXd& lower() const { return lower_; }
   const Eigen::VectorXd& upper() const { return upper_; }
   /// The K control-point times [s].
   const std::vector<double>& times() const { return times_; }
-  /// The torques of the control points (K vectors of size N); x is clamped
-  /// into [0, 1] first. @throws std::invalid_argument for a wrong size.
+  /// The control points of x's input part (K vectors of size P), its
+  /// coordinates clamped into [0, 1] first. @throws std::invalid_argument
+  /// for a wrong size.
   std::vector<Eigen::VectorXd> ControlPoints(const Eigen::VectorXd& x) const;
-  /// The schedule f_o(t) of x.
+  /// The trajectory of x's input: f_o(t), or the reference.
   Trajectory Schedule(const Eigen::VectorXd& x) const;
+  /// The nominal controller of x: the torque schedule, or the scenario's
+  /// controller tracking x's reference.
+  std::unique_ptr<NominalController> MakeController(const Eigen::VectorXd& x) const;
   /// Whether every control point of `points` lies within the bounds (plus
   /// `tol` times the box's width).
   bool WithinBounds(const std::vector<Eigen::VectorXd>& points, double tol = 1e-9) const;
+  /// The start state of x (the scenario's own unless the start is searched)
+  /// into *q0, *qdot0. Returns how far it lies outside the safe start set:
+  /// 0 inside, else (d_end - d*)/d0 plus (V_A - E_A,max)/E_A,max for the
+  /// rules it breaks (*why names them). `data` belongs to `model`, the
+  /// scenario's robot.
+  double StartState(const Eigen::VectorXd& x, const model::RobotModel& model,
+                    model::ModelData* data, Eigen::VectorXd* q0, Eigen::VectorXd* qdot0,
+                    std::string* why = nullptr) const;
 
  private:
-  int K_{0}, N_{0};
+  int K_{0}, N_{0}, P_{0};
   Interpolation interpolation_;
+  bool search_reference_{false}, search_start_{false};
+  ControllerSpec controller_;  // the scenario's (reference mode)
   Eigen::VectorXd lower_, upper_;
   std::vector<double> times_;
+  Eigen::VectorXd q0_, qdot0_, q_lower_, q_upper_;
+  double start_speed_{1}, d0_{0}, d_end_{0}, alpha_{0}, E_A_max_{0};
 };
 
 /// The smallest d* [m] on the straight segment q_a -> q_b in configuration
@@ -111,15 +158,17 @@ struct Evaluation {
   bool completed{false};
   bool saturated{false};
   double max_saturation_ratio{0};
+  Eigen::VectorXd q0, qdot0;  ///< the start state simulated
   std::string failure;
   std::string classification{"none"};
 };
 
-/// Runs the scenario with the schedule of x as its nominal controller and
+/// Runs the scenario with x's inputs (nominal controller, start state) and
 /// measures its robustness. `refine_model` (the scenario's robot, owned by
 /// the calling thread) enables the dense-time refinement of d*; null skips
-/// it. The scenario's record_trace is off.
-Evaluation EvaluateInput(const Scenario& scenario, const TorqueMapping& mapping,
+/// it. The scenario's record_trace is off. @throws std::invalid_argument if
+/// x's start lies outside the safe start set (check StartState first).
+Evaluation EvaluateInput(const Scenario& scenario, const InputMapping& mapping,
                          const Eigen::VectorXd& x, const model::RobotModel* refine_model,
                          double max_wall_s = 0, int refine_steps = 12);
 
@@ -148,6 +197,26 @@ struct FalsifierOptions {
   /// The NLopt local optimizers' initial step, a fraction of each
   /// coordinate's [0, 1] range; 0: NLopt's own choice.
   double initial_step{0};
+  /// NLopt searches [-m, 1 + m]^n and every coordinate is clamped into
+  /// [0, 1] before it is simulated, so each face of the torque box (the
+  /// actuator's extreme, a bang-bang input) is an open region the optimizer
+  /// can land in rather than a point it creeps towards; 0 = the box itself.
+  /// Random search always samples [0, 1]^n uniformly.
+  double box_margin{0};
+  /// The first NLopt runs (restarts) that search only the constant inputs
+  /// (every control point equal: one control point's coordinates, plus the
+  /// start dims), from a uniform point of that subspace; the later runs
+  /// search the whole space. Coarse to fine, as in FalStar's adaptive input
+  /// refinement: a few dims find an extreme push quickly, the later runs
+  /// shape it in time. 0 = none; ignored for K = 1.
+  long coarse_restarts{0};
+  /// Robustness shaping for NLopt: it minimizes rho - w * max(0, s - 1),
+  /// s the largest ratio of a requested force to its actuator limit (the
+  /// guarantee's feasibility assumption, eq. 29's premise). Where AP+
+  /// regulates E_A, rho is a plateau and its violations are holes reached
+  /// only by saturating the actuators; s slopes towards them. Violations are
+  /// still rho <= 0; 0 = plain rho.
+  double saturation_weight{0};
   /// Called after every simulation (serial optimizers) or in index order
   /// (random search) with the count so far and the best rho; may be empty.
   std::function<void(long simulations, double best_rho)> on_progress;
@@ -167,6 +236,9 @@ struct FalsifierResult {
   long violations{0};            ///< runs with rho <= 0
   std::string classification{"none"};
   long numerical_failures{0};    ///< runs that did not complete
+  /// Decision vectors whose start lay outside the safe start set: not
+  /// simulated, not counted in `simulations` (search_start only).
+  long rejected_starts{0};
   long uniform_samples{0};       ///< uniformly sampled runs (for the bound)
   long uniform_violations{0};
   /// Uniform samples that did not complete (integrator failure, wall-clock
@@ -201,6 +273,7 @@ struct Counterexample {
   double duration{0};
   double control_rate{0};
   double integrator_accuracy{0};
+  std::string integrator_type;              ///< the plant it was found on
   std::string optimizer;
   uint64_t seed{0};
   long budget{0};
@@ -209,8 +282,11 @@ struct Counterexample {
   SearchSpace space;
   Eigen::VectorXd x;
   std::vector<double> times;                ///< control-point times [s]
-  std::vector<Eigen::VectorXd> torques;     ///< control points [N m or N]
-  Eigen::VectorXd lower, upper;             ///< the bounds of the dofs
+  /// The input's control points: torques [N m or N], or reference waypoints
+  /// ([m] task, [rad or m] joint) with search_space.search_reference.
+  std::vector<Eigen::VectorXd> torques;
+  Eigen::VectorXd lower, upper;             ///< the bounds of a control point
+  Eigen::VectorXd q0, qdot0;                ///< the start state simulated
   double expected_rho{NAN};
   double energy_margin{NAN}, distance_margin{NAN};
   std::string classification;

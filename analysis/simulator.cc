@@ -103,9 +103,16 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
     controller = own.get();
   }
   ControlLoop loop(scenario, *controller, scenario.control_rate == 0);
+  const Eigen::VectorXd& q0 = options.q0 ? *options.q0 : scenario.q0;
+  const Eigen::VectorXd& qdot0 = options.qdot0 ? *options.qdot0 : scenario.qdot0;
   const model::RobotModel& model = loop.model();
   const auto& s = model.impl();
   const int n = model.num_dofs();
+  if (q0.size() != n || qdot0.size() != n)
+    throw std::invalid_argument("Simulate: the start state has sizes " +
+                                std::to_string(q0.size()) + " and " +
+                                std::to_string(qdot0.size()) + "; the robot has " +
+                                std::to_string(n) + " dofs");
 
   SimulationResult r;
   r.energy_bound = loop.energy_bound();
@@ -121,12 +128,12 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
           scenario.integrator.type == "eigen-rk4" ? FastPlant::Method::kRk4
                                                   : FastPlant::Method::kRkMerson,
           scenario.integrator.accuracy, scenario.integrator.max_step);
-      plant->Reset(0, scenario.q0, scenario.qdot0);
+      plant->Reset(0, q0, qdot0);
     } else {
       SimTK::State state = s.default_state;
       for (int i = 0; i < n; ++i) {
-        state.updQ()[s.q_index[i]] = scenario.q0[i];
-        state.updU()[s.q_index[i]] = scenario.qdot0[i];
+        state.updQ()[s.q_index[i]] = q0[i];
+        state.updU()[s.q_index[i]] = qdot0[i];
       }
       integ = MakeIntegrator(scenario.integrator, s.system);
       // Without a zero-order hold to stop at, return after every internal

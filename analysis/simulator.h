@@ -58,6 +58,9 @@ struct SimulationOptions {
   bool record_trace{true};
   /// Replaces the scenario's nominal controller (a falsifier's input).
   const NominalController* controller{nullptr};
+  /// Replace the scenario's initial state (a falsifier's start); size N.
+  const Eigen::VectorXd* q0{nullptr};
+  const Eigen::VectorXd* qdot0{nullptr};
   /// Called after every control tick with the row of that tick (for
   /// monitoring); may be empty.
   std::function<void(const TraceRow&)> on_tick;

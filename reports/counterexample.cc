@@ -31,7 +31,8 @@ nlohmann::json CounterexampleToJson(const analysis::Counterexample& c) {
                    {"params", ParamsToJson(method, c.params)},
                    {"duration", c.duration},
                    {"control_rate", c.control_rate},
-                   {"integrator_accuracy", c.integrator_accuracy}};
+                   {"integrator_accuracy", c.integrator_accuracy},
+                   {"integrator_type", c.integrator_type}};
   j["optimizer"] = c.optimizer;
   j["seed"] = c.seed;
   j["budget"] = c.budget;
@@ -40,13 +41,21 @@ nlohmann::json CounterexampleToJson(const analysis::Counterexample& c) {
                        {"interpolation", analysis::ToString(c.space.interpolation)},
                        {"effort_fraction", c.space.effort_fraction},
                        {"center_on_gravity", c.space.center_on_gravity},
+                       {"search_reference", c.space.search_reference},
+                       {"reference_radius", c.space.reference_radius},
+                       {"search_start", c.space.search_start},
+                       {"start_speed", c.space.start_speed},
                        {"lower", VectorJson(c.lower)},
                        {"upper", VectorJson(c.upper)}};
   j["x"] = VectorJson(c.x);
   nlohmann::json points = nlohmann::json::array();
+  // The torques f, or the reference waypoints of the closed-loop controller.
+  const char* value_key = c.space.search_reference ? "reference" : "f";
   for (size_t k = 0; k < c.torques.size(); ++k)
-    points.push_back({{"t", k < c.times.size() ? c.times[k] : 0.0}, {"f", VectorJson(c.torques[k])}});
+    points.push_back(
+        {{"t", k < c.times.size() ? c.times[k] : 0.0}, {value_key, VectorJson(c.torques[k])}});
   j["control_points"] = points;
+  j["start"] = {{"q", VectorJson(c.q0)}, {"qdot", VectorJson(c.qdot0)}};
   j["expected"] = {{"robustness", Number(c.expected_rho)},
                    {"energy_margin", Number(c.energy_margin)},
                    {"distance_margin", Number(c.distance_margin)},
@@ -105,6 +114,8 @@ analysis::Counterexample ReadCounterexample(const std::string& path) {
     get(sc, "duration", &c.duration);
     get(sc, "control_rate", &c.control_rate);
     get(sc, "integrator_accuracy", &c.integrator_accuracy);
+    if (sc.is_object() && sc.contains("integrator_type"))
+      get(sc, "integrator_type", &c.integrator_type);
   }
   if (get(j, "search_space", &sp)) {
     get(sp, "control_points", &c.space.control_points);
@@ -115,6 +126,13 @@ analysis::Counterexample ReadCounterexample(const std::string& path) {
                        " must be constant, linear or pchip");
     get(sp, "effort_fraction", &c.space.effort_fraction);
     get(sp, "center_on_gravity", &c.space.center_on_gravity);
+    // Absent in files written before the start and reference could be searched.
+    if (sp.is_object() && sp.contains("search_reference")) {
+      get(sp, "search_reference", &c.space.search_reference);
+      get(sp, "reference_radius", &c.space.reference_radius);
+      get(sp, "search_start", &c.space.search_start);
+      get(sp, "start_speed", &c.space.start_speed);
+    }
     vec(sp, "lower", &c.lower);
     vec(sp, "upper", &c.upper);
   }
@@ -128,10 +146,17 @@ analysis::Counterexample ReadCounterexample(const std::string& path) {
         double t = 0;
         Eigen::VectorXd f;
         get(p, "t", &t);
-        vec(p, "f", &f);
+        vec(p, c.space.search_reference ? "reference" : "f", &f);
         c.times.push_back(t);
         c.torques.push_back(f);
       }
+    }
+  }
+  if (j.contains("start")) {
+    nlohmann::json st;
+    if (get(j, "start", &st)) {
+      vec(st, "q", &c.q0);
+      vec(st, "qdot", &c.qdot0);
     }
   }
   if (get(j, "expected", &ex)) {
@@ -143,7 +168,8 @@ analysis::Counterexample ReadCounterexample(const std::string& path) {
       c.distance_margin = ex["distance_margin"].get<double>();
     get(ex, "classification", &c.classification);
   }
-  if (errors.empty() && c.x.size() != c.space.control_points * c.lower.size())
+  if (errors.empty() && !c.space.search_reference && !c.space.search_start &&
+      c.x.size() != c.space.control_points * c.lower.size())
     errors.push_back(path + ": key x has " + std::to_string(c.x.size()) +
                      " entries; the rule is control_points * dofs = " +
                      std::to_string(c.space.control_points * c.lower.size()));

@@ -13,7 +13,7 @@ set_source_files_properties(experiment_command.cc certification.cc certify_comma
   "APVERIFY_SCENARIO_DIR=\"${CMAKE_SOURCE_DIR}/analysis/scenarios\"")
 target_include_directories(apverify_verifier PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_verifier PUBLIC apverify_reports apverify_model
-  PRIVATE nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json)
 
 add_executable(apverify main.cc)
 target_link_libraries(apverify PRIVATE apverify_verifier CLI11::CLI11)

@@ -73,22 +73,7 @@ double Median(std::vector<double> v) {
 
 int RunCampaign(const CampaignOptions& o) {
   if (o.runs < 1) throw UsageError("--runs = " + std::to_string(o.runs) + "; must be >= 1");
-  if (o.budget < 1) throw UsageError("--budget = " + std::to_string(o.budget) + "; must be >= 1");
-  const auto& names = analysis::FalsifierOptimizers();
-  if (std::find(names.begin(), names.end(), o.optimizer) == names.end())
-    throw UsageError("--optimizer = " + o.optimizer +
-                     "; must be crs2, isres, direct-l, mlsl, bobyqa, sbplx, neldermead or random");
-  if (o.init_samples < 0)
-    throw UsageError("--init-samples = " + std::to_string(o.init_samples) + "; must be >= 0");
-  if (o.control_points < 1)
-    throw UsageError("--control-points = " + std::to_string(o.control_points) + "; must be >= 1");
-  analysis::Interpolation interpolation = analysis::Interpolation::kLinear;
-  if (!analysis::ParseInterpolation(o.interpolation, &interpolation))
-    throw UsageError("--interpolation = " + o.interpolation +
-                     "; must be constant, linear or pchip");
-  if (!(o.effort_fraction > 0 && o.effort_fraction <= 1))
-    throw UsageError("--effort-fraction = " + std::to_string(o.effort_fraction) +
-                     "; must be > 0 and <= 1");
+  const analysis::FalsifierOptions base = MakeFalsifierOptions(o.search);
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const auto campaign_start = std::chrono::steady_clock::now();
   const std::vector<std::string> files = SuiteFiles(o.suite);
@@ -98,12 +83,13 @@ int RunCampaign(const CampaignOptions& o) {
   for (const auto& f : files) {
     try {
       scenarios.push_back(analysis::LoadScenario(f));
-      if (o.duration > 0) scenarios.back().duration = o.duration;
+      ApplySearchOverrides(o.search, &scenarios.back());
     } catch (const model::InputError& e) {
       errors.insert(errors.end(), e.messages().begin(), e.messages().end());
     }
   }
   if (!errors.empty()) throw model::InputError(errors);
+  for (const auto& sc : scenarios) CheckSearchSpace(sc, base.space);
   reports::MakeDirectories(o.out);
 
   std::ostringstream csv;
@@ -111,14 +97,8 @@ int RunCampaign(const CampaignOptions& o) {
          "simulations_run,violations,max_saturation_ratio,uniform_samples,"
          "clopper_pearson_upper_95\n";
   nlohmann::json summary;
-  summary["protocol"] = {{"runs", o.runs}, {"budget", o.budget}, {"optimizer", o.optimizer},
-                         {"seed", o.seed}, {"control_points", o.control_points},
-                         {"interpolation", o.interpolation},
-                         {"effort_fraction", o.effort_fraction},
-                         {"init_samples", o.init_samples}, {"restart_after", o.restart_after},
-                         {"initial_step", o.initial_step}, {"keep_going", o.keep_going},
-                         {"duration_override", o.duration},
-                         {"threads", o.threads}};
+  summary["protocol"] = SearchOptionsToJson(o.search);
+  summary["protocol"]["runs"] = o.runs;
   summary["provenance"] = reports::ProvenanceToJson(reports::CurrentProvenance());
   for (size_t s = 0; s < scenarios.size(); ++s) {
     const analysis::Scenario& sc = scenarios[s];
@@ -128,24 +108,14 @@ int RunCampaign(const CampaignOptions& o) {
     long falsified = 0;
     double wall_total = 0, best_rho = INFINITY;
     long uniform_total = 0, uniform_violations_total = 0, uniform_incomplete_total = 0;
+    long rejected_total = 0;
     nlohmann::json classes = nlohmann::json::object();
     for (int r = 0; r < o.runs; ++r) {
-      analysis::FalsifierOptions fo;
-      fo.optimizer = o.optimizer;
-      fo.budget = o.budget;
-      fo.seed = analysis::DeriveSeed(o.seed, static_cast<uint64_t>(r));
-      fo.threads = o.threads;
-      fo.space.control_points = o.control_points;
-      fo.space.interpolation = interpolation;
-      fo.space.effort_fraction = o.effort_fraction;
-      fo.max_wall_s = o.max_wall_s;
-      fo.keep_going = o.keep_going;
-      fo.init_samples = o.init_samples;
-      fo.restart_after = o.restart_after;
-      fo.initial_step = o.initial_step;
+      analysis::FalsifierOptions fo = base;
+      fo.seed = analysis::DeriveSeed(o.search.seed, static_cast<uint64_t>(r));
       const auto start = std::chrono::steady_clock::now();
       // Within a run: rewritten in place on a terminal, else a line every 10 s.
-      SearchProgress progress("campaign", o.budget,
+      SearchProgress progress("campaign", o.search.budget,
                               sc.name + " run " + std::to_string(r + 1) + "/" +
                                   std::to_string(o.runs),
                               std::numeric_limits<long>::max(), 10, false);
@@ -158,6 +128,7 @@ int RunCampaign(const CampaignOptions& o) {
       uniform_total += res.uniform_samples;
       uniform_violations_total += res.uniform_violations;
       uniform_incomplete_total += res.uniform_incomplete;
+      rejected_total += res.rejected_starts;
       if (res.falsified) {
         ++falsified;
         sims.push_back(static_cast<double>(res.first_violation_simulations));
@@ -186,7 +157,7 @@ int RunCampaign(const CampaignOptions& o) {
     // Clopper-Pearson over every run's uniform samples (an unbiased sample
     // only where runs did not stop at a violation among them).
     double cp = NAN;
-    if (uniform_total > 0 && (o.keep_going || uniform_violations_total == 0))
+    if (uniform_total > 0 && (o.search.keep_going || uniform_violations_total == 0))
       // Incomplete samples count as violations, as in each run's own bound.
       cp = analysis::ClopperPearsonUpper(uniform_total,
                                          uniform_violations_total + uniform_incomplete_total);
@@ -211,6 +182,7 @@ int RunCampaign(const CampaignOptions& o) {
         {"uniform_samples", uniform_total},
         {"uniform_violations", uniform_violations_total},
         {"uniform_incomplete", uniform_incomplete_total},
+        {"rejected_starts", rejected_total},
         {"clopper_pearson_upper_95", reports::Number(cp)},
         {"wall_time_s", wall_total}};
     std::printf("%-40s falsified %ld/%d  mean %.1f  median %.1f simulations  best rho %.4f  %.1f s\n",

@@ -383,14 +383,15 @@ Evidence RunCertification(const analysis::CertifyConfig& c, const CertificationO
         // (dissipation and limiting are not part of rho).
         if (res.best.x.size() > 0) {
           const model::RobotModel plant(s.robot);
-          const analysis::TorqueMapping mapping(s, plant, fo.space);
-          auto controller = analysis::MakeTorqueScheduleController(mapping.Schedule(res.best.x));
+          const analysis::InputMapping mapping(s, plant, fo.space);
+          auto controller = mapping.MakeController(res.best.x);
           const std::string name = s.name + " worst input (" + optimizer + " run " +
                                    std::to_string(r) + ")";
           RunWatch watch(s.method, s.params, c.tolerances, name, s.duration, model);
           analysis::SimulationOptions so;
           so.record_trace = false;
           so.controller = controller.get();
+          if (res.best.q0.size() > 0) so.q0 = &res.best.q0, so.qdot0 = &res.best.qdot0;
           // It completed inside the falsifier: a busy machine must not stop it here.
           so.max_wall_s = 5 * fp.max_wall_s;
           so.on_tick = [&](const analysis::TraceRow& row) { watch.Observe(row); };

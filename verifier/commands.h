@@ -60,8 +60,8 @@ struct ExperimentCommandOptions {
 };
 int RunExperimentCommand(const ExperimentCommandOptions& o);
 
-struct FalsifyOptions {
-  std::string scenario;               ///< scenario file (YAML)
+/// The search options falsify and campaign share (see analysis::FalsifierOptions).
+struct SearchCliOptions {
   std::string optimizer{"random"};    ///< see analysis::FalsifierOptimizers()
   long budget{100};                   ///< simulations
   uint64_t seed{1};                   ///< master seed
@@ -69,14 +69,29 @@ struct FalsifyOptions {
   int control_points{4};              ///< K per dof
   std::string interpolation{"linear"};  ///< constant | linear | pchip
   double effort_fraction{0.5};        ///< of the actuator limits, (0, 1]
-  double duration{0};                 ///< [s] > 0 overrides the scenario's
+  double duration{0};                 ///< [s] > 0 overrides the scenarios'
   double max_wall_s{60};              ///< [s] per simulation
-  std::string out{"out/falsify"};     ///< folder of result.json and counterexample.json
-  bool json{false};
   bool keep_going{false};             ///< spend the budget searching for the worst violation
   long init_samples{0};               ///< uniform samples before an NLopt optimizer starts
   long restart_after{0};              ///< simulations per NLopt run before a restart; 0 = none
   double initial_step{0};             ///< NLopt local initial step in [0,1] units; 0 = NLopt's
+  double box_margin{0};               ///< NLopt searches [-m, 1+m], clamped into the box
+  long coarse_restarts{0};            ///< first NLopt runs on constant inputs only
+  double saturation_weight{0};        ///< NLopt minimizes rho - w max(0, saturation - 1)
+  bool search_start{false};           ///< also search the initial state (the safe start set)
+  double start_speed{1};              ///< of the start set's kinetic-energy room, (0, 1]
+  bool search_reference{false};       ///< search the closed-loop controller's reference
+  double reference_radius{0.5};       ///< [m] box half-width around each task waypoint
+  /// "scenario": each scenario's own plant; "fast": every scenario on the
+  /// fast plant (eigen-rk-merson at the scenario's accuracy and max step).
+  std::string plant{"scenario"};
+};
+
+struct FalsifyOptions {
+  std::string scenario;               ///< scenario file (YAML)
+  SearchCliOptions search;
+  std::string out{"out/falsify"};     ///< folder of result.json and counterexample.json
+  bool json{false};
 };
 /// Exit 0: nothing found; 1: a violation found.
 int RunFalsify(const FalsifyOptions& o);
@@ -93,20 +108,14 @@ int RunReplay(const ReplayOptions& o);
 struct CampaignOptions {
   std::string suite;                  ///< a folder of scenario files, or a file listing them
   int runs{10};                       ///< falsification runs per scenario (ARCH-COMP: 10)
-  long budget{300};                   ///< simulations per run (ARCH-COMP: 300)
-  std::string optimizer{"random"};
-  uint64_t seed{1};                   ///< master seed; run r of every scenario uses DeriveSeed(seed, r)
-  int threads{1};
-  int control_points{4};
-  double duration{0};                 ///< [s] > 0 overrides every scenario's duration
-  double max_wall_s{60};
+  /// Run r of every scenario uses the master seed DeriveSeed(search.seed, r);
+  /// the budget defaults to ARCH-COMP's 300.
+  SearchCliOptions search{[] {
+    SearchCliOptions s;
+    s.budget = 300;
+    return s;
+  }()};
   std::string out{"out/campaign"};
-  std::string interpolation{"linear"};  ///< constant | linear | pchip
-  double effort_fraction{0.5};        ///< of the actuator limits, (0, 1]
-  long init_samples{0};               ///< uniform samples before an NLopt optimizer starts
-  long restart_after{0};              ///< simulations per NLopt run before a restart; 0 = none
-  double initial_step{0};             ///< NLopt local initial step in [0,1] units; 0 = NLopt's
-  bool keep_going{false};             ///< spend each run's budget searching for the worst
 };
 /// Exit 0 always when the campaign ran (its findings are in the summary).
 int RunCampaign(const CampaignOptions& o);

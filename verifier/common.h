@@ -4,7 +4,11 @@
 #include <stdexcept>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "analysis/falsifier.h"
 #include "model/robot_model.h"
+#include "verifier/commands.h"
 
 namespace apverify::verifier {
 
@@ -17,6 +21,18 @@ class UsageError : public std::runtime_error {
 /// Loads a description (the built-in M545 when `path` is empty) and builds
 /// its model. @throws model::InputError listing every problem of the file.
 std::unique_ptr<model::RobotModel> LoadModel(const std::string& path);
+
+/// The falsifier's options of the shared search flags (the progress callback
+/// left empty). @throws UsageError naming the flag, its value and the rule.
+analysis::FalsifierOptions MakeFalsifierOptions(const SearchCliOptions& o);
+/// The scenario as the search runs it: --duration and --plant applied.
+/// @throws UsageError for --plant fast on continuous control.
+void ApplySearchOverrides(const SearchCliOptions& o, analysis::Scenario* scenario);
+/// Checks that the search space fits the scenario (a reference to search, a
+/// valid box). @throws UsageError naming the scenario file and the rule.
+void CheckSearchSpace(const analysis::Scenario& scenario, const analysis::SearchSpace& space);
+/// The search flags as recorded in result.json and summary.json.
+nlohmann::json SearchOptionsToJson(const SearchCliOptions& o);
 
 /// Rewrites one progress line on stderr when it is a terminal ("label 3/10").
 void ProgressLine(const std::string& label, long done, long total, const std::string& extra = "");

@@ -25,42 +25,19 @@
 
 namespace apverify::verifier {
 int RunFalsify(const FalsifyOptions& o) {
-  if (o.budget < 1) throw UsageError("--budget = " + std::to_string(o.budget) + "; must be >= 1");
-  if (o.threads < 1) throw UsageError("--threads = " + std::to_string(o.threads) + "; must be >= 1");
-  if (o.control_points < 1)
-    throw UsageError("--control-points = " + std::to_string(o.control_points) + "; must be >= 1");
-  const auto& names = analysis::FalsifierOptimizers();
-  if (std::find(names.begin(), names.end(), o.optimizer) == names.end())
-    throw UsageError("--optimizer = " + o.optimizer +
-                     "; must be crs2, isres, direct-l, mlsl, bobyqa, sbplx, neldermead or random");
+  analysis::FalsifierOptions fo = MakeFalsifierOptions(o.search);
   analysis::Scenario scenario = analysis::LoadScenario(o.scenario);
-  if (o.duration > 0) scenario.duration = o.duration;
+  ApplySearchOverrides(o.search, &scenario);
   if (scenario.control_rate == 0)
     std::fprintf(stderr,
                  "warning: %s: control_rate = 0 (continuous control) can crawl; the falsifier "
                  "runs it with max_wall_s = %.0f s per simulation\n",
-                 o.scenario.c_str(), o.max_wall_s);
+                 o.scenario.c_str(), o.search.max_wall_s);
   for (const auto& w : scenario.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  CheckSearchSpace(scenario, fo.space);
   reports::MakeDirectories(o.out);
 
-  analysis::FalsifierOptions fo;
-  fo.optimizer = o.optimizer;
-  fo.budget = o.budget;
-  fo.seed = o.seed;
-  fo.threads = o.threads;
-  fo.space.control_points = o.control_points;
-  fo.space.effort_fraction = o.effort_fraction;
-  if (!analysis::ParseInterpolation(o.interpolation, &fo.space.interpolation))
-    throw UsageError("--interpolation = " + o.interpolation +
-                     "; must be constant, linear or pchip");
-  fo.max_wall_s = o.max_wall_s;
-  fo.keep_going = o.keep_going;
-  if (o.init_samples < 0)
-    throw UsageError("--init-samples = " + std::to_string(o.init_samples) + "; must be >= 0");
-  fo.init_samples = o.init_samples;
-  fo.restart_after = o.restart_after;
-  fo.initial_step = o.initial_step;
-  SearchProgress progress("falsifying", o.budget);
+  SearchProgress progress("falsifying", o.search.budget);
   fo.on_progress = [&](long done, double best) { progress.Update(done, best); };
   const auto start = std::chrono::steady_clock::now();
   const analysis::FalsifierResult r = analysis::Falsify(scenario, fo);
@@ -89,24 +66,27 @@ int RunFalsify(const FalsifyOptions& o) {
   j["best_index"] = r.best_index;
   j["first_violation_simulations"] = r.first_violation_simulations;
   j["violations"] = r.violations;
-  j["keep_going"] = o.keep_going;
-  j["init_samples"] = o.init_samples;
-  j["restart_after"] = o.restart_after;
-  j["initial_step"] = o.initial_step;
   j["restarts"] = r.restart_seeds.size();
   j["max_saturation_ratio"] = r.best.max_saturation_ratio;
   j["actuator_scale"] = scenario.actuator_scale;
   j["classification"] = r.classification;
   j["counterexample"] = cex_path;
-  j["seed"] = o.seed;
-  j["optimizer"] = o.optimizer;
-  j["budget"] = o.budget;
-  j["threads"] = o.threads;
-  j["control_points"] = o.control_points;
-  j["interpolation"] = o.interpolation;
-  j["effort_fraction"] = o.effort_fraction;
+  j["search"] = SearchOptionsToJson(o.search);
+  // The protocol's keys at the top level too.
+  j["seed"] = o.search.seed;
+  j["optimizer"] = o.search.optimizer;
+  j["budget"] = o.search.budget;
+  j["threads"] = o.search.threads;
+  j["control_points"] = o.search.control_points;
+  j["interpolation"] = o.search.interpolation;
+  j["effort_fraction"] = o.search.effort_fraction;
+  j["keep_going"] = o.search.keep_going;
+  j["init_samples"] = o.search.init_samples;
+  j["restart_after"] = o.search.restart_after;
+  j["initial_step"] = o.search.initial_step;
   j["duration"] = scenario.duration;
   j["numerical_failures"] = r.numerical_failures;
+  j["rejected_starts"] = r.rejected_starts;
   j["uniform_samples"] = r.uniform_samples;
   j["uniform_violations"] = r.uniform_violations;
   j["clopper_pearson_upper_95"] = reports::Number(r.violation_probability_upper);
@@ -120,15 +100,18 @@ int RunFalsify(const FalsifyOptions& o) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf("%s with %s, optimizer %s, seed %llu: %s after %ld simulations (%.1f s)\n",
-                scenario.name.c_str(), analysis::ToString(scenario.method), o.optimizer.c_str(),
-                static_cast<unsigned long long>(o.seed),
+                scenario.name.c_str(), analysis::ToString(scenario.method),
+                o.search.optimizer.c_str(), static_cast<unsigned long long>(o.search.seed),
                 r.falsified ? "FALSIFIED" : "no violation found", r.simulations, wall);
     std::printf("  best rho = %.4f (energy margin %.4f, distance margin %.4f), %s\n", b.rho,
                 b.energy_margin, b.distance_margin, r.classification.c_str());
     if (r.falsified)
       std::printf("  first violation at simulation %ld; %ld violating simulation(s)%s\n",
                   r.first_violation_simulations, r.violations,
-                  o.keep_going ? "" : " (stopped at the first)");
+                  o.search.keep_going ? "" : " (stopped at the first)");
+    if (o.search.search_start)
+      std::printf("  %ld proposed start(s) outside the safe start set, not simulated\n",
+                  r.rejected_starts);
     if (!std::isnan(r.violation_probability_upper))
       std::printf("  violation probability <= %.4g (Clopper-Pearson 95%%, %ld uniform samples)\n",
                   r.violation_probability_upper, r.uniform_samples);
@@ -181,20 +164,39 @@ int RunReplay(const ReplayOptions& o) {
   }
 
   const model::RobotModel model(scenario.robot);
-  analysis::TorqueMapping mapping(scenario, model, c.space);
+  const analysis::InputMapping mapping(scenario, model, c.space);
   if (c.x.size() != mapping.dim())
     throw UsageError(o.file + ": key x has " + std::to_string(c.x.size()) +
-                     " entries; the rule is control_points * dofs = " +
+                     " entries; the rule is control_points * coordinates" +
+                     (mapping.searches_start() ? " + 2 * dofs + 1 start dims" : "") + " = " +
                      std::to_string(mapping.dim()));
   bool within = mapping.WithinBounds(c.torques, 1e-9);
   for (double xi : c.x) within = within && xi >= 0 && xi <= 1;
   const auto points = mapping.ControlPoints(c.x);
+  const double scale = mapping.searches_reference() ? 1.0 : model.effort_limits().maxCoeff();
   for (size_t k = 0; within && k < points.size(); ++k)
-    within = (points[k] - c.torques[k]).cwiseAbs().maxCoeff() <=
-             1e-6 * (1 + model.effort_limits().maxCoeff());
+    within = (points[k] - c.torques[k]).cwiseAbs().maxCoeff() <= 1e-6 * (1 + scale);
+  // The start: inside the safe start set, and the one recorded.
+  Eigen::VectorXd q0, qdot0;
+  std::string why;
+  auto data = model.MakeData();
+  const double outside = mapping.StartState(c.x, model, data.get(), &q0, &qdot0, &why);
+  const bool start_safe = outside == 0;
+  bool start_matches = true;
+  if (c.q0.size() > 0)
+    start_matches = c.q0.size() == q0.size() && c.qdot0.size() == qdot0.size() &&
+                    (c.q0 - q0).cwiseAbs().maxCoeff() <= 1e-9 * (1 + q0.cwiseAbs().maxCoeff()) &&
+                    (c.qdot0 - qdot0).cwiseAbs().maxCoeff() <=
+                        1e-9 * (1 + qdot0.cwiseAbs().maxCoeff());
+  within = within && start_safe && start_matches;
+  if (!start_safe)
+    std::fprintf(stderr, "%s: the start lies outside the safe start set: %s\n", o.file.c_str(),
+                 why.c_str());
+  if (!start_matches)
+    std::fprintf(stderr, "%s: key start differs from the start its x maps to\n", o.file.c_str());
 
-  const analysis::Evaluation ev =
-      analysis::EvaluateInput(scenario, mapping, c.x, &model, o.max_wall_s);
+  analysis::Evaluation ev;
+  if (start_safe) ev = analysis::EvaluateInput(scenario, mapping, c.x, &model, o.max_wall_s);
   const analysis::Robustness& b = ev.robustness;
   double exact = NAN;
   if (b.q_at_min_distance.size() == model.num_dofs()) {
@@ -218,10 +220,15 @@ int RunReplay(const ReplayOptions& o) {
   j["min_distance"] = reports::Number(b.min_distance);
   j["exact_min_distance"] = reports::Number(exact);
   j["inputs_within_bounds"] = within;
+  j["start_in_safe_set"] = start_safe;
+  j["start_matches"] = start_matches;
   j["params_match"] = params_match;
   j["classification"] = ev.classification;
   j["expected_classification"] = c.classification;
   j["integrator_accuracy"] = scenario.integrator.accuracy;
+  // The scenario's own plant (the reference), whichever the search ran on.
+  j["plant"] = scenario.integrator.type;
+  j["searched_plant"] = c.integrator_type;
   j["counterexample"] = o.file;
   if (o.json) {
     std::cout << j.dump(2) << "\n";
@@ -231,6 +238,9 @@ int RunReplay(const ReplayOptions& o) {
                 ev.classification.c_str());
     std::printf("  inputs within bounds: %s; exact d* at the critical sample = %.6f m\n",
                 within ? "yes" : "NO", exact);
+    std::printf("  re-simulated on %s at accuracy %.3g (found on %s)\n",
+                scenario.integrator.type.c_str(), scenario.integrator.accuracy,
+                c.integrator_type.empty() ? "an unrecorded plant" : c.integrator_type.c_str());
   }
   return reproduced ? kOk : kFailed;
 }

@@ -26,6 +26,92 @@ const CLI::Validator kPositive(
       return "must be a number > 0, not " + text;
     },
     "> 0");
+
+// The search flags falsify and campaign share.
+void AddSearchOptions(CLI::App* cmd, SearchCliOptions* s) {
+  cmd->add_option("--optimizer", s->optimizer, "Search method")
+      ->check(CLI::IsMember({"crs2", "isres", "direct-l", "mlsl", "bobyqa", "sbplx",
+                             "neldermead", "random"}))
+      ->capture_default_str();
+  cmd->add_option("--budget", s->budget, "Simulations per run")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--seed", s->seed, "Master seed")->capture_default_str();
+  cmd->add_option("--threads", s->threads, "Threads (random search; results do not depend on it)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--control-points", s->control_points, "Control points K per dof")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--interpolation", s->interpolation, "Between control points")
+      ->check(CLI::IsMember({"constant", "linear", "pchip"}))
+      ->capture_default_str();
+  cmd->add_option("--effort-fraction", s->effort_fraction,
+                  "Half-width of the torque box around gravity holding, fraction of the "
+                  "actuator limits (the box stays within the limits)")
+      ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--duration", s->duration, "Override the scenario's duration [s]")
+      ->check(kPositive);
+  cmd->add_option("--max-wall", s->max_wall_s, "Wall-clock limit per simulation [s]")
+      ->check(kPositive)
+      ->capture_default_str();
+  cmd->add_flag("--keep-going", s->keep_going,
+                "Spend the whole budget searching for the smallest rho instead of stopping at "
+                "the first violation (simulations to falsify still count to the first)");
+  cmd->add_option("--init-samples", s->init_samples,
+                  "Uniform samples before an NLopt optimizer starts (from the best of them)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--restart-after", s->restart_after,
+                  "Simulations per NLopt optimizer run before a restart (0: until converged)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--initial-step", s->initial_step,
+                  "Initial step of the NLopt local optimizers, fraction of each coordinate's "
+                  "range (0: NLopt's choice)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--box-margin", s->box_margin,
+                  "NLopt searches [-m, 1+m] per coordinate, clamped into the box, so the "
+                  "actuator extremes are regions, not points (random search stays uniform)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--coarse-restarts", s->coarse_restarts,
+                  "The first N NLopt runs search constant inputs only (every control point "
+                  "equal), the later ones the whole space (coarse to fine)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--saturation-weight", s->saturation_weight,
+                  "Robustness shaping: NLopt minimizes rho - w * max(0, s - 1), s the largest "
+                  "requested-force to actuator-limit ratio of the run (violations are still "
+                  "rho <= 0)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--plant", s->plant,
+                  "scenario: each scenario's own plant (Simbody, the reference, unless it names "
+                  "a fast integrator); fast: the fast plant (eigen-rk-merson, same model, "
+                  "cross-checked against Simbody) for every scenario. replay re-simulates on "
+                  "the scenario's own plant")
+      ->check(CLI::IsMember({"scenario", "fast"}))
+      ->capture_default_str();
+  cmd->add_flag("--search-start", s->search_start,
+                "Also search the initial state over the safe start set: q within the joint "
+                "limits with d* > d_end and V_A < E_A_max, qdot with E_A <= E_A_max");
+  cmd->add_option("--start-speed", s->start_speed,
+                  "With --search-start: the largest start kinetic energy, fraction of "
+                  "E_A_max - V_A(q0)")
+      ->check(CLI::Range(1e-6, 1.0))
+      ->capture_default_str();
+  cmd->add_flag("--search-reference", s->search_reference,
+                "Search the reference of the scenario's closed-loop controller (task_pd: "
+                "each waypoint within +-radius; joint_pd: within the joint limits) instead "
+                "of open-loop torques");
+  cmd->add_option("--reference-radius", s->reference_radius,
+                  "With --search-reference on task_pd: half-width of each waypoint's box [m]")
+      ->check(kPositive)
+      ->capture_default_str();
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -121,50 +207,9 @@ int main(int argc, char** argv) {
       "actuator limits) for a run with robustness rho <= 0; write OUT/result.json and, if "
       "found, OUT/counterexample.json");
   fal_cmd->add_option("scenario", fal.scenario, "Scenario file (YAML)")->required();
-  fal_cmd->add_option("--optimizer", fal.optimizer, "Search method")
-      ->check(CLI::IsMember({"crs2", "isres", "direct-l", "mlsl", "bobyqa", "sbplx",
-                             "neldermead", "random"}))
-      ->capture_default_str();
-  fal_cmd->add_option("--budget", fal.budget, "Simulations")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  fal_cmd->add_option("--seed", fal.seed, "Master seed")->capture_default_str();
-  fal_cmd->add_option("--threads", fal.threads, "Threads (random search)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  fal_cmd->add_option("--control-points", fal.control_points, "Control points K per dof")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  fal_cmd->add_option("--interpolation", fal.interpolation, "Between control points")
-      ->check(CLI::IsMember({"constant", "linear", "pchip"}))
-      ->capture_default_str();
-  fal_cmd->add_option("--effort-fraction", fal.effort_fraction,
-                      "Half-width of the torque box, fraction of the actuator limits")
-      ->check(CLI::Range(1e-6, 1.0))
-      ->capture_default_str();
-  fal_cmd->add_option("--duration", fal.duration, "Override the scenario's duration [s]")
-      ->check(kPositive);
-  fal_cmd->add_option("--max-wall", fal.max_wall_s, "Wall-clock limit per simulation [s]")
-      ->check(kPositive)
-      ->capture_default_str();
+  AddSearchOptions(fal_cmd, &fal.search);
   fal_cmd->add_option("--out", fal.out, "Output folder")->capture_default_str();
   fal_cmd->add_flag("--json", fal.json, "Print result.json");
-  fal_cmd->add_flag("--keep-going", fal.keep_going,
-                    "Spend the whole budget searching for the smallest rho instead of stopping "
-                    "at the first violation");
-  fal_cmd->add_option("--init-samples", fal.init_samples,
-                      "Uniform samples before an NLopt optimizer starts (from the best of them)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  fal_cmd->add_option("--restart-after", fal.restart_after,
-                      "Simulations per NLopt optimizer run before a restart (0: until converged)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  fal_cmd->add_option("--initial-step", fal.initial_step,
-                      "Initial step of the NLopt local optimizers, fraction of each coordinate's "
-                      "range (0: NLopt's choice)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
 
   ReplayOptions rep;
   auto* rep_cmd = app.add_subcommand(
@@ -189,39 +234,8 @@ int main(int argc, char** argv) {
   camp_cmd->add_option("suite", camp.suite, "Folder of scenario files, or a file listing them")
       ->required();
   camp_cmd->add_option("--runs", camp.runs, "Runs per scenario")->capture_default_str();
-  camp_cmd->add_option("--budget", camp.budget, "Simulations per run")->capture_default_str();
-  camp_cmd->add_option("--optimizer", camp.optimizer, "Search method")->capture_default_str();
-  camp_cmd->add_option("--seed", camp.seed, "Master seed")->capture_default_str();
-  camp_cmd->add_option("--threads", camp.threads, "Threads (random search)")->capture_default_str();
-  camp_cmd->add_option("--control-points", camp.control_points, "Control points K per dof")
-      ->capture_default_str();
-  camp_cmd->add_option("--duration", camp.duration, "Override every scenario's duration [s]");
-  camp_cmd->add_option("--max-wall", camp.max_wall_s, "Wall-clock limit per simulation [s]")
-      ->capture_default_str();
+  AddSearchOptions(camp_cmd, &camp.search);
   camp_cmd->add_option("--out", camp.out, "Output folder")->capture_default_str();
-  camp_cmd->add_option("--interpolation", camp.interpolation, "Between control points")
-      ->check(CLI::IsMember({"constant", "linear", "pchip"}))
-      ->capture_default_str();
-  camp_cmd->add_option("--effort-fraction", camp.effort_fraction,
-                       "Half-width of the torque box, fraction of the actuator limits")
-      ->check(CLI::Range(1e-6, 1.0))
-      ->capture_default_str();
-  camp_cmd->add_option("--init-samples", camp.init_samples,
-                       "Uniform samples before an NLopt optimizer starts (from the best of them)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  camp_cmd->add_option("--restart-after", camp.restart_after,
-                      "Simulations per NLopt optimizer run before a restart (0: until converged)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  camp_cmd->add_option("--initial-step", camp.initial_step,
-                      "Initial step of the NLopt local optimizers, fraction of each coordinate's "
-                      "range (0: NLopt's choice)")
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  camp_cmd->add_flag("--keep-going", camp.keep_going,
-                     "Spend each run's budget searching for the smallest rho; simulations to "
-                     "falsify still count to the first violation");
 
   // ---- tune -----------------------------------------------------------------
   TuneOptions tune;

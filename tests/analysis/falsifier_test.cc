@@ -13,6 +13,7 @@
 
 #include "analysis/falsifier.h"
 #include "analysis/scenario.h"
+#include "analysis/simulator.h"
 #include "model/robot_model.h"
 #include "model/yaml_reader.h"
 
@@ -64,7 +65,7 @@ TEST(SplitMix64, ReferenceValueAndDerivedSeeds) {
 
 // Any decision vector in [0,1]^(K*N) maps to control points inside the bounds,
 // the corners to the bounds, and the bounds inside the actuator limits.
-TEST(TorqueMapping, WithinBounds) {
+TEST(InputMapping, WithinBounds) {
   const Scenario s = ShortScenario(2.0);
   const model::RobotModel model(s.robot);
   for (Interpolation interp :
@@ -73,7 +74,7 @@ TEST(TorqueMapping, WithinBounds) {
     space.control_points = 5;
     space.interpolation = interp;
     space.effort_fraction = 0.3;
-    const TorqueMapping m(s, model, space);
+    const InputMapping m(s, model, space);
     ASSERT_EQ(m.dim(), 25);
     const Eigen::VectorXd effort = model.effort_limits();
     for (int i = 0; i < 5; ++i) {
@@ -107,7 +108,7 @@ TEST(TorqueMapping, WithinBounds) {
   }
   SearchSpace bad;
   bad.control_points = 0;
-  EXPECT_THROW(TorqueMapping(s, model, bad), std::invalid_argument);
+  EXPECT_THROW(InputMapping(s, model, bad), std::invalid_argument);
 }
 
 // Two tick states on either side of a configuration with a smaller distance:
@@ -215,18 +216,21 @@ FalsifierOptions MutantOptions() {
 
 // The benchmark's NLopt configuration (README, falsification benchmark;
 // scripts/campaign_bench.sh) and campaign runs of it that falsify quickly
-// (run r uses seed DeriveSeed(1, r); found after 7, 10 and 7 simulations).
+// (run r uses seed DeriveSeed(1, r)).
 constexpr const char* kBenchOptimizer = "neldermead";
 constexpr int kBenchControlPoints = 3;
-constexpr int kCeilingRun = 1, kRateRun = 0, kWeakRun = 2;
+constexpr int kCeilingRun = 2, kRateRun = 0, kWeakRun = 5;  // found after 2, 5 and 5
 constexpr long kCeilingBudget = 20, kRateBudget = 20, kWeakBudget = 20;
 FalsifierOptions BenchOptions() {
   FalsifierOptions o;
   o.space.control_points = kBenchControlPoints;
   o.space.effort_fraction = 0.5;
-  o.init_samples = 5;
-  o.restart_after = 25;
-  o.initial_step = 0.25;
+  o.init_samples = 1;
+  o.restart_after = 10;
+  o.initial_step = 1.0;
+  o.box_margin = 0.5;
+  o.coarse_restarts = 2;
+  o.saturation_weight = 0.05;
   return o;
 }
 
@@ -274,7 +278,7 @@ TEST(EvaluateInput, RefinesAndCombinesMargins) {
   const model::RobotModel model(s.robot);
   SearchSpace space;
   space.control_points = 3;
-  const TorqueMapping m(s, model, space);
+  const InputMapping m(s, model, space);
   const uint64_t seed = DeriveSeed(1, 0);  // the random search's sample 0 for seed 1
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
@@ -390,6 +394,64 @@ TEST(Falsify, KeepGoingSearchesForTheWorst) {
 
 // An NLopt run with init_samples first evaluates random search's own samples
 // (same seed, same order), and with keep_going uses its whole budget.
+// Coarse to fine: a coarse NLopt run simulates constant schedules only
+// (every control point equal); the box margin lets NLopt step past the
+// faces, yet every simulated x is clamped into [0, 1].
+TEST(Falsify, CoarseRunsSearchConstantSchedulesAndMarginsClamp) {
+  const Scenario s = ShortScenario(0.3);
+  FalsifierOptions o;
+  o.optimizer = "neldermead";
+  o.space.control_points = 3;
+  o.keep_going = true;
+  o.seed = 5;
+  o.budget = 10;
+  o.restart_after = 10;
+  o.coarse_restarts = 1;
+  o.initial_step = 0.5;
+  o.box_margin = 0.5;
+  const FalsifierResult coarse = Falsify(s, o);
+  ASSERT_EQ(coarse.simulations, 10);
+  ASSERT_EQ(coarse.restart_seeds.size(), 1u);
+  const Eigen::VectorXd& x = coarse.best.x;
+  ASSERT_EQ(x.size(), 15);
+  EXPECT_EQ(x.segment(0, 5), x.segment(5, 5)) << "seed " << o.seed;
+  EXPECT_EQ(x.segment(0, 5), x.segment(10, 5));
+  EXPECT_GE(x.minCoeff(), 0.0);
+  EXPECT_LE(x.maxCoeff(), 1.0);
+  // The same budget in the whole space: schedules that vary in time.
+  o.coarse_restarts = 0;
+  const FalsifierResult full = Falsify(s, o);
+  EXPECT_NE(full.best.x.segment(0, 5), full.best.x.segment(5, 5));
+  EXPECT_GE(full.best.x.minCoeff(), 0.0);
+  EXPECT_LE(full.best.x.maxCoeff(), 1.0);
+}
+
+// Saturation shaping changes what NLopt minimizes, not what a violation is:
+// with a huge weight on the weak-actuator mutant the shaped values go far
+// below 0 at once, yet the search runs on until rho itself is <= 0 (or the
+// budget is spent), and the run reported is the one of smallest rho.
+TEST(Falsify, SaturationShapingKeepsTheViolationRule) {
+  Scenario s = LoadScenario(MutantPath("ap_plus_weak_actuators.yaml"));
+  s.duration = 1.0;
+  s.integrator.type = "eigen-rk-merson";
+  FalsifierOptions o;
+  o.optimizer = "neldermead";
+  o.space.control_points = 2;
+  o.seed = 11;
+  o.budget = 12;
+  o.restart_after = 6;
+  o.saturation_weight = 1e6;
+  const FalsifierResult r = Falsify(s, o);
+  EXPECT_EQ(r.falsified, r.best.robustness.rho <= 0) << "seed " << o.seed;
+  if (!r.falsified) EXPECT_EQ(r.simulations, o.budget);
+  else EXPECT_EQ(r.first_violation_simulations, r.simulations);
+  EXPECT_GT(r.best.max_saturation_ratio, 1.0);  // the box saturates these actuators
+  // Unshaped, the same rule.
+  o.saturation_weight = 0;
+  const FalsifierResult plain = Falsify(s, o);
+  EXPECT_EQ(plain.falsified, plain.best.robustness.rho <= 0);
+}
+
 TEST(Falsify, NloptInitSamplesAreRandomSearchSamples) {
   const Scenario s = ShortScenario(0.3);
   FalsifierOptions o;
@@ -411,6 +473,176 @@ TEST(Falsify, NloptInitSamplesAreRandomSearchSamples) {
     EXPECT_EQ(nm.best.x, rnd.best.x);
   }
   EXPECT_FALSE(std::isnan(nm.violation_probability_upper));
+}
+
+// The start dims (search_start) cover the safe start set: every start x maps
+// to has q within the joint limits, d* > d_end, V_A < E_A,max and E_A = T +
+// V_A <= E_A,max (eqs. 10, 14); a kinetic-energy share of 0 starts at rest
+// and of 1 on E_A = E_A,max exactly; a posture too close to the wheel is
+// rejected, naming the rule.
+TEST(InputMapping, StartStateCoversTheSafeStartSet) {
+  const Scenario s = ShortScenario(1.0);
+  const model::RobotModel model(s.robot);
+  SearchSpace space;
+  space.control_points = 2;
+  space.search_start = true;
+  const InputMapping m(s, model, space);
+  ASSERT_EQ(m.input_dim(), 10);
+  ASSERT_EQ(m.start_dim(), 11);
+  ASSERT_EQ(m.dim(), 21);
+  const ApPlusParams& p = s.params.ap_plus;
+  auto data = model.MakeData();
+  model::Proximity prox = model.MakeProximity();
+  Eigen::MatrixXd M;
+  Eigen::VectorXd q0, qdot0;
+  const uint64_t seed = 7;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  int feasible = 0, rejected = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Eigen::VectorXd x(21);
+    for (int j = 0; j < 21; ++j) x[j] = u(rng);
+    std::string why;
+    const double outside = m.StartState(x, model, data.get(), &q0, &qdot0, &why);
+    model.SetState(q0, qdot0, data.get());
+    model.CalcProximity(data.get(), 0.0, geometry::Backend::kFast, &prox);
+    const double d = prox.closest.distance;
+    for (int i = 0; i < 5; ++i) {
+      EXPECT_GE(q0[i], model.lower_limits()[i]);
+      EXPECT_LE(q0[i], model.upper_limits()[i]);
+    }
+    if (outside > 0) {
+      ++rejected;
+      EXPECT_TRUE(d <= p.d_end || p.alpha * (p.d0 - d) >= p.E_A_max) << "trial " << trial;
+      EXPECT_THAT(why, testing::AnyOf(testing::HasSubstr("<= d_end"),
+                                      testing::HasSubstr(">= E_A_max")));
+      continue;
+    }
+    ++feasible;
+    model.CalcMassMatrix(*data, &M);
+    const double T = 0.5 * qdot0.dot(M * qdot0);
+    const double V_A = std::max(0.0, p.alpha * (p.d0 - d));  // eq. (14) by hand
+    EXPECT_GT(d, p.d_end) << "seed " << seed << " trial " << trial;
+    EXPECT_LT(V_A, p.E_A_max) << "trial " << trial;
+    EXPECT_LE(T + V_A, p.E_A_max) << "trial " << trial;
+    // The share s = x[20] of the room E_A,max - V_A.
+    EXPECT_NEAR(T, x[20] * (p.E_A_max - V_A), 1e-6 * p.E_A_max) << "trial " << trial;
+  }
+  EXPECT_GT(feasible, 100);
+  EXPECT_GT(rejected, 0);  // the joint box reaches postures at the wheel
+  // Rest and the ceiling, at the scenario's own posture mapped back into x.
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(21, 0.5);
+  for (int i = 0; i < 5; ++i)
+    x[10 + i] = (s.q0[i] - model.lower_limits()[i]) /
+                (model.upper_limits()[i] - model.lower_limits()[i]);
+  x[15] = 1.0;  // direction u = (1, 0, 0, 0, 0)
+  for (int i = 16; i < 20; ++i) x[i] = 0.5;
+  x[20] = 0.0;
+  ASSERT_EQ(m.StartState(x, model, data.get(), &q0, &qdot0), 0.0);
+  EXPECT_TRUE(q0.isApprox(s.q0, 1e-12));
+  EXPECT_EQ(qdot0.norm(), 0.0);
+  x[20] = 1.0;
+  ASSERT_EQ(m.StartState(x, model, data.get(), &q0, &qdot0), 0.0);
+  model.SetState(q0, qdot0, data.get());
+  model.CalcMassMatrix(*data, &M);
+  model.CalcProximity(data.get(), 0.0, geometry::Backend::kFast, &prox);
+  const double V_A = std::max(0.0, p.alpha * (p.d0 - prox.closest.distance));
+  EXPECT_NEAR(0.5 * qdot0.dot(M * qdot0) + V_A, p.E_A_max, 1e-6);
+  EXPECT_GT(qdot0[0], 0.0);  // only the cabin turns
+  EXPECT_EQ(qdot0.tail(4).norm(), 0.0);
+  EXPECT_THROW(m.StartState(Eigen::VectorXd::Zero(3), model, data.get(), &q0, &qdot0),
+               std::invalid_argument);
+}
+
+// The guarantee from any safe start: correct AP+ (the control mutant, at 1
+// kHz) is not violated by seeded random torques from seeded random starts
+// of the safe start set, and the search gives the same result with 1 and 2
+// threads. Every simulated start is inside the set.
+TEST(Falsify, SearchedStartsKeepTheGuaranteeOnCorrectApPlus) {
+  Scenario s = LoadScenario(MutantPath("ap_plus_control.yaml"));
+  s.duration = 1.0;
+  s.integrator.type = "eigen-rk-merson";
+  FalsifierOptions o;
+  o.optimizer = "random";
+  o.budget = 40;
+  o.seed = 3;
+  o.keep_going = true;
+  o.space.control_points = 2;
+  o.space.search_start = true;
+  o.threads = 1;
+  const FalsifierResult one = Falsify(s, o);
+  o.threads = 2;
+  const FalsifierResult two = Falsify(s, o);
+  EXPECT_FALSE(one.falsified) << "seed " << o.seed << " rho " << one.best.robustness.rho;
+  EXPECT_EQ(one.simulations, 40);
+  EXPECT_EQ(one.numerical_failures, 0);
+  EXPECT_EQ(one.best.x, two.best.x);
+  EXPECT_EQ(one.best.robustness.rho, two.best.robustness.rho);
+  EXPECT_EQ(one.rejected_starts, two.rejected_starts);
+  EXPECT_FALSE(std::isnan(one.violation_probability_upper));
+  // The best run started where its x says, inside the set, and not at the
+  // scenario's own start.
+  const model::RobotModel model(s.robot);
+  const InputMapping m(s, model, o.space);
+  auto data = model.MakeData();
+  Eigen::VectorXd q0, qdot0;
+  EXPECT_EQ(m.StartState(one.best.x, model, data.get(), &q0, &qdot0), 0.0);
+  EXPECT_EQ(q0, one.best.q0);
+  EXPECT_EQ(qdot0, one.best.qdot0);
+  EXPECT_GT((q0 - s.q0).norm(), 1e-6);
+  // NLopt with searched starts: rejected proposals are not simulations.
+  o.optimizer = "neldermead";
+  o.init_samples = 3;
+  o.budget = 12;
+  const FalsifierResult nm = Falsify(s, o);
+  EXPECT_EQ(nm.simulations, 12);
+  EXPECT_FALSE(nm.falsified);
+}
+
+// The reference dims (search_reference) drive the scenario's own task-space
+// PD controller: the box spans the waypoints widened by the radius, and the
+// x that maps to the scenario's waypoints reproduces the scenario's own
+// closed loop exactly. A torque-schedule scenario has no reference to search.
+TEST(InputMapping, ReferenceSearchDrivesTheClosedLoopController) {
+  Scenario s = LoadScenario(std::string(APVERIFY_SCENARIO_DIR) + "/m545_task_pd.yaml");
+  s.duration = 1.5;
+  s.integrator.type = "eigen-rk-merson";
+  const model::RobotModel model(s.robot);
+  SearchSpace space;
+  space.search_reference = true;
+  space.reference_radius = 0.3;
+  const InputMapping m(s, model, space);
+  const auto& wp = s.controller.task_pd.reference.values();
+  ASSERT_EQ(m.control_points(), 4);
+  ASSERT_EQ(m.dim(), 12);
+  // x (4.0 .. 4.9, -0.28, 0 .. 0.5) +- 0.3
+  EXPECT_NEAR(m.lower()[0], 3.7, 1e-12);
+  EXPECT_NEAR(m.upper()[0], 5.2, 1e-12);
+  EXPECT_NEAR(m.lower()[1], -0.58, 1e-12);
+  EXPECT_NEAR(m.upper()[2], 0.8, 1e-12);
+  Eigen::VectorXd x(12);
+  for (int k = 0; k < 4; ++k)
+    for (int i = 0; i < 3; ++i)
+      x[3 * k + i] = (wp[k][i] - m.lower()[i]) / (m.upper()[i] - m.lower()[i]);
+  const auto points = m.ControlPoints(x);
+  for (int k = 0; k < 4; ++k) EXPECT_TRUE(points[k].isApprox(wp[k], 1e-12)) << k;
+  EXPECT_EQ(m.times(), s.controller.task_pd.reference.times());
+  const Evaluation e = EvaluateInput(s, m, x, nullptr);
+  double own_min_d = INFINITY;
+  SimulationOptions so;
+  so.record_trace = false;
+  so.on_tick = [&](const TraceRow& row) { own_min_d = std::min(own_min_d, row.diag.d_star); };
+  const SimulationResult r = Simulate(s, so);
+  ASSERT_TRUE(r.completed);
+  EXPECT_EQ(e.robustness.min_distance_ticks, own_min_d);
+  // Another reference moves the shovel elsewhere.
+  const Evaluation e2 = EvaluateInput(s, m, Eigen::VectorXd::Constant(12, 0.9), nullptr);
+  EXPECT_TRUE(e2.completed);
+  EXPECT_NE(e2.robustness.min_distance_ticks, own_min_d);
+  SearchSpace bad = space;
+  EXPECT_THROW(InputMapping(ShortScenario(1.0), model, bad), std::invalid_argument);
+  bad.reference_radius = 0;
+  EXPECT_THROW(InputMapping(s, model, bad), std::invalid_argument);
 }
 
 // The graded mutants are each falsified within a small budget by the
@@ -446,7 +678,7 @@ void FalsifyAndReplay(const std::vector<MutantCase>& cases) {
     Scenario tight = s;
     tight.integrator.accuracy = s.integrator.accuracy / 10;
     const model::RobotModel model(s.robot);
-    const TorqueMapping mapping(s, model, o.space);
+    const InputMapping mapping(s, model, o.space);
     const Counterexample cex = MakeCounterexample(s, o, r);
     EXPECT_TRUE(mapping.WithinBounds(cex.torques)) << c.file;
     const Evaluation replay = EvaluateInput(tight, mapping, cex.x, &model, 60);

@@ -416,6 +416,51 @@ TEST_F(CliTest, FalsifyReplayAndCampaign) {
   EXPECT_EQ(Apverify("campaign '" + (dir_ / "nothing.txt").string() + "'").exit_code, 2);
 }
 
+// falsify also searches the start (inside the safe start set) and the
+// reference of a closed-loop controller: the AP baseline is broken from a
+// searched start, the counterexample records that start and replays with it;
+// a reference search on task_pd runs the controller closed loop; a
+// reference search on a torque schedule is bad input (exit 2) naming the
+// file and the rule, and writes nothing.
+TEST_F(CliTest, FalsifySearchesStartAndReference) {
+  const std::string dir = APVERIFY_SCENARIO_DIR;
+  const fs::path out = dir_ / "start";
+  const CommandResult f =
+      Apverify("falsify '" + dir + "/mutants/ap_baseline.yaml' --search-start --budget 10 "
+               "--duration 1.5 --control-points 2 --seed 4 --out '" + out.string() + "' --json");
+  ASSERT_EQ(f.exit_code, 1) << f.err;
+  const json r = ParseJson(f);
+  EXPECT_TRUE(r.at("search").at("search_start").get<bool>());
+  const json cex = json::parse(ReadFile(out / "counterexample.json"));
+  EXPECT_TRUE(cex.at("search_space").at("search_start").get<bool>());
+  ASSERT_EQ(cex.at("start").at("q").size(), 5u);
+  EXPECT_EQ(cex.at("x").size(), 2u * 5 + 2 * 5 + 1);
+  const CommandResult rep =
+      Apverify("replay '" + (out / "counterexample.json").string() + "' --json");
+  ASSERT_EQ(rep.exit_code, 0) << rep.err;
+  const json p = ParseJson(rep);
+  EXPECT_TRUE(p.at("reproduced").get<bool>());
+  EXPECT_TRUE(p.at("start_in_safe_set").get<bool>());
+  EXPECT_TRUE(p.at("start_matches").get<bool>());
+
+  const fs::path ref = dir_ / "ref";
+  const CommandResult g =
+      Apverify("falsify '" + dir + "/m545_task_pd.yaml' --search-reference --reference-radius "
+               "0.3 --budget 2 --duration 1 --out '" + ref.string() + "' --json");
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  const json rr = ParseJson(g);
+  EXPECT_TRUE(rr.at("search").at("search_reference").get<bool>());
+  EXPECT_EQ(rr.at("simulations"), 2);
+
+  const fs::path bad = dir_ / "bad";
+  const CommandResult b = Apverify("falsify '" + dir + "/m545_torque_schedule.yaml' "
+                                   "--search-reference --budget 2 --out '" + bad.string() + "'");
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_THAT(b.err, testing::HasSubstr("m545_torque_schedule.yaml"));
+  EXPECT_THAT(b.err, testing::HasSubstr("task_pd or joint_pd"));
+  EXPECT_FALSE(fs::exists(bad));
+}
+
 // apverify tune on a small static problem: exit 0, the fitted parameters
 // within their bounds, metrics before and after, Ceres's summary, the
 // falsification verdict; the fitted scenario is read by falsify; a bad config
