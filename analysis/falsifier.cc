@@ -121,6 +121,14 @@ InputMapping::InputMapping(const Scenario& scenario, const model::RobotModel& mo
   q0_ = scenario.q0;
   qdot0_ = scenario.qdot0;
   if (search_start_) {
+    // The safe start set is AP+'s: E_A <= E_A,max. AP's E_A (eq. 10) sums
+    // another potential over the pairs and has no ceiling, so a start of this
+    // set could break AP's bound at t = 0, a violation of nothing.
+    if (scenario.method != Method::kApPlus && scenario.method != Method::kApPlusSwitch)
+      throw std::invalid_argument(
+          std::string("SearchSpace.search_start needs method ap+ or ap+switch (the safe start "
+                      "set is E_A <= E_A,max); the scenario's method is ") +
+          ToString(scenario.method));
     if (!(space.start_speed > 0 && space.start_speed <= 1))
       throw std::invalid_argument("SearchSpace.start_speed = " +
                                   std::to_string(space.start_speed) +
@@ -576,6 +584,7 @@ FalsifierResult NloptSearch(const Scenario& scenario, const InputMapping& mappin
   auto start_data = model.MakeData();
   Eigen::VectorXd q0_scratch, qdot0_scratch;
   const long max_rejections = 1000 * std::max(o.budget, 10L);
+  bool rejections_exhausted = false;
   // A coarse run searches the constant schedules only (every control point
   // equal): y = [one control point, start dims], embedded into x.
   const int P = mapping.coordinates(), K = mapping.control_points();
@@ -601,8 +610,11 @@ FalsifierResult NloptSearch(const Scenario& scenario, const InputMapping& mappin
       const double outside =
           mapping.StartState(x, model, start_data.get(), &q0_scratch, &qdot0_scratch);
       if (outside > 0) {
-        if (++out.rejected_starts > max_rejections) throw nlopt::forced_stop();
-        return 2 + outside;
+        if (++out.rejected_starts > max_rejections) {
+          rejections_exhausted = true;
+          throw nlopt::forced_stop();
+        }
+        return 1e4 + outside;  // worse than any run, failed runs (1e3) included
       }
     }
     const double value = evaluate(x, false);
@@ -615,6 +627,8 @@ FalsifierResult NloptSearch(const Scenario& scenario, const InputMapping& mappin
                        void* data) -> double { return (*static_cast<Objective*>(data))(xv); };
 
   const nlopt::algorithm algorithm = AlgorithmOf(o.optimizer);
+  Eigen::VectorXd best_coarse;  // the coarse runs' best x, for the first fine run
+  double best_coarse_rho = INFINITY, best_coarse_sat = 0;
   for (uint64_t restart = 0; !stop(); ++restart) {
     coarse = static_cast<long>(restart) < o.coarse_restarts && K > 1;
     const int m = coarse ? coarse_dim : n;
@@ -628,6 +642,14 @@ FalsifierResult NloptSearch(const Scenario& scenario, const InputMapping& mappin
       if (start.size() == 0 || value < start_value || std::isnan(start_value))
         start = x, start_value = value;
     }
+    // The first fine run refines the coarse runs' best (its value known),
+    // unless an init sample is better.
+    if (!coarse && best_coarse.size() == n) {
+      const double coarse_value =
+          best_coarse_rho - o.saturation_weight * std::max(0.0, best_coarse_sat - 1.0);
+      if (start.size() == 0 || coarse_value < start_value) start = best_coarse, start_value = coarse_value;
+      best_coarse.resize(0);
+    }
     if (stop()) break;
     const uint64_t seed = DeriveSeed(o.seed, restart + (1ull << 32));  // apart from samples
     out.restart_seeds.push_back(seed);
@@ -640,7 +662,7 @@ FalsifierResult NloptSearch(const Scenario& scenario, const InputMapping& mappin
     if (o.restart_after > 0) maxeval = std::min(maxeval, o.restart_after);
     // NLopt counts its evaluation of the start, which is not simulated again.
     if (start.size() == n) ++maxeval;
-    opt.set_maxeval(static_cast<int>(maxeval));
+    opt.set_maxeval(static_cast<int>(std::min<long>(maxeval, std::numeric_limits<int>::max())));
     if (o.initial_step > 0 && algorithm != nlopt::GN_DIRECT_L && algorithm != nlopt::GN_CRS2_LM &&
         algorithm != nlopt::GN_ISRES && algorithm != nlopt::G_MLSL_LDS)
       opt.set_initial_step(o.initial_step);
@@ -667,13 +689,29 @@ FalsifierResult NloptSearch(const Scenario& scenario, const InputMapping& mappin
       opt.optimize(x0, f);
     } catch (const nlopt::forced_stop&) {
     } catch (const nlopt::roundoff_limited&) {
+    } catch (const std::invalid_argument& e) {  // NLOPT_INVALID_ARGS: a setting it rejects
+      throw std::invalid_argument("optimizer " + o.optimizer + " rejected its settings " +
+                                  "(initial_step = " + std::to_string(o.initial_step) +
+                                  ", box_margin = " + std::to_string(o.box_margin) + "): " +
+                                  e.what());
     } catch (const std::runtime_error&) {
       // NLOPT_FAILURE: counted, restarted from another point.
+    }
+    if (rejections_exhausted)
+      throw std::invalid_argument(
+          "search_start: " + std::to_string(out.rejected_starts) +
+          " proposed starts outside the safe start set (d* > d_end, V_A < E_A_max); the "
+          "optimizer keeps leaving it");
+    if (coarse && (best_coarse.size() == 0 || out.best.robustness.rho < best_coarse_rho)) {
+      best_coarse = out.best.x;  // the best so far, found by this or an earlier run
+      best_coarse_rho = out.best.robustness.rho;
+      best_coarse_sat = out.best.max_saturation_ratio;
     }
     // No progress: the next (finer) run may make some; a full run without
     // init samples would repeat itself.
     if (out.simulations == before && !coarse && o.init_samples == 0) break;
-    if (algorithm == nlopt::GN_DIRECT_L) break;  // ignores the start: a restart repeats it
+    // DIRECT ignores the start: a fine restart would repeat itself.
+    if (algorithm == nlopt::GN_DIRECT_L && !coarse) break;
   }
   out.rejected_starts += stream.rejected();
   out.falsified = out.violations > 0;

@@ -45,16 +45,17 @@ struct SearchSpace {
   /// posture (clamped into the limits), false on zero.
   bool center_on_gravity{true};
   /// Search the waypoints of the scenario's reference (its times and
-  /// interpolation kept): for task_pd each waypoint's position within
-  /// +-reference_radius [m] per world axis of the scenario's, for joint_pd
-  /// each waypoint within the joint limits. The nominal controller is the
+  /// interpolation kept): for task_pd every waypoint anywhere in the box
+  /// spanned by the scenario's waypoints, widened by reference_radius [m] on
+  /// each world axis; for joint_pd every waypoint within the joint limits. The nominal controller is the
   /// scenario's, closed loop; the torque settings above are unused.
   bool search_reference{false};
   double reference_radius{0.5};          ///< [m] > 0
   /// Also search the initial state over the safe start set: q anywhere
   /// within the joint limits with d*(q) > d_end and V_A(q) < E_A,max, and
   /// qdot of any direction with E_A = T + V_A <= E_A,max (the AP+
-  /// parameters of the scenario, also for AP). The start dims are
+  /// parameters of the scenario; methods ap+ and ap+switch). The torque box
+  /// stays centred on the gravity forces of the scenario's q0. The start dims are
   /// [q (N), direction u in [-1, 1]^N (N), kinetic-energy share s (1)]:
   /// T = s * start_speed * (E_A,max - V_A(q)), qdot = u * sqrt(2 T / u'M u).
   bool search_start{false};
@@ -206,7 +207,8 @@ struct FalsifierOptions {
   /// The first NLopt runs (restarts) that search only the constant inputs
   /// (every control point equal: one control point's coordinates, plus the
   /// start dims), from a uniform point of that subspace; the later runs
-  /// search the whole space. Coarse to fine, as in FalStar's adaptive input
+  /// search the whole space, the first of them from the coarse runs' best
+  /// (unless an init sample is better). Coarse to fine, as in FalStar's adaptive input
   /// refinement: a few dims find an extreme push quickly, the later runs
   /// shape it in time. 0 = none; ignored for K = 1.
   long coarse_restarts{0};

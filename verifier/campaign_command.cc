@@ -120,7 +120,7 @@ int RunCampaign(const CampaignOptions& o) {
                                   std::to_string(o.runs),
                               std::numeric_limits<long>::max(), 10, false);
       fo.on_progress = [&](long done, double best) { progress.Update(done, best); };
-      const analysis::FalsifierResult res = analysis::Falsify(sc, fo);
+      const analysis::FalsifierResult res = FalsifyOrUsageError(sc, fo);
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       wall_total += wall;

@@ -81,7 +81,7 @@ struct SearchCliOptions {
   bool search_start{false};           ///< also search the initial state (the safe start set)
   double start_speed{1};              ///< of the start set's kinetic-energy room, (0, 1]
   bool search_reference{false};       ///< search the closed-loop controller's reference
-  double reference_radius{0.5};       ///< [m] box half-width around each task waypoint
+  double reference_radius{0.5};       ///< [m] widening of the task waypoints' box
   /// "scenario": each scenario's own plant; "fast": every scenario on the
   /// fast plant (eigen-rk-merson at the scenario's accuracy and max step).
   std::string plant{"scenario"};

@@ -85,6 +85,15 @@ void CheckSearchSpace(const analysis::Scenario& scenario, const analysis::Search
   }
 }
 
+analysis::FalsifierResult FalsifyOrUsageError(const analysis::Scenario& scenario,
+                                              const analysis::FalsifierOptions& options) {
+  try {
+    return analysis::Falsify(scenario, options);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(scenario.source + ": " + e.what());
+  }
+}
+
 nlohmann::json SearchOptionsToJson(const SearchCliOptions& o) {
   return {{"optimizer", o.optimizer},
           {"budget", o.budget},

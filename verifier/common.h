@@ -31,6 +31,10 @@ void ApplySearchOverrides(const SearchCliOptions& o, analysis::Scenario* scenari
 /// Checks that the search space fits the scenario (a reference to search, a
 /// valid box). @throws UsageError naming the scenario file and the rule.
 void CheckSearchSpace(const analysis::Scenario& scenario, const analysis::SearchSpace& space);
+/// Falsify, with a setting the search rejects at run time (an optimizer's
+/// step, a safe start set it cannot stay in) as a UsageError naming the file.
+analysis::FalsifierResult FalsifyOrUsageError(const analysis::Scenario& scenario,
+                                              const analysis::FalsifierOptions& options);
 /// The search flags as recorded in result.json and summary.json.
 nlohmann::json SearchOptionsToJson(const SearchCliOptions& o);
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -40,7 +41,7 @@ int RunFalsify(const FalsifyOptions& o) {
   SearchProgress progress("falsifying", o.search.budget);
   fo.on_progress = [&](long done, double best) { progress.Update(done, best); };
   const auto start = std::chrono::steady_clock::now();
-  const analysis::FalsifierResult r = analysis::Falsify(scenario, fo);
+  const analysis::FalsifierResult r = FalsifyOrUsageError(scenario, fo);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -164,25 +165,49 @@ int RunReplay(const ReplayOptions& o) {
   }
 
   const model::RobotModel model(scenario.robot);
-  const analysis::InputMapping mapping(scenario, model, c.space);
+  std::unique_ptr<analysis::InputMapping> mapping_ptr;
+  try {
+    mapping_ptr = std::make_unique<analysis::InputMapping>(scenario, model, c.space);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(o.file + ": key search_space: " + e.what());
+  }
+  const analysis::InputMapping& mapping = *mapping_ptr;
   if (c.x.size() != mapping.dim())
     throw UsageError(o.file + ": key x has " + std::to_string(c.x.size()) +
                      " entries; the rule is control_points * coordinates" +
                      (mapping.searches_start() ? " + 2 * dofs + 1 start dims" : "") + " = " +
                      std::to_string(mapping.dim()));
-  bool within = mapping.WithinBounds(c.torques, 1e-9);
+  bool within = mapping.WithinBounds(c.torques, 1e-9) && c.times.size() == mapping.times().size();
+  for (size_t k = 0; within && k < c.times.size(); ++k)  // the scenario's reference times
+    within = std::abs(c.times[k] - mapping.times()[k]) <= 1e-9 * (1 + std::abs(c.times[k]));
   for (double xi : c.x) within = within && xi >= 0 && xi <= 1;
   const auto points = mapping.ControlPoints(c.x);
   const double scale = mapping.searches_reference() ? 1.0 : model.effort_limits().maxCoeff();
   for (size_t k = 0; within && k < points.size(); ++k)
     within = (points[k] - c.torques[k]).cwiseAbs().maxCoeff() <= 1e-6 * (1 + scale);
-  // The start: inside the safe start set, and the one recorded.
+  // The start: the one x maps to, recorded, and inside the safe start set by
+  // its own numbers (d* > d_end, E_A = T + V_A <= E_A,max: eqs. 10, 14),
+  // computed here apart from the mapping.
   Eigen::VectorXd q0, qdot0;
   std::string why;
   auto data = model.MakeData();
   const double outside = mapping.StartState(c.x, model, data.get(), &q0, &qdot0, &why);
-  const bool start_safe = outside == 0;
-  bool start_matches = true;
+  bool start_safe = outside == 0;
+  if (start_safe && mapping.searches_start()) {
+    const analysis::ApPlusParams& p = scenario.params.ap_plus;
+    model::Proximity prox = model.MakeProximity();
+    model.SetState(q0, qdot0, data.get());
+    model.CalcProximity(data.get(), 0.0, geometry::Backend::kFast, &prox);
+    Eigen::MatrixXd M;
+    model.CalcMassMatrix(*data, &M);
+    const double d = prox.closest.distance;
+    const double E_A = 0.5 * qdot0.dot(M * qdot0) + std::max(0.0, p.alpha * (p.d0 - d));
+    start_safe = d > p.d_end && E_A <= p.E_A_max * (1 + 1e-9);
+    if (!start_safe)
+      why = "d* = " + std::to_string(d) + " m, E_A = " + std::to_string(E_A) + " J";
+  }
+  // A searched start must be recorded; a fixed one, if recorded, must match.
+  bool start_matches = !mapping.searches_start();
   if (c.q0.size() > 0)
     start_matches = c.q0.size() == q0.size() && c.qdot0.size() == qdot0.size() &&
                     (c.q0 - q0).cwiseAbs().maxCoeff() <= 1e-9 * (1 + q0.cwiseAbs().maxCoeff()) &&

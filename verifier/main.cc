@@ -96,8 +96,9 @@ void AddSearchOptions(CLI::App* cmd, SearchCliOptions* s) {
       ->check(CLI::IsMember({"scenario", "fast"}))
       ->capture_default_str();
   cmd->add_flag("--search-start", s->search_start,
-                "Also search the initial state over the safe start set: q within the joint "
-                "limits with d* > d_end and V_A < E_A_max, qdot with E_A <= E_A_max");
+                "Also search the initial state over the safe start set (methods ap+, "
+                "ap+switch): q within the joint limits with d* > d_end and V_A < E_A_max, qdot "
+                "with E_A <= E_A_max");
   cmd->add_option("--start-speed", s->start_speed,
                   "With --search-start: the largest start kinetic energy, fraction of "
                   "E_A_max - V_A(q0)")
@@ -105,10 +106,11 @@ void AddSearchOptions(CLI::App* cmd, SearchCliOptions* s) {
       ->capture_default_str();
   cmd->add_flag("--search-reference", s->search_reference,
                 "Search the reference of the scenario's closed-loop controller (task_pd: "
-                "each waypoint within +-radius; joint_pd: within the joint limits) instead "
-                "of open-loop torques");
+                "every waypoint in the box spanned by the scenario's waypoints widened by the "
+                "radius; joint_pd: within the joint limits) instead of open-loop torques");
   cmd->add_option("--reference-radius", s->reference_radius,
-                  "With --search-reference on task_pd: half-width of each waypoint's box [m]")
+                  "With --search-reference on task_pd: how far the waypoints' box is widened "
+                  "on each axis [m]")
       ->check(kPositive)
       ->capture_default_str();
 }

@@ -392,8 +392,6 @@ TEST(Falsify, KeepGoingSearchesForTheWorst) {
   EXPECT_EQ(r2.best.robustness.rho, r1.best.robustness.rho);
 }
 
-// An NLopt run with init_samples first evaluates random search's own samples
-// (same seed, same order), and with keep_going uses its whole budget.
 // Coarse to fine: a coarse NLopt run simulates constant schedules only
 // (every control point equal); the box margin lets NLopt step past the
 // faces, yet every simulated x is clamped into [0, 1].
@@ -439,9 +437,10 @@ TEST(Falsify, SaturationShapingKeepsTheViolationRule) {
   o.space.control_points = 2;
   o.seed = 11;
   o.budget = 12;
-  o.restart_after = 6;
+  o.restart_after = 12;  // one NLopt run: a stop at a shaped value <= 0 would end it early
   o.saturation_weight = 1e6;
   const FalsifierResult r = Falsify(s, o);
+  EXPECT_EQ(r.restart_seeds.size(), 1u) << "seed " << o.seed;
   EXPECT_EQ(r.falsified, r.best.robustness.rho <= 0) << "seed " << o.seed;
   if (!r.falsified) EXPECT_EQ(r.simulations, o.budget);
   else EXPECT_EQ(r.first_violation_simulations, r.simulations);
@@ -452,6 +451,8 @@ TEST(Falsify, SaturationShapingKeepsTheViolationRule) {
   EXPECT_EQ(plain.falsified, plain.best.robustness.rho <= 0);
 }
 
+// An NLopt run with init_samples first evaluates random search's own samples
+// (same seed, same order), and with keep_going uses its whole budget.
 TEST(Falsify, NloptInitSamplesAreRandomSearchSamples) {
   const Scenario s = ShortScenario(0.3);
   FalsifierOptions o;
@@ -594,8 +595,11 @@ TEST(Falsify, SearchedStartsKeepTheGuaranteeOnCorrectApPlus) {
   o.optimizer = "neldermead";
   o.init_samples = 3;
   o.budget = 12;
+  long simulated = 0;
+  o.on_progress = [&](long, double) { ++simulated; };
   const FalsifierResult nm = Falsify(s, o);
   EXPECT_EQ(nm.simulations, 12);
+  EXPECT_EQ(simulated, 12);  // rejected proposals are not simulated
   EXPECT_FALSE(nm.falsified);
 }
 

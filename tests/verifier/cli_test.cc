@@ -417,17 +417,19 @@ TEST_F(CliTest, FalsifyReplayAndCampaign) {
 }
 
 // falsify also searches the start (inside the safe start set) and the
-// reference of a closed-loop controller: the AP baseline is broken from a
-// searched start, the counterexample records that start and replays with it;
-// a reference search on task_pd runs the controller closed loop; a
-// reference search on a torque schedule is bad input (exit 2) naming the
-// file and the rule, and writes nothing.
+// reference of a closed-loop controller: the 10 Hz mutant is broken from a
+// searched start on the fast plant, the counterexample records that start
+// and replays with it on Simbody, and a tampered start does not replay; a
+// reference search on task_pd runs the controller closed loop; a reference
+// search on a torque schedule, or a start search under AP, is bad input
+// (exit 2) naming the file and the rule, and writes nothing.
 TEST_F(CliTest, FalsifySearchesStartAndReference) {
   const std::string dir = APVERIFY_SCENARIO_DIR;
   const fs::path out = dir_ / "start";
   const CommandResult f =
-      Apverify("falsify '" + dir + "/mutants/ap_baseline.yaml' --search-start --budget 10 "
-               "--duration 1.5 --control-points 2 --seed 4 --out '" + out.string() + "' --json");
+      Apverify("falsify '" + dir + "/mutants/ap_plus_low_rate.yaml' --search-start --budget 10 "
+               "--duration 1.5 --control-points 2 --seed 4 --plant fast --out '" + out.string() +
+               "' --json");
   ASSERT_EQ(f.exit_code, 1) << f.err;
   const json r = ParseJson(f);
   EXPECT_TRUE(r.at("search").at("search_start").get<bool>());
@@ -442,6 +444,17 @@ TEST_F(CliTest, FalsifySearchesStartAndReference) {
   EXPECT_TRUE(p.at("reproduced").get<bool>());
   EXPECT_TRUE(p.at("start_in_safe_set").get<bool>());
   EXPECT_TRUE(p.at("start_matches").get<bool>());
+  EXPECT_EQ(p.at("plant"), "rk-merson");
+  EXPECT_EQ(p.at("searched_plant"), "eigen-rk-merson");
+  json tampered = cex;
+  tampered["start"]["q"][1] = tampered["start"]["q"][1].get<double>() + 0.05;
+  const fs::path bad_cex = dir_ / "tampered.json";
+  std::ofstream(bad_cex) << tampered.dump(2);
+  const CommandResult t = Apverify("replay '" + bad_cex.string() + "' --json");
+  EXPECT_EQ(t.exit_code, 1) << t.err;
+  const json tj = ParseJson(t);
+  EXPECT_FALSE(tj.at("reproduced").get<bool>());
+  EXPECT_FALSE(tj.at("start_matches").get<bool>());
 
   const fs::path ref = dir_ / "ref";
   const CommandResult g =
@@ -458,6 +471,12 @@ TEST_F(CliTest, FalsifySearchesStartAndReference) {
   EXPECT_EQ(b.exit_code, 2);
   EXPECT_THAT(b.err, testing::HasSubstr("m545_torque_schedule.yaml"));
   EXPECT_THAT(b.err, testing::HasSubstr("task_pd or joint_pd"));
+  EXPECT_FALSE(fs::exists(bad));
+  const CommandResult a = Apverify("falsify '" + dir + "/mutants/ap_baseline.yaml' "
+                                   "--search-start --budget 2 --out '" + bad.string() + "'");
+  EXPECT_EQ(a.exit_code, 2);
+  EXPECT_THAT(a.err, testing::HasSubstr("ap_baseline.yaml"));
+  EXPECT_THAT(a.err, testing::HasSubstr("needs method ap+"));
   EXPECT_FALSE(fs::exists(bad));
 }
 
