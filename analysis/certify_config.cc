@@ -164,7 +164,9 @@ class ConfigParser {
     const YAML::Node n = r_.Child(root, "", "falsification", true);
     if (!n.IsDefined()) return;
     if (!r_.CheckMap(n, k, {"scenarios", "optimizers", "runs", "budget", "control_points",
-                            "effort_fraction", "duration", "threads", "max_wall"}))
+                            "effort_fraction", "duration", "threads", "max_wall",
+                            "init_samples", "restart_after", "initial_step", "box_margin",
+                            "coarse_restarts", "saturation_weight", "search_start"}))
       return;
     FalsificationPlan& f = c->falsification;
     f.scenarios = Scenarios(n, k, "scenarios", true, *c);
@@ -192,6 +194,28 @@ class ConfigParser {
     f.duration = Positive(n, k, "duration", 0, true);
     f.threads = PositiveInt(n, k, "threads", f.threads);
     f.max_wall_s = Positive(n, k, "max_wall", f.max_wall_s);
+    auto count = [&](const char* name, long fallback) {
+      const int v = r_.Integer(n, k, name, static_cast<int>(fallback));
+      if (v < 0) r_.Error(n[name], Dot(k, name), "must be an integer >= 0");
+      return static_cast<long>(v);
+    };
+    auto unit = [&](const char* name) {
+      const double v = Positive(n, k, name, 0, true);
+      if (std::isfinite(v) && v > 1) r_.Error(n[name], Dot(k, name), "must be in [0, 1]");
+      return v;
+    };
+    f.init_samples = count("init_samples", f.init_samples);
+    f.restart_after = count("restart_after", f.restart_after);
+    f.coarse_restarts = count("coarse_restarts", f.coarse_restarts);
+    f.initial_step = unit("initial_step");
+    f.box_margin = unit("box_margin");
+    f.saturation_weight = Positive(n, k, "saturation_weight", 0, true);
+    f.search_start = r_.Bool(n, k, "search_start", false);
+    if (f.search_start && method_ok_ && c->method != Method::kApPlus &&
+        c->method != Method::kApPlusSwitch)
+      r_.Error(n["search_start"], Dot(k, "search_start"),
+               std::string("needs method ap+ or ap+switch (the safe start set is E_A <= "
+                           "E_A_max); the config's method is ") + ToString(c->method));
   }
 
   void RateSweep(const YAML::Node& root, CertifyConfig* c) {

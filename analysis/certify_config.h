@@ -26,6 +26,14 @@ struct FalsificationPlan {
   double duration{0};                      ///< [s] > 0 overrides the scenarios'; 0 keeps them
   int threads{1};                          ///< for random search (results do not depend on it)
   double max_wall_s{60};                   ///< per simulation [s]
+  // The NLopt settings and the start search (analysis::FalsifierOptions).
+  long init_samples{0};
+  long restart_after{0};
+  double initial_step{0};                  ///< [0, 1]
+  double box_margin{0};                    ///< [0, 1]
+  long coarse_restarts{0};
+  double saturation_weight{0};             ///< >= 0
+  bool search_start{false};                ///< also search the start (ap+, ap+switch)
 };
 
 /// The sweep of control rates (run on the first falsification scenario).

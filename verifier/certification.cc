@@ -329,6 +329,13 @@ Evidence RunCertification(const analysis::CertifyConfig& c, const CertificationO
         fo.max_wall_s = fp.max_wall_s;
         fo.space.control_points = fp.control_points;
         fo.space.effort_fraction = fp.effort_fraction;
+        fo.space.search_start = fp.search_start;
+        fo.init_samples = fp.init_samples;
+        fo.restart_after = fp.restart_after;
+        fo.initial_step = fp.initial_step;
+        fo.box_margin = fp.box_margin;
+        fo.coarse_restarts = fp.coarse_restarts;
+        fo.saturation_weight = fp.saturation_weight;
         const std::string label = "falsify " + s.name + " " + optimizer;
         Stage(cmd, "falsification " + std::to_string(run_no) + "/" + std::to_string(total_runs) +
                        ": " + s.name + " with " + optimizer + ", budget " +

@@ -202,7 +202,14 @@ TEST(CertifyConfig, DefaultConfigAppliesItsMethodToEveryScenario) {
     EXPECT_DOUBLE_EQ(s.params.ap_plus.E_A_max, 6800);
   }
   ASSERT_EQ(c.falsification.scenarios.size(), 1u);
-  EXPECT_EQ(c.falsification.optimizers, (std::vector<std::string>{"crs2", "random"}));
+  EXPECT_EQ(c.falsification.optimizers, (std::vector<std::string>{"neldermead", "random"}));
+  EXPECT_TRUE(c.falsification.search_start);
+  EXPECT_EQ(c.falsification.init_samples, 1);
+  EXPECT_EQ(c.falsification.restart_after, 10);
+  EXPECT_EQ(c.falsification.coarse_restarts, 2);
+  EXPECT_DOUBLE_EQ(c.falsification.initial_step, 1.0);
+  EXPECT_DOUBLE_EQ(c.falsification.box_margin, 0.5);
+  EXPECT_DOUBLE_EQ(c.falsification.saturation_weight, 0.05);
   EXPECT_EQ(c.rate_sweep.rates.front(), 50);
   EXPECT_GE(c.inputs.size(), 6u);  // config, robot, 4 + 1 scenarios
   EXPECT_EQ(HashFiles(c.inputs).size(), 16u);
@@ -239,6 +246,32 @@ TEST(CertifyConfig, AScenarioOfAnotherRobotIsRejected) {
     EXPECT_THAT(all, HasSubstr("config.yaml:3:"));
     EXPECT_THAT(all, HasSubstr("every scenario must run the config's robot"));
     EXPECT_THAT(all, HasSubstr("seed = -3; must be an integer in [0, 2^64)"));
+  }
+  fs::remove_all(dir);
+}
+
+// The falsification's search settings are validated like every key: a start
+// search under AP, a step outside [0, 1] and a negative count are named.
+TEST(CertifyConfig, SearchSettingsAreValidated) {
+  const fs::path dir = fs::temp_directory_path() / "apverify_certify_search_test";
+  fs::create_directories(dir);
+  fs::copy_file(kScenarios + "/m545_overspeed.yaml", dir / "scenario.yaml",
+                fs::copy_options::overwrite_existing);
+  std::ofstream(dir / "config.yaml")
+      << "name: x\nmethod: {name: ap}\nscenarios: [scenario.yaml]\n"
+         "falsification:\n  scenarios: [scenario.yaml]\n  search_start: true\n"
+         "  initial_step: 1.5\n  coarse_restarts: -1\n";
+  try {
+    LoadCertifyConfig((dir / "config.yaml").string());
+    FAIL() << "accepted";
+  } catch (const model::InputError& e) {
+    const std::string all = e.what();
+    EXPECT_THAT(all, HasSubstr("config.yaml:6:"));
+    EXPECT_THAT(all, HasSubstr("falsification.search_start"));
+    EXPECT_THAT(all, HasSubstr("needs method ap+ or ap+switch"));
+    EXPECT_THAT(all, HasSubstr("falsification.initial_step = 1.5"));
+    EXPECT_THAT(all, HasSubstr("must be in [0, 1]"));
+    EXPECT_THAT(all, HasSubstr("falsification.coarse_restarts"));
   }
   fs::remove_all(dir);
 }

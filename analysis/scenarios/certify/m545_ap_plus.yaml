@@ -15,11 +15,19 @@ experiments:
   enabled: true           # the three comparison experiments, AP against AP+
 falsification:            # adversarial nominal torque schedules
   scenarios: [../mutants/ap_plus_control.yaml]   # start posture near the chassis, 2.5 s
-  optimizers: [crs2, random]   # random also gives the Clopper-Pearson bound
+  optimizers: [neldermead, random]   # random also gives the Clopper-Pearson bound
   runs: 1
   budget: 60              # simulations per run
   control_points: 4
   effort_fraction: 0.5    # torque box: gravity holding +- 50 % of the actuator limits
+  search_start: true      # and the start: anywhere in the safe start set
+  # Nelder-Mead as in the falsification benchmark: coarse to fine, restarts.
+  init_samples: 1
+  restart_after: 10
+  initial_step: 1.0
+  box_margin: 0.5
+  coarse_restarts: 2
+  saturation_weight: 0.05
 rate_sweep:               # the falsification scenario at other control rates
   rates: [50, 100, 200, 500, 1000, 2000]   # [Hz]
   optimizer: random
