@@ -604,7 +604,9 @@ FalsifierResult NloptSearch(const Scenario& scenario, const InputMapping& mappin
   auto objective = [&](const std::vector<double>& yv) -> double {
     if (stop()) throw nlopt::forced_stop();
     const Eigen::VectorXd x = embed(yv.data());
-    if (known_x.size() == n && x == known_x) return std::isfinite(known_value) ? known_value : 1e3;
+    // (within round-off: BOBYQA rescales its variables)
+    if (known_x.size() == n && (x - known_x).cwiseAbs().maxCoeff() <= 1e-12)
+      return std::isfinite(known_value) ? known_value : 1e3;
     if (mapping.searches_start()) {
       // Outside the safe start set: not simulated; worse than any run (rho <= 1).
       const double outside =
@@ -758,6 +760,10 @@ Counterexample MakeCounterexample(const Scenario& scenario, const FalsifierOptio
   c.budget = options.budget;
   c.simulation_index = result.best_index;
   c.space = options.space;
+  // What was searched: a reference keeps the scenario's waypoint count and
+  // interpolation, whatever the torque settings said.
+  c.space.control_points = mapping.control_points();
+  c.space.interpolation = mapping.interpolation();
   c.x = result.best.x;
   c.times = mapping.times();
   if (c.x.size() == mapping.dim()) c.torques = mapping.ControlPoints(c.x);

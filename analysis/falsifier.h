@@ -82,6 +82,7 @@ class InputMapping {
   int num_dofs() const { return N_; }
   int control_points() const { return K_; }
   int coordinates() const { return P_; }  ///< of one control point
+  Interpolation interpolation() const { return interpolation_; }
   bool searches_reference() const { return search_reference_; }
   bool searches_start() const { return search_start_; }
   /// The bounds of one control point's coordinates [N m or N; m; rad or m].
