@@ -144,11 +144,15 @@ InputMapping::InputMapping(const Scenario& scenario, const model::RobotModel& mo
   }
 }
 
-std::vector<Eigen::VectorXd> InputMapping::ControlPoints(const Eigen::VectorXd& x) const {
+void InputMapping::CheckSize(const Eigen::VectorXd& x) const {
   if (x.size() != dim())
     throw std::invalid_argument("InputMapping: decision vector of size " +
                                 std::to_string(x.size()) + ", expected " + std::to_string(dim()) +
                                 " (control points * coordinates + start dims)");
+}
+
+std::vector<Eigen::VectorXd> InputMapping::ControlPoints(const Eigen::VectorXd& x) const {
+  CheckSize(x);
   std::vector<Eigen::VectorXd> points(K_, Eigen::VectorXd(P_));
   for (int k = 0; k < K_; ++k)
     for (int i = 0; i < P_; ++i) {
@@ -200,9 +204,7 @@ double InputMapping::StartState(const Eigen::VectorXd& x, const model::RobotMode
     *qdot0 = qdot0_;
     return 0;
   }
-  if (x.size() != dim())
-    throw std::invalid_argument("InputMapping: decision vector of size " +
-                                std::to_string(x.size()) + ", expected " + std::to_string(dim()));
+  CheckSize(x);
   const int o = input_dim();
   auto unit = [&](int j) { return std::clamp(x[o + j], 0.0, 1.0); };
   Eigen::VectorXd q(N_), u(N_);
@@ -419,6 +421,10 @@ bool Better(const Evaluation& a, const Evaluation& b) {
   return a.robustness.rho < b.robustness.rho;
 }
 
+// How many proposed starts outside the safe start set a run may meet before
+// the set is taken to be out of the search's reach.
+long MaxRejections(long budget) { return 1000 * std::max(budget, 10L); }
+
 // The uniform samples of a run, in order: candidate j is
 // UniformSample(dim, DeriveSeed(seed, j)); with a searched start those
 // outside the safe start set are skipped and counted.
@@ -427,7 +433,7 @@ class UniformStream {
   UniformStream(const InputMapping& mapping, const model::RobotModel& model, uint64_t seed,
                 long budget)
       : mapping_(mapping), model_(model), data_(model.MakeData()), seed_(seed),
-        max_rejections_(1000 * std::max(budget, 10L)) {}
+        max_rejections_(MaxRejections(budget)) {}
   Eigen::VectorXd Next() {
     for (;;) {
       Eigen::VectorXd x = UniformSample(mapping_.dim(), DeriveSeed(seed_, next_++));
@@ -583,7 +589,7 @@ FalsifierResult NloptSearch(const Scenario& scenario, const InputMapping& mappin
   UniformStream stream(mapping, model, o.seed, o.budget);
   auto start_data = model.MakeData();
   Eigen::VectorXd q0_scratch, qdot0_scratch;
-  const long max_rejections = 1000 * std::max(o.budget, 10L);
+  const long max_rejections = MaxRejections(o.budget);
   bool rejections_exhausted = false;
   // A coarse run searches the constant schedules only (every control point
   // equal): y = [one control point, start dims], embedded into x.

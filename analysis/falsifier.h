@@ -112,6 +112,7 @@ class InputMapping {
                     std::string* why = nullptr) const;
 
  private:
+  void CheckSize(const Eigen::VectorXd& x) const;  ///< @throws std::invalid_argument
   int K_{0}, N_{0}, P_{0};
   Interpolation interpolation_;
   bool search_reference_{false}, search_start_{false};

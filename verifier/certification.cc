@@ -126,6 +126,26 @@ std::string ShellQuote(const std::string& s) {
   return q + "'";
 }
 
+// The falsifier's options of the config's plan: the torque box, threads and
+// wall-clock limit, and (`searched`) the start search and NLopt settings.
+analysis::FalsifierOptions PlanOptions(const analysis::FalsificationPlan& fp, bool searched) {
+  analysis::FalsifierOptions fo;
+  fo.threads = fp.threads;
+  fo.max_wall_s = fp.max_wall_s;
+  fo.space.control_points = fp.control_points;
+  fo.space.effort_fraction = fp.effort_fraction;
+  if (searched) {
+    fo.space.search_start = fp.search_start;
+    fo.init_samples = fp.init_samples;
+    fo.restart_after = fp.restart_after;
+    fo.initial_step = fp.initial_step;
+    fo.box_margin = fp.box_margin;
+    fo.coarse_restarts = fp.coarse_restarts;
+    fo.saturation_weight = fp.saturation_weight;
+  }
+  return fo;
+}
+
 uint64_t HashName(const std::string& s) {
   uint64_t h = 1469598103934665603ull;
   for (unsigned char ch : s) h = (h ^ ch) * 1099511628211ull;
@@ -318,24 +338,13 @@ Evidence RunCertification(const analysis::CertifyConfig& c, const CertificationO
     for (const std::string& optimizer : fp.optimizers) {
       for (int r = 0; r < fp.runs; ++r) {
         ++run_no;
-        analysis::FalsifierOptions fo;
+        analysis::FalsifierOptions fo = PlanOptions(fp, true);
         fo.optimizer = optimizer;
         fo.budget = fp.budget;
         // Seeded by what the run is, not by its position: adding a scenario or
         // an optimizer to the config leaves the other runs' seeds alone.
         fo.seed = analysis::DeriveSeed(
             c.seed, HashName(s.name + "/" + optimizer) + static_cast<uint64_t>(r));
-        fo.threads = fp.threads;
-        fo.max_wall_s = fp.max_wall_s;
-        fo.space.control_points = fp.control_points;
-        fo.space.effort_fraction = fp.effort_fraction;
-        fo.space.search_start = fp.search_start;
-        fo.init_samples = fp.init_samples;
-        fo.restart_after = fp.restart_after;
-        fo.initial_step = fp.initial_step;
-        fo.box_margin = fp.box_margin;
-        fo.coarse_restarts = fp.coarse_restarts;
-        fo.saturation_weight = fp.saturation_weight;
         const std::string label = "falsify " + s.name + " " + optimizer;
         Stage(cmd, "falsification " + std::to_string(run_no) + "/" + std::to_string(total_runs) +
                        ": " + s.name + " with " + optimizer + ", budget " +
@@ -425,15 +434,12 @@ Evidence RunCertification(const analysis::CertifyConfig& c, const CertificationO
     if (fp.duration > 0) s.duration = fp.duration;
     for (size_t i = 0; i < c.rate_sweep.rates.size(); ++i) {
       s.control_rate = c.rate_sweep.rates[i];
-      analysis::FalsifierOptions fo;
+      // Torque schedules from the scenario's start only: the rates compared.
+      analysis::FalsifierOptions fo = PlanOptions(fp, false);
       fo.optimizer = c.rate_sweep.optimizer;
       fo.budget = c.rate_sweep.budget;
       // The same seed at every rate: the rates are compared on the same inputs.
       fo.seed = analysis::DeriveSeed(c.seed, HashName("rate_sweep"));
-      fo.threads = fp.threads;
-      fo.max_wall_s = fp.max_wall_s;
-      fo.space.control_points = fp.control_points;
-      fo.space.effort_fraction = fp.effort_fraction;
       char label[64];
       std::snprintf(label, sizeof label, "rate %.0f Hz", s.control_rate);
       Stage(cmd, std::string("control-rate sweep: ") + label + ", " +

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/falsifier.h"
+#include "analysis/safety_laws.h"
 #include "analysis/scenario.h"
 #include "reports/atomic_file.h"
 #include "reports/counterexample.h"
@@ -201,7 +202,7 @@ int RunReplay(const ReplayOptions& o) {
     Eigen::MatrixXd M;
     model.CalcMassMatrix(*data, &M);
     const double d = prox.closest.distance;
-    const double E_A = 0.5 * qdot0.dot(M * qdot0) + std::max(0.0, p.alpha * (p.d0 - d));
+    const double E_A = 0.5 * qdot0.dot(M * qdot0) + analysis::ApPlusPotential(d, p.d0, p.alpha);
     start_safe = d > p.d_end && E_A <= p.E_A_max * (1 + 1e-9);
     if (!start_safe)
       why = "d* = " + std::to_string(d) + " m, E_A = " + std::to_string(E_A) + " J";
