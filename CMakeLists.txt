@@ -40,7 +40,8 @@ endfunction()
 # them from the build tree without reading anything outside the repository.
 set(APVERIFY_DATA_DIR "${CMAKE_SOURCE_DIR}/model/data")
 
-# Dependencies point one way: geometry <- model <- analysis <- reports <- verifier.
+# Dependencies point one way: geometry <- model <- analysis (safety <- simulation <-
+# falsification <- tuning, certification) <- reports <- verifier.
 foreach(dir geometry model analysis reports verifier)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

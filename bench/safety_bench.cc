@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 #include <benchmark/benchmark.h>
 
-#include "analysis/safety_module.h"
+#include "analysis/safety/safety_module.h"
 #include "model/proximity.h"
 
 namespace apverify::analysis {

@@ -9,10 +9,10 @@
 
 #include <benchmark/benchmark.h>
 
-#include "analysis/control_loop.h"
-#include "analysis/plant.h"
-#include "analysis/simulator.h"
-#include "model/simbody_access.h"
+#include "analysis/simulation/control_loop.h"
+#include "analysis/simulation/plant.h"
+#include "analysis/simulation/simulator.h"
+#include "model/simbody_plant.h"
 
 namespace apverify::analysis {
 namespace {
@@ -37,7 +37,7 @@ const Eigen::VectorXd kQ0 = (Eigen::VectorXd(5) << 0.0, 0.5, -0.2, 0.3, -0.6).fi
 Scenario TaskScenario(Method method) {
   Scenario s;
   s.name = "bench";
-  s.robot = model::LoadRobotDescription(model::BuiltinRobotPath());
+  s.model = std::make_shared<const model::RobotModel>(model::LoadRobotDescription(model::BuiltinRobotPath()));
   s.q0 = kQ0;
   s.qdot0 = Eigen::VectorXd::Zero(5);
   s.method = method;
@@ -47,7 +47,7 @@ Scenario TaskScenario(Method method) {
   s.integrator.max_step = 1e-3;
   s.controller.type = ControllerSpec::Type::kTaskPd;
   auto& t = s.controller.task_pd;
-  t.body = s.robot.FindBody("shovel");
+  t.body = s.robot().FindBody("shovel");
   t.p_B = Eigen::Vector3d(0.35, -0.3, 0);
   // The shovel swings down and sideways toward the front-left wheel.
   t.reference = Trajectory({0.0, 2.0},
@@ -59,7 +59,7 @@ Scenario TaskScenario(Method method) {
 void Tick(benchmark::State& state, Method method) {
   const Scenario s = TaskScenario(method);
   const auto controller = MakeTaskPdController(s.controller.task_pd, 5);
-  ControlLoop loop(s, *controller, false);
+  ControlLoop loop(s, *controller);
   std::mt19937_64 rng(7);
   std::vector<Eigen::VectorXd> qs, vs;
   const auto& dofs = loop.model().dofs();
@@ -90,7 +90,7 @@ BENCHMARK(BM_TickAp);
 // 1 ms tick the integrator's steps, attempts and dynamics evaluations.
 void ClosedLoop(benchmark::State& state, const char* integrator) {
   Scenario s = TaskScenario(Method::kApPlus);
-  s.integrator.type = integrator;
+  ParseIntegratorType(integrator, &s.integrator.type);
   SimulationOptions o;
   o.record_trace = false;
   double sim = 0;
@@ -116,40 +116,27 @@ BENCHMARK(BM_ClosedLoopApPlus1kHz)->Unit(benchmark::kMillisecond)->UseRealTime()
 BENCHMARK(BM_ClosedLoopApPlus1kHzFastRkMerson)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ClosedLoopApPlus1kHzFastRk4)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The same plant and integrator, bare: a joint PD with gravity compensation
-// written straight against Simbody, at 1 kHz with a zero-order hold.
+// The same plant and integrator, bare: a joint PD with the model's gravity
+// compensation on the Simbody plant, at 1 kHz with a zero-order hold.
 void BM_BareSimbodyPd1kHz(benchmark::State& state) {
   const model::RobotModel model(model::LoadRobotDescription(model::BuiltinRobotPath()));
-  const auto& s = model.impl();
   const int n = model.num_dofs();
+  auto data = model.MakeData();
+  model::SimbodyPlant plant(model, model::SimbodyIntegrator::kRkMerson, 1e-6, 1e-3);
+  Eigen::VectorXd q(n), qdot(n), f(n), grav(n);
   double sim = 0;
   const double cpu0 = ThreadCpuSeconds();
   for (auto _ : state) {
-    SimTK::State st = s.default_state;
-    for (int i = 0; i < n; ++i) st.updQ()[s.q_index[i]] = kQ0[i];
-    SimTK::RungeKuttaMersonIntegrator integ(s.system);
-    integ.setAccuracy(1e-6);
-    integ.setMaximumStepSize(1e-3);
-    integ.initialize(st);
-    SimTK::Vector f(s.matter.getNumMobilities(), 0.0), grav(s.matter.getNumMobilities());
+    plant.Reset(kQ0, Eigen::VectorXd::Zero(n), 2.0, false);
     for (int k = 1; k <= 2000; ++k) {
-      const SimTK::State& cur = integ.getState();
-      // Gravity compensation from Simbody: the residual of zero acceleration
-      // at zero velocity with gravity applied.
-      s.system.realize(cur, SimTK::Stage::Dynamics);
-      s.matter.multiplyBySystemJacobianTranspose(
-          cur, s.system.getRigidBodyForces(cur, SimTK::Stage::Dynamics), grav);
-      for (int i = 0; i < n; ++i) {
-        const int j = s.q_index[i];
-        f[j] = 2e5 * (kQ0[i] - cur.getQ()[j]) - 5e4 * cur.getU()[j] - grav[j];
-      }
-      s.actuators->setAllMobilityForces(integ.updAdvancedState(), f);
-      integ.reinitialize(SimTK::Stage::Dynamics, false);
-      // After a reinitialize the integrator first reports the start of a
-      // continuous interval; step until the tick's end.
-      while (integ.getTime() < 1e-3 * k - 1e-12) integ.stepTo(1e-3 * k, 1e-3 * k);
+      plant.GetState(&q, &qdot);
+      model.SetState(q, qdot, data.get());
+      model.CalcGravityCompensation(*data, &grav);
+      f = 2e5 * (kQ0 - q) - 5e4 * qdot + grav;
+      if (plant.AdvanceTo(1e-3 * k, f) != model::SimbodyPlant::Status::kOk)
+        state.SkipWithError(plant.failure().c_str());
     }
-    sim += integ.getTime();
+    sim += plant.time();
   }
   SetRateCounters(state, sim, ThreadCpuSeconds() - cpu0);
 }

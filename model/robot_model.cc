@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "model/simbody_access.h"
+#include "model/simbody_plant.h"
 
 namespace apverify::model {
 namespace {
@@ -27,36 +28,42 @@ Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
 }
 
 
-// Adds a ForceCallback's generalized forces to the plant.
-class CallbackForce : public SimTK::Force::Custom::Implementation {
+// The continuous controller's forces inside the dynamics: the run's
+// ContinuousSlot is found through a discrete variable of the State, so that
+// one system serves every run (and thread); sampled runs hold a null slot.
+class ContinuousForce : public SimTK::Force::Custom::Implementation {
  public:
-  CallbackForce(ForceCallback* callback, std::vector<int> q_index)
-      : callback_(callback), q_index_(std::move(q_index)) {
-    const int n = static_cast<int>(q_index_.size());
-    q_.resize(n);
-    qdot_.resize(n);
-    tau_.resize(n);
+  ContinuousForce(const SimTK::GeneralForceSubsystem& forces, SimTK::DiscreteVariableIndex* slot,
+                  const std::vector<int>* q_index)
+      : forces_(forces), slot_(slot), q_index_(q_index) {}
+  void realizeTopology(SimTK::State& state) const override {
+    *slot_ = forces_.allocateDiscreteVariable(state, SimTK::Stage::Dynamics,
+                                              new SimTK::Value<ContinuousSlot*>(nullptr));
   }
   void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
                  SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobility_forces) const override {
-    for (size_t i = 0; i < q_index_.size(); ++i) {
-      q_[i] = state.getQ()[q_index_[i]];
-      qdot_[i] = state.getU()[q_index_[i]];
+    ContinuousSlot* slot =
+        SimTK::Value<ContinuousSlot*>::downcast(forces_.getDiscreteVariable(state, *slot_));
+    if (slot == nullptr || slot->callback == nullptr) return;
+    const std::vector<int>& qi = *q_index_;
+    for (size_t i = 0; i < qi.size(); ++i) {
+      slot->q[i] = state.getQ()[qi[i]];
+      slot->qdot[i] = state.getU()[qi[i]];
     }
-    callback_->CalcForce(state.getTime(), q_, qdot_, &tau_);
-    for (size_t i = 0; i < q_index_.size(); ++i) mobility_forces[q_index_[i]] += tau_[i];
+    slot->callback->CalcForce(state.getTime(), slot->q, slot->qdot, &slot->tau);
+    for (size_t i = 0; i < qi.size(); ++i) mobility_forces[qi[i]] += slot->tau[i];
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
  private:
-  ForceCallback* callback_;
-  std::vector<int> q_index_;
-  mutable Eigen::VectorXd q_, qdot_, tau_;
+  const SimTK::GeneralForceSubsystem& forces_;
+  SimTK::DiscreteVariableIndex* slot_;
+  const std::vector<int>* q_index_;
 };
 
 }  // namespace
 
-RobotModel::RobotModel(RobotDescription description, ForceCallback* continuous_force)
+RobotModel::RobotModel(RobotDescription description)
     : description_(std::move(description)), impl_(std::make_unique<Impl>()) {
   const RobotDescription& d = description_;
   const int nb = static_cast<int>(d.bodies.size());
@@ -67,29 +74,11 @@ RobotModel::RobotModel(RobotDescription description, ForceCallback* continuous_f
   for (int b = 0; b < nb; ++b)
     if (parent_joint[b] < 0) root = b;
 
-  Impl& s = *impl_;
-  s.mobod.assign(nb, SimTK::MobilizedBodyIndex());
+  // Breadth first from the root, so that every parent comes before its
+  // child. The fixed base is the root and what is welded to it.
   base_body_.assign(nb, false);
-  auto body_of = [&](int b) {
-    const BodyDescription& bd = d.bodies[b];
-    const SimTK::Inertia I_com(SimTK::Mat33(bd.inertia_com(0, 0), bd.inertia_com(0, 1),
-                                            bd.inertia_com(0, 2), bd.inertia_com(1, 0),
-                                            bd.inertia_com(1, 1), bd.inertia_com(1, 2),
-                                            bd.inertia_com(2, 0), bd.inertia_com(2, 1),
-                                            bd.inertia_com(2, 2)));
-    const SimTK::Vec3 com = ToSimTK(bd.com);
-    return SimTK::Body::Rigid(
-        SimTK::MassProperties(bd.mass, com, I_com.shiftFromMassCenter(com, bd.mass)));
-  };
-
-  // Breadth first from the root, so that every parent exists before its child.
-  // The fixed base (the root and what is welded to it) is Simbody's Ground:
-  // its bodies cannot move, and leaving them out makes every realize cheaper.
-  // X_G holds their poses in the world.
-  std::vector<SimTK::Transform> X_G(nb);
-  s.mobod[root] = SimTK::GroundIndex;
   base_body_[root] = true;
-  links_.push_back(Link{root, -1, -1, JointType::kFixed, Eigen::Isometry3d::Identity(),
+  links_.push_back(Link{root, -1, -1, -1, JointType::kFixed, Eigen::Isometry3d::Identity(),
                         Eigen::Vector3d::UnitZ()});
   std::deque<int> todo{root};
   while (!todo.empty()) {
@@ -99,45 +88,17 @@ RobotModel::RobotModel(RobotDescription description, ForceCallback* continuous_f
       const JointDescription& jd = d.joints[j];
       if (jd.parent != d.bodies[p].name) continue;
       const int c = d.FindBody(jd.child);
-      // A handle of our own: the subsystem's list of bodies grows (and moves)
-      // while the child is added.
-      SimTK::MobilizedBody parent = s.matter.updMobilizedBody(s.mobod[p]);
-      // A joint on the fixed base is a joint on Ground, at the base body's pose.
-      const SimTK::Transform X_PJ =
-          (base_body_[p] ? X_G[p] : SimTK::Transform()) *
-          SimTK::Transform(ToSimTK(RotationFromRpy(jd.rpy)), ToSimTK(jd.xyz));
       Link link;
       link.body = c;
       link.parent = p;
+      link.joint = static_cast<int>(j);
       link.type = jd.type;
       link.X_PJ.linear() = RotationFromRpy(jd.rpy);
       link.X_PJ.translation() = jd.xyz;
       link.axis = jd.axis;
-      if (jd.type != JointType::kFixed) link.dof = static_cast<int>(dofs_.size());
-      links_.push_back(link);
-      SimTK::MobilizedBodyIndex index;
-      if (jd.type == JointType::kFixed && base_body_[p]) {
-        index = SimTK::GroundIndex;
-        base_body_[c] = true;
-        X_G[c] = X_PJ;
-      } else if (jd.type == JointType::kFixed) {
-        index = SimTK::MobilizedBody::Weld(parent, X_PJ, body_of(c), SimTK::Transform())
-                    .getMobilizedBodyIndex();
-      } else {
-        // Simbody's pin turns about its frame's z axis and its slider moves
-        // along x: align that axis with the joint's, on both sides, so that
-        // the child frame is the joint frame moved along or about `axis`.
-        const bool pin = jd.type == JointType::kRevolute;
-        const SimTK::Rotation R_JF =
-            pin ? SimTK::Rotation(SimTK::UnitVec3(ToSimTK(jd.axis)), SimTK::ZAxis)
-                : SimTK::Rotation(SimTK::UnitVec3(ToSimTK(jd.axis)), SimTK::XAxis);
-        const SimTK::Transform X_PF = X_PJ * SimTK::Transform(R_JF);
-        const SimTK::Transform X_BM(R_JF);
-        if (pin)
-          index = SimTK::MobilizedBody::Pin(parent, X_PF, body_of(c), X_BM).getMobilizedBodyIndex();
-        else
-          index = SimTK::MobilizedBody::Slider(parent, X_PF, body_of(c), X_BM)
-                      .getMobilizedBodyIndex();
+      if (jd.type == JointType::kFixed && base_body_[p]) base_body_[c] = true;
+      if (jd.type != JointType::kFixed) {
+        link.dof = static_cast<int>(dofs_.size());
         Dof dof;
         dof.name = jd.name;
         dof.type = jd.type;
@@ -148,35 +109,16 @@ RobotModel::RobotModel(RobotDescription description, ForceCallback* continuous_f
         dof.effort = jd.effort;
         dof.damping = jd.damping;
         dofs_.push_back(dof);
-        if (jd.damping > 0)
-          SimTK::Force::MobilityLinearDamper(s.forces, s.matter.getMobilizedBody(index),
-                                             SimTK::MobilizerUIndex(0), jd.damping);
       }
-      s.mobod[c] = index;
+      links_.push_back(link);
       todo.push_back(c);
     }
   }
+  // The first Simbody system: it checks that Simbody accepts the model.
+  std::unique_ptr<SimbodySystem> first = BuildSimbody();
+  impl_->free.push_back(std::move(first));
+  impl_->built = 1;
 
-  // One thread: the forces are cheap, a thread pool per realization is not,
-  // and a falsifier runs simulations on its own threads.
-  s.forces.setNumberOfThreads(1);
-  SimTK::Force::Gravity(s.forces, s.matter, ToSimTK(d.gravity));
-  s.actuators = new SimTK::Force::DiscreteForces(s.forces, s.matter);
-  s.system.realizeTopology();
-  s.default_state = s.system.getDefaultState();
-  s.system.realizeModel(s.default_state);
-  for (const Dof& dof : dofs_) {
-    const SimTK::MobilizedBody& mb = s.matter.getMobilizedBody(s.mobod[dof.body]);
-    s.q_index.push_back(mb.getFirstQIndex(s.default_state));
-  }
-  if (continuous_force) {
-    // The coordinate indices are known only now; the force joins the system
-    // before it is realized again.
-    SimTK::Force::Custom(s.forces, new CallbackForce(continuous_force, s.q_index));
-    s.system.realizeTopology();
-    s.default_state = s.system.getDefaultState();
-    s.system.realizeModel(s.default_state);
-  }
   // The dofs that move each body: those of its joint and its ancestors'.
   body_dofs_.assign(nb, {});
   for (int b = 0; b < nb; ++b)
@@ -209,6 +151,106 @@ RobotModel::RobotModel(RobotDescription description, ForceCallback* continuous_f
 
 RobotModel::~RobotModel() = default;
 
+std::unique_ptr<SimbodySystem> RobotModel::BuildSimbody() const {
+  const RobotDescription& d = description_;
+  const int nb = num_bodies();
+  auto sys = std::make_unique<SimbodySystem>();
+  SimbodySystem& s = *sys;
+  s.mobod.assign(nb, SimTK::MobilizedBodyIndex());
+  auto body_of = [&](int b) {
+    const BodyDescription& bd = d.bodies[b];
+    const SimTK::Inertia I_com(SimTK::Mat33(bd.inertia_com(0, 0), bd.inertia_com(0, 1),
+                                            bd.inertia_com(0, 2), bd.inertia_com(1, 0),
+                                            bd.inertia_com(1, 1), bd.inertia_com(1, 2),
+                                            bd.inertia_com(2, 0), bd.inertia_com(2, 1),
+                                            bd.inertia_com(2, 2)));
+    const SimTK::Vec3 com = ToSimTK(bd.com);
+    return SimTK::Body::Rigid(
+        SimTK::MassProperties(bd.mass, com, I_com.shiftFromMassCenter(com, bd.mass)));
+  };
+  // The fixed base is Simbody's Ground: its bodies cannot move, and leaving
+  // them out makes every realize cheaper. X_G holds their poses in the world.
+  std::vector<SimTK::Transform> X_G(nb);
+  for (const Link& l : links_) {
+    if (l.parent < 0) {
+      s.mobod[l.body] = SimTK::GroundIndex;
+      continue;
+    }
+    const JointDescription& jd = d.joints[l.joint];
+    const int p = l.parent, c = l.body;
+    // A handle of our own: the subsystem's list of bodies grows (and moves)
+    // while the child is added.
+    SimTK::MobilizedBody parent = s.matter.updMobilizedBody(s.mobod[p]);
+    // A joint on the fixed base is a joint on Ground, at the base body's pose.
+    const SimTK::Transform X_PJ =
+        (base_body_[p] ? X_G[p] : SimTK::Transform()) *
+        SimTK::Transform(ToSimTK(RotationFromRpy(jd.rpy)), ToSimTK(jd.xyz));
+    SimTK::MobilizedBodyIndex index;
+    if (jd.type == JointType::kFixed && base_body_[p]) {
+      index = SimTK::GroundIndex;
+      X_G[c] = X_PJ;
+    } else if (jd.type == JointType::kFixed) {
+      index = SimTK::MobilizedBody::Weld(parent, X_PJ, body_of(c), SimTK::Transform())
+                  .getMobilizedBodyIndex();
+    } else {
+      // Simbody's pin turns about its frame's z axis and its slider moves
+      // along x: align that axis with the joint's, on both sides, so that
+      // the child frame is the joint frame moved along or about `axis`.
+      const bool pin = jd.type == JointType::kRevolute;
+      const SimTK::Rotation R_JF =
+          pin ? SimTK::Rotation(SimTK::UnitVec3(ToSimTK(jd.axis)), SimTK::ZAxis)
+              : SimTK::Rotation(SimTK::UnitVec3(ToSimTK(jd.axis)), SimTK::XAxis);
+      const SimTK::Transform X_PF = X_PJ * SimTK::Transform(R_JF);
+      const SimTK::Transform X_BM(R_JF);
+      if (pin)
+        index = SimTK::MobilizedBody::Pin(parent, X_PF, body_of(c), X_BM).getMobilizedBodyIndex();
+      else
+        index = SimTK::MobilizedBody::Slider(parent, X_PF, body_of(c), X_BM)
+                    .getMobilizedBodyIndex();
+      if (jd.damping > 0)
+        SimTK::Force::MobilityLinearDamper(s.forces, s.matter.getMobilizedBody(index),
+                                           SimTK::MobilizerUIndex(0), jd.damping);
+    }
+    s.mobod[c] = index;
+  }
+  // One thread: the forces are cheap, a thread pool per realization is not,
+  // and a falsifier runs simulations on its own threads.
+  s.forces.setNumberOfThreads(1);
+  SimTK::Force::Gravity(s.forces, s.matter, ToSimTK(d.gravity));
+  s.actuators = std::make_unique<SimTK::Force::DiscreteForces>(s.forces, s.matter);
+  // The coordinate indices are filled in once the model is realized (below);
+  // the force reads them only during a run.
+  SimTK::Force::Custom(s.forces, new ContinuousForce(s.forces, &s.continuous_slot, &s.q_index));
+  s.system.realizeTopology();
+  s.default_state = s.system.getDefaultState();
+  s.system.realizeModel(s.default_state);
+  for (const Dof& dof : dofs_) {
+    const SimTK::MobilizedBody& mb = s.matter.getMobilizedBody(s.mobod[dof.body]);
+    s.q_index.push_back(mb.getFirstQIndex(s.default_state));
+  }
+  return sys;
+}
+
+SimbodyLease::SimbodyLease(const RobotModel& model) : model_(model) {
+  auto& pool = SimbodyAccess::Pool(model);
+  {
+    std::lock_guard<std::mutex> lock(pool.mutex);
+    if (!pool.free.empty()) {
+      system_ = std::move(pool.free.back());
+      pool.free.pop_back();
+      return;
+    }
+    ++pool.built;
+  }
+  system_ = SimbodyAccess::Build(model);
+}
+
+SimbodyLease::~SimbodyLease() {
+  auto& pool = SimbodyAccess::Pool(model_);
+  std::lock_guard<std::mutex> lock(pool.mutex);
+  pool.free.push_back(std::move(system_));
+}
+
 double RobotModel::total_mass() const { return description_.total_mass(); }
 
 double RobotModel::moving_mass() const {
@@ -236,15 +278,10 @@ Eigen::VectorXd RobotModel::effort_limits() const {
 
 const std::vector<std::pair<int, int>>& RobotModel::collision_pairs() const { return pairs_; }
 
-ModelData::ModelData() : impl_(std::make_unique<Impl>()) {}
-ModelData::~ModelData() = default;
 
 std::unique_ptr<ModelData> RobotModel::MakeData() const {
   std::unique_ptr<ModelData> data(new ModelData());
   const int n = num_dofs();
-  ModelData::Impl& di = *data->impl_;
-  di.state = impl_->default_state;
-  di.M.resize(n, n);
   data->X_WB_.assign(num_bodies(), Eigen::Isometry3d::Identity());
   data->w_WB_.assign(num_bodies(), Eigen::Vector3d::Zero());
   data->v_WBo_.assign(num_bodies(), Eigen::Vector3d::Zero());
@@ -270,7 +307,6 @@ void RobotModel::SetState(const Eigen::Ref<const Eigen::VectorXd>& q,
                                 " entries; the model has " + std::to_string(n) + " dofs");
   data->q_ = q;
   data->qdot_ = qdot;
-  data->simbody_synced_ = false;
   // Forward kinematics, parents first: X_WB = X_WP X_PJ X_JB(q), where the
   // joint moves the child about or along its axis.
   for (const Link& l : links_) {
@@ -303,17 +339,6 @@ void RobotModel::SetState(const Eigen::Ref<const Eigen::VectorXd>& q,
     data->w_WB_[l.body] = w;
     data->v_WBo_[l.body] = v;
   }
-}
-
-void RobotModel::SyncSimbody(const ModelData& data) const {
-  if (data.simbody_synced_) return;
-  SimTK::State& st = data.impl_->state;
-  for (int i = 0; i < num_dofs(); ++i) {
-    st.updQ()[impl_->q_index[i]] = data.q_[i];
-    st.updU()[impl_->q_index[i]] = data.qdot_[i];
-  }
-  impl_->system.realize(st, SimTK::Stage::Velocity);
-  data.simbody_synced_ = true;
 }
 
 namespace {
@@ -356,13 +381,20 @@ void RobotModel::CalcMassMatrix(const ModelData& data, Eigen::MatrixXd* M) const
 }
 
 void RobotModel::CalcMassMatrixInverse(const ModelData& data, Eigen::MatrixXd* M_inv) const {
-  SyncSimbody(data);
+  const SimbodyLease lease(*this);
+  const SimbodySystem& s = lease.get();
+  SimTK::State st = s.default_state;
   const int n = num_dofs();
-  SimTK::Matrix& Ms = data.impl_->M;
-  impl_->matter.calcMInv(data.impl_->state, Ms);
+  for (int i = 0; i < n; ++i) {
+    st.updQ()[s.q_index[i]] = data.q_[i];
+    st.updU()[s.q_index[i]] = data.qdot_[i];
+  }
+  s.system.realize(st, SimTK::Stage::Velocity);
+  SimTK::Matrix Ms;
+  s.matter.calcMInv(st, Ms);
   M_inv->resize(n, n);
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) (*M_inv)(i, j) = Ms(impl_->q_index[i], impl_->q_index[j]);
+    for (int j = 0; j < n; ++j) (*M_inv)(i, j) = Ms(s.q_index[i], s.q_index[j]);
 }
 
 void RobotModel::CalcGravityCompensation(const ModelData& data, Eigen::VectorXd* g) const {

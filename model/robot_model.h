@@ -25,17 +25,8 @@ struct Dof {
 };
 
 class ModelData;
-
-/// Generalized forces computed from the state inside the plant's dynamics:
-/// a controller evaluated continuously rather than sampled. Called by the
-/// integrator at every stage of every step, rejected trial steps included.
-class ForceCallback {
- public:
-  virtual ~ForceCallback() = default;
-  /// Writes the generalized forces tau (size N) at time t and state (q, qdot).
-  virtual void CalcForce(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
-                         Eigen::VectorXd* tau) = 0;
-};
+struct SimbodyAccess;
+struct SimbodySystem;
 
 /// A fixed-base multibody model built from a description, with gravity. It is
 /// constant once built (the model/data split of Pinocchio, Drake and Simbody):
@@ -43,11 +34,9 @@ class ForceCallback {
 /// caller owns, so one model can serve several threads.
 class RobotModel {
  public:
-  /// Builds the Simbody system and the collision world of `description`.
-  /// `continuous_force`, if given, is added to the plant's forces (it must
-  /// outlive the model); without it, the plant's actuator forces are the
-  /// piecewise-constant ones held in the state (see the simulator).
-  explicit RobotModel(RobotDescription description, ForceCallback* continuous_force = nullptr);
+  /// Builds the Simbody system and the collision world of `description`,
+  /// once: every plant and thread of a run shares them (model/simbody_plant.h).
+  explicit RobotModel(RobotDescription description);
   ~RobotModel();
   RobotModel(const RobotModel&) = delete;
   RobotModel& operator=(const RobotModel&) = delete;
@@ -86,7 +75,8 @@ class RobotModel {
   /// Mass matrix M(q) (NxN) at the data's state.
   void CalcMassMatrix(const ModelData& data, Eigen::MatrixXd* M) const;
   /// M(q)^-1 computed by Simbody's O(n) operator, not by inverting M: an
-  /// independent check of CalcMassMatrix.
+  /// independent check of CalcMassMatrix (not for the control loop: it
+  /// borrows a Simbody system and allocates).
   void CalcMassMatrixInverse(const ModelData& data, Eigen::MatrixXd* M_inv) const;
   /// Gravity compensation g(q) = dV_g/dq^T: the generalized forces that hold
   /// the robot still against gravity (paper eq. 22's g).
@@ -119,11 +109,10 @@ class RobotModel {
   /// A Proximity sized for this model.
   Proximity MakeProximity() const;
 
-  /// Simbody plumbing for the simulator (model/simbody_access.h).
-  struct Impl;
-  const Impl& impl() const { return *impl_; }
-
  private:
+  friend struct SimbodyAccess;  // model/simbody_access.h
+  struct Impl;
+  std::unique_ptr<SimbodySystem> BuildSimbody() const;
   RobotDescription description_;
   std::vector<Dof> dofs_;
   std::vector<bool> base_body_;
@@ -133,12 +122,12 @@ class RobotModel {
   struct Link {
     int body{-1}, parent{-1};   // parent -1: the root, welded to the world
     int dof{-1};                // -1 for a fixed joint
+    int joint{-1};              // index into description().joints (-1 for the root)
     JointType type{JointType::kFixed};
     Eigen::Isometry3d X_PJ{Eigen::Isometry3d::Identity()};  // joint frame in the parent
     Eigen::Vector3d axis{Eigen::Vector3d::UnitZ()};          // in the joint (= child) frame
   };
   std::vector<Link> links_;
-  void SyncSimbody(const ModelData& data) const;
   std::vector<std::pair<int, int>> pairs_;
   std::unique_ptr<geometry::CollisionWorld> world_;
   std::unique_ptr<Impl> impl_;
@@ -147,15 +136,12 @@ class RobotModel {
 /// State-dependent working data of a RobotModel.
 class ModelData {
  public:
-  ~ModelData();
   const Eigen::VectorXd& q() const { return q_; }
   const Eigen::VectorXd& qdot() const { return qdot_; }
 
  private:
   friend class RobotModel;
-  ModelData();
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  ModelData() = default;
   Eigen::VectorXd q_, qdot_;
   std::vector<Eigen::Isometry3d> X_WB_;
   geometry::QueryResult query_;
@@ -167,7 +153,6 @@ class ModelData {
   // and of its rotation.
   mutable Eigen::Matrix3Xd Jv_, Jw_, IJw_;
   mutable Eigen::Matrix3Xd acc_, alpha_;  // per body: bias accelerations
-  mutable bool simbody_synced_{false};
 };
 
 }  // namespace apverify::model

@@ -18,6 +18,6 @@ add_library(apverify_reports
   evidence.cc
 )
 target_include_directories(apverify_reports PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(apverify_reports PUBLIC apverify_analysis nlohmann_json::nlohmann_json)
+target_link_libraries(apverify_reports PUBLIC apverify_certification apverify_tuning nlohmann_json::nlohmann_json)
 set_source_files_properties(provenance.cc PROPERTIES COMPILE_DEFINITIONS
   "APVERIFY_VERSION=\"${PROJECT_VERSION}\";APVERIFY_GIT_COMMIT=\"${APVERIFY_GIT_COMMIT}\"")

@@ -3,7 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/falsifier.h"
+#include "analysis/falsification/falsifier.h"
 
 namespace apverify::reports {
 

@@ -12,9 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/falsifier.h"
-#include "analysis/invariants.h"
-#include "analysis/safety_params.h"
+#include "analysis/falsification/falsifier.h"
+#include "analysis/certification/invariants.h"
+#include "analysis/safety/safety_params.h"
 #include "reports/provenance.h"
 
 namespace apverify::reports {

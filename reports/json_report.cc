@@ -101,10 +101,10 @@ json SimulationSummaryJson(const analysis::Scenario& s, const analysis::Simulati
   json j;
   j["scenario"] = s.name;
   j["scenario_file"] = s.source;
-  j["robot"] = s.robot.name;
+  j["robot"] = s.robot().name;
   j["parameters"] = ParamsToJson(s.method, s.params);
   j["control_rate_hz"] = s.control_rate;
-  j["integrator"] = {{"type", s.integrator.type},
+  j["integrator"] = {{"type", analysis::ToString(s.integrator.type)},
                      {"accuracy", s.integrator.accuracy},
                      {"max_step", s.integrator.max_step}};
   j["duration"] = s.duration;

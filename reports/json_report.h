@@ -3,9 +3,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/safety_params.h"
-#include "analysis/scenario.h"
-#include "analysis/simulator.h"
+#include "analysis/safety/safety_params.h"
+#include "analysis/simulation/scenario.h"
+#include "analysis/simulation/simulator.h"
 #include "reports/provenance.h"
 
 namespace apverify::reports {

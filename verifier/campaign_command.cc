@@ -15,8 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/falsifier.h"
-#include "analysis/scenario.h"
+#include "analysis/falsification/falsifier.h"
+#include "analysis/simulation/scenario.h"
 #include "model/yaml_reader.h"
 #include "reports/atomic_file.h"
 #include "reports/counterexample.h"

@@ -7,11 +7,11 @@
 #include <filesystem>
 #include <limits>
 
-#include "analysis/experiments.h"
-#include "analysis/falsifier.h"
-#include "analysis/invariants.h"
-#include "analysis/nominal_controller.h"
-#include "analysis/simulator.h"
+#include "analysis/simulation/experiments.h"
+#include "analysis/falsification/falsifier.h"
+#include "analysis/certification/invariants.h"
+#include "analysis/simulation/nominal_controller.h"
+#include "analysis/simulation/simulator.h"
 #include "reports/atomic_file.h"
 #include "reports/counterexample.h"
 #include "reports/json_report.h"
@@ -164,7 +164,7 @@ RunEvidence MakeRun(const std::string& group, const std::string& name,
   e.counts = counts;
   e.duration = s.duration;
   e.control_rate = s.control_rate;
-  e.integrator = s.integrator.type;
+  e.integrator = analysis::ToString(s.integrator.type);
   e.min_distance = std::min(r.min_distance, watch.min_d);
   e.refined = watch.min_d < r.min_distance;
   e.max_energy = r.max_energy;
@@ -398,8 +398,7 @@ Evidence RunCertification(const analysis::CertifyConfig& c, const CertificationO
         // The adversarial input itself, re-simulated under the invariant monitor
         // (dissipation and limiting are not part of rho).
         if (res.best.x.size() > 0) {
-          const model::RobotModel plant(s.robot);
-          const analysis::InputMapping mapping(s, plant, fo.space);
+          const analysis::InputMapping mapping(s, *s.model, fo.space);
           auto controller = mapping.MakeController(res.best.x);
           const std::string name = s.name + " worst input (" + optimizer + " run " +
                                    std::to_string(r) + ")";

@@ -5,7 +5,7 @@
 // analysis/invariants.h, and gathers the evidence.
 #include <string>
 
-#include "analysis/certify_config.h"
+#include "analysis/certification/certify_config.h"
 #include "reports/evidence.h"
 
 namespace apverify::verifier {

@@ -6,7 +6,7 @@
 #include <vector>
 #include <iostream>
 
-#include "analysis/certify_config.h"
+#include "analysis/certification/certify_config.h"
 #include "reports/atomic_file.h"
 #include "reports/evidence.h"
 #include "reports/json_report.h"

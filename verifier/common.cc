@@ -72,14 +72,13 @@ void ApplySearchOverrides(const SearchCliOptions& o, analysis::Scenario* scenari
     if (scenario->control_rate == 0)
       throw UsageError(scenario->source + ": --plant fast needs sampled control; the "
                        "scenario's control_rate is continuous (0)");
-    scenario->integrator.type = "eigen-rk-merson";
+    scenario->integrator.type = analysis::IntegratorType::kEigenRkMerson;
   }
 }
 
 void CheckSearchSpace(const analysis::Scenario& scenario, const analysis::SearchSpace& space) {
   try {
-    const model::RobotModel model(scenario.robot);
-    const analysis::InputMapping mapping(scenario, model, space);
+    const analysis::InputMapping mapping(scenario, *scenario.model, space);
   } catch (const std::invalid_argument& e) {
     throw UsageError(scenario.source + ": " + e.what());
   }

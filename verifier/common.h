@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/falsifier.h"
+#include "analysis/falsification/falsifier.h"
 #include "model/robot_model.h"
 #include "verifier/commands.h"
 

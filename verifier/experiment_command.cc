@@ -7,8 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/experiments.h"
-#include "analysis/safety_laws.h"
+#include "analysis/simulation/experiments.h"
+#include "analysis/safety/safety_laws.h"
 #include "reports/atomic_file.h"
 #include "reports/json_report.h"
 #include "reports/plots.h"

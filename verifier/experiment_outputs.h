@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/experiments.h"
+#include "analysis/simulation/experiments.h"
 #include "reports/plots.h"
 #include "reports/provenance.h"
 

@@ -15,9 +15,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/falsifier.h"
-#include "analysis/safety_laws.h"
-#include "analysis/scenario.h"
+#include "analysis/falsification/falsifier.h"
+#include "analysis/safety/safety_laws.h"
+#include "analysis/simulation/scenario.h"
 #include "reports/atomic_file.h"
 #include "reports/counterexample.h"
 #include "reports/json_report.h"
@@ -136,7 +136,7 @@ int RunReplay(const ReplayOptions& o) {
   scenario.control_rate = c.control_rate;
   scenario.integrator.accuracy = c.integrator_accuracy / 10;  // 10x tighter
   // RK4 has no error control: its step is what tightens.
-  if (scenario.integrator.type == "eigen-rk4")
+  if (scenario.integrator.type == analysis::IntegratorType::kEigenRk4)
     scenario.integrator.max_step =
         (scenario.integrator.max_step > 0 ? scenario.integrator.max_step : 1e-3) / 10;
 
@@ -165,7 +165,7 @@ int RunReplay(const ReplayOptions& o) {
     }
   }
 
-  const model::RobotModel model(scenario.robot);
+  const model::RobotModel& model = *scenario.model;
   std::unique_ptr<analysis::InputMapping> mapping_ptr;
   try {
     mapping_ptr = std::make_unique<analysis::InputMapping>(scenario, model, c.space);
@@ -253,7 +253,7 @@ int RunReplay(const ReplayOptions& o) {
   j["expected_classification"] = c.classification;
   j["integrator_accuracy"] = scenario.integrator.accuracy;
   // The scenario's own plant (the reference), whichever the search ran on.
-  j["plant"] = scenario.integrator.type;
+  j["plant"] = analysis::ToString(scenario.integrator.type);
   j["searched_plant"] = c.integrator_type;
   j["counterexample"] = o.file;
   if (o.json) {
@@ -265,7 +265,7 @@ int RunReplay(const ReplayOptions& o) {
     std::printf("  inputs within bounds: %s; exact d* at the critical sample = %.6f m\n",
                 within ? "yes" : "NO", exact);
     std::printf("  re-simulated on %s at accuracy %.3g (found on %s)\n",
-                scenario.integrator.type.c_str(), scenario.integrator.accuracy,
+                analysis::ToString(scenario.integrator.type), scenario.integrator.accuracy,
                 c.integrator_type.empty() ? "an unrecorded plant" : c.integrator_type.c_str());
   }
   return reproduced ? kOk : kFailed;

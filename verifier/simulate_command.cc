@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <iostream>
 
-#include "analysis/scenario.h"
-#include "analysis/simulator.h"
+#include "analysis/simulation/scenario.h"
+#include "analysis/simulation/simulator.h"
 #include "reports/atomic_file.h"
 #include "reports/json_report.h"
 #include "verifier/commands.h"
@@ -40,10 +40,7 @@ int RunSimulate(const SimulateOptions& o) {
   const analysis::SimulationResult r = analysis::Simulate(scenario, options);
 
   std::vector<std::string> names;
-  {
-    const model::RobotModel model(scenario.robot);
-    for (const auto& d : model.dofs()) names.push_back(d.name);
-  }
+  for (const auto& d : scenario.model->dofs()) names.push_back(d.name);
   reports::WriteFileAtomically(o.out + "/trace.csv", analysis::TraceToCsv(names, r.trace));
   const auto summary =
       reports::SimulationSummaryJson(scenario, r, reports::CurrentProvenance());

@@ -12,9 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/falsifier.h"
-#include "analysis/reachability.h"
-#include "analysis/tuning.h"
+#include "analysis/falsification/falsifier.h"
+#include "analysis/tuning/reachability.h"
+#include "analysis/tuning/tuning.h"
 #include "reports/atomic_file.h"
 #include "reports/counterexample.h"
 #include "reports/json_report.h"
@@ -67,8 +67,8 @@ int RunTune(const TuneOptions& o) {
   analysis::ReachabilityEvaluator evaluator(analysis::BuildReachabilitySetup(c));
   const analysis::ReachabilitySetup& setup = evaluator.setup();
   const double setup_s = Seconds(start);
-  const std::string plant = c.plant == "scenario" ? "each scenario's own integrator"
-                                                  : c.plant + " (the fast plant)";
+  const std::string plant = !c.plant ? "each scenario's own integrator"
+                                     : analysis::PlantName(c.plant) + " (the fast plant)";
   std::fprintf(stderr, "  the tuning's simulations run on %s, %d thread(s)\n", plant.c_str(),
                c.threads);
 
@@ -258,13 +258,13 @@ int RunTune(const TuneOptions& o) {
   j["samples"] = c.samples;
   j["voxel"] = c.voxel;
   j["voxels"] = setup.statics.voxel_max_d_star.size();
-  j["simulation"] = {{"plant", c.plant},
+  j["simulation"] = {{"plant", analysis::PlantName(c.plant)},
                      {"threads", c.threads},
                      {"max_wall_s", c.max_wall_s},
                      {"simulations", evaluator.simulations_run()},
                      {"from_cache", evaluator.cache_hits()},
                      {"simulation_wall_s", evaluator.simulation_cpu_s()},
-                     {"falsification_plant", c.falsify.scenario.integrator.type}};
+                     {"falsification_plant", analysis::ToString(c.falsify.scenario.integrator.type)}};
   j["smoothing"] = {{"distance", c.widths.distance},
                     {"energy", c.widths.energy},
                     {"error", c.widths.error}};
@@ -344,7 +344,7 @@ int RunTune(const TuneOptions& o) {
                   after.Hard(m), MetricUnit(m), objective ? "  (objective)" : "");
     }
     std::printf("  falsification (%s on its %s plant, %s, %ld simulations): %s, best rho = %.4f\n",
-                c.falsify.scenario_path.c_str(), c.falsify.scenario.integrator.type.c_str(),
+                c.falsify.scenario_path.c_str(), analysis::ToString(c.falsify.scenario.integrator.type),
                 c.falsify.options.optimizer.c_str(), fr.simulations,
                 held ? "no violation, the fitted parameters held" : "VIOLATION FOUND",
                 b.rho);

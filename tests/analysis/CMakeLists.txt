@@ -1,45 +1,4 @@
-apverify_test(safety_test SOURCES safety_test.cc LIBS apverify_analysis
-  apverify_counting_allocator)
-
-# Trajectories, nominal controllers (on the M545 model) and the scenario
-# loader. controller_test.cc replaces the global operator new and malloc with
-# a counting allocator: it must stay the only file of this executable that
-# does. None of these sources includes Simbody's headers.
-apverify_test(scenario_test
-  SOURCES trajectory_test.cc controller_test.cc scenario_test.cc
-  LIBS apverify_analysis apverify_counting_allocator)
-target_compile_definitions(scenario_test PRIVATE
-  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
-
-# Closed-loop simulation of the M545 (Simbody plant).
-apverify_test(simulator_test SOURCES simulator_test.cc LIBS apverify_analysis)
-
-# The fast plant against hand-computed cases and the Simbody plant; its
-# integration allocates nothing (counting allocator: the only file here).
-apverify_test(plant_test SOURCES plant_test.cc LIBS apverify_analysis
-  apverify_counting_allocator SimTKsimbody SimTKmath SimTKcommon)
-apverify_simbody_sources(plant_test.cc)
-
-# The control tick allocates nothing (counting allocator: its own executable).
-apverify_test(tick_alloc_test SOURCES tick_alloc_test.cc LIBS apverify_analysis
-  apverify_counting_allocator)
-
-# The paper's three experiments, AP against AP+, on the shipped scenarios.
-apverify_test(experiments_test SOURCES experiments_test.cc LIBS apverify_analysis)
-target_compile_definitions(experiments_test PRIVATE
-  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
-
-# The falsifier: search space, robustness, refinement, optimizers, mutants.
-apverify_test(falsifier_test SOURCES falsifier_test.cc LIBS apverify_analysis)
-target_compile_definitions(falsifier_test PRIVATE
-  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
-
-# Reachability metrics and Ceres parameter tuning (small problems, a short M545 fit).
-apverify_test(tuning_test SOURCES tuning_test.cc LIBS apverify_analysis)
-target_compile_definitions(tuning_test PRIVATE
-  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
-
-# Certification: the invariant monitor, the exact distance check, the config.
-apverify_test(certification_test SOURCES certification_test.cc LIBS apverify_analysis)
-target_compile_definitions(certification_test PRIVATE
-  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+# One folder per library of analysis/, as the code is laid out.
+foreach(dir safety simulation falsification tuning certification)
+  add_subdirectory(${dir})
+endforeach()

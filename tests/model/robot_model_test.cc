@@ -188,7 +188,8 @@ TEST(M545Passive, ConservesEnergyWithoutDampingOrTorques) {
   RobotDescription d = LoadRobotDescription(BuiltinRobotPath());
   for (auto& j : d.joints) j.damping = 0;
   RobotModel model(d);
-  const auto& s = model.impl();
+  const SimbodyLease lease(model);
+  const SimbodySystem& s = lease.get();
   SimTK::State state = s.default_state;
   const double q0[] = {0.3, 0.6, -0.4, 0.8, -0.5};
   for (int i = 0; i < 5; ++i) state.updQ()[s.q_index[i]] = q0[i];
@@ -220,7 +221,8 @@ TEST(M545Passive, ConservesEnergyWithoutDampingOrTorques) {
 TEST_F(M545Test, GravityPotentialMatchesSimbody) {
   std::mt19937_64 rng(6);
   auto data = model_->MakeData();
-  const auto& s = model_->impl();
+  const SimbodyLease lease(*model_);
+  const SimbodySystem& s = lease.get();
   double offset = NAN;
   for (int k = 0; k < 50; ++k) {
     const Eigen::VectorXd q = RandomQ(rng);
@@ -240,7 +242,8 @@ TEST_F(M545Test, KinematicsAndDynamicsMatchSimbody) {
   const uint64_t seed = 7;
   std::mt19937_64 rng(seed);
   auto data = model_->MakeData();
-  const auto& s = model_->impl();
+  const SimbodyLease lease(*model_);
+  const SimbodySystem& s = lease.get();
   const int n = model_->num_dofs();
   Eigen::MatrixXd M;
   Eigen::VectorXd c;

@@ -1,0 +1,302 @@
+#include "analysis/certification/certify_config.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "analysis/falsification/falsifier.h"
+#include "analysis/simulation/method_block.h"
+#include "model/yaml_reader.h"
+
+namespace apverify::analysis {
+namespace {
+
+namespace fs = std::filesystem;
+using model::Dot;
+using model::Index;
+using model::InputError;
+using model::YamlReader;
+
+std::string Canonical(const std::string& p) {
+  std::error_code ec;
+  const fs::path c = fs::weakly_canonical(fs::path(p), ec);
+  return ec ? p : c.string();
+}
+
+class ConfigParser {
+ public:
+  explicit ConfigParser(YamlReader* r) : r_(*r) {}
+
+  CertifyConfig Parse() {
+    CertifyConfig c;
+    c.source = r_.path();
+    c.inputs.push_back(r_.path());
+    const YAML::Node& root = r_.root();
+    if (!r_.CheckMap(root, "", {"name", "seed", "robot", "method", "scenarios", "experiments",
+                                "falsification", "rate_sweep", "invariants", "scenario_duration"}))
+      return c;
+    c.name = r_.String(root, "", "name");
+    Seed(root, &c);
+    Robot(root, &c);
+    const YAML::Node m = r_.Child(root, "", "method", true);
+    if (m.IsDefined()) method_ok_ = ReadMethodBlock(r_, m, "method", &c.method, &c.params, &c.warnings);
+    c.scenarios = Scenarios(root, "", "scenarios", true, c);
+    const double sd = Positive(root, "", "scenario_duration", 0, true);
+    if (sd > 0)
+      for (Scenario& s : c.scenarios) s.duration = sd;
+    Experiments(root, &c);
+    Falsification(root, &c);
+    RateSweep(root, &c);
+    Invariants(root, &c);
+    return c;
+  }
+
+  std::vector<std::string> scenario_errors;
+
+ private:
+  void Seed(const YAML::Node& root, CertifyConfig* c) {
+    const YAML::Node n = root["seed"];
+    if (!n.IsDefined()) return;
+    try {
+      const std::string text = n.as<std::string>();
+      size_t used = 0;
+      const unsigned long long v = std::stoull(text, &used);
+      if (used != text.size() || text.empty() || text[0] == '-') throw std::invalid_argument(text);
+      c->seed = v;
+    } catch (const std::exception&) {
+      r_.Error(n, "seed", "must be an integer in [0, 2^64)");
+    }
+  }
+
+  void Robot(const YAML::Node& root, CertifyConfig* c) {
+    std::string name = "builtin";
+    if (root["robot"].IsDefined()) name = r_.String(root, "", "robot");
+    if (name == "builtin") {
+      c->robot_path = model::BuiltinRobotPath();
+    } else {
+      fs::path p(name);
+      if (p.is_relative()) p = fs::path(r_.path()).parent_path() / p;
+      c->robot_path = p.string();
+    }
+    robot_mark_ = root["robot"].IsDefined() ? root["robot"].Mark() : root.Mark();
+    try {
+      c->robot = model::LoadRobotDescription(c->robot_path);
+      c->inputs.push_back(c->robot_path);
+    } catch (const InputError& e) {
+      r_.ErrorAt(robot_mark_, "robot", name,
+                 "the robot description " + c->robot_path + " has " +
+                     std::to_string(e.messages().size()) + " error(s), listed below");
+      scenario_errors.insert(scenario_errors.end(), e.messages().begin(), e.messages().end());
+    }
+  }
+
+  // A list of scenario files, loaded; the config's method replaces theirs.
+  std::vector<Scenario> Scenarios(const YAML::Node& map, const std::string& parent,
+                                  const char* name, bool required, CertifyConfig& c) {
+    std::vector<Scenario> out;
+    const std::string k = Dot(parent, name);
+    const YAML::Node n = r_.Child(map, parent, name, required);
+    if (!n.IsDefined()) return out;
+    if (!n.IsSequence() || n.size() == 0) {
+      r_.Error(n, k, "must be a non-empty list of scenario files");
+      return out;
+    }
+    for (size_t i = 0; i < n.size(); ++i) {
+      const std::string ki = Index(k, i);
+      if (!n[i].IsScalar()) {
+        r_.Error(n[i], ki, "must be a scenario file name");
+        continue;
+      }
+      fs::path p(n[i].as<std::string>());
+      if (p.is_relative()) p = fs::path(r_.path()).parent_path() / p;
+      if (!fs::exists(p)) {
+        r_.Error(n[i], ki, "no such file: " + p.string());
+        continue;
+      }
+      try {
+        Scenario s = LoadScenario(p.string());
+        c.inputs.push_back(p.string());
+        if (!c.robot_path.empty() && Canonical(s.robot_path) != Canonical(c.robot_path)) {
+          r_.Error(n[i], ki,
+                   "the scenario runs the robot " + s.robot_path + ", the config names " +
+                       c.robot_path + "; every scenario must run the config's robot");
+          continue;
+        }
+        s.method = c.method;
+        s.params = c.params;
+        s.warnings = c.warnings;
+        out.push_back(std::move(s));
+      } catch (const InputError& e) {
+        r_.Error(n[i], ki,
+                 "the scenario has " + std::to_string(e.messages().size()) +
+                     " error(s), listed below");
+        scenario_errors.insert(scenario_errors.end(), e.messages().begin(), e.messages().end());
+      }
+    }
+    return out;
+  }
+
+  double Positive(const YAML::Node& map, const std::string& key, const char* name,
+                  double fallback, bool allow_zero = false) {
+    const double v = r_.Number(map, key, name, fallback);
+    if (std::isfinite(v) && (allow_zero ? v < 0 : !(v > 0)))
+      r_.Error(map[name], Dot(key, name), allow_zero ? "must be >= 0" : "must be > 0");
+    return v;
+  }
+  int PositiveInt(const YAML::Node& map, const std::string& key, const char* name, int fallback) {
+    const int v = r_.Integer(map, key, name, fallback);
+    if (v < 1) r_.Error(map[name], Dot(key, name), "must be an integer >= 1");
+    return v;
+  }
+
+  void Experiments(const YAML::Node& root, CertifyConfig* c) {
+    const YAML::Node n = root["experiments"];
+    if (!n.IsDefined()) return;
+    if (!r_.CheckMap(n, "experiments", {"enabled", "duration"})) return;
+    c->experiments = r_.Bool(n, "experiments", "enabled", true);
+    c->experiment_duration = Positive(n, "experiments", "duration", 0, true);
+  }
+
+  void Falsification(const YAML::Node& root, CertifyConfig* c) {
+    const std::string k = "falsification";
+    const YAML::Node n = r_.Child(root, "", "falsification", true);
+    if (!n.IsDefined()) return;
+    if (!r_.CheckMap(n, k, {"scenarios", "optimizers", "runs", "budget", "control_points",
+                            "effort_fraction", "duration", "threads", "max_wall",
+                            "init_samples", "restart_after", "initial_step", "box_margin",
+                            "coarse_restarts", "saturation_weight", "search_start"}))
+      return;
+    FalsificationPlan& f = c->falsification;
+    f.scenarios = Scenarios(n, k, "scenarios", true, *c);
+    const YAML::Node opt = n["optimizers"];
+    if (opt.IsDefined()) {
+      f.optimizers.clear();
+      if (!opt.IsSequence() || opt.size() == 0) {
+        r_.Error(opt, Dot(k, "optimizers"), "must be a non-empty list of optimizer names");
+      } else {
+        for (size_t i = 0; i < opt.size(); ++i) {
+          const std::string name = opt[i].IsScalar() ? opt[i].as<std::string>() : "";
+          if (!KnownOptimizer(name))
+            r_.Error(opt[i], Index(Dot(k, "optimizers"), i), OptimizerRule());
+          else
+            f.optimizers.push_back(name);
+        }
+      }
+    }
+    f.runs = PositiveInt(n, k, "runs", f.runs);
+    f.budget = PositiveInt(n, k, "budget", static_cast<int>(f.budget));
+    f.control_points = PositiveInt(n, k, "control_points", f.control_points);
+    f.effort_fraction = Positive(n, k, "effort_fraction", f.effort_fraction);
+    if (std::isfinite(f.effort_fraction) && f.effort_fraction > 1)
+      r_.Error(n["effort_fraction"], Dot(k, "effort_fraction"), "must be in (0, 1]");
+    f.duration = Positive(n, k, "duration", 0, true);
+    f.threads = PositiveInt(n, k, "threads", f.threads);
+    f.max_wall_s = Positive(n, k, "max_wall", f.max_wall_s);
+    auto count = [&](const char* name, long fallback) {
+      const int v = r_.Integer(n, k, name, static_cast<int>(fallback));
+      if (v < 0) r_.Error(n[name], Dot(k, name), "must be an integer >= 0");
+      return static_cast<long>(v);
+    };
+    auto unit = [&](const char* name) {
+      const double v = Positive(n, k, name, 0, true);
+      if (std::isfinite(v) && v > 1) r_.Error(n[name], Dot(k, name), "must be in [0, 1]");
+      return v;
+    };
+    f.init_samples = count("init_samples", f.init_samples);
+    f.restart_after = count("restart_after", f.restart_after);
+    f.coarse_restarts = count("coarse_restarts", f.coarse_restarts);
+    f.initial_step = unit("initial_step");
+    f.box_margin = unit("box_margin");
+    f.saturation_weight = Positive(n, k, "saturation_weight", 0, true);
+    f.search_start = r_.Bool(n, k, "search_start", false);
+    if (f.search_start && method_ok_ && c->method != Method::kApPlus &&
+        c->method != Method::kApPlusSwitch)
+      r_.Error(n["search_start"], Dot(k, "search_start"),
+               std::string("needs method ap+ or ap+switch (the safe start set is E_A <= "
+                           "E_A_max); the config's method is ") + ToString(c->method));
+  }
+
+  void RateSweep(const YAML::Node& root, CertifyConfig* c) {
+    const std::string k = "rate_sweep";
+    const YAML::Node n = root["rate_sweep"];
+    if (!n.IsDefined()) return;
+    if (!r_.CheckMap(n, k, {"rates", "optimizer", "budget"})) return;
+    RateSweepPlan& s = c->rate_sweep;
+    s.rates = r_.Numbers(n, k, "rates");
+    for (size_t i = 0; i < s.rates.size(); ++i) {
+      if (!(s.rates[i] > 0))
+        r_.Error(n["rates"][i], Index(Dot(k, "rates"), i), "must be > 0 [Hz]");
+      else if (i > 0 && !(s.rates[i] > s.rates[i - 1]))
+        r_.Error(n["rates"][i], Index(Dot(k, "rates"), i), "rates must be strictly ascending");
+    }
+    s.optimizer = r_.String(n, k, "optimizer", s.optimizer);
+    if (!KnownOptimizer(s.optimizer)) r_.Error(n["optimizer"], Dot(k, "optimizer"), OptimizerRule());
+    s.budget = PositiveInt(n, k, "budget", static_cast<int>(s.budget));
+  }
+
+  void Invariants(const YAML::Node& root, CertifyConfig* c) {
+    const std::string k = "invariants";
+    const YAML::Node n = root["invariants"];
+    if (!n.IsDefined()) return;
+    if (!r_.CheckMap(n, k, {"energy_rise_tolerance", "limited_nominal_tolerance",
+                            "distance_agreement_tolerance"}))
+      return;
+    InvariantTolerances& t = c->tolerances;
+    t.energy_rise = Positive(n, k, "energy_rise_tolerance", t.energy_rise, true);
+    t.limited_nominal = Positive(n, k, "limited_nominal_tolerance", t.limited_nominal, true);
+    t.distance_agreement =
+        Positive(n, k, "distance_agreement_tolerance", t.distance_agreement, true);
+  }
+
+  static bool KnownOptimizer(const std::string& name) {
+    for (const auto& o : FalsifierOptimizers())
+      if (o == name) return true;
+    return false;
+  }
+  static std::string OptimizerRule() {
+    std::string rule = "must be one of";
+    for (const auto& o : FalsifierOptimizers()) rule += " " + o;
+    return rule;
+  }
+
+  YamlReader& r_;
+  YAML::Mark robot_mark_;
+  bool method_ok_{false};
+};
+
+}  // namespace
+
+CertifyConfig LoadCertifyConfig(const std::string& path) {
+  YamlReader reader(path);
+  reader.ThrowIfErrors();
+  ConfigParser parser(&reader);
+  CertifyConfig c = parser.Parse();
+  if (!reader.ok() || !parser.scenario_errors.empty()) {
+    std::vector<std::string> all = reader.errors();
+    all.insert(all.end(), parser.scenario_errors.begin(), parser.scenario_errors.end());
+    throw InputError(std::move(all));
+  }
+  return c;
+}
+
+std::string HashFiles(const std::vector<std::string>& files) {
+  uint64_t h = 1469598103934665603ull;
+  for (const auto& f : files) {
+    std::ifstream in(f, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    for (unsigned char ch : text.str()) {
+      h ^= ch;
+      h *= 1099511628211ull;
+    }
+    h ^= 0xff;  // separates the files
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace apverify::analysis

@@ -1,0 +1,209 @@
+#include "analysis/certification/invariants.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace apverify::analysis {
+namespace {
+
+std::string Format(const char* fmt, double a, double b, double c) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c);
+  return buf;
+}
+
+}  // namespace
+
+const char* ToString(Verdict v) {
+  switch (v) {
+    case Verdict::kPass: return "pass";
+    case Verdict::kFail: return "fail";
+    case Verdict::kNotApplicable: return "n/a";
+  }
+  return "?";
+}
+
+const std::vector<std::string>& InvariantIds() {
+  static const std::vector<std::string> ids = {"energy_bound", "no_collision", "dissipation",
+                                               "limiting",     "feasible_forces", "completed"};
+  return ids;
+}
+
+InvariantMonitor::InvariantMonitor(Method method, const SafetyParams& params,
+                                   InvariantTolerances tol)
+    : method_(method),
+      p_(params.ap_plus),
+      tol_(tol),
+      energy_law_(method == Method::kApPlus || method == Method::kApPlusSwitch) {}
+
+void InvariantMonitor::Observe(const TraceRow& row) {
+  ++ticks_;
+  const SafetyDiagnostics& d = row.diag;
+  // d* = +inf (no pair) is a valid distance; NaN is not.
+  if (std::isnan(d.d_star)) {
+    if (nonfinite_d_++ == 0) t_nonfinite_ = row.t;
+  } else if (d.d_star < min_d_) {
+    min_d_ = d.d_star;
+    t_min_d_ = row.t;
+  }
+  if (!energy_law_) return;
+  if (!std::isfinite(d.E_A)) {
+    if (nonfinite_E_++ == 0 && std::isnan(t_nonfinite_)) t_nonfinite_ = row.t;
+    have_prev_ = false;  // the next step has no valid start
+    return;
+  }
+  if (d.E_A > max_E_) {
+    max_E_ = d.E_A;
+    t_max_E_ = row.t;
+  }
+  // Dissipation: from a tick above E_A,max to the next (eqs. 19-22).
+  if (have_prev_ && prev_E_ > p_.E_A_max) {
+    ++rise_ticks_;
+    const double rise = d.E_A - prev_E_;
+    if (rise > max_rise_) {
+      max_rise_ = rise;
+      t_rise_ = row.t;
+    }
+  }
+  // Limiting: f_o^L = 0 for E_A >= E_A,max (eqs. 18, 19: lambda_E = 0); the
+  // switching law (13) drops f_o only for E_A > E_A,max.
+  const bool cut = method_ == Method::kApPlusSwitch ? d.E_A > p_.E_A_max : d.E_A >= p_.E_A_max;
+  if (cut) {
+    ++fol_ticks_;
+    const double fol = std::isfinite(d.f_o_L_norm) ? d.f_o_L_norm : INFINITY;
+    if (fol > max_fol_) {
+      max_fol_ = fol;
+      t_fol_ = row.t;
+    }
+  }
+  have_prev_ = true;
+  prev_E_ = d.E_A;
+}
+
+InvariantResult InvariantMonitor::AboveCeiling(const char* id, const char* rule,
+                                               const char* no_law, const char* never,
+                                               const char* worst_format, const char* ticks_unit,
+                                               double limit, long ticks, double worst,
+                                               double time) const {
+  InvariantResult r;
+  r.id = id;
+  r.rule = rule;
+  r.limit = limit;
+  r.ticks_checked = ticks;
+  if (!energy_law_) {
+    r.detail = std::string(no_law) + ToString(method_);
+  } else if (ticks == 0) {
+    r.verdict = Verdict::kPass;
+    r.detail = never;
+  } else {
+    r.worst = worst;
+    r.time = time;
+    r.verdict = worst <= limit ? Verdict::kPass : Verdict::kFail;
+    r.detail = Format(worst_format, worst, limit, time) + " over " + std::to_string(ticks) +
+               ticks_unit;
+  }
+  return r;
+}
+
+std::vector<InvariantResult> InvariantMonitor::Finish(const SimulationResult& result) const {
+  std::vector<InvariantResult> out;
+  const double vc = p_.VcHat();
+  {
+    InvariantResult r;
+    r.id = "energy_bound";
+    r.rule = "E_A < V_c_hat = alpha d0 at every control tick (eq. 11)";
+    r.limit = vc;
+    r.ticks_checked = energy_law_ ? ticks_ : 0;
+    if (!energy_law_) {
+      r.detail = std::string("no energy bound for method ") + ToString(method_);
+    } else if (nonfinite_E_ > 0) {
+      r.verdict = Verdict::kFail;
+      r.time = t_nonfinite_;
+      r.detail = "E_A not finite on " + std::to_string(nonfinite_E_) + " ticks (first at t = " +
+                 Format("%.3f s)", t_nonfinite_, 0.0, 0.0);
+    } else if (ticks_ > 0) {
+      r.worst = max_E_;
+      r.time = t_max_E_;
+      r.verdict = max_E_ < vc ? Verdict::kPass : Verdict::kFail;
+      r.detail = Format("max E_A = %.6g J against V_c_hat = %.6g J (t = %.3f s)", max_E_, vc,
+                        t_max_E_);
+    } else {
+      r.detail = "no control tick";
+    }
+    out.push_back(r);
+  }
+  {
+    InvariantResult r;
+    r.id = "no_collision";
+    r.rule = "d* > 0 at every control tick (eq. 5)";
+    r.limit = 0;
+    r.worst = min_d_;
+    r.time = t_min_d_;
+    r.ticks_checked = ticks_;
+    r.verdict = ticks_ == 0 ? Verdict::kNotApplicable
+                            : (min_d_ > 0 && nonfinite_d_ == 0 ? Verdict::kPass : Verdict::kFail);
+    r.detail = ticks_ == 0 ? "no control tick"
+                           : Format("min d* = %.6g m (t = %.3f s)", min_d_, t_min_d_, 0.0);
+    if (nonfinite_d_ > 0)
+      r.detail += "; d* not a number on " + std::to_string(nonfinite_d_) + " ticks";
+    out.push_back(r);
+  }
+  out.push_back(AboveCeiling(
+      "dissipation",
+      "while E_A > E_A,max, E_A rises by at most tol * V_c_hat per tick (eqs. 19-22)",
+      "no energy regulation for method ", "E_A never exceeded E_A,max: nothing to dissipate",
+      "largest rise %.3g J (allowed %.3g J, t = %.3f s)", " ticks above E_A,max",
+      tol_.energy_rise * vc, rise_ticks_, max_rise_, t_rise_));
+  out.push_back(AboveCeiling("limiting", "|f_o^L| = 0 whenever E_A >= E_A,max (eqs. 18, 19)",
+                             "no nominal limiting for method ", "E_A never reached E_A,max",
+                             "largest |f_o^L| %.3g (allowed %.3g, t = %.3f s)", " ticks",
+                             tol_.limited_nominal, fol_ticks_, max_fol_, t_fol_));
+  {
+    InvariantResult r;
+    r.id = "feasible_forces";
+    r.rule = "no actuator saturated: the forces the module asks for are feasible";
+    r.limit = 1;
+    r.worst = result.max_saturation_ratio;
+    r.ticks_checked = result.ticks;
+    r.verdict = result.saturated ? Verdict::kFail : Verdict::kPass;
+    r.detail = Format("max |f_i| / effort_i = %.4f, saturated on %.0f ticks",
+                      result.max_saturation_ratio, static_cast<double>(result.saturated_ticks), 0.0);
+    out.push_back(r);
+  }
+  {
+    InvariantResult r;
+    r.id = "completed";
+    r.rule = "the integrator reached the end time";
+    r.worst = result.sim_time_s;
+    r.verdict = result.completed ? Verdict::kPass : Verdict::kFail;
+    r.detail = result.completed ? "completed" : "stopped: " + result.failure;
+    out.push_back(r);
+  }
+  return out;
+}
+
+ExactDistanceCheck CertifyDistance(const model::RobotModel& model, const Eigen::VectorXd& q,
+                                   const InvariantTolerances& tol) {
+  ExactDistanceCheck c;
+  if (q.size() != model.num_dofs() || !q.allFinite()) {
+    c.detail = "no critical configuration recorded";
+    return c;
+  }
+  auto data = model.MakeData();
+  model::Proximity prox = model.MakeProximity();
+  model.SetState(q, Eigen::VectorXd::Zero(model.num_dofs()), data.get());
+  model.CalcProximity(data.get(), 0.0, geometry::Backend::kFast, &prox);
+  c.fast = prox.closest.distance;
+  model.CalcProximity(data.get(), 0.0, geometry::Backend::kExact, &prox);
+  c.exact = prox.closest.distance;
+  c.body_i = prox.closest.body_i;
+  c.body_j = prox.closest.body_j;
+  c.evaluated = true;
+  const double diff = std::abs(c.fast - c.exact);
+  c.verdict = (c.exact > 0 && diff <= tol.distance_agreement) ? Verdict::kPass : Verdict::kFail;
+  c.detail = Format("exact d* = %.9f m, fast d* = %.9f m, |difference| = %.2g m", c.exact, c.fast,
+                    diff);
+  return c;
+}
+
+}  // namespace apverify::analysis

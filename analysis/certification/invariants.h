@@ -1,0 +1,112 @@
+#pragma once
+/// @file
+/// The invariants a certification checks on a closed-loop run of AP+ (and
+/// what applies of them to other methods), observed tick by tick:
+///  - energy_bound:  E_A < V_c_hat = alpha d0 at every tick (eq. 11), the
+///                   energy argument of the guarantee;
+///  - no_collision:  d* > 0 at every tick (eq. 5);
+///  - dissipation:   while E_A > E_A,max, E_A does not rise from one tick to
+///                   the next by more than a tolerance (lambda_E = 0 there,
+///                   eqs. 19-22, so dE_A/dt = qdot^T lambda_D f_D <= 0);
+///  - limiting:      |f_o^L| = 0 whenever E_A >= E_A,max (eqs. 18, 19);
+///  - feasible_forces: no actuator saturated (the guarantee's assumption);
+///  - completed:     the integrator reached the end time.
+/// Plus the exact certification of the run's closest approach: d* recomputed
+/// at the critical configuration with the exact (CGAL) tier, compared with
+/// the fast tier.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "analysis/safety/safety_params.h"
+#include "analysis/simulation/simulator.h"
+#include "model/robot_model.h"
+
+namespace apverify::analysis {
+
+/// Tolerances of the checks (all >= 0).
+struct InvariantTolerances {
+  /// Largest rise of E_A from one tick to the next while E_A > E_A,max,
+  /// relative to V_c_hat. The zero-order hold makes the sampled law differ
+  /// from the continuous one by O(1/rate), so the rise is small, not zero.
+  double energy_rise{1e-4};
+  /// Largest |f_o^L| [N, N m] counted as zero above E_A,max.
+  double limited_nominal{1e-9};
+  /// Largest |d*_fast - d*_exact| [m] at the critical configuration.
+  double distance_agreement{1e-9};
+};
+
+enum class Verdict { kPass, kFail, kNotApplicable };
+/// "pass", "fail", "n/a".
+const char* ToString(Verdict v);
+
+/// The outcome of one invariant on one run.
+struct InvariantResult {
+  std::string id;           ///< energy_bound, no_collision, ... (see the file comment)
+  std::string rule;         ///< what was checked, in words
+  Verdict verdict{Verdict::kNotApplicable};
+  double worst{NAN};        ///< the worst value seen (the quantity the rule bounds)
+  double limit{NAN};        ///< the bound it is compared with
+  double time{NAN};         ///< [s] where the worst value was seen
+  long ticks_checked{0};    ///< ticks at which the rule applied
+  std::string detail;       ///< one line: worst value, bound, time
+};
+
+/// The ids of InvariantMonitor::Finish's results, in order.
+const std::vector<std::string>& InvariantIds();
+
+/// Watches one run's ticks (pass Observe as SimulationOptions::on_tick).
+/// Observe allocates nothing.
+class InvariantMonitor {
+ public:
+  InvariantMonitor(Method method, const SafetyParams& params, InvariantTolerances tol = {});
+  void Observe(const TraceRow& row);
+  /// The results, one per InvariantIds() entry. A tick whose d* (or, for
+  /// the energy laws, E_A) is not finite fails no_collision (energy_bound):
+  /// nothing is certified about it. No ticks at all: n/a.
+  std::vector<InvariantResult> Finish(const SimulationResult& result) const;
+
+ private:
+  // A rule that applies on the ticks above E_A,max: the worst value seen
+  // there against `limit` (pass if it never applied).
+  InvariantResult AboveCeiling(const char* id, const char* rule, const char* no_law,
+                               const char* never, const char* worst_format,
+                               const char* ticks_unit, double limit, long ticks, double worst,
+                               double time) const;
+
+  Method method_;
+  ApPlusParams p_;
+  InvariantTolerances tol_;
+  bool energy_law_;  // AP+ or ap+switch: the energy invariants apply
+  double max_E_{-INFINITY}, t_max_E_{NAN};
+  double min_d_{INFINITY}, t_min_d_{NAN};
+  double max_rise_{-INFINITY}, t_rise_{NAN};
+  long rise_ticks_{0};
+  double max_fol_{-INFINITY}, t_fol_{NAN};
+  long fol_ticks_{0};
+  long ticks_{0};
+  long nonfinite_d_{0}, nonfinite_E_{0};  // ticks whose d* or E_A was not finite
+  double t_nonfinite_{NAN};
+  bool have_prev_{false};
+  double prev_E_{NAN};
+};
+
+/// d* at one configuration by both distance tiers.
+struct ExactDistanceCheck {
+  bool evaluated{false};
+  double fast{NAN};    ///< [m], FCL/GJK in double precision
+  double exact{NAN};   ///< [m], CGAL with exact arithmetic (rounded once)
+  int body_i{-1}, body_j{-1};  ///< the exact tier's closest pair
+  Verdict verdict{Verdict::kNotApplicable};  ///< pass: exact > 0 and the tiers agree
+  std::string detail;
+};
+
+/// Recomputes d* at q with the exact and the fast tier (q empty or of the
+/// wrong size: not evaluated).
+ExactDistanceCheck CertifyDistance(const model::RobotModel& model, const Eigen::VectorXd& q,
+                                   const InvariantTolerances& tol = {});
+
+}  // namespace apverify::analysis

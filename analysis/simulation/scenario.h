@@ -1,0 +1,81 @@
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "analysis/simulation/nominal_controller.h"
+#include "analysis/safety/safety_params.h"
+#include "model/description.h"
+#include "model/robot_model.h"
+
+namespace apverify::analysis {
+
+/// The nominal controller of a scenario.
+struct ControllerSpec {
+  enum class Type { kTaskPd, kJointPd, kTorqueSchedule };
+  Type type{Type::kTaskPd};
+  TaskPdParams task_pd;
+  JointPdParams joint_pd;
+  Trajectory torque_schedule;
+};
+const char* ToString(ControllerSpec::Type type);
+
+/// The plant's integrator. The Simbody plant (the reference): rk-merson,
+/// rk3, rk2, verlet, explicit-euler, cpodes. The fast plant
+/// (analysis/simulation/plant.h, the project's own dynamics, sampled control
+/// only): eigen-rk-merson, eigen-rk4.
+enum class IntegratorType {
+  kRkMerson, kRk3, kRk2, kVerlet, kExplicitEuler, kCpodes, kEigenRkMerson, kEigenRk4
+};
+/// "rk-merson", ..., "eigen-rk4" (the scenario files' spelling).
+const char* ToString(IntegratorType type);
+/// False (and *type untouched) for an unknown name.
+bool ParseIntegratorType(const std::string& name, IntegratorType* type);
+/// Every name ParseIntegratorType accepts, comma separated.
+std::string IntegratorTypeNames();
+/// Whether the type runs on the fast plant.
+bool IsFastPlant(IntegratorType type);
+
+/// Numerical integration of the plant.
+struct IntegratorSpec {
+  IntegratorType type{IntegratorType::kRkMerson};
+  double accuracy{1e-6};          ///< relative accuracy
+  double max_step{0};             ///< [s]; 0 = the integrator's choice
+};
+
+/// One closed-loop simulation: the robot, its start, the nominal controller,
+/// the safety method and its parameters, and how to simulate it.
+struct Scenario {
+  std::string name;
+  std::string source;                 ///< file it was read from
+  /// The robot, built once at load and shared by every copy of the scenario
+  /// (and every run and thread); the built-in M545 by default. Its effort
+  /// limits include actuator_scale.
+  std::shared_ptr<const model::RobotModel> model;
+  std::string robot_path;             ///< file of the robot description
+  /// The robot's description (the model's).
+  const model::RobotDescription& robot() const { return model->description(); }
+  Eigen::VectorXd q0, qdot0;          ///< initial state, size N
+  ControllerSpec controller;
+  Method method{Method::kApPlus};
+  SafetyParams params;
+  double duration{10};       ///< [s] > 0
+  double control_rate{1000}; ///< [Hz] > 0; 0 = evaluated continuously
+  IntegratorSpec integrator;
+  double trace_rate{100};    ///< [Hz] > 0: rows of the trace per second
+  /// > 0: every joint's effort limit in `model` is this times the
+  /// description file's (1 = as described; < 1 weakens the actuators).
+  double actuator_scale{1};
+  std::vector<std::string> warnings;  ///< e.g. E_A,max >= V_c_hat (unsafe by design)
+};
+
+/// Reads and validates a scenario (YAML). Every problem of the file, and of
+/// the robot description it names, is reported at once, each naming
+/// file:line:column, the key, the value and the rule.
+/// @throws model::InputError listing every problem.
+Scenario LoadScenario(const std::string& path);
+Scenario ParseScenario(const std::string& path, const std::string& text);
+
+}  // namespace apverify::analysis

@@ -1,0 +1,201 @@
+#pragma once
+/// @file
+/// Fitting AP+ parameters to targets on the reachability metrics
+/// (analysis/reachability.h) with Ceres, within bounds that keep the
+/// guarantee's preconditions (paper sec. 3.1 and eqs. 19, 23):
+///   E_A,max <= V_c_hat - margin, V_c_hat = alpha d0 (eqs. 11, 14),
+///   E_A,trans <= E_A,max - energy_gap (so 0 < E_A,trans < E_A,max),
+///   d_end <= d_start - distance_gap, and every parameter positive.
+/// The solver's variables are fractions s in [0, 1] (Ceres's box bounds), one
+/// per picked parameter, each placing its parameter within the interval the
+/// boxes and the preconditions leave it given the parameters before it
+/// (FromFractions): d0 and alpha such that alpha d0 covers the energies,
+/// E_A,max in [lower, min(upper, alpha d0 - margin)], E_A,trans in [lower,
+/// min(upper, E_A,max - gap)], d_end in [lower, min(upper, d_start - gap)].
+/// Every s is feasible, so the solver needs no penalty, and raising E_A,max
+/// raises E_A,trans with it (the static metrics feel E_A,max through it).
+/// Residuals are weight * (smooth metric - target); derivatives are
+/// differences over one stencil (central; one-sided at a face of the box)
+/// with a tiny step for the closed-form metrics (a), (b) and a coarse one
+/// (fd_step) where a simulation is involved ((c), (d)); the stencil's metric
+/// evaluations go to the metric function as one batch (its simulations run
+/// in parallel).
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "analysis/falsification/falsifier.h"
+#include "analysis/tuning/reachability.h"
+#include "analysis/safety/safety_params.h"
+#include "analysis/simulation/scenario.h"
+
+namespace apverify::analysis {
+
+/// The parameters that can be tuned.
+enum class TunedParam { kEAMax, kEATrans, kD0, kAlpha, kKappa, kDStart, kDEnd, kFMax, kAMax };
+/// "E_A_max", "E_A_trans", "d0", "alpha", "kappa", "d_start", "d_end",
+/// "f_max", "a_max" (the scenario's method keys).
+const char* ToString(TunedParam p);
+bool ParseTunedParam(const std::string& name, TunedParam* p);
+double GetParam(const ApPlusParams& params, TunedParam p);
+void SetParam(ApPlusParams* params, TunedParam p, double value);
+
+/// A picked parameter and its box.
+struct FreeParam {
+  TunedParam param{TunedParam::kEATrans};
+  double lower{0}, upper{0};  ///< 0 < lower < upper, in the parameter's unit
+};
+
+/// A target on a metric: residual weight * (smooth value - target).
+struct Objective {
+  Metric metric{Metric::kPositionAccess};
+  double target{1};
+  double weight{1};
+};
+
+/// The least-squares problem.
+struct TuningProblem {
+  ApPlusParams initial;              ///< start; the parameters not picked stay at these
+  std::vector<FreeParam> free;       ///< at least one
+  std::vector<Objective> objectives; ///< at least one
+  double energy_margin{500};         ///< [J] E_A,max <= alpha d0 - margin, > 0
+  double energy_gap{200};            ///< [J] E_A,trans <= E_A,max - gap, > 0
+  double distance_gap{0.02};         ///< [m] d_end <= d_start - gap, > 0
+  /// Residual prior_weight * (p - p_initial) / p_initial per picked parameter
+  /// (0: none): keeps the fit near the start where the metrics are flat.
+  double prior_weight{0};
+  /// Steps of the differences, in fractions of each parameter's interval.
+  double fd_step{0.02};              ///< of the simulated metrics
+  double static_fd_step{1e-6};       ///< of the closed-form metrics
+  double function_tolerance{1e-6};   ///< Ceres's: relative cost change that ends the fit
+  int max_iterations{20};
+};
+
+/// Every rule of the problem's own settings that is broken (weights,
+/// margins, boxes, objectives), one message each naming the field, the value
+/// and the rule; empty if the problem is well posed.
+std::vector<std::string> ValidateProblem(const TuningProblem& problem);
+
+/// `values` (one per free parameter, in problem.free's order) onto the
+/// feasible set: each clamped to its box, then d_start, d_end, alpha, d0,
+/// E_A,max and E_A,trans moved (in that order, only those picked) as little
+/// as needed to meet the preconditions above. Continuous in `values`.
+ApPlusParams ProjectFeasible(const TuningProblem& problem, const Eigen::VectorXd& values);
+
+/// The fit's parametrisation: fractions s in [0, 1]^k (problem.free's order)
+/// to parameters that meet the boxes and the preconditions (any s, by
+/// construction; continuous in s), and back (the inverse on the feasible set).
+ApPlusParams FromFractions(const TuningProblem& problem, const Eigen::VectorXd& s);
+Eigen::VectorXd ToFractions(const TuningProblem& problem, const ApPlusParams& params);
+
+/// The preconditions and boxes `params` breaks (empty: none).
+std::vector<std::string> CheckFeasible(const TuningProblem& problem, const ApPlusParams& params);
+
+/// The smooth value of a metric at a parameter set (the tuner's model).
+using MetricFunction = std::function<double(Metric, const ApPlusParams&)>;
+/// One metric at one parameter set, and a batch of them: returns the smooth
+/// value of each, in order.
+struct MetricPoint {
+  Metric metric;
+  ApPlusParams params;
+};
+using MetricBatchFunction = std::function<std::vector<double>(const std::vector<MetricPoint>&)>;
+
+/// What a fit gave.
+struct TuneResult {
+  ApPlusParams initial;        ///< problem.initial
+  ApPlusParams start;          ///< its projection (the solver's start)
+  ApPlusParams fitted;         ///< projection of the solver's result
+  double initial_cost{NAN}, final_cost{NAN};  ///< Ceres's 1/2 |r|^2
+  std::vector<double> start_fractions, fitted_fractions;  ///< the solver's variables
+  bool usable{false};          ///< Ceres's summary.IsSolutionUsable()
+  bool converged{false};       ///< Ceres's termination type is CONVERGENCE
+  int iterations{0};
+  long evaluations{0};         ///< metric evaluations, finite differences included
+  std::string termination;     ///< Ceres's termination type and message
+  std::string brief_report, full_report;  ///< Ceres's summary
+};
+
+/// Fits the problem with Ceres (Levenberg-Marquardt, box bounds).
+/// @throws std::invalid_argument listing ValidateProblem's messages, or if
+///         no point within the boxes meets the preconditions.
+TuneResult Tune(const TuningProblem& problem, const MetricFunction& metric);
+/// The same with batches (one per Ceres evaluation: the centre and, for the
+/// Jacobian, the stencil).
+TuneResult Tune(const TuningProblem& problem, const MetricBatchFunction& metric);
+
+// ---- the tune config (YAML) ----------------------------------------------------
+
+/// The follow-up falsification run.
+struct TuneFalsifySpec {
+  std::string scenario_path;  ///< scenario file the fitted parameters are tried on
+  Scenario scenario;          ///< loaded
+  FalsifierOptions options;   ///< budget, optimizer, search space; seed from the master
+};
+
+/// A loaded tune config.
+struct TuneConfig {
+  std::string path;
+  std::string name;
+  uint64_t seed{1};                  ///< master seed: every seed derives from it
+  std::string base_path;             ///< base scenario file
+  Scenario base;                     ///< its robot, start parameters and the output's template
+  TuningProblem problem;
+  // (a)
+  int samples{2000};
+  double voxel{0.25};                ///< [m]
+  int body{-1};                      ///< shovel body (default: the base controller's)
+  Eigen::Vector3d point{Eigen::Vector3d::Zero()};
+  // (b), (c), (d)
+  std::vector<std::string> path_files;
+  std::vector<Scenario> paths;
+  std::vector<ReachTarget> targets;
+  std::vector<LagCase> lags;
+  SmoothingWidths widths;
+  double max_wall_s{60};
+  /// The plant of the tuning's own simulations (reference paths, targets,
+  /// lag cases): eigen-rk-merson (default) or eigen-rk4, the fast plant, or
+  /// "scenario" (each scenario's integrator). The falsification keeps its
+  /// scenario's.
+  std::optional<IntegratorType> plant{IntegratorType::kEigenRkMerson};
+  int threads{1};                    ///< for the simulations of one evaluation
+  // the plot
+  TunedParam plot_param{TunedParam::kEATrans};
+  int plot_points{7};
+  TuneFalsifySpec falsify;
+};
+
+/// Reads and validates a tune config; every problem at once, each naming
+/// file:line:col, the key, the value and the rule (the scenarios it names are
+/// loaded and their problems listed too).
+/// @throws model::InputError.
+TuneConfig LoadTuneConfig(const std::string& path);
+TuneConfig ParseTuneConfig(const std::string& path, const std::string& text);
+
+/// "eigen-rk-merson", "eigen-rk4" or "scenario" (no override).
+std::string PlantName(const std::optional<IntegratorType>& plant);
+
+/// Builds the metrics' data of a config: samples configurations (seeded by
+/// DeriveSeed(seed, 0)) and runs the reference paths without a safety module.
+ReachabilitySetup BuildReachabilitySetup(const TuneConfig& config);
+
+/// The text of a scenario file that is `base_path`'s with its method
+/// replaced by AP+ with `params` (every AP+ key written) and a relative
+/// robot path made absolute; `apverify simulate` and `falsify` read it.
+/// @throws model::InputError if the base file cannot be read.
+std::string ScenarioWithParamsYaml(const std::string& base_path, const ApPlusParams& params,
+                                   const std::string& comment);
+
+/// The text of a certification config that is `config_path`'s with its
+/// method replaced by AP+ with `params` and its relative paths (robot,
+/// scenarios) made absolute; `apverify certify` and `check` read it.
+/// @throws model::InputError if the file cannot be read.
+std::string CertifyConfigWithParamsYaml(const std::string& config_path, const ApPlusParams& params,
+                                        const std::string& comment);
+
+}  // namespace apverify::analysis

@@ -1,0 +1,4 @@
+# Certification: the invariant monitor, the exact distance check, the config.
+apverify_test(certification_test SOURCES certification_test.cc LIBS apverify_certification)
+target_compile_definitions(certification_test PRIVATE
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")

@@ -1,0 +1,194 @@
+// Closed-loop simulation of the M545: the plant, sampling, saturation, and
+// the AP+ guarantee over seeded random nominal torque schedules.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "analysis/simulation/simulator.h"
+#include "model/robot_model.h"
+
+namespace apverify::analysis {
+namespace {
+
+const model::RobotDescription& M545() {
+  static const model::RobotDescription d = model::LoadRobotDescription(model::BuiltinRobotPath());
+  return d;
+}
+
+Scenario BaseScenario() {
+  Scenario s;
+  s.name = "test";
+  s.model = std::make_shared<const model::RobotModel>(M545());
+  s.q0 = (Eigen::VectorXd(5) << 0.0, 0.5, -0.5, 0.5, -0.8).finished();
+  s.qdot0 = Eigen::VectorXd::Zero(5);
+  s.duration = 2.0;
+  s.control_rate = 1000;
+  s.trace_rate = 100;
+  return s;
+}
+
+Scenario JointPdScenario(const Eigen::VectorXd& target) {
+  Scenario s = BaseScenario();
+  s.controller.type = ControllerSpec::Type::kJointPd;
+  auto& pd = s.controller.joint_pd;
+  pd.reference = Trajectory({0.0}, {target}, Interpolation::kConstant);
+  pd.kp = (Eigen::VectorXd(5) << 2e5, 8e5, 4e5, 2e5, 1e5).finished();
+  pd.kd = (Eigen::VectorXd(5) << 1e5, 3e5, 1.5e5, 6e4, 3e4).finished();
+  s.method = Method::kNone;
+  return s;
+}
+
+// Joint PD with gravity compensation brings the arm to a joint target, in
+// sampled (1 kHz, zero-order hold) and continuous control alike.
+TEST(Simulator, JointPdReachesTargetSampledAndContinuous) {
+  const Eigen::VectorXd target = (Eigen::VectorXd(5) << 0.2, 0.6, -0.3, 0.8, -0.5).finished();
+  for (double rate : {1000.0, 0.0}) {
+    Scenario s = JointPdScenario(target);
+    s.control_rate = rate;
+    s.duration = 4.0;
+    const SimulationResult r = Simulate(s);
+    ASSERT_TRUE(r.completed) << r.failure;
+    EXPECT_NEAR(r.sim_time_s, 4.0, 1e-9);
+    ASSERT_FALSE(r.trace.empty());
+    const Eigen::VectorXd q_end = r.trace.back().q;
+    EXPECT_LE((q_end - target).norm(), 5e-3) << "rate " << rate << " q_end " << q_end.transpose();
+    EXPECT_FALSE(r.collided);
+    EXPECT_NEAR(r.trace.back().t, 4.0, 1e-9);
+    // The trace has a row every 10 ms.
+    EXPECT_NEAR(r.trace[1].t - r.trace[0].t, 0.01, 1e-9);
+  }
+}
+
+// On the Simbody plant at 1 kHz with max_step 1 ms, restarting RK-Merson
+// after each zero-order-hold update costs nothing extra: one step and one
+// attempt per tick, five realizations each (the integrator's work is
+// reported in the result).
+TEST(Simulator, SimbodyTakesOneStepPerTick) {
+  const Eigen::VectorXd target = (Eigen::VectorXd(5) << 0.2, 0.6, -0.3, 0.8, -0.5).finished();
+  Scenario s = JointPdScenario(target);
+  s.duration = 0.5;
+  s.integrator.max_step = 1e-3;
+  const SimulationResult r = Simulate(s);
+  ASSERT_TRUE(r.completed) << r.failure;
+  EXPECT_EQ(r.ticks, 501);
+  EXPECT_EQ(r.integrator_steps, 500);
+  EXPECT_EQ(r.integrator_attempts, 500);
+  EXPECT_LE(r.dynamics_evaluations, 5 * 500 + 5);
+  EXPECT_GE(r.dynamics_evaluations, 5 * 500);
+}
+
+// Forces beyond the actuator limits are saturated in the plant and reported.
+TEST(Simulator, SaturationIsRecorded) {
+  Scenario s = BaseScenario();
+  s.method = Method::kNone;
+  s.controller.type = ControllerSpec::Type::kTorqueSchedule;
+  const Eigen::VectorXd f = (Eigen::VectorXd(5) << 2e5, 0, 0, 0, 0).finished();  // > 80 kNm
+  s.controller.torque_schedule = Trajectory({0.0}, {f}, Interpolation::kConstant);
+  s.duration = 0.2;
+  const SimulationResult r = Simulate(s);
+  ASSERT_TRUE(r.completed) << r.failure;
+  EXPECT_TRUE(r.saturated);
+  EXPECT_GT(r.saturated_ticks, 100);
+  EXPECT_NEAR(r.max_saturation_ratio, 2e5 / 80000.0, 1e-9);
+  EXPECT_DOUBLE_EQ(r.trace.back().f_applied[0], 80000.0);
+}
+
+// With f_o = 0 and E_A above E_A,max, AP+ makes E_A fall monotonically (the
+// dissipation argument of the transitional law) and keeps f_o^L = 0.
+TEST(Simulator, EnergyFallsAboveEmaxWithZeroNominal) {
+  Scenario s = BaseScenario();
+  s.method = Method::kApPlus;
+  s.control_rate = 0;
+  s.duration = 1.5;
+  s.trace_rate = 200;
+  s.controller.type = ControllerSpec::Type::kTorqueSchedule;
+  s.controller.torque_schedule =
+      Trajectory({0.0}, {Eigen::VectorXd::Zero(5)}, Interpolation::kConstant);
+  s.qdot0 = (Eigen::VectorXd(5) << 1.2, 0.0, 0.0, 0.0, 0.0).finished();
+  const SimulationResult r = Simulate(s);
+  ASSERT_TRUE(r.completed) << r.failure;
+  ASSERT_GT(r.trace.front().diag.E_A, s.params.ap_plus.E_A_max) << "start above E_A,max";
+  int above = 0;
+  for (size_t k = 1; k < r.trace.size(); ++k) {
+    const auto& prev = r.trace[k - 1].diag;
+    const auto& cur = r.trace[k].diag;
+    if (prev.E_A <= s.params.ap_plus.E_A_max) break;
+    ++above;
+    EXPECT_LT(cur.E_A, prev.E_A) << "t = " << r.trace[k].t;
+    EXPECT_EQ(prev.f_o_L_norm, 0.0) << "t = " << r.trace[k - 1].t;
+  }
+  EXPECT_GE(above, 5);
+}
+
+// Random bounded torque schedules that push the shovel down and around
+// toward the undercarriage: K control points per joint, piecewise linear.
+Trajectory RandomAttack(std::mt19937_64& rng, const model::RobotModel& model, double duration) {
+  const int K = 5;
+  std::vector<double> times;
+  std::vector<Eigen::VectorXd> values;
+  std::uniform_real_distribution<double> u(-1, 1);
+  const Eigen::VectorXd effort = model.effort_limits();
+  for (int k = 0; k < K; ++k) {
+    times.push_back(duration * k / (K - 1));
+    Eigen::VectorXd f(5);
+    f[0] = 0.5 * effort[0] * u(rng);                  // turn toward either side
+    f[1] = 0.25 * effort[1] * (u(rng) - 0.6);         // mostly lower the boom
+    f[2] = 0.3 * effort[2] * u(rng);
+    f[3] = 0.3 * effort[3] * (u(rng) + 0.5);          // mostly extend the telescope
+    f[4] = 0.3 * effort[4] * u(rng);
+    values.push_back(f);
+  }
+  return Trajectory(times, values, Interpolation::kLinear);
+}
+
+// Over 50 seeded random nominal torque schedules that drive toward
+// collisions, AP+ in continuous mode keeps E_A < V_c_hat and d* > 0 whenever
+// its forces stay within the actuator limits; AP collides on some of them.
+TEST(Simulator, ApPlusGuaranteeOverRandomSchedules) {
+  const uint64_t master_seed = 2026;
+  const model::RobotModel model(M545());
+  int ap_collisions = 0, ap_plus_checked = 0, ap_plus_saturated = 0, numerical = 0;
+  for (int run = 0; run < 50; ++run) {
+    std::mt19937_64 rng(master_seed + run);
+    Scenario s = BaseScenario();
+    s.duration = 3.0;
+    s.control_rate = 0;  // continuous: the setting of the paper's proof
+    s.trace_rate = 50;
+    // The scenario's accuracy (1e-6) is kept: the energy margin (6800 J
+    // against 8000 J) dwarfs the integration error at that accuracy.
+    s.controller.type = ControllerSpec::Type::kTorqueSchedule;
+    s.controller.torque_schedule = RandomAttack(rng, model, s.duration);
+    s.method = Method::kApPlus;
+    SimulationOptions opts;
+    opts.max_wall_s = 8;
+    const SimulationResult plus = Simulate(s, opts);
+    if (!plus.completed) {
+      ++numerical;
+      std::printf("seed %llu: AP+ run not completed: %s\n",
+                  static_cast<unsigned long long>(master_seed + run), plus.failure.c_str());
+      continue;
+    }
+    if (plus.saturated) {
+      ++ap_plus_saturated;
+    } else {
+      ++ap_plus_checked;
+      EXPECT_LT(plus.max_energy, plus.energy_bound) << "seed " << master_seed + run;
+      EXPECT_GT(plus.min_distance, 0.0) << "seed " << master_seed + run;
+    }
+    s.method = Method::kAp;
+    const SimulationResult ap = Simulate(s, opts);
+    std::fprintf(stderr, "seed %llu: AP+ %.2f s wall, AP %.2f s wall\n",
+                 static_cast<unsigned long long>(master_seed + run), plus.wall_time_s,
+                 ap.wall_time_s);
+    ap_collisions += ap.collided;
+  }
+  EXPECT_GE(ap_plus_checked, 45) << ap_plus_saturated << " AP+ runs saturated, " << numerical
+                                  << " not completed";
+  EXPECT_GE(ap_collisions, 1);
+  std::printf("AP+ runs checked %d (saturated %d, not completed %d), AP collisions %d of 50\n",
+              ap_plus_checked, ap_plus_saturated, numerical, ap_collisions);
+}
+
+}  // namespace
+}  // namespace apverify::analysis

@@ -1,0 +1,4 @@
+# Reachability metrics and Ceres parameter tuning (small problems, a short M545 fit).
+apverify_test(tuning_test SOURCES tuning_test.cc LIBS apverify_tuning apverify_certification)
+target_compile_definitions(tuning_test PRIVATE
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
