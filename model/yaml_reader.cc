@@ -90,6 +90,11 @@ std::string YamlReader::Render(const YAML::Node& node) {
 
 bool YamlReader::CheckMap(const YAML::Node& map, const std::string& key,
                           std::initializer_list<const char*> allowed) {
+  return CheckMap(map, key, std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+bool YamlReader::CheckMap(const YAML::Node& map, const std::string& key,
+                          const std::vector<std::string>& allowed) {
   if (!map.IsMap()) {
     Error(map, key.empty() ? "(document)" : key, "must be a mapping of keys to values");
     return false;
@@ -97,10 +102,10 @@ bool YamlReader::CheckMap(const YAML::Node& map, const std::string& key,
   for (const auto& kv : map) {
     const std::string name = kv.first.Scalar();
     bool known = false;
-    for (const char* a : allowed) known = known || name == a;
+    for (const std::string& a : allowed) known = known || name == a;
     if (!known) {
       std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
       ErrorAt(kv.first.Mark(), Dot(key, name), Render(kv.second),
               "unknown key (allowed: " + list + ")");
     }

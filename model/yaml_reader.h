@@ -49,6 +49,8 @@ class YamlReader {
   /// Reports keys of `map` not in `allowed`. Returns false if `map` is not a map.
   bool CheckMap(const YAML::Node& map, const std::string& key,
                 std::initializer_list<const char*> allowed);
+  bool CheckMap(const YAML::Node& map, const std::string& key,
+                const std::vector<std::string>& allowed);
   /// The child `name` of `map`; reports it when missing and required.
   YAML::Node Child(const YAML::Node& map, const std::string& key, const char* name,
                    bool required);

@@ -9,15 +9,29 @@ if(GIT_FOUND)
   endif()
 endif()
 
+# Everything the tool writes: atomic files, provenance, JSON, gnuplot figures,
+# counterexample files, and the outputs of each command (evidence, campaign,
+# experiments, tuning, falsification).
 add_library(apverify_reports
   atomic_file.cc
+  campaign_outputs.cc
+  counterexample_io.cc
+  evidence_html.cc
+  evidence_json.cc
+  evidence_junit.cc
+  experiment_outputs.cc
+  falsify_outputs.cc
+  figures.cc
+  html.cc
+  json_report.cc
+  model_outputs.cc
   plots.cc
   provenance.cc
-  json_report.cc
-  counterexample.cc
-  evidence.cc
+  simulation_outputs.cc
+  tune_outputs.cc
 )
 target_include_directories(apverify_reports PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(apverify_reports PUBLIC apverify_certification apverify_tuning nlohmann_json::nlohmann_json)
+target_link_libraries(apverify_reports PUBLIC apverify_certification apverify_tuning
+  nlohmann_json::nlohmann_json)
 set_source_files_properties(provenance.cc PROPERTIES COMPILE_DEFINITIONS
   "APVERIFY_VERSION=\"${PROJECT_VERSION}\";APVERIFY_GIT_COMMIT=\"${APVERIFY_GIT_COMMIT}\"")

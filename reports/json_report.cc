@@ -11,81 +11,84 @@ using nlohmann::json;
 
 json Number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
+namespace {
+
+template <typename Params>
+void FieldsToJson(const std::vector<analysis::ParamField<Params>>& fields, const Params& p,
+                  json* j) {
+  for (const auto& f : fields) {
+    if (f.number) (*j)[f.key] = p.*f.number;
+    if (f.flag) (*j)[f.key] = p.*f.flag;
+  }
+}
+
+template <typename Params>
+void FieldsFromJson(const std::vector<analysis::ParamField<Params>>& fields, const json& j,
+                    Params* p) {
+  for (const auto& f : fields) {
+    if (!j.contains(f.key)) continue;
+    const json& v = j[f.key];
+    if (f.number && !v.is_number())
+      throw std::invalid_argument(std::string("params.") + f.key + " = " + v.dump() +
+                                  "; must be a number");
+    if (f.flag && !v.is_boolean())
+      throw std::invalid_argument(std::string("params.") + f.key + " = " + v.dump() +
+                                  "; must be true or false");
+    if (f.number) p->*f.number = v.get<double>();
+    if (f.flag) p->*f.flag = v.get<bool>();
+  }
+}
+
+}  // namespace
+
 json ParamsToJson(analysis::Method method, const analysis::SafetyParams& params) {
   json j;
   j["method"] = analysis::ToString(method);
   if (method == analysis::Method::kAp) {
-    const auto& p = params.ap;
-    j["d0"] = p.d0;
-    j["alpha"] = p.alpha;
-    j["kappa"] = p.kappa;
-    j["enable_damping"] = p.enable_damping;
-    j["V_c_hat"] = p.VcHat();
+    FieldsToJson(analysis::ApParamFields(), params.ap, &j);
+    j["V_c_hat"] = params.ap.VcHat();
   } else if (method != analysis::Method::kNone) {
-    const auto& p = params.ap_plus;
-    j["d0"] = p.d0;
-    j["d_start"] = p.d_start;
-    j["d_end"] = p.d_end;
-    j["alpha"] = p.alpha;
-    j["kappa"] = p.kappa;
-    j["epsilon"] = p.epsilon;
-    j["E_A_trans"] = p.E_A_trans;
-    j["E_A_max"] = p.E_A_max;
-    j["a_max"] = p.a_max;
-    j["f_max"] = p.f_max;
-    j["gamma"] = p.gamma;
-    j["enable_damping"] = p.enable_damping;
-    j["hold_omega_one"] = p.hold_omega_one;
-    j["enable_limiting"] = p.enable_limiting;
-    j["V_c_hat"] = p.VcHat();
+    FieldsToJson(analysis::ApPlusParamFields(), params.ap_plus, &j);
+    j["V_c_hat"] = params.ap_plus.VcHat();
   }
   return j;
 }
 
-namespace {
-void Read(const json& j, const char* key, double* v) {
-  if (!j.contains(key)) return;
-  if (!j[key].is_number())
-    throw std::invalid_argument(std::string("params.") + key + " = " + j[key].dump() +
-                                "; must be a number");
-  *v = j[key].get<double>();
-}
-void Read(const json& j, const char* key, bool* v) {
-  if (!j.contains(key)) return;
-  if (!j[key].is_boolean())
-    throw std::invalid_argument(std::string("params.") + key + " = " + j[key].dump() +
-                                "; must be true or false");
-  *v = j[key].get<bool>();
-}
-}  // namespace
-
 analysis::SafetyParams ParamsFromJson(analysis::Method method, const json& j) {
   analysis::SafetyParams params;
   if (!j.is_object()) throw std::invalid_argument("params = " + j.dump() + "; must be an object");
-  if (method == analysis::Method::kAp) {
-    auto& p = params.ap;
-    Read(j, "d0", &p.d0);
-    Read(j, "alpha", &p.alpha);
-    Read(j, "kappa", &p.kappa);
-    Read(j, "enable_damping", &p.enable_damping);
-  } else if (method != analysis::Method::kNone) {
-    auto& p = params.ap_plus;
-    Read(j, "d0", &p.d0);
-    Read(j, "d_start", &p.d_start);
-    Read(j, "d_end", &p.d_end);
-    Read(j, "alpha", &p.alpha);
-    Read(j, "kappa", &p.kappa);
-    Read(j, "epsilon", &p.epsilon);
-    Read(j, "E_A_trans", &p.E_A_trans);
-    Read(j, "E_A_max", &p.E_A_max);
-    Read(j, "a_max", &p.a_max);
-    Read(j, "f_max", &p.f_max);
-    Read(j, "gamma", &p.gamma);
-    Read(j, "enable_damping", &p.enable_damping);
-    Read(j, "hold_omega_one", &p.hold_omega_one);
-    Read(j, "enable_limiting", &p.enable_limiting);
-  }
+  if (method == analysis::Method::kAp)
+    FieldsFromJson(analysis::ApParamFields(), j, &params.ap);
+  else if (method != analysis::Method::kNone)
+    FieldsFromJson(analysis::ApPlusParamFields(), j, &params.ap_plus);
   return params;
+}
+
+json FalsifierOptionsToJson(const analysis::FalsifierOptions& o) {
+  const analysis::SearchSpace& sp = o.space;
+  return {{"optimizer", analysis::ToString(o.optimizer)},
+          {"budget", o.budget},
+          {"seed", o.seed},
+          {"threads", o.threads},
+          {"max_wall_s", o.max_wall_s},
+          {"refine_steps", o.refine_steps},
+          {"keep_going", o.keep_going},
+          {"init_samples", o.init_samples},
+          {"restart_after", o.restart_after},
+          {"initial_step", o.initial_step},
+          {"box_margin", o.box_margin},
+          {"coarse_restarts", o.coarse_restarts},
+          {"saturation_weight", o.saturation_weight},
+          {"plant", analysis::ToString(o.plant)},
+          {"duration", o.duration},
+          {"control_points", sp.control_points},
+          {"interpolation", analysis::ToString(sp.interpolation)},
+          {"effort_fraction", sp.effort_fraction},
+          {"center_on_gravity", sp.center_on_gravity},
+          {"search_reference", sp.search_reference},
+          {"reference_radius", sp.reference_radius},
+          {"search_start", sp.search_start},
+          {"start_speed", sp.start_speed}};
 }
 
 json ProvenanceToJson(const Provenance& p) {
@@ -94,41 +97,6 @@ json ProvenanceToJson(const Provenance& p) {
           {"git_commit", p.git_commit},
           {"date_utc", p.date_utc},
           {"machine", p.machine}};
-}
-
-json SimulationSummaryJson(const analysis::Scenario& s, const analysis::SimulationResult& r,
-                           const Provenance& provenance) {
-  json j;
-  j["scenario"] = s.name;
-  j["scenario_file"] = s.source;
-  j["robot"] = s.robot().name;
-  j["parameters"] = ParamsToJson(s.method, s.params);
-  j["control_rate_hz"] = s.control_rate;
-  j["integrator"] = {{"type", analysis::ToString(s.integrator.type)},
-                     {"accuracy", s.integrator.accuracy},
-                     {"max_step", s.integrator.max_step}};
-  j["duration"] = s.duration;
-  j["completed"] = r.completed;
-  j["failure"] = r.failure;
-  j["min_distance"] = Number(r.min_distance);
-  j["time_of_min_distance"] = r.time_of_min_distance;
-  j["max_energy"] = Number(r.max_energy);
-  j["energy_bound"] = Number(r.energy_bound);
-  j["energy_bound_exceeded"] = r.energy_bound_exceeded;
-  j["collided"] = r.collided;
-  j["saturated"] = r.saturated;
-  j["assumption"] = r.saturated ? "not met: actuator limits saturated" : "met";
-  j["saturated_ticks"] = r.saturated_ticks;
-  j["max_saturation_ratio"] = r.max_saturation_ratio;
-  j["max_tracking_error"] = Number(r.max_tracking_error);
-  j["final_tracking_error"] = Number(r.final_tracking_error);
-  j["sim_time_s"] = r.sim_time_s;
-  j["wall_time_s"] = r.wall_time_s;
-  j["real_time_factor"] = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
-  j["ticks"] = r.ticks;
-  j["warnings"] = s.warnings;
-  j["provenance"] = ProvenanceToJson(provenance);
-  return j;
 }
 
 void WriteJson(const std::string& path, const json& j) {

@@ -3,9 +3,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/falsification/options.h"
 #include "analysis/safety/safety_params.h"
 #include "analysis/simulation/scenario.h"
-#include "analysis/simulation/simulator.h"
 #include "reports/provenance.h"
 
 namespace apverify::reports {
@@ -16,13 +16,9 @@ nlohmann::json ParamsToJson(analysis::Method method, const analysis::SafetyParam
 /// starting from Table 1 (a key ParamsToJson writes but `j` lacks keeps its
 /// default). @throws std::invalid_argument naming a key of the wrong type.
 analysis::SafetyParams ParamsFromJson(analysis::Method method, const nlohmann::json& j);
+/// The search options as recorded in the outputs (keys: the field names).
+nlohmann::json FalsifierOptionsToJson(const analysis::FalsifierOptions& options);
 nlohmann::json ProvenanceToJson(const Provenance& p);
-/// A simulation's summary: min_distance, max_energy, energy_bound, collided,
-/// saturated, tracking errors, times, with the scenario, parameters and
-/// provenance it came from. Non-finite numbers become null.
-nlohmann::json SimulationSummaryJson(const analysis::Scenario& scenario,
-                                     const analysis::SimulationResult& result,
-                                     const Provenance& provenance);
 /// A finite number, or null.
 nlohmann::json Number(double x);
 /// Writes JSON (indented) atomically.

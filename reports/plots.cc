@@ -1,5 +1,7 @@
 #include "reports/plots.h"
 
+#include "analysis/safety/number_format.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -25,12 +27,8 @@ std::string Quote(const std::string& s) {
   return out + "'";
 }
 
-std::string Num(double x) {
-  if (!std::isfinite(x)) return "NaN";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", x);
-  return buf;
-}
+// gnuplot reads NaN as a missing point.
+std::string Num(double x) { return std::isfinite(x) ? analysis::FormatNumber(x) : "NaN"; }
 
 // Single-quoted for /bin/sh.
 std::string ShellQuote(const std::string& s) {

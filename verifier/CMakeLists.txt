@@ -1,15 +1,16 @@
+# The command line: main.cc (the only file that sees CLI11) and one thin file
+# per command group, each calling the libraries and the reports.
 add_library(apverify_verifier
+  campaign_command.cc
+  certify_command.cc
   common.cc
-  model_commands.cc
-  simulate_command.cc
   experiment_command.cc
   falsify_command.cc
-  campaign_command.cc
+  model_commands.cc
+  simulate_command.cc
   tune_command.cc
-  certification.cc
-  certify_command.cc
 )
-set_source_files_properties(experiment_command.cc certification.cc certify_command.cc PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(experiment_command.cc certify_command.cc PROPERTIES COMPILE_DEFINITIONS
   "APVERIFY_SCENARIO_DIR=\"${CMAKE_SOURCE_DIR}/analysis/scenarios\"")
 target_include_directories(apverify_verifier PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_verifier PUBLIC apverify_reports apverify_model

@@ -1,18 +1,22 @@
 // apverify certify: the certification evidence (report.html, evidence.json,
 // junit.xml) of a config; apverify check: the CI gate on the energy-bound
 // invariant (the scenario suite and a budgeted falsification, JUnit output).
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <vector>
 #include <iostream>
+#include <limits>
+#include <memory>
+#include <vector>
 
 #include "analysis/certification/certify_config.h"
+#include "analysis/certification/engine.h"
 #include "reports/atomic_file.h"
+#include "reports/counterexample_io.h"
 #include "reports/evidence.h"
-#include "reports/json_report.h"
+#include "reports/experiment_outputs.h"
+#include "reports/figures.h"
 #include "reports/plots.h"
-#include "verifier/certification.h"
-#include "verifier/commands.h"
 #include "verifier/common.h"
 
 #ifndef APVERIFY_SCENARIO_DIR
@@ -26,7 +30,7 @@ std::string ConfigPath(const std::string& given) {
   return given.empty() ? DefaultCertifyConfig() : given;
 }
 
-void PrintVerdict(const reports::Evidence& e) {
+void PrintVerdict(const analysis::Evidence& e) {
   std::printf("verdict: %s (%s, %zu runs, %zu falsification runs, %.1f s)\n",
               e.pass ? "PASS" : "FAIL", e.config_name.c_str(), e.runs.size(),
               e.falsification.size(), e.wall_time_s);
@@ -45,6 +49,54 @@ void ClearOutputs(const std::string& out, const std::vector<std::string>& files)
   std::filesystem::remove_all(out + "/counterexamples", ec);
 }
 
+// The engine's hooks: the log and progress on stderr, counterexamples and
+// the experiments' outputs written as they come.
+analysis::CertificationHooks Hooks(const std::string& command, const std::string& out,
+                                   bool plots, const reports::Provenance& provenance) {
+  analysis::CertificationHooks h;
+  h.on_stage = [command](const std::string& line) { Log(command + ": " + line); };
+  // On a terminal only: the stage lines are the log otherwise.
+  auto progress = std::make_shared<std::unique_ptr<SearchProgress>>();
+  h.on_search_progress = [progress](const std::string& label, long done, long total,
+                                    double best) {
+    if (done == 1 || !*progress)
+      *progress = std::make_unique<SearchProgress>(label, total, "",
+                                                   std::numeric_limits<long>::max(), INFINITY,
+                                                   false);
+    (*progress)->Update(done, best);
+  };
+  h.on_run_progress = [](const std::string& label, double t, double duration, double d,
+                         double E) {
+    char extra[80];
+    std::snprintf(extra, sizeof extra, "s  d* = %.3f m  E_A = %.0f J", d, E);
+    ProgressLine(label + " t", static_cast<long>(t * 10) / 10,
+                 static_cast<long>(std::ceil(duration)), extra);
+  };
+  h.on_counterexample = [out](const analysis::Counterexample& c, const std::string& file) {
+    analysis::Counterexample cx = c;
+    cx.version = reports::VersionString();
+    reports::MakeDirectories(out + "/counterexamples");
+    reports::WriteCounterexample(out + "/" + file, cx);
+    return true;
+  };
+  h.on_experiment = [out, plots, provenance](const analysis::ExperimentResult& x) {
+    reports::WriteExperimentRuns(x, out + "/experiments", provenance);
+    std::vector<std::pair<std::string, std::string>> figures;
+    if (!plots) return figures;
+    reports::PlotExperimentTimeFigure(x, out + "/figures", provenance);
+    reports::PlotExperimentZoneFigure(x, out + "/figures", provenance);
+    const std::string n = std::to_string(x.spec.number);
+    figures.push_back({"figures/" + x.spec.figure + "_" + x.spec.key + ".png",
+                       "Experiment " + n + ": " + x.spec.title +
+                           " — AP black, AP+ red; nominal dashed, applied solid"});
+    figures.push_back({"figures/fig2_zones_" + x.spec.key + ".png",
+                       "Experiment " + n +
+                           ": both runs' paths in the d*-E_A plane over the AP+ zones"});
+    return figures;
+  };
+  return h;
+}
+
 }  // namespace
 
 std::string DefaultCertifyConfig() {
@@ -61,16 +113,26 @@ int RunCertify(const CertifyOptions& o) {
   const std::string evidence = o.out + "/evidence.json", junit = o.out + "/junit.xml",
                     report = o.out + "/report.html";
   ClearOutputs(o.out, {evidence, junit, report});
-  CertificationOptions co;
+  if (o.plots) reports::MakeDirectories(o.out + "/figures");
+  const reports::Provenance provenance = reports::CurrentProvenance();
+  analysis::CertificationOptions co;
   co.command = "certify";
   co.out = o.out;
-  co.plots = o.plots;
-  const reports::Evidence e = RunCertification(config, co);
+  analysis::Evidence e =
+      analysis::RunCertification(config, co, Hooks("certify", o.out, o.plots, provenance));
+  if (o.plots && (e.method == analysis::Method::kApPlus ||
+                  e.method == analysis::Method::kApPlusSwitch)) {
+    reports::PlotCertifiedZones(e, provenance, o.out + "/figures");
+    e.figures.insert(e.figures.begin(),
+                     {"figures/fig2_zones.png",
+                      "Fig. 2 zones for the certified parameters, with the path of every run "
+                      "that decides the verdict"});
+  }
   // Rendered first, then written, each atomically, evidence.json last: a run
   // killed before the end leaves no evidence.json.
   const std::string junit_text = reports::EvidenceToJUnit(e);
-  const std::string html = reports::EvidenceToHtml(e, o.out);
-  const std::string json = reports::EvidenceToJson(e).dump(2) + "\n";
+  const std::string html = reports::EvidenceToHtml(e, provenance, o.out);
+  const std::string json = reports::EvidenceToJson(e, provenance).dump(2) + "\n";
   reports::WriteFileAtomically(junit, junit_text);
   reports::WriteFileAtomically(report, html);
   reports::WriteFileAtomically(evidence, json);
@@ -87,15 +149,16 @@ int RunCheck(const CheckOptions& o) {
   const std::string junit = o.junit.empty() ? o.out + "/junit.xml" : o.junit;
   const std::string evidence = o.out + "/evidence.json";
   ClearOutputs(o.out, {evidence, junit});
-  CertificationOptions co;
+  const reports::Provenance provenance = reports::CurrentProvenance();
+  analysis::CertificationOptions co;
   co.command = "check";
   co.out = o.out;
   co.experiments = false;
   co.rate_sweep = false;
-  co.plots = false;
-  const reports::Evidence e = RunCertification(config, co);
+  const analysis::Evidence e =
+      analysis::RunCertification(config, co, Hooks("check", o.out, false, provenance));
   reports::WriteFileAtomically(junit, reports::EvidenceToJUnit(e));
-  reports::WriteFileAtomically(evidence, reports::EvidenceToJson(e).dump(2) + "\n");
+  reports::WriteFileAtomically(evidence, reports::EvidenceToJson(e, provenance).dump(2) + "\n");
   PrintVerdict(e);
   std::printf("wrote %s and %s/evidence.json\n", junit.c_str(), o.out.c_str());
   return e.pass ? kOk : kFailed;

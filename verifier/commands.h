@@ -1,12 +1,15 @@
 #pragma once
 // The tool's commands as plain functions of option structs, so that main.cc
-// is the only file that sees the command-line parser. Each returns the exit
-// code: 0 success, 1 a check failed or a violation was found, 2 bad input.
+// is the only file that sees the command-line parser. Each parses nothing,
+// calls the libraries, prints, and returns the exit code: 0 success, 1 a
+// check failed or a violation was found, 2 bad input.
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "verifier/tune_command.h"  // TuneOptions, RunTune
+#include "analysis/falsification/campaign.h"
+#include "analysis/falsification/options.h"
+#include "analysis/falsification/replay.h"
 
 namespace apverify::verifier {
 
@@ -60,46 +63,27 @@ struct ExperimentCommandOptions {
 };
 int RunExperimentCommand(const ExperimentCommandOptions& o);
 
-/// The search options falsify and campaign share (see analysis::FalsifierOptions).
-struct SearchCliOptions {
-  std::string optimizer{"random"};    ///< see analysis::FalsifierOptimizers()
-  long budget{100};                   ///< simulations
-  uint64_t seed{1};                   ///< master seed
-  int threads{1};                     ///< for random search
-  int control_points{4};              ///< K per dof
-  std::string interpolation{"linear"};  ///< constant | linear | pchip
-  double effort_fraction{0.5};        ///< of the actuator limits, (0, 1]
-  double duration{0};                 ///< [s] > 0 overrides the scenarios'
-  double max_wall_s{60};              ///< [s] per simulation
-  bool keep_going{false};             ///< spend the budget searching for the worst violation
-  long init_samples{0};               ///< uniform samples before an NLopt optimizer starts
-  long restart_after{0};              ///< simulations per NLopt run before a restart; 0 = none
-  double initial_step{0};             ///< NLopt local initial step in [0,1] units; 0 = NLopt's
-  double box_margin{0};               ///< NLopt searches [-m, 1+m], clamped into the box
-  long coarse_restarts{0};            ///< first NLopt runs on constant inputs only
-  double saturation_weight{0};        ///< NLopt minimizes rho - w max(0, saturation - 1)
-  bool search_start{false};           ///< also search the initial state (the safe start set)
-  double start_speed{1};              ///< of the start set's kinetic-energy room, (0, 1]
-  bool search_reference{false};       ///< search the closed-loop controller's reference
-  double reference_radius{0.5};       ///< [m] widening of the task waypoints' box
-  /// "scenario": each scenario's own plant; "fast": every scenario on the
-  /// fast plant (eigen-rk-merson at the scenario's accuracy and max step).
+/// The names of the search flags' enumerations, parsed into the options by
+/// ApplySearchFlags (verifier/common.h).
+struct SearchFlags {
+  std::string optimizer{"random"};
+  std::string interpolation{"linear"};
   std::string plant{"scenario"};
 };
 
 struct FalsifyOptions {
   std::string scenario;               ///< scenario file (YAML)
-  SearchCliOptions search;
+  analysis::FalsifierOptions search;
+  SearchFlags flags;
   std::string out{"out/falsify"};     ///< folder of result.json and counterexample.json
   bool json{false};
 };
 /// Exit 0: nothing found; 1: a violation found.
-int RunFalsify(const FalsifyOptions& o);
+int RunFalsify(FalsifyOptions o);
 
 struct ReplayOptions {
-  std::string file;          ///< counterexample.json
-  double tolerance{0.01};    ///< on rho
-  double max_wall_s{120};    ///< [s]
+  std::string file;                   ///< counterexample.json
+  analysis::ReplayOptions replay;
   bool json{false};
 };
 /// Exit 0: reproduced; 1: not reproduced.
@@ -107,18 +91,22 @@ int RunReplay(const ReplayOptions& o);
 
 struct CampaignOptions {
   std::string suite;                  ///< a folder of scenario files, or a file listing them
-  int runs{10};                       ///< falsification runs per scenario (ARCH-COMP: 10)
-  /// Run r of every scenario uses the master seed DeriveSeed(search.seed, r);
-  /// the budget defaults to ARCH-COMP's 300.
-  SearchCliOptions search{[] {
-    SearchCliOptions s;
-    s.budget = 300;
-    return s;
-  }()};
+  analysis::CampaignOptions campaign;
+  SearchFlags flags;
   std::string out{"out/campaign"};
 };
 /// Exit 0 always when the campaign ran (its findings are in the summary).
-int RunCampaign(const CampaignOptions& o);
+int RunCampaign(CampaignOptions o);
+
+struct TuneOptions {
+  std::string config;            ///< tune config (YAML)
+  std::string out{"out/tune"};   ///< folder of every output
+  bool plots{true};              ///< render the sweep figure with gnuplot
+  bool json{false};              ///< print tune.json
+};
+/// Exit 0: fitted and no violation found with the fitted parameters; 1: the
+/// falsifier found one (or Ceres gave no usable solution); 2: bad input.
+int RunTune(const TuneOptions& o);
 
 struct CertifyOptions {
   std::string config;               ///< certification config (YAML); empty = DefaultCertifyConfig()

@@ -1,12 +1,12 @@
 #pragma once
+// What the commands share: the usage error, the search flags onto the
+// options, and the progress lines on stderr.
 #include <chrono>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
-#include "analysis/falsification/falsifier.h"
+#include "analysis/falsification/options.h"
 #include "model/robot_model.h"
 #include "verifier/commands.h"
 
@@ -22,21 +22,10 @@ class UsageError : public std::runtime_error {
 /// its model. @throws model::InputError listing every problem of the file.
 std::unique_ptr<model::RobotModel> LoadModel(const std::string& path);
 
-/// The falsifier's options of the shared search flags (the progress callback
-/// left empty). @throws UsageError naming the flag, its value and the rule.
-analysis::FalsifierOptions MakeFalsifierOptions(const SearchCliOptions& o);
-/// The scenario as the search runs it: --duration and --plant applied.
-/// @throws UsageError for --plant fast on continuous control.
-void ApplySearchOverrides(const SearchCliOptions& o, analysis::Scenario* scenario);
-/// Checks that the search space fits the scenario (a reference to search, a
-/// valid box). @throws UsageError naming the scenario file and the rule.
-void CheckSearchSpace(const analysis::Scenario& scenario, const analysis::SearchSpace& space);
-/// Falsify, with a setting the search rejects at run time (an optimizer's
-/// step, a safe start set it cannot stay in) as a UsageError naming the file.
-analysis::FalsifierResult FalsifyOrUsageError(const analysis::Scenario& scenario,
-                                              const analysis::FalsifierOptions& options);
-/// The search flags as recorded in result.json and summary.json.
-nlohmann::json SearchOptionsToJson(const SearchCliOptions& o);
+/// The search flags' names parsed into `options`, then every rule of
+/// FalsifierOptions::Validate checked. @throws UsageError naming each flag
+/// (--field-name), its value and the rule.
+void ApplySearchFlags(const SearchFlags& flags, analysis::FalsifierOptions* options);
 
 /// Rewrites one progress line on stderr when it is a terminal ("label 3/10").
 void ProgressLine(const std::string& label, long done, long total, const std::string& extra = "");
@@ -62,5 +51,8 @@ class SearchProgress {
   long last_done_{0};
   double last_elapsed_{0};
 };
+
+/// A line on stderr, flushed.
+void Log(const std::string& line);
 
 }  // namespace apverify::verifier

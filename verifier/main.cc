@@ -28,10 +28,9 @@ const CLI::Validator kPositive(
     "> 0");
 
 // The search flags falsify and campaign share.
-void AddSearchOptions(CLI::App* cmd, SearchCliOptions* s) {
-  cmd->add_option("--optimizer", s->optimizer, "Search method")
-      ->check(CLI::IsMember({"crs2", "isres", "direct-l", "mlsl", "bobyqa", "sbplx",
-                             "neldermead", "random"}))
+void AddSearchOptions(CLI::App* cmd, apverify::analysis::FalsifierOptions* s, SearchFlags* f) {
+  cmd->add_option("--optimizer", f->optimizer,
+                  "Search method: " + apverify::analysis::OptimizerNames())
       ->capture_default_str();
   cmd->add_option("--budget", s->budget, "Simulations per run")
       ->check(CLI::PositiveNumber)
@@ -40,20 +39,20 @@ void AddSearchOptions(CLI::App* cmd, SearchCliOptions* s) {
   cmd->add_option("--threads", s->threads, "Threads (random search; results do not depend on it)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--control-points", s->control_points, "Control points K per dof")
+  cmd->add_option("--control-points", s->space.control_points, "Control points K per dof")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--interpolation", s->interpolation, "Between control points")
-      ->check(CLI::IsMember({"constant", "linear", "pchip"}))
+  cmd->add_option("--interpolation", f->interpolation,
+                  "Between control points: constant, linear or pchip")
       ->capture_default_str();
-  cmd->add_option("--effort-fraction", s->effort_fraction,
+  cmd->add_option("--effort-fraction", s->space.effort_fraction,
                   "Half-width of the torque box around gravity holding, fraction of the "
                   "actuator limits (the box stays within the limits)")
       ->check(CLI::Range(1e-6, 1.0))
       ->capture_default_str();
   cmd->add_option("--duration", s->duration, "Override the scenario's duration [s]")
       ->check(kPositive);
-  cmd->add_option("--max-wall", s->max_wall_s, "Wall-clock limit per simulation [s]")
+  cmd->add_option("--max-wall-s", s->max_wall_s, "Wall-clock limit per simulation [s]")
       ->check(kPositive)
       ->capture_default_str();
   cmd->add_flag("--keep-going", s->keep_going,
@@ -88,27 +87,26 @@ void AddSearchOptions(CLI::App* cmd, SearchCliOptions* s) {
                   "rho <= 0)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--plant", s->plant,
+  cmd->add_option("--plant", f->plant,
                   "scenario: each scenario's own plant (Simbody, the reference, unless it names "
                   "a fast integrator); fast: the fast plant (eigen-rk-merson, same model, "
                   "cross-checked against Simbody) for every scenario. replay re-simulates on "
                   "the scenario's own plant")
-      ->check(CLI::IsMember({"scenario", "fast"}))
       ->capture_default_str();
-  cmd->add_flag("--search-start", s->search_start,
+  cmd->add_flag("--search-start", s->space.search_start,
                 "Also search the initial state over the safe start set (methods ap+, "
                 "ap+switch): q within the joint limits with d* > d_end and V_A < E_A_max, qdot "
                 "with E_A <= E_A_max");
-  cmd->add_option("--start-speed", s->start_speed,
+  cmd->add_option("--start-speed", s->space.start_speed,
                   "With --search-start: the largest start kinetic energy, fraction of "
                   "E_A_max - V_A(q0)")
       ->check(CLI::Range(1e-6, 1.0))
       ->capture_default_str();
-  cmd->add_flag("--search-reference", s->search_reference,
+  cmd->add_flag("--search-reference", s->space.search_reference,
                 "Search the reference of the scenario's closed-loop controller (task_pd: "
                 "every waypoint in the box spanned by the scenario's waypoints widened by the "
                 "radius; joint_pd: within the joint limits) instead of open-loop torques");
-  cmd->add_option("--reference-radius", s->reference_radius,
+  cmd->add_option("--reference-radius", s->space.reference_radius,
                   "With --search-reference on task_pd: how far the waypoints' box is widened "
                   "on each axis [m]")
       ->check(kPositive)
@@ -196,7 +194,7 @@ int main(int argc, char** argv) {
                       "Folder of exp1_full_force.yaml etc.; default: the shipped scenarios");
   exp_cmd->add_option("--duration", exp.duration, "Override the scenarios' durations [s]")
       ->check(kPositive);
-  exp_cmd->add_option("--max-wall", exp.max_wall_s, "Wall-clock limit per run [s]")
+  exp_cmd->add_option("--max-wall-s", exp.max_wall_s, "Wall-clock limit per run [s]")
       ->check(kPositive);
   exp_cmd->add_flag("!--no-plots", exp.plots, "Skip the gnuplot figures");
   exp_cmd->add_flag("--json", exp.json, "Print summary.json");
@@ -209,7 +207,7 @@ int main(int argc, char** argv) {
       "actuator limits) for a run with robustness rho <= 0; write OUT/result.json and, if "
       "found, OUT/counterexample.json");
   fal_cmd->add_option("scenario", fal.scenario, "Scenario file (YAML)")->required();
-  AddSearchOptions(fal_cmd, &fal.search);
+  AddSearchOptions(fal_cmd, &fal.search, &fal.flags);
   fal_cmd->add_option("--out", fal.out, "Output folder")->capture_default_str();
   fal_cmd->add_flag("--json", fal.json, "Print result.json");
 
@@ -219,7 +217,7 @@ int main(int argc, char** argv) {
       "Re-simulate a counterexample at 10x tighter integrator accuracy, check its inputs' "
       "bounds and robustness, and recompute d* at the critical sample with the exact tier");
   rep_cmd->add_option("file", rep.file, "counterexample.json")->required();
-  rep_cmd->add_option("--tolerance", rep.tolerance, "Tolerance on rho")
+  rep_cmd->add_option("--tolerance", rep.replay.tolerance, "Tolerance on rho")
       ->check(kPositive)
       ->capture_default_str();
   rep_cmd->add_flag("--json", rep.json,
@@ -235,8 +233,8 @@ int main(int argc, char** argv) {
       "OUT/campaign.csv and OUT/summary.json (falsification rate, mean and median simulations)");
   camp_cmd->add_option("suite", camp.suite, "Folder of scenario files, or a file listing them")
       ->required();
-  camp_cmd->add_option("--runs", camp.runs, "Runs per scenario")->capture_default_str();
-  AddSearchOptions(camp_cmd, &camp.search);
+  camp_cmd->add_option("--runs", camp.campaign.runs, "Runs per scenario")->capture_default_str();
+  AddSearchOptions(camp_cmd, &camp.campaign.search, &camp.flags);
   camp_cmd->add_option("--out", camp.out, "Output folder")->capture_default_str();
 
   // ---- tune -----------------------------------------------------------------

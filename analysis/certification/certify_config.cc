@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "analysis/falsification/falsifier.h"
+#include "analysis/falsification/options_yaml.h"
 #include "analysis/simulation/method_block.h"
 #include "model/yaml_reader.h"
 
@@ -163,12 +163,12 @@ class ConfigParser {
     const std::string k = "falsification";
     const YAML::Node n = r_.Child(root, "", "falsification", true);
     if (!n.IsDefined()) return;
-    if (!r_.CheckMap(n, k, {"scenarios", "optimizers", "runs", "budget", "control_points",
-                            "effort_fraction", "duration", "threads", "max_wall",
-                            "init_samples", "restart_after", "initial_step", "box_margin",
-                            "coarse_restarts", "saturation_weight", "search_start"}))
-      return;
     FalsificationPlan& f = c->falsification;
+    // The seed derives from the config's, the optimizer is the list's.
+    if (!ReadFalsifierOptions(r_, n, k, {"scenarios", "optimizers", "runs"}, {"optimizer", "seed"},
+                              &f.search) &&
+        !n.IsMap())
+      return;
     f.scenarios = Scenarios(n, k, "scenarios", true, *c);
     const YAML::Node opt = n["optimizers"];
     if (opt.IsDefined()) {
@@ -177,41 +177,16 @@ class ConfigParser {
         r_.Error(opt, Dot(k, "optimizers"), "must be a non-empty list of optimizer names");
       } else {
         for (size_t i = 0; i < opt.size(); ++i) {
-          const std::string name = opt[i].IsScalar() ? opt[i].as<std::string>() : "";
-          if (!KnownOptimizer(name))
-            r_.Error(opt[i], Index(Dot(k, "optimizers"), i), OptimizerRule());
+          Optimizer o{};
+          if (opt[i].IsScalar() && ParseOptimizer(opt[i].Scalar(), &o))
+            f.optimizers.push_back(o);
           else
-            f.optimizers.push_back(name);
+            r_.Error(opt[i], Index(Dot(k, "optimizers"), i), "must be one of " + OptimizerNames());
         }
       }
     }
     f.runs = PositiveInt(n, k, "runs", f.runs);
-    f.budget = PositiveInt(n, k, "budget", static_cast<int>(f.budget));
-    f.control_points = PositiveInt(n, k, "control_points", f.control_points);
-    f.effort_fraction = Positive(n, k, "effort_fraction", f.effort_fraction);
-    if (std::isfinite(f.effort_fraction) && f.effort_fraction > 1)
-      r_.Error(n["effort_fraction"], Dot(k, "effort_fraction"), "must be in (0, 1]");
-    f.duration = Positive(n, k, "duration", 0, true);
-    f.threads = PositiveInt(n, k, "threads", f.threads);
-    f.max_wall_s = Positive(n, k, "max_wall", f.max_wall_s);
-    auto count = [&](const char* name, long fallback) {
-      const int v = r_.Integer(n, k, name, static_cast<int>(fallback));
-      if (v < 0) r_.Error(n[name], Dot(k, name), "must be an integer >= 0");
-      return static_cast<long>(v);
-    };
-    auto unit = [&](const char* name) {
-      const double v = Positive(n, k, name, 0, true);
-      if (std::isfinite(v) && v > 1) r_.Error(n[name], Dot(k, name), "must be in [0, 1]");
-      return v;
-    };
-    f.init_samples = count("init_samples", f.init_samples);
-    f.restart_after = count("restart_after", f.restart_after);
-    f.coarse_restarts = count("coarse_restarts", f.coarse_restarts);
-    f.initial_step = unit("initial_step");
-    f.box_margin = unit("box_margin");
-    f.saturation_weight = Positive(n, k, "saturation_weight", 0, true);
-    f.search_start = r_.Bool(n, k, "search_start", false);
-    if (f.search_start && method_ok_ && c->method != Method::kApPlus &&
+    if (f.search.space.search_start && method_ok_ && c->method != Method::kApPlus &&
         c->method != Method::kApPlusSwitch)
       r_.Error(n["search_start"], Dot(k, "search_start"),
                std::string("needs method ap+ or ap+switch (the safe start set is E_A <= "
@@ -231,8 +206,9 @@ class ConfigParser {
       else if (i > 0 && !(s.rates[i] > s.rates[i - 1]))
         r_.Error(n["rates"][i], Index(Dot(k, "rates"), i), "rates must be strictly ascending");
     }
-    s.optimizer = r_.String(n, k, "optimizer", s.optimizer);
-    if (!KnownOptimizer(s.optimizer)) r_.Error(n["optimizer"], Dot(k, "optimizer"), OptimizerRule());
+    const std::string optimizer = r_.String(n, k, "optimizer", ToString(s.optimizer));
+    if (!ParseOptimizer(optimizer, &s.optimizer))
+      r_.Error(n["optimizer"], Dot(k, "optimizer"), "must be one of " + OptimizerNames());
     s.budget = PositiveInt(n, k, "budget", static_cast<int>(s.budget));
   }
 
@@ -248,17 +224,6 @@ class ConfigParser {
     t.limited_nominal = Positive(n, k, "limited_nominal_tolerance", t.limited_nominal, true);
     t.distance_agreement =
         Positive(n, k, "distance_agreement_tolerance", t.distance_agreement, true);
-  }
-
-  static bool KnownOptimizer(const std::string& name) {
-    for (const auto& o : FalsifierOptimizers())
-      if (o == name) return true;
-    return false;
-  }
-  static std::string OptimizerRule() {
-    std::string rule = "must be one of";
-    for (const auto& o : FalsifierOptimizers()) rule += " " + o;
-    return rule;
   }
 
   YamlReader& r_;
@@ -279,24 +244,6 @@ CertifyConfig LoadCertifyConfig(const std::string& path) {
     throw InputError(std::move(all));
   }
   return c;
-}
-
-std::string HashFiles(const std::vector<std::string>& files) {
-  uint64_t h = 1469598103934665603ull;
-  for (const auto& f : files) {
-    std::ifstream in(f, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    for (unsigned char ch : text.str()) {
-      h ^= ch;
-      h *= 1099511628211ull;
-    }
-    h ^= 0xff;  // separates the files
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
 }
 
 }  // namespace apverify::analysis

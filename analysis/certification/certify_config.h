@@ -10,36 +10,32 @@
 #include <vector>
 
 #include "analysis/certification/invariants.h"
+#include "analysis/falsification/options.h"
 #include "analysis/safety/safety_params.h"
 #include "analysis/simulation/scenario.h"
 
 namespace apverify::analysis {
 
-/// The budgeted falsification of a certification.
+/// The budgeted falsification of a certification: every scenario searched
+/// `runs` times by every optimizer with the same search options (their
+/// `optimizer` and `seed` are set per run).
 struct FalsificationPlan {
   std::vector<Scenario> scenarios;        ///< start states and horizons searched
-  std::vector<std::string> optimizers{"crs2", "random"};  ///< each run on every scenario
+  std::vector<Optimizer> optimizers{Optimizer::kCrs2, Optimizer::kRandom};
   int runs{1};                             ///< runs per scenario and optimizer
-  long budget{60};                         ///< simulations per run
-  int control_points{4};                   ///< K per dof
-  double effort_fraction{0.5};             ///< half-width of the torque box, (0, 1]
-  double duration{0};                      ///< [s] > 0 overrides the scenarios'; 0 keeps them
-  int threads{1};                          ///< for random search (results do not depend on it)
-  double max_wall_s{60};                   ///< per simulation [s]
-  // The NLopt settings and the start search (analysis::FalsifierOptions).
-  long init_samples{0};
-  long restart_after{0};
-  double initial_step{0};                  ///< [0, 1]
-  double box_margin{0};                    ///< [0, 1]
-  long coarse_restarts{0};
-  double saturation_weight{0};             ///< >= 0
-  bool search_start{false};                ///< also search the start (ap+, ap+switch)
+  /// The search: budget 60 simulations, K = 4 control points per dof, half
+  /// the actuator limits, 60 s per simulation unless the config says else.
+  FalsifierOptions search{[] {
+    FalsifierOptions o;
+    o.budget = 60;
+    return o;
+  }()};
 };
 
 /// The sweep of control rates (run on the first falsification scenario).
 struct RateSweepPlan {
   std::vector<double> rates;    ///< [Hz] > 0, ascending; empty: no sweep
-  std::string optimizer{"random"};
+  Optimizer optimizer{Optimizer::kRandom};
   long budget{16};              ///< simulations per rate
 };
 
@@ -51,7 +47,7 @@ struct CertifyConfig {
   model::RobotDescription robot;
   Method method{Method::kApPlus};
   SafetyParams params;          ///< Table 1 unless the config sets them
-  std::vector<std::string> warnings;  ///< of the parameters (e.g. E_A,max >= V_c_hat)
+  std::vector<ParamWarning> warnings;  ///< of the parameters (e.g. E_A,max >= V_c_hat)
   /// The suite, method and parameters replaced by the config's (and the
   /// duration, if the config's `scenario_duration` is set).
   std::vector<Scenario> scenarios;
@@ -70,8 +66,5 @@ struct CertifyConfig {
 /// reported at once (file:line:col: key = value; rule).
 /// @throws model::InputError listing every problem.
 CertifyConfig LoadCertifyConfig(const std::string& path);
-
-/// FNV-1a (64 bit) of the contents of `files` in order, as 16 hex digits.
-std::string HashFiles(const std::vector<std::string>& files);
 
 }  // namespace apverify::analysis

@@ -1,7 +1,18 @@
-# Falsification: the search space, the dense-time robustness, random and
-# NLopt searches, counterexamples. NLopt stays private.
+# Falsification: the options, the search space, the dense-time robustness,
+# random and NLopt searches, counterexamples, replay and campaigns. NLopt
+# stays private.
 add_library(apverify_falsification
-  falsifier.cc
+  campaign.cc
+  counterexample.cc
+  input_mapping.cc
+  nlopt_search.cc
+  options.cc
+  options_yaml.cc
+  random_search.cc
+  replay.cc
+  robustness.cc
+  search.cc
+  statistics.cc
 )
 target_include_directories(apverify_falsification PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_falsification PUBLIC apverify_simulation

@@ -5,6 +5,7 @@ add_library(apverify_safety
   ap_plus.cc
   safety_laws.cc
   safety_module.cc
+  number_format.cc
   safety_params.cc
 )
 target_include_directories(apverify_safety PUBLIC ${CMAKE_SOURCE_DIR})

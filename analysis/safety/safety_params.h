@@ -13,6 +13,24 @@
 
 namespace apverify::analysis {
 
+/// A rule a parameter breaks: the struct and field, the value, the rule.
+struct ParamViolation {
+  std::string field;  ///< e.g. "d_start"
+  double value{0};
+  std::string rule;   ///< e.g. "0 < d_end < d_start (d_end = 0.3)"
+  /// "ApPlusParams.d_start = 0.2 violates 0 < d_end < d_start (...)".
+  std::string Message(const char* type) const;
+};
+
+/// A well-defined parameter choice that voids the guarantee (kUnsafe: a
+/// precondition of sec. 3.1 is broken) or deviates from the method (kAblation).
+struct ParamWarning {
+  enum class Kind { kUnsafe, kAblation };
+  Kind kind{Kind::kUnsafe};
+  std::string field;  ///< the parameter it is about, e.g. "E_A_max"
+  std::string text;   ///< "UNSAFE: ApPlusParams.E_A_max = ..." (the kind's word first)
+};
+
 /// Which safety law sits after the nominal controller.
 enum class Method {
   kNone,           ///< f = f_o (no safety module).
@@ -39,6 +57,8 @@ struct ApParams {
   /// One message per violated rule, each naming the field, its value and the
   /// rule ("ApParams.alpha = -1 violates alpha > 0"). Empty means valid.
   std::vector<std::string> Validate() const;
+  /// The same as structured violations.
+  std::vector<ParamViolation> Violations() const;
 
   /// Reference energy for AP: the potential of a single pair in contact,
   /// U(0) = alpha d0^2 / 2 [J] (eq. 7). AP has no energy bound of its own (its
@@ -77,11 +97,12 @@ struct ApPlusParams {
   /// rule. Empty means valid. Unsafe but well-defined choices (e.g.
   /// E_A_max >= V_c_hat) are not errors; see Warnings().
   std::vector<std::string> Validate() const;
+  std::vector<ParamViolation> Violations() const;
 
   /// Loud warnings for configurations that are well defined but void the
   /// energy-bound guarantee of sec. 3.1 (E_A_max must be < V_c_hat) or that
   /// disable a safety ingredient through an ablation switch.
-  std::vector<std::string> Warnings() const;
+  std::vector<ParamWarning> Warnings() const;
 
   /// V_c_hat = sup over collision-free q of V_A = alpha d0 [J] (eqs. 11, 14).
   double VcHat() const { return alpha * d0; }
@@ -95,8 +116,28 @@ struct SafetyParams {
 
   /// Validate() of the part `method` uses (empty for kNone).
   std::vector<std::string> Validate(Method method) const;
-  /// Warnings() of the part `method` uses (empty for kNone and kAp).
-  std::vector<std::string> Warnings(Method method) const;
+  /// Warnings() of the part `method` uses (empty for kNone and kAp; for
+  /// ap+switch only those about what eq. 13 uses).
+  std::vector<ParamWarning> Warnings(Method method) const;
 };
+
+/// A field of ApParams or ApPlusParams by name, the key that scenario files,
+/// counterexample files and the tuner's outputs use: one table, so that every
+/// reader and writer knows the same fields. Exactly one of the pointers is
+/// set.
+template <typename Params>
+struct ParamField {
+  const char* key;
+  double Params::*number;
+  bool Params::*flag;
+};
+/// The fields, in the order files list them.
+const std::vector<ParamField<ApParams>>& ApParamFields();
+const std::vector<ParamField<ApPlusParams>>& ApPlusParamFields();
+
+/// The warnings' texts, one each.
+std::vector<std::string> WarningTexts(const std::vector<ParamWarning>& warnings);
+/// Whether any warning breaks a precondition (Kind::kUnsafe).
+bool AnyUnsafe(const std::vector<ParamWarning>& warnings);
 
 }  // namespace apverify::analysis

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/safety/number_format.h"
 #include "analysis/safety/safety_params.h"
 #include "model/yaml_reader.h"
 
@@ -20,6 +21,6 @@ namespace apverify::analysis {
 /// *method and *params receive what was read; *warnings the parameters'
 /// warnings (e.g. E_A,max >= V_c_hat). Returns false if anything was wrong.
 bool ReadMethodBlock(model::YamlReader& reader, const YAML::Node& node, const std::string& key,
-                     Method* method, SafetyParams* params, std::vector<std::string>* warnings);
+                     Method* method, SafetyParams* params, std::vector<ParamWarning>* warnings);
 
 }  // namespace apverify::analysis

@@ -68,7 +68,7 @@ struct Scenario {
   /// > 0: every joint's effort limit in `model` is this times the
   /// description file's (1 = as described; < 1 weakens the actuators).
   double actuator_scale{1};
-  std::vector<std::string> warnings;  ///< e.g. E_A,max >= V_c_hat (unsafe by design)
+  std::vector<ParamWarning> warnings;  ///< e.g. E_A,max >= V_c_hat (unsafe by design)
 };
 
 /// Reads and validates a scenario (YAML). Every problem of the file, and of

@@ -1,5 +1,7 @@
 #include "analysis/tuning/reachability.h"
 
+#include "analysis/safety/safety_laws.h"
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -8,7 +10,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "analysis/falsification/falsifier.h"
+#include "analysis/falsification/statistics.h"
 #include "analysis/simulation/simulator.h"
 
 namespace apverify::analysis {
@@ -22,11 +24,6 @@ constexpr const char* kMetricNames[kNumMetrics] = {"config_access", "position_ac
 // standard library.
 double Uniform01(uint64_t seed, uint64_t index) {
   return static_cast<double>(DeriveSeed(seed, index) >> 11) * 0x1.0p-53;
-}
-
-// V_A = max(0, alpha (d0 - d*)), eq. (14).
-double PotentialAP(const ApPlusParams& p, double d_star) {
-  return std::max(0.0, p.alpha * (p.d0 - d_star));
 }
 
 Scenario WithApPlus(const Scenario& s, const ApPlusParams& params) {
@@ -222,7 +219,7 @@ void ClosedForm(const ReachabilitySetup& setup, const ApPlusParams& params,
     double hard = 0, smooth = 0, count = 0, min_scale = INFINITY;
     for (const auto& path : setup.paths) {
       for (const PathSample& s : path) {
-        const double left = params.E_A_trans - PotentialAP(params, s.d_star);
+        const double left = params.E_A_trans - ApPlusPotential(s.d_star, params.d0, params.alpha);
         const double margin = left - s.T;
         hard += margin >= 0 ? 1 : 0;
         smooth += SmoothStep(margin, setup.widths.energy);

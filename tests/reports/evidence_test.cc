@@ -7,11 +7,17 @@
 #include <gtest/gtest.h>
 
 #include "reports/evidence.h"
+#include "reports/html.h"
 
 namespace apverify::reports {
 namespace {
 
+using analysis::DecideVerdict;
+using analysis::Evidence;
+using analysis::FalsificationEvidence;
 using analysis::InvariantResult;
+using analysis::Optimizer;
+using analysis::RunEvidence;
 using analysis::Verdict;
 using ::testing::HasSubstr;
 using ::testing::Not;
@@ -46,53 +52,6 @@ RunEvidence MakeRun(const std::string& name, bool counts, Verdict energy) {
   return r;
 }
 
-TEST(DecideVerdict, ComparisonRunsDoNotDecideButCountedRunsAndViolationsDo) {
-  Evidence e;
-  e.runs = {MakeRun("a", true, Verdict::kPass), MakeRun("ap baseline", false, Verdict::kFail)};
-  DecideVerdict(&e);
-  EXPECT_TRUE(e.pass);
-
-  e.runs.push_back(MakeRun("b", true, Verdict::kFail));
-  DecideVerdict(&e);
-  EXPECT_FALSE(e.pass);
-  ASSERT_EQ(e.reasons.size(), 1u);
-  EXPECT_THAT(e.reasons[0], HasSubstr("scenario b: energy_bound violated: max E_A = 9000 J"));
-
-  e.runs.pop_back();
-  FalsificationEvidence f;
-  f.scenario = "s";
-  f.optimizer = "crs2";
-  f.falsified = true;
-  f.classification = "assumption";
-  f.replay_command = "apverify replay x.json";
-  e.falsification = {f};
-  e.warnings = {"UNSAFE: E_A_max >= V_c_hat"};
-  DecideVerdict(&e);
-  EXPECT_FALSE(e.pass);
-  ASSERT_EQ(e.reasons.size(), 2u);
-  EXPECT_THAT(e.reasons[0], HasSubstr("parameters: UNSAFE"));
-  EXPECT_THAT(e.reasons[1], HasSubstr("assumption violation"));
-  EXPECT_THAT(e.reasons[1], HasSubstr("replay: apverify replay x.json"));
-}
-
-TEST(DecideVerdict, AblationNotesDoNotFailButIncompleteSimulationsDo) {
-  Evidence e;
-  e.runs = {MakeRun("a", true, Verdict::kPass)};
-  e.warnings = {"ABLATION: ApPlusParams.hold_omega_one = true"};
-  DecideVerdict(&e);
-  EXPECT_TRUE(e.pass);
-  FalsificationEvidence f;
-  f.scenario = "s";
-  f.optimizer = "random";
-  f.numerical_failures = 2;
-  e.falsification = {f};
-  DecideVerdict(&e);
-  EXPECT_FALSE(e.pass);
-  ASSERT_EQ(e.reasons.size(), 1u);
-  EXPECT_THAT(e.reasons[0], HasSubstr("2 simulations did not complete"));
-  EXPECT_THAT(e.reasons[0], HasSubstr("inconclusive"));
-}
-
 TEST(EvidenceToJUnit, OneCasePerInvariantAndComparisonFailuresSkipped) {
   Evidence e;
   e.command = "check";
@@ -101,7 +60,7 @@ TEST(EvidenceToJUnit, OneCasePerInvariantAndComparisonFailuresSkipped) {
             MakeRun("b", true, Verdict::kFail)};
   FalsificationEvidence f;
   f.scenario = "s";
-  f.optimizer = "random";
+  f.optimizer = Optimizer::kRandom;
   e.falsification = {f};
   DecideVerdict(&e);
   const std::string x = EvidenceToJUnit(e);
@@ -123,7 +82,7 @@ TEST(EvidenceToHtml, SelfContainedWithVerdictAndEmbeddedFigures) {
   e.runs = {MakeRun("a", true, Verdict::kPass)};
   e.figures = {{"figures/a.png", "a figure"}, {"figures/missing.png", "gone"}};
   DecideVerdict(&e);
-  const std::string h = EvidenceToHtml(e, dir.string());
+  const std::string h = EvidenceToHtml(e, CurrentProvenance(), dir.string());
   EXPECT_THAT(h, HasSubstr("data-verdict=\"pass\""));
   EXPECT_THAT(h, HasSubstr("m545 &lt;test&gt;"));
   EXPECT_THAT(h, HasSubstr("src=\"data:image/png;base64,Zm9vYmFy\""));

@@ -204,7 +204,7 @@ TEST_F(CertifyTest, BadConfigIsRejectedWithEveryProblemAndNoOutput) {
   EXPECT_THAT(r.err, HasSubstr("scenarios[0] = missing.yaml; no such file"));
   EXPECT_THAT(r.err, HasSubstr("falsification.scenarios"));
   EXPECT_THAT(r.err, HasSubstr("falsification.optimizers[0] = simplex; must be one of"));
-  EXPECT_THAT(r.err, HasSubstr("falsification.budget = 0; must be an integer >= 1"));
+  EXPECT_THAT(r.err, HasSubstr("falsification.budget = 0; must be >= 1"));
   EXPECT_THAT(r.err, HasSubstr("rate_sweep.rates[1] = 50; rates must be strictly ascending"));
   EXPECT_THAT(r.err, HasSubstr("colour"));
   EXPECT_FALSE(fs::exists(out)) << "nothing is written for bad input";

@@ -2,3 +2,6 @@
 apverify_test(certification_test SOURCES certification_test.cc LIBS apverify_certification)
 target_compile_definitions(certification_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+
+# The verdict rule (no simulation).
+apverify_test(verdict_test SOURCES verdict_test.cc LIBS apverify_certification)

@@ -13,6 +13,7 @@
 #include "analysis/certification/invariants.h"
 #include "analysis/simulation/scenario.h"
 #include "analysis/simulation/simulator.h"
+#include "model/file_hash.h"
 #include "model/yaml_reader.h"
 
 namespace apverify::analysis {
@@ -202,25 +203,27 @@ TEST(CertifyConfig, DefaultConfigAppliesItsMethodToEveryScenario) {
     EXPECT_DOUBLE_EQ(s.params.ap_plus.E_A_max, 6800);
   }
   ASSERT_EQ(c.falsification.scenarios.size(), 1u);
-  EXPECT_EQ(c.falsification.optimizers, (std::vector<std::string>{"neldermead", "random"}));
-  EXPECT_TRUE(c.falsification.search_start);
-  EXPECT_EQ(c.falsification.init_samples, 1);
-  EXPECT_EQ(c.falsification.restart_after, 10);
-  EXPECT_EQ(c.falsification.coarse_restarts, 2);
-  EXPECT_DOUBLE_EQ(c.falsification.initial_step, 1.0);
-  EXPECT_DOUBLE_EQ(c.falsification.box_margin, 0.5);
-  EXPECT_DOUBLE_EQ(c.falsification.saturation_weight, 0.05);
+  EXPECT_EQ(c.falsification.optimizers,
+            (std::vector<Optimizer>{Optimizer::kNelderMead, Optimizer::kRandom}));
+  const FalsifierOptions& f = c.falsification.search;
+  EXPECT_TRUE(f.space.search_start);
+  EXPECT_EQ(f.init_samples, 1);
+  EXPECT_EQ(f.restart_after, 10);
+  EXPECT_EQ(f.coarse_restarts, 2);
+  EXPECT_DOUBLE_EQ(f.initial_step, 1.0);
+  EXPECT_DOUBLE_EQ(f.box_margin, 0.5);
+  EXPECT_DOUBLE_EQ(f.saturation_weight, 0.05);
   EXPECT_EQ(c.rate_sweep.rates.front(), 50);
   EXPECT_GE(c.inputs.size(), 6u);  // config, robot, 4 + 1 scenarios
-  EXPECT_EQ(HashFiles(c.inputs).size(), 16u);
-  EXPECT_NE(HashFiles(c.inputs), HashFiles({c.inputs.front()}));
+  EXPECT_EQ(model::HashFiles(c.inputs).size(), 16u);
+  EXPECT_NE(model::HashFiles(c.inputs), model::HashFiles({c.inputs.front()}));
 }
 
 TEST(CertifyConfig, MutantConfigKeepsItsUnsafeParametersWithAWarning) {
   const CertifyConfig c =
       LoadCertifyConfig(kScenarios + "/certify/m545_mutant_energy_ceiling.yaml");
   ASSERT_EQ(c.warnings.size(), 1u);
-  EXPECT_THAT(c.warnings[0], HasSubstr("E_A_max = 9000"));
+  EXPECT_THAT(c.warnings[0].text, HasSubstr("E_A_max = 9000"));
   EXPECT_DOUBLE_EQ(c.falsification.scenarios[0].params.ap_plus.E_A_max, 9000);
 }
 

@@ -11,7 +11,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "analysis/falsification/falsifier.h"
+#include "analysis/falsification/counterexample.h"
+#include "analysis/falsification/input_mapping.h"
+#include "analysis/falsification/robustness.h"
+#include "analysis/falsification/search.h"
+#include "analysis/falsification/statistics.h"
 #include "analysis/simulation/scenario.h"
 #include "analysis/simulation/simulator.h"
 #include "model/robot_model.h"
@@ -165,7 +169,7 @@ TEST(Refinement, CatchesDipBetweenTicks) {
 TEST(Falsify, RandomSearchIndependentOfThreads) {
   const Scenario s = ShortScenario(0.5);
   FalsifierOptions o;
-  o.optimizer = "random";
+  o.optimizer = Optimizer::kRandom;
   o.budget = 4;
   o.seed = 12345;
   o.space.control_points = 3;
@@ -176,7 +180,7 @@ TEST(Falsify, RandomSearchIndependentOfThreads) {
   EXPECT_EQ(r1.simulations, r2.simulations) << "seed " << o.seed;
   EXPECT_EQ(r1.best_index, r2.best_index) << "seed " << o.seed;
   EXPECT_EQ(r1.falsified, r2.falsified) << "seed " << o.seed;
-  EXPECT_EQ(r1.classification, r2.classification) << "seed " << o.seed;
+  EXPECT_EQ(ToString(r1.classification), ToString(r2.classification)) << "seed " << o.seed;
   EXPECT_EQ(r1.best.robustness.rho, r2.best.robustness.rho) << "seed " << o.seed;
   EXPECT_EQ(r1.best.x, r2.best.x) << "seed " << o.seed;
   EXPECT_EQ(r1.uniform_samples, r1.simulations);
@@ -189,14 +193,14 @@ TEST(Falsify, RandomSearchIndependentOfThreads) {
 TEST(Falsify, NloptRespectsBudget) {
   const Scenario s = ShortScenario(0.3);
   FalsifierOptions o;
-  o.optimizer = "sbplx";
+  o.optimizer = Optimizer::kSbplx;
   o.budget = 3;
   o.seed = 9;
   o.space.control_points = 2;
   const FalsifierResult r = Falsify(s, o);
   EXPECT_LE(r.simulations, 3) << "seed " << o.seed;
   EXPECT_GE(r.simulations, 1) << "seed " << o.seed;
-  o.optimizer = "no-such";
+  o.budget = 0;  // an option Validate rejects
   EXPECT_THROW(Falsify(s, o), std::invalid_argument);
 }
 
@@ -206,7 +210,7 @@ std::string MutantPath(const std::string& file) {
 
 FalsifierOptions MutantOptions() {
   FalsifierOptions o;
-  o.optimizer = "random";
+  o.optimizer = Optimizer::kRandom;
   o.budget = 30;
   o.seed = 1;
   o.space.control_points = 3;
@@ -244,9 +248,9 @@ TEST(Falsify, MutantsFalsified) {
                              << r.best.robustness.rho;
     EXPECT_LE(r.simulations, 30) << file;
     EXPECT_LE(r.best.robustness.rho, 0) << file;
-    EXPECT_NE(r.classification, "none") << file;
+    EXPECT_NE(r.classification, Violation::kNone) << file;
     std::printf("%s: falsified after %ld simulations, rho %.4f (%s)\n", file, r.simulations,
-                r.best.robustness.rho, r.classification.c_str());
+                r.best.robustness.rho, ToString(r.classification));
   }
 }
 
@@ -284,7 +288,7 @@ TEST(EvaluateInput, RefinesAndCombinesMargins) {
   std::uniform_real_distribution<double> u(0, 1);
   Eigen::VectorXd x(m.dim());
   for (int i = 0; i < m.dim(); ++i) x[i] = u(rng);
-  const Evaluation e = EvaluateInput(s, m, x, &model);
+  const Evaluation e = EvaluateInput(s, m, x);
   const Robustness& r = e.robustness;
   EXPECT_EQ(r.rho, std::min(r.energy_margin, r.distance_margin));
   EXPECT_LT(r.min_distance_ticks, s.params.ap_plus.d0);
@@ -292,7 +296,7 @@ TEST(EvaluateInput, RefinesAndCombinesMargins) {
   EXPECT_LE(r.min_distance, r.min_distance_ticks);
   EXPECT_NEAR(r.distance_margin, r.min_distance / s.params.ap_plus.d0, 1e-12);
   EXPECT_EQ(r.q_at_min_distance.size(), 5);
-  const Evaluation no_refine = EvaluateInput(s, m, x, nullptr);
+  const Evaluation no_refine = EvaluateInput(s, m, x, 0, 0);
   EXPECT_EQ(no_refine.robustness.refinements, 0);
   EXPECT_EQ(no_refine.robustness.min_distance, r.min_distance_ticks);
 }
@@ -304,7 +308,7 @@ TEST(Falsify, ControlCaseNotFalsified) {
   o.budget = 10;
   const FalsifierResult r = Falsify(s, o);
   EXPECT_FALSE(r.falsified) << "seed " << o.seed << " best rho " << r.best.robustness.rho
-                            << " " << r.classification;
+                            << " " << ToString(r.classification);
   EXPECT_EQ(r.simulations, 10);
   EXPECT_GT(r.violation_probability_upper, 0);
   std::printf("control: best rho %.4f after %ld simulations\n", r.best.robustness.rho,
@@ -316,7 +320,7 @@ TEST(Falsify, ControlCaseNotFalsified) {
 TEST(Falsify, IncompleteRunsCountAgainstTheBound) {
   const Scenario s = LoadScenario(MutantPath("ap_plus_control.yaml"));
   FalsifierOptions o = MutantOptions();
-  o.optimizer = "random";
+  o.optimizer = Optimizer::kRandom;
   o.budget = 3;
   o.max_wall_s = 1e-9;
   const FalsifierResult r = Falsify(s, o);
@@ -398,7 +402,7 @@ TEST(Falsify, KeepGoingSearchesForTheWorst) {
 TEST(Falsify, CoarseRunsSearchConstantSchedulesAndMarginsClamp) {
   const Scenario s = ShortScenario(0.3);
   FalsifierOptions o;
-  o.optimizer = "neldermead";
+  o.optimizer = Optimizer::kNelderMead;
   o.space.control_points = 3;
   o.keep_going = true;
   o.seed = 5;
@@ -433,7 +437,7 @@ TEST(Falsify, SaturationShapingKeepsTheViolationRule) {
   s.duration = 1.0;
   s.integrator.type = IntegratorType::kEigenRkMerson;
   FalsifierOptions o;
-  o.optimizer = "neldermead";
+  o.optimizer = Optimizer::kNelderMead;
   o.space.control_points = 2;
   o.seed = 11;
   o.budget = 12;
@@ -456,13 +460,13 @@ TEST(Falsify, SaturationShapingKeepsTheViolationRule) {
 TEST(Falsify, NloptInitSamplesAreRandomSearchSamples) {
   const Scenario s = ShortScenario(0.3);
   FalsifierOptions o;
-  o.optimizer = "random";
+  o.optimizer = Optimizer::kRandom;
   o.budget = 3;
   o.seed = 21;
   o.space.control_points = 2;
   o.keep_going = true;
   const FalsifierResult rnd = Falsify(s, o);
-  o.optimizer = "neldermead";
+  o.optimizer = Optimizer::kNelderMead;
   o.init_samples = 3;
   o.budget = 5;
   const FalsifierResult nm = Falsify(s, o);
@@ -564,7 +568,7 @@ TEST(Falsify, SearchedStartsKeepTheGuaranteeOnCorrectApPlus) {
   s.duration = 1.0;
   s.integrator.type = IntegratorType::kEigenRkMerson;
   FalsifierOptions o;
-  o.optimizer = "random";
+  o.optimizer = Optimizer::kRandom;
   o.budget = 40;
   o.seed = 3;
   o.keep_going = true;
@@ -592,7 +596,7 @@ TEST(Falsify, SearchedStartsKeepTheGuaranteeOnCorrectApPlus) {
   EXPECT_EQ(qdot0, one.best.qdot0);
   EXPECT_GT((q0 - s.q0).norm(), 1e-6);
   // NLopt with searched starts: rejected proposals are not simulations.
-  o.optimizer = "neldermead";
+  o.optimizer = Optimizer::kNelderMead;
   o.init_samples = 3;
   o.budget = 12;
   long simulated = 0;
@@ -631,7 +635,7 @@ TEST(InputMapping, ReferenceSearchDrivesTheClosedLoopController) {
   const auto points = m.ControlPoints(x);
   for (int k = 0; k < 4; ++k) EXPECT_TRUE(points[k].isApprox(wp[k], 1e-12)) << k;
   EXPECT_EQ(m.times(), s.controller.task_pd.reference.times());
-  const Evaluation e = EvaluateInput(s, m, x, nullptr);
+  const Evaluation e = EvaluateInput(s, m, x, 0, 0);
   double own_min_d = INFINITY;
   SimulationOptions so;
   so.record_trace = false;
@@ -640,7 +644,7 @@ TEST(InputMapping, ReferenceSearchDrivesTheClosedLoopController) {
   ASSERT_TRUE(r.completed);
   EXPECT_EQ(e.robustness.min_distance_ticks, own_min_d);
   // Another reference moves the shovel elsewhere.
-  const Evaluation e2 = EvaluateInput(s, m, Eigen::VectorXd::Constant(12, 0.9), nullptr);
+  const Evaluation e2 = EvaluateInput(s, m, Eigen::VectorXd::Constant(12, 0.9), 0, 0);
   EXPECT_TRUE(e2.completed);
   EXPECT_NE(e2.robustness.min_distance_ticks, own_min_d);
   SearchSpace bad = space;
@@ -667,16 +671,16 @@ void FalsifyAndReplay(const std::vector<MutantCase>& cases) {
   for (const MutantCase& c : cases) {
     const Scenario s = LoadScenario(MutantPath(c.file));
     FalsifierOptions o = BenchOptions();
-    o.optimizer = c.optimizer;
+    ASSERT_TRUE(ParseOptimizer(c.optimizer, &o.optimizer)) << c.optimizer;
     o.seed = DeriveSeed(1, static_cast<uint64_t>(c.run));
     o.budget = c.budget;
     const FalsifierResult r = Falsify(s, o);
     ASSERT_TRUE(r.falsified) << c.file << " seed " << o.seed << " best rho "
                              << r.best.robustness.rho;
-    EXPECT_EQ(r.classification, c.classification) << c.file;
+    EXPECT_STREQ(ToString(r.classification), c.classification) << c.file;
     EXPECT_EQ(r.first_violation_simulations, r.simulations) << c.file;
     std::printf("%s: falsified after %ld simulations (%s), rho %.4f (%s)\n", c.file,
-                r.simulations, c.optimizer, r.best.robustness.rho, r.classification.c_str());
+                r.simulations, c.optimizer, r.best.robustness.rho, ToString(r.classification));
 
     // Replay.
     Scenario tight = s;
@@ -685,10 +689,10 @@ void FalsifyAndReplay(const std::vector<MutantCase>& cases) {
     const InputMapping mapping(s, model, o.space);
     const Counterexample cex = MakeCounterexample(s, o, r);
     EXPECT_TRUE(mapping.WithinBounds(cex.torques)) << c.file;
-    const Evaluation replay = EvaluateInput(tight, mapping, cex.x, &model, 60);
+    const Evaluation replay = EvaluateInput(tight, mapping, cex.x, 60);
     EXPECT_LE(replay.robustness.rho, 0) << c.file;
     EXPECT_NEAR(replay.robustness.rho, cex.expected_rho, 0.01) << c.file;
-    EXPECT_EQ(replay.classification, c.classification) << c.file;
+    EXPECT_STREQ(ToString(replay.classification), c.classification) << c.file;
     ASSERT_EQ(replay.robustness.q_at_min_distance.size(), 5) << c.file;
     auto data = model.MakeData();
     model::Proximity prox = model.MakeProximity();

@@ -718,7 +718,7 @@ TEST(Params, EnergyCeilingAboveBoundIsAWarningOnly) {
   SafetyParams params;
   params.ap_plus.E_A_max = 8000.0;  // = 10000 * 0.8
   EXPECT_TRUE(params.Validate(Method::kApPlus).empty());
-  const std::vector<std::string> warnings = params.Warnings(Method::kApPlus);
+  const std::vector<std::string> warnings = WarningTexts(params.Warnings(Method::kApPlus));
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_THAT(warnings[0], HasSubstr("UNSAFE"));
   EXPECT_THAT(warnings[0], HasSubstr("E_A_max = 8000"));
@@ -735,7 +735,7 @@ TEST(Params, AblationWarnings) {
   params.ap_plus.hold_omega_one = true;
   params.ap_plus.enable_limiting = false;
   EXPECT_EQ(params.Warnings(Method::kApPlus).size(), 3u);
-  EXPECT_THAT(params.Warnings(Method::kApPlusSwitch),
+  EXPECT_THAT(WarningTexts(params.Warnings(Method::kApPlusSwitch)),
               ElementsAre(HasSubstr("enable_damping")));
   EXPECT_TRUE(params.Warnings(Method::kAp).empty());
 }

@@ -212,8 +212,8 @@ TEST(Scenario, UnsafeParamsWarn) {
   const Scenario s =
       ParseScenario("scenario.yaml", Replace(kTaskPd, "  alpha: 12000\n", "  E_A_max: 9000\n"));
   ASSERT_EQ(s.warnings.size(), 1u);
-  EXPECT_THAT(s.warnings[0], HasSubstr("E_A_max"));
-  EXPECT_THAT(s.warnings[0], HasSubstr("UNSAFE"));
+  EXPECT_THAT(s.warnings[0].text, HasSubstr("E_A_max"));
+  EXPECT_THAT(s.warnings[0].text, HasSubstr("UNSAFE"));
 }
 
 struct BadCase {

@@ -15,11 +15,13 @@
 #include <gtest/gtest.h>
 
 #include "analysis/certification/certify_config.h"
-#include "analysis/falsification/falsifier.h"
+#include "analysis/falsification/search.h"
 #include "analysis/tuning/reachability.h"
 #include "analysis/simulation/scenario.h"
 #include "analysis/simulation/simulator.h"
-#include "analysis/tuning/tuning.h"
+#include "analysis/tuning/fit.h"
+#include "analysis/tuning/params_yaml.h"
+#include "analysis/tuning/tune_config.h"
 #include "model/yaml_reader.h"
 
 namespace apverify::analysis {

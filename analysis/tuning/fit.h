@@ -21,18 +21,14 @@
 /// evaluations go to the metric function as one batch (its simulations run
 /// in parallel).
 
-#include <cstdint>
 #include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
-#include "analysis/falsification/falsifier.h"
-#include "analysis/tuning/reachability.h"
 #include "analysis/safety/safety_params.h"
-#include "analysis/simulation/scenario.h"
+#include "analysis/tuning/reachability.h"
 
 namespace apverify::analysis {
 
@@ -75,6 +71,11 @@ struct TuningProblem {
   double function_tolerance{1e-6};   ///< Ceres's: relative cost change that ends the fit
   int max_iterations{20};
 };
+
+/// The picked parameter `p` (null if it is not picked).
+const FreeParam* FindFree(const TuningProblem& problem, TunedParam p);
+/// The values of the picked parameters in `p`, in problem.free's order.
+Eigen::VectorXd FreeValues(const TuningProblem& problem, const ApPlusParams& p);
 
 /// Every rule of the problem's own settings that is broken (weights,
 /// margins, boxes, objectives), one message each naming the field, the value
@@ -128,74 +129,5 @@ TuneResult Tune(const TuningProblem& problem, const MetricFunction& metric);
 /// The same with batches (one per Ceres evaluation: the centre and, for the
 /// Jacobian, the stencil).
 TuneResult Tune(const TuningProblem& problem, const MetricBatchFunction& metric);
-
-// ---- the tune config (YAML) ----------------------------------------------------
-
-/// The follow-up falsification run.
-struct TuneFalsifySpec {
-  std::string scenario_path;  ///< scenario file the fitted parameters are tried on
-  Scenario scenario;          ///< loaded
-  FalsifierOptions options;   ///< budget, optimizer, search space; seed from the master
-};
-
-/// A loaded tune config.
-struct TuneConfig {
-  std::string path;
-  std::string name;
-  uint64_t seed{1};                  ///< master seed: every seed derives from it
-  std::string base_path;             ///< base scenario file
-  Scenario base;                     ///< its robot, start parameters and the output's template
-  TuningProblem problem;
-  // (a)
-  int samples{2000};
-  double voxel{0.25};                ///< [m]
-  int body{-1};                      ///< shovel body (default: the base controller's)
-  Eigen::Vector3d point{Eigen::Vector3d::Zero()};
-  // (b), (c), (d)
-  std::vector<std::string> path_files;
-  std::vector<Scenario> paths;
-  std::vector<ReachTarget> targets;
-  std::vector<LagCase> lags;
-  SmoothingWidths widths;
-  double max_wall_s{60};
-  /// The plant of the tuning's own simulations (reference paths, targets,
-  /// lag cases): eigen-rk-merson (default) or eigen-rk4, the fast plant, or
-  /// "scenario" (each scenario's integrator). The falsification keeps its
-  /// scenario's.
-  std::optional<IntegratorType> plant{IntegratorType::kEigenRkMerson};
-  int threads{1};                    ///< for the simulations of one evaluation
-  // the plot
-  TunedParam plot_param{TunedParam::kEATrans};
-  int plot_points{7};
-  TuneFalsifySpec falsify;
-};
-
-/// Reads and validates a tune config; every problem at once, each naming
-/// file:line:col, the key, the value and the rule (the scenarios it names are
-/// loaded and their problems listed too).
-/// @throws model::InputError.
-TuneConfig LoadTuneConfig(const std::string& path);
-TuneConfig ParseTuneConfig(const std::string& path, const std::string& text);
-
-/// "eigen-rk-merson", "eigen-rk4" or "scenario" (no override).
-std::string PlantName(const std::optional<IntegratorType>& plant);
-
-/// Builds the metrics' data of a config: samples configurations (seeded by
-/// DeriveSeed(seed, 0)) and runs the reference paths without a safety module.
-ReachabilitySetup BuildReachabilitySetup(const TuneConfig& config);
-
-/// The text of a scenario file that is `base_path`'s with its method
-/// replaced by AP+ with `params` (every AP+ key written) and a relative
-/// robot path made absolute; `apverify simulate` and `falsify` read it.
-/// @throws model::InputError if the base file cannot be read.
-std::string ScenarioWithParamsYaml(const std::string& base_path, const ApPlusParams& params,
-                                   const std::string& comment);
-
-/// The text of a certification config that is `config_path`'s with its
-/// method replaced by AP+ with `params` and its relative paths (robot,
-/// scenarios) made absolute; `apverify certify` and `check` read it.
-/// @throws model::InputError if the file cannot be read.
-std::string CertifyConfigWithParamsYaml(const std::string& config_path, const ApPlusParams& params,
-                                        const std::string& comment);
 
 }  // namespace apverify::analysis

@@ -3,7 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/falsification/falsifier.h"
+#include "analysis/falsification/counterexample.h"
 
 namespace apverify::reports {
 

@@ -1,4 +1,4 @@
-#include "reports/counterexample.h"
+#include "reports/counterexample_io.h"
 
 #include <fstream>
 #include <sstream>
@@ -23,17 +23,15 @@ nlohmann::json CounterexampleToJson(const analysis::Counterexample& c) {
   nlohmann::json j;
   j["format"] = "apverify-counterexample-1";
   j["version"] = c.version;
-  analysis::Method method = analysis::Method::kApPlus;
-  analysis::ParseMethod(c.method, &method);
   j["scenario"] = {{"path", c.scenario_path},
                    {"name", c.scenario_name},
-                   {"method", c.method},
-                   {"params", ParamsToJson(method, c.params)},
+                   {"method", analysis::ToString(c.method)},
+                   {"params", ParamsToJson(c.method, c.params)},
                    {"duration", c.duration},
                    {"control_rate", c.control_rate},
                    {"integrator_accuracy", c.integrator_accuracy},
-                   {"integrator_type", c.integrator_type}};
-  j["optimizer"] = c.optimizer;
+                   {"integrator_type", analysis::ToString(c.integrator_type)}};
+  j["optimizer"] = analysis::ToString(c.optimizer);
   j["seed"] = c.seed;
   j["budget"] = c.budget;
   j["simulation_index"] = c.simulation_index;
@@ -59,7 +57,7 @@ nlohmann::json CounterexampleToJson(const analysis::Counterexample& c) {
   j["expected"] = {{"robustness", Number(c.expected_rho)},
                    {"energy_margin", Number(c.energy_margin)},
                    {"distance_margin", Number(c.distance_margin)},
-                   {"classification", c.classification}};
+                   {"classification", analysis::ToString(c.classification)}};
   return j;
 }
 
@@ -102,7 +100,10 @@ analysis::Counterexample ReadCounterexample(const std::string& path) {
     return true;
   };
   get(j, "version", &c.version);
-  get(j, "optimizer", &c.optimizer);
+  std::string optimizer;
+  if (get(j, "optimizer", &optimizer) && !analysis::ParseOptimizer(optimizer, &c.optimizer))
+    errors.push_back(path + ": key optimizer = " + optimizer + " must be one of " +
+                     analysis::OptimizerNames());
   get(j, "seed", &c.seed);
   get(j, "budget", &c.budget);
   get(j, "simulation_index", &c.simulation_index);
@@ -110,12 +111,28 @@ analysis::Counterexample ReadCounterexample(const std::string& path) {
   if (get(j, "scenario", &sc)) {
     get(sc, "path", &c.scenario_path);
     get(sc, "name", &c.scenario_name);
-    get(sc, "method", &c.method);
+    std::string method;
+    if (get(sc, "method", &method) && !analysis::ParseMethod(method, &c.method))
+      errors.push_back(path + ": key scenario.method = " + method +
+                       " must be none, ap, ap+ or ap+switch");
     get(sc, "duration", &c.duration);
     get(sc, "control_rate", &c.control_rate);
     get(sc, "integrator_accuracy", &c.integrator_accuracy);
-    if (sc.is_object() && sc.contains("integrator_type"))
-      get(sc, "integrator_type", &c.integrator_type);
+    std::string type;
+    if (sc.is_object() && sc.contains("integrator_type") && get(sc, "integrator_type", &type)) {
+      c.has_integrator_type = analysis::ParseIntegratorType(type, &c.integrator_type);
+      if (!c.has_integrator_type)
+        errors.push_back(path + ": key scenario.integrator_type = " + type + " must be one of " +
+                         analysis::IntegratorTypeNames());
+    }
+    if (sc.is_object() && sc.contains("params") && errors.empty()) {
+      try {
+        c.params = ParamsFromJson(c.method, sc["params"]);
+        c.has_params = true;
+      } catch (const std::invalid_argument& e) {
+        errors.push_back(path + ": key scenario." + e.what());
+      }
+    }
   }
   if (get(j, "search_space", &sp)) {
     get(sp, "control_points", &c.space.control_points);
@@ -166,7 +183,10 @@ analysis::Counterexample ReadCounterexample(const std::string& path) {
       c.energy_margin = ex["energy_margin"].get<double>();
     if (ex.is_object() && ex.contains("distance_margin") && ex["distance_margin"].is_number())
       c.distance_margin = ex["distance_margin"].get<double>();
-    get(ex, "classification", &c.classification);
+    std::string cls;
+    if (get(ex, "classification", &cls) && !analysis::ParseViolation(cls, &c.classification))
+      errors.push_back(path + ": key expected.classification = " + cls +
+                       " must be none, guarantee, assumption or numerical");
   }
   if (errors.empty() && !c.space.search_reference && !c.space.search_start &&
       c.x.size() != c.space.control_points * c.lower.size())

@@ -1,0 +1,96 @@
+#include "analysis/certification/engine.h"
+
+#include <chrono>
+#include <filesystem>
+
+#include "analysis/certification/run_watch.h"
+#include "model/file_hash.h"
+#include "analysis/safety/number_format.h"
+#include "analysis/simulation/simulator.h"
+
+namespace apverify::analysis {
+namespace {
+
+namespace fs = std::filesystem;
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+Certification::Certification(const CertifyConfig& c, CertificationOptions o,
+                             CertificationHooks hooks)
+    : c_(c), o_(std::move(o)), hooks_(std::move(hooks)), start_(Now()) {
+  e_.command = o_.command;
+  e_.config_file = c.source;
+  e_.config_name = c.name;
+  e_.config_hash = model::HashFiles(c.inputs);
+  e_.seed = c.seed;
+  e_.method = c.method;
+  e_.params = c.params;
+  e_.warnings = c.warnings;
+  e_.tolerances = c.tolerances;
+  Stage("validating the robot " + c.robot_path + " and the " + std::string(ToString(c.method)) +
+        " parameters");
+  model_ = std::make_shared<const model::RobotModel>(c.robot);
+  const model::RobotModel& model = *model_;
+  e_.robot.name = c.robot.name;
+  e_.robot.file = c.robot_path;
+  e_.robot.total_mass = model.total_mass();
+  e_.robot.moving_mass = model.moving_mass();
+  e_.robot.collision_pairs = static_cast<int>(model.collision_pairs().size());
+  for (const auto& d : model.dofs())
+    e_.robot.dofs.push_back({d.name, d.type == model::JointType::kPrismatic ? "prismatic" : "revolute",
+                             d.lower, d.upper, d.effort});
+  for (const auto& w : c.warnings) Stage("warning: " + w.text);
+  if (!c.scenarios.empty()) e_.configured_rate = c.scenarios.front().control_rate;
+}
+
+Certification::~Certification() = default;
+
+void Certification::Stage(const std::string& line) const {
+  if (hooks_.on_stage) hooks_.on_stage(line);
+}
+
+void Certification::RunSuite() {
+  for (size_t i = 0; i < c_.scenarios.size(); ++i) {
+    const Scenario& s = c_.scenarios[i];
+    Stage("scenario " + std::to_string(i + 1) + "/" + std::to_string(c_.scenarios.size()) + ": " +
+          s.name + " (" + std::to_string(s.duration) + " s)");
+    internal::RunWatch watch(s.method, s.params, c_.tolerances, s.name, s.duration, *model_,
+                             hooks_.on_run_progress);
+    SimulationOptions so;
+    so.record_trace = false;
+    so.on_tick = [&](const TraceRow& row) { watch.Observe(row); };
+    const SimulationResult r = Simulate(s, so);
+    e_.runs.push_back(
+        internal::MakeRun("scenario", s.name, s, r, watch, *model_, c_.tolerances, true));
+    Stage(internal::RunLine(e_.runs.back()));
+  }
+}
+
+Evidence Certification::Finish() {
+  e_.wall_time_s = Now() - start_;
+  DecideVerdict(&e_);
+  return e_;
+}
+
+Evidence RunCertification(const CertifyConfig& config, const CertificationOptions& options,
+                          const CertificationHooks& hooks) {
+  Certification c(config, options, hooks);
+  c.RunSuite();
+  if (options.experiments) c.RunExperiments();
+  c.RunFalsification();
+  if (options.rate_sweep) c.RunRateSweep();
+  return c.Finish();
+}
+
+}  // namespace apverify::analysis

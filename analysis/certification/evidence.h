@@ -1,0 +1,114 @@
+#pragma once
+/// @file
+/// The evidence of a certification (`apverify certify`, `apverify check`):
+/// what was checked, how, with what result, and how to reproduce it. The
+/// verdict is decided here; reports/evidence.h renders it as evidence.json,
+/// junit.xml and report.html.
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "analysis/certification/invariants.h"
+#include "analysis/falsification/options.h"
+#include "analysis/falsification/robustness.h"
+#include "analysis/safety/safety_params.h"
+#include "analysis/simulation/scenario.h"
+
+namespace apverify::analysis {
+
+/// One closed-loop run and what it showed.
+struct RunEvidence {
+  std::string group;             ///< "scenario", "experiment" or "falsification"
+  std::string name;              ///< e.g. "m545_task_pd", "exp1 ap+"
+  std::string source;            ///< scenario file
+  Method method{Method::kApPlus};
+  /// False for runs that are only a comparison (AP in the experiments): they
+  /// are reported but do not decide the verdict.
+  bool counts{true};
+  double duration{0}, control_rate{0};
+  IntegratorType integrator{IntegratorType::kRkMerson};  ///< the plant's integrator
+  double min_distance{NAN}, max_energy{NAN}, energy_bound{NAN};
+  /// True if min_distance / the exact check include the refinement of d*
+  /// between control ticks (dense in time), not only the ticks.
+  bool refined{false};
+  bool collided{false}, saturated{false}, completed{false};
+  std::string failure;
+  double wall_time_s{0};
+  std::vector<InvariantResult> invariants;
+  ExactDistanceCheck exact;      ///< d* at the run's closest approach
+  std::vector<double> path_d, path_E;  ///< (d*, E_A) samples for the zone diagram
+};
+
+/// One falsification run.
+struct FalsificationEvidence {
+  std::string scenario;          ///< name
+  std::string source;            ///< file
+  Optimizer optimizer{Optimizer::kRandom};
+  int run{0};
+  uint64_t seed{0};
+  long budget{0};
+  double duration{0};
+  bool falsified{false};
+  long simulations{0};
+  double best_rho{NAN}, energy_margin{NAN}, distance_margin{NAN}, min_distance{NAN};
+  Violation classification{Violation::kNone};
+  long uniform_samples{0}, uniform_violations{0};
+  double violation_probability_upper{NAN};  ///< Clopper-Pearson 95%
+  long numerical_failures{0};
+  double wall_time_s{0};
+  std::string counterexample_file;  ///< relative to the output folder; empty if none
+  std::string replay_command;
+};
+
+/// One control rate of the sweep.
+struct RateEvidence {
+  double rate{0};                ///< [Hz]
+  long simulations{0};
+  bool falsified{false};
+  double best_rho{NAN};
+  Violation classification{Violation::kNone};
+  double violation_probability_upper{NAN};
+};
+
+/// A robot's summary for the report.
+struct RobotSummary {
+  std::string name, file;
+  double total_mass{0}, moving_mass{0};
+  int collision_pairs{0};
+  struct Dof {
+    std::string name, type;
+    double lower{0}, upper{0}, effort{0};
+  };
+  std::vector<Dof> dofs;
+};
+
+struct Evidence {
+  std::string command;           ///< "certify" or "check"
+  std::string config_file, config_name, config_hash;
+  uint64_t seed{0};
+  RobotSummary robot;
+  Method method{Method::kApPlus};
+  SafetyParams params;
+  std::vector<ParamWarning> warnings;  ///< the parameters' (kUnsafe: a precondition broken)
+  InvariantTolerances tolerances;
+  std::vector<RunEvidence> runs;
+  std::vector<FalsificationEvidence> falsification;
+  std::vector<RateEvidence> rate_sweep;
+  double slowest_safe_rate{NAN};  ///< [Hz]: no violation found there and at every faster rate
+  double configured_rate{NAN};    ///< the scenarios' control rate [Hz]
+  /// Figures (PNG) in the output folder: file name and caption.
+  std::vector<std::pair<std::string, std::string>> figures;
+  std::string experiments_table;  ///< Markdown of the comparison, if run
+  bool pass{false};
+  std::vector<std::string> reasons;  ///< why not, one line each
+  double wall_time_s{0};
+};
+
+/// Decides e->pass and e->reasons from the runs, the falsification and the
+/// warnings.
+void DecideVerdict(Evidence* e);
+
+}  // namespace apverify::analysis

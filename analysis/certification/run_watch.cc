@@ -1,0 +1,72 @@
+#include "analysis/certification/run_watch.h"
+
+#include <cstdio>
+#include <utility>
+
+namespace apverify::analysis::internal {
+
+RunWatch::RunWatch(Method method, const SafetyParams& params, const InvariantTolerances& tol,
+                   std::string label, double duration, const model::RobotModel& model,
+                   Progress progress)
+    : monitor(method, params, tol),
+      distance(&model, method == Method::kAp ? params.ap.d0 : params.ap_plus.d0),
+      label_(std::move(label)),
+      duration_(duration),
+      progress_(std::move(progress)) {}
+
+void RunWatch::Observe(const TraceRow& row) {
+  monitor.Observe(row);
+  const double d = row.diag.d_star;
+  if (std::isfinite(d)) distance.Observe(row.t, row.q, d);
+  if (ticks_++ % 10 == 0 && std::isfinite(row.diag.d_star) && std::isfinite(row.diag.E_A)) {
+    path_d.push_back(row.diag.d_star);
+    path_E.push_back(row.diag.E_A);
+  }
+  const long tenth = static_cast<long>(row.t * 10);
+  if (tenth != last_tenth_) {
+    last_tenth_ = tenth;
+    if (progress_) progress_(label_, row.t, duration_, row.diag.d_star, row.diag.E_A);
+  }
+}
+
+RunEvidence MakeRun(const std::string& group, const std::string& name, const Scenario& s,
+                    const SimulationResult& r, RunWatch& watch, const model::RobotModel& model,
+                    const InvariantTolerances& tol, bool counts) {
+  RunEvidence e;
+  e.group = group;
+  e.name = name;
+  e.source = s.source;
+  e.method = s.method;
+  e.counts = counts;
+  e.duration = s.duration;
+  e.control_rate = s.control_rate;
+  e.integrator = s.integrator.type;
+  const double refined = watch.distance.min_distance();
+  e.min_distance = std::min(r.min_distance, refined);
+  e.refined = refined < r.min_distance;
+  e.max_energy = r.max_energy;
+  e.energy_bound = r.energy_bound;
+  e.collided = r.collided;
+  e.saturated = r.saturated;
+  e.completed = r.completed;
+  e.failure = r.failure;
+  e.wall_time_s = r.wall_time_s;
+  e.invariants = watch.monitor.Finish(r);
+  e.exact = CertifyDistance(model, e.refined ? watch.distance.q_at_min() : r.q_at_min_distance, tol);
+  e.path_d = std::move(watch.path_d);
+  e.path_E = std::move(watch.path_E);
+  return e;
+}
+
+std::string RunLine(const RunEvidence& r) {
+  int failed = 0;
+  for (const auto& i : r.invariants) failed += i.verdict == Verdict::kFail;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "  %-34s min d* %.4f m (exact %.6f)  max E_A %.0f J  %s",
+                r.name.c_str(), r.min_distance, r.exact.exact, r.max_energy,
+                failed == 0 ? "invariants hold"
+                            : (std::to_string(failed) + " invariant(s) violated").c_str());
+  return buf;
+}
+
+}  // namespace apverify::analysis::internal

@@ -1,0 +1,233 @@
+// The certification's stages 3-5: the comparison experiments, the
+// falsification and the control-rate sweep.
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+
+#include "analysis/certification/engine.h"
+#include "analysis/certification/run_watch.h"
+#include "analysis/falsification/input_mapping.h"
+#include "analysis/falsification/search.h"
+#include "analysis/falsification/statistics.h"
+#include "analysis/simulation/simulator.h"
+#include "model/file_hash.h"
+
+#ifndef APVERIFY_SCENARIO_DIR
+#error "APVERIFY_SCENARIO_DIR must name the folder of the shipped scenarios"
+#endif
+
+namespace apverify::analysis {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A file name of [A-Za-z0-9_.-] only.
+std::string Sanitize(std::string name) {
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '.' && ch != '-')
+      ch = '_';
+  return name;
+}
+
+// The rate sweep's search: torque schedules from the scenario's start only,
+// without the NLopt settings of the plan (the rates are compared on the same
+// uniform inputs).
+FalsifierOptions RateOptions(const FalsificationPlan& fp) {
+  FalsifierOptions fo;
+  fo.threads = fp.search.threads;
+  fo.max_wall_s = fp.search.max_wall_s;
+  fo.space.control_points = fp.search.space.control_points;
+  fo.space.effort_fraction = fp.search.space.effort_fraction;
+  return fo;
+}
+
+FalsificationEvidence EvidenceOf(const Scenario& s, Optimizer optimizer, int run,
+                                 const FalsifierOptions& fo, const FalsifierResult& res) {
+  FalsificationEvidence f;
+  f.scenario = s.name;
+  f.source = s.source;
+  f.optimizer = optimizer;
+  f.run = run;
+  f.seed = fo.seed;
+  f.budget = fo.budget;
+  f.duration = s.duration;
+  f.falsified = res.falsified;
+  f.simulations = res.simulations;
+  f.best_rho = res.best.robustness.rho;
+  f.energy_margin = res.best.robustness.energy_margin;
+  f.distance_margin = res.best.robustness.distance_margin;
+  f.min_distance = res.best.robustness.min_distance;
+  f.classification = res.classification;
+  f.uniform_samples = res.uniform_samples;
+  f.uniform_violations = res.uniform_violations;
+  f.violation_probability_upper = res.violation_probability_upper;
+  f.numerical_failures = res.numerical_failures;
+  return f;
+}
+
+}  // namespace
+
+void Certification::RunExperiments() {
+  if (!c_.experiments) return;
+  const bool builtin =
+      fs::weakly_canonical(c_.robot_path) == fs::weakly_canonical(model::BuiltinRobotPath());
+  if (!builtin) {
+    Stage("experiments skipped: they are defined on the built-in M545");
+    return;
+  }
+  std::vector<ExperimentResult> results;
+  for (const ExperimentSpec& spec : ExperimentSpecs()) {
+    Stage("experiment " + spec.key + ": " + spec.title + " (AP and AP+)");
+    ExperimentOptions opt;
+    opt.params = c_.params;
+    opt.duration = c_.experiment_duration;
+    internal::RunWatch ap_watch(Method::kAp, c_.params, c_.tolerances, spec.key + " ap", 1,
+                                *model_, hooks_.on_run_progress);
+    internal::RunWatch plus_watch(Method::kApPlus, c_.params, c_.tolerances, spec.key + " ap+", 1,
+                                  *model_, hooks_.on_run_progress);
+    opt.on_tick = [&](Method m, const TraceRow& row) {
+      (m == Method::kAp ? ap_watch : plus_watch).Observe(row);
+    };
+    results.push_back(RunExperiment(spec, APVERIFY_SCENARIO_DIR, opt));
+    const ExperimentResult& x = results.back();
+    // The experiments run AP and AP+ (eqs. 6-28): a run is evidence for the
+    // config only if it runs the config's method.
+    e_.runs.push_back(internal::MakeRun("experiment", spec.key + " ap", x.ap.scenario, x.ap.result,
+                                        ap_watch, *model_, c_.tolerances, c_.method == Method::kAp));
+    e_.runs.push_back(internal::MakeRun("experiment", spec.key + " ap+", x.ap_plus.scenario,
+                                        x.ap_plus.result, plus_watch, *model_, c_.tolerances,
+                                        c_.method == Method::kApPlus));
+    Stage(internal::RunLine(e_.runs[e_.runs.size() - 2]));
+    Stage(internal::RunLine(e_.runs.back()));
+    if (hooks_.on_experiment)
+      for (auto& figure : hooks_.on_experiment(x)) e_.figures.push_back(std::move(figure));
+  }
+  e_.experiments_table = ExperimentTableMarkdown(results);
+}
+
+void Certification::RunFalsification() {
+  const FalsificationPlan& fp = c_.falsification;
+  size_t scenario_index = 0;
+  const long total_runs = static_cast<long>(fp.scenarios.size() * fp.optimizers.size()) * fp.runs;
+  long run_no = 0;
+  for (const Scenario& base : fp.scenarios) {
+    ++scenario_index;
+    const Scenario s = SearchScenario(base, fp.search);
+    for (const Optimizer optimizer : fp.optimizers) {
+      for (int r = 0; r < fp.runs; ++r) {
+        ++run_no;
+        FalsifierOptions fo = fp.search;
+        fo.optimizer = optimizer;
+        // Seeded by what the run is, not by its position: adding a scenario or
+        // an optimizer to the config leaves the other runs' seeds alone.
+        fo.seed = DeriveSeed(c_.seed, model::Fnv1a64(s.name + "/" + ToString(optimizer)) +
+                                          static_cast<uint64_t>(r));
+        const std::string label = "falsify " + s.name + " " + ToString(optimizer);
+        Stage("falsification " + std::to_string(run_no) + "/" + std::to_string(total_runs) +
+              ": " + s.name + " with " + ToString(optimizer) + ", budget " +
+              std::to_string(fo.budget) + " simulations, seed " + std::to_string(fo.seed));
+        const double t0 = std::chrono::duration<double>(
+                              std::chrono::steady_clock::now().time_since_epoch()).count();
+        if (hooks_.on_search_progress)
+          fo.on_progress = [&](long done, double best) {
+            hooks_.on_search_progress(label, done, fo.budget, best);
+          };
+        const FalsifierResult res = Falsify(s, fo);
+        FalsificationEvidence f = EvidenceOf(s, optimizer, r, fo, res);
+        f.wall_time_s = std::chrono::duration<double>(
+                            std::chrono::steady_clock::now().time_since_epoch()).count() - t0;
+        if (res.falsified && hooks_.on_counterexample) {
+          Counterexample cx = MakeCounterexample(s, fo, res);
+          cx.scenario_path = fs::absolute(s.source).string();
+          const std::string file = "counterexamples/" + std::to_string(scenario_index) + "_" +
+                                   Sanitize(s.name) + "_" + ToString(optimizer) + "_run" +
+                                   std::to_string(r) + ".json";
+          if (hooks_.on_counterexample(cx, file)) {
+            f.counterexample_file = file;
+            f.replay_command = "apverify replay " + ShellQuote(o_.out + "/" + file);
+          }
+        }
+        char line[200];
+        std::snprintf(line, sizeof line, "  %s after %ld simulations, best rho %.4f (%s)",
+                      res.falsified ? "VIOLATION" : "no violation", res.simulations, f.best_rho,
+                      ToString(res.classification));
+        Stage(line);
+        if (!f.replay_command.empty()) Stage("  counterexample: " + f.replay_command);
+        e_.falsification.push_back(f);
+        if (res.best.x.size() == 0) continue;
+
+        // The adversarial input itself, re-simulated under the invariant monitor
+        // (dissipation and limiting are not part of rho).
+        const InputMapping mapping(s, *s.model, fo.space);
+        auto controller = mapping.MakeController(res.best.x);
+        const std::string name =
+            s.name + " worst input (" + ToString(optimizer) + " run " + std::to_string(r) + ")";
+        internal::RunWatch watch(s.method, s.params, c_.tolerances, name, s.duration, *model_,
+                                 hooks_.on_run_progress);
+        SimulationOptions so;
+        so.record_trace = false;
+        so.controller = controller.get();
+        if (res.best.q0.size() > 0) so.q0 = &res.best.q0, so.qdot0 = &res.best.qdot0;
+        // It completed inside the falsifier: a busy machine must not stop it here.
+        so.max_wall_s = 5 * fp.search.max_wall_s;
+        so.on_tick = [&](const TraceRow& row) { watch.Observe(row); };
+        const SimulationResult sr = Simulate(s, so);
+        e_.runs.push_back(
+            internal::MakeRun("falsification", name, s, sr, watch, *model_, c_.tolerances, true));
+        // Certify the lower of the two dense-time minima (the falsifier's and
+        // the re-run's; they differ only by the integrator's round-off).
+        const Robustness& rb = res.best.robustness;
+        RunEvidence& last = e_.runs.back();
+        if (rb.q_at_min_distance.size() == model_->num_dofs() &&
+            rb.min_distance < last.min_distance) {
+          last.min_distance = rb.min_distance;
+          last.refined = true;
+          last.exact = CertifyDistance(*model_, rb.q_at_min_distance, c_.tolerances);
+        }
+        Stage(internal::RunLine(e_.runs.back()));
+      }
+    }
+  }
+}
+
+void Certification::RunRateSweep() {
+  const FalsificationPlan& fp = c_.falsification;
+  if (c_.rate_sweep.rates.empty() || fp.scenarios.empty()) return;
+  Scenario s = SearchScenario(fp.scenarios.front(), fp.search);
+  for (size_t i = 0; i < c_.rate_sweep.rates.size(); ++i) {
+    s.control_rate = c_.rate_sweep.rates[i];
+    FalsifierOptions fo = RateOptions(fp);
+    fo.optimizer = c_.rate_sweep.optimizer;
+    fo.budget = c_.rate_sweep.budget;
+    // The same seed at every rate: the rates are compared on the same inputs.
+    fo.seed = DeriveSeed(c_.seed, model::Fnv1a64("rate_sweep"));
+    char label[64];
+    std::snprintf(label, sizeof label, "rate %.0f Hz", s.control_rate);
+    Stage(std::string("control-rate sweep: ") + label + ", " + std::to_string(fo.budget) +
+          " simulations with " + ToString(fo.optimizer));
+    if (hooks_.on_search_progress)
+      fo.on_progress = [&](long done, double best) {
+        hooks_.on_search_progress(label, done, fo.budget, best);
+      };
+    const FalsifierResult res = Falsify(s, fo);
+    RateEvidence re;
+    re.rate = s.control_rate;
+    re.simulations = res.simulations;
+    re.falsified = res.falsified;
+    re.best_rho = res.best.robustness.rho;
+    re.classification = res.classification;
+    re.violation_probability_upper = res.violation_probability_upper;
+    e_.rate_sweep.push_back(re);
+    char line[160];
+    std::snprintf(line, sizeof line, "  %s, best rho %.4f after %ld simulations",
+                  res.falsified
+                      ? ("violation (" + std::string(ToString(res.classification)) + ")").c_str()
+                      : "no violation",
+                  re.best_rho, res.simulations);
+    Stage(line);
+  }
+  for (auto it = e_.rate_sweep.rbegin(); it != e_.rate_sweep.rend() && !it->falsified; ++it)
+    e_.slowest_safe_rate = it->rate;
+}
+
+}  // namespace apverify::analysis

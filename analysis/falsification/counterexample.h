@@ -1,0 +1,57 @@
+#pragma once
+/// @file
+/// A counterexample: a violation found by a search, with everything needed to
+/// replay it (its file format is reports/counterexample_io.h).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "analysis/falsification/options.h"
+#include "analysis/falsification/search.h"
+#include "analysis/safety/safety_params.h"
+#include "analysis/simulation/scenario.h"
+
+namespace apverify::analysis {
+
+/// A violation, with everything needed to replay it.
+struct Counterexample {
+  std::string scenario_path;
+  std::string scenario_name;
+  Method method{Method::kApPlus};
+  /// The parameters of the method, as simulated (a certification may set
+  /// them over the scenario file's); has_params false for a file that does
+  /// not record them (then the scenario's own).
+  SafetyParams params;
+  bool has_params{false};
+  double duration{0};
+  double control_rate{0};
+  double integrator_accuracy{0};
+  IntegratorType integrator_type{IntegratorType::kRkMerson};  ///< the plant it was found on
+  bool has_integrator_type{false};  ///< false for a file that does not record it
+  Optimizer optimizer{Optimizer::kRandom};
+  uint64_t seed{0};
+  long budget{0};
+  long simulation_index{-1};
+  std::string version;
+  SearchSpace space;
+  Eigen::VectorXd x;
+  std::vector<double> times;                ///< control-point times [s]
+  /// The input's control points: torques [N m or N], or reference waypoints
+  /// ([m] task, [rad or m] joint) with search_space.search_reference.
+  std::vector<Eigen::VectorXd> torques;
+  Eigen::VectorXd lower, upper;             ///< the bounds of a control point
+  Eigen::VectorXd q0, qdot0;                ///< the start state simulated
+  double expected_rho{NAN};
+  double energy_margin{NAN}, distance_margin{NAN};
+  Violation classification{Violation::kNone};
+};
+
+/// The counterexample of a result's best run (version left empty: the
+/// caller's reports::VersionString()).
+Counterexample MakeCounterexample(const Scenario& scenario, const FalsifierOptions& options,
+                                  const FalsifierResult& result);
+
+}  // namespace apverify::analysis

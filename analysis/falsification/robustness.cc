@@ -1,0 +1,183 @@
+#include "analysis/falsification/robustness.h"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace apverify::analysis {
+namespace {
+
+double MethodD0(const Scenario& s) {
+  return s.method == Method::kAp ? s.params.ap.d0 : s.params.ap_plus.d0;
+}
+
+double DistanceAt(const model::RobotModel& model, model::ModelData* data, model::Proximity* prox,
+                  const Eigen::VectorXd& q, const Eigen::VectorXd& zero, double cutoff) {
+  model.SetState(q, zero, data);
+  model.CalcProximity(data, cutoff, geometry::Backend::kFast, prox);
+  return prox->closest.distance;
+}
+
+constexpr std::pair<Violation, const char*> kViolationNames[] = {
+    {Violation::kNone, "none"},
+    {Violation::kGuarantee, "guarantee"},
+    {Violation::kAssumption, "assumption"},
+    {Violation::kNumerical, "numerical"},
+};
+
+}  // namespace
+
+double RefineSegmentMinDistance(const model::RobotModel& model, model::ModelData* data,
+                                const Eigen::VectorXd& q_a, double d_a,
+                                const Eigen::VectorXd& q_b, double d_b, int steps,
+                                Eigen::VectorXd* q_min) {
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q_a.size());
+  model::Proximity prox = model.MakeProximity();
+  const double cutoff = std::numeric_limits<double>::infinity();
+  double best = d_a;
+  double best_s = 0;
+  if (d_b < best) best = d_b, best_s = 1;
+  auto f = [&](double s) {
+    const double d = DistanceAt(model, data, &prox, q_a + s * (q_b - q_a), zero, cutoff);
+    if (d < best) best = d, best_s = s;
+    return d;
+  };
+  const double r = (std::sqrt(5.0) - 1) / 2;  // 0.618
+  double lo = 0, hi = 1;
+  double s1 = hi - r * (hi - lo), s2 = lo + r * (hi - lo);
+  double f1 = steps >= 1 ? f(s1) : INFINITY, f2 = steps >= 2 ? f(s2) : INFINITY;
+  for (int i = 2; i < steps; ++i) {
+    if (f1 <= f2) {
+      hi = s2, s2 = s1, f2 = f1;
+      s1 = hi - r * (hi - lo);
+      f1 = f(s1);
+    } else {
+      lo = s1, s1 = s2, f1 = f2;
+      s2 = lo + r * (hi - lo);
+      f2 = f(s2);
+    }
+  }
+  if (q_min) *q_min = q_a + best_s * (q_b - q_a);
+  return best;
+}
+
+RefinedDistance::RefinedDistance(const model::RobotModel* model, double d0, int steps)
+    : model_(model), data_(model ? model->MakeData() : nullptr), d0_(d0), steps_(steps) {}
+
+void RefinedDistance::Note(double d, const Eigen::VectorXd& q, double t) {
+  if (d < min_) {
+    min_ = d;
+    q_min_ = q;
+    t_min_ = t;
+  }
+}
+
+void RefinedDistance::Observe(double t, const Eigen::VectorXd& q, double d) {
+  min_ticks_ = std::min(min_ticks_, d);
+  Note(d, q, t);
+  // A local minimum of the ticks' d* at the previous tick, below d0: both of
+  // its segments are refined.
+  if (model_ && steps_ > 0 && seen_ >= 2 && d_prev1_ < d0_ && d_prev1_ <= d_prev2_ &&
+      d_prev1_ <= d) {
+    ++refinements_;
+    const double da = RefineSegmentMinDistance(*model_, data_.get(), q_prev2_, d_prev2_,
+                                               q_prev1_, d_prev1_, steps_, &q_ref_);
+    Note(da, q_ref_, t_prev1_);
+    const double db =
+        RefineSegmentMinDistance(*model_, data_.get(), q_prev1_, d_prev1_, q, d, steps_, &q_ref_);
+    Note(db, q_ref_, t_prev1_);
+  }
+  std::swap(q_prev2_, q_prev1_);
+  q_prev1_ = q;
+  d_prev2_ = d_prev1_;
+  d_prev1_ = d;
+  t_prev1_ = t;
+  ++seen_;
+}
+
+const char* ToString(Violation v) {
+  for (const auto& [x, name] : kViolationNames)
+    if (x == v) return name;
+  return "?";
+}
+
+bool ParseViolation(const std::string& name, Violation* v) {
+  for (const auto& [x, n] : kViolationNames)
+    if (name == n) {
+      *v = x;
+      return true;
+    }
+  return false;
+}
+
+Violation Classify(double rho, const SimulationResult& result) {
+  if (!(rho <= 0)) return Violation::kNone;
+  if (!result.completed) return Violation::kNumerical;
+  if (result.saturated) return Violation::kAssumption;
+  return Violation::kGuarantee;
+}
+
+int Severity(Violation v) {
+  switch (v) {
+    case Violation::kGuarantee: return 0;
+    case Violation::kAssumption: return 1;
+    case Violation::kNumerical: return 2;
+    case Violation::kNone: return 3;
+  }
+  return 3;
+}
+
+Evaluation EvaluateInput(const Scenario& scenario, const InputMapping& mapping,
+                         const Eigen::VectorXd& x, double max_wall_s, int refine_steps) {
+  Evaluation ev;
+  ev.x = x;
+  auto controller = mapping.MakeController(x);
+  const double d0 = MethodD0(scenario);
+  const model::RobotModel& model = *scenario.model;
+  Robustness& rb = ev.robustness;
+  if (!mapping.searches_start()) {
+    ev.q0 = scenario.q0;
+    ev.qdot0 = scenario.qdot0;
+  } else {
+    std::unique_ptr<model::ModelData> start_data = model.MakeData();
+    std::string why;
+    if (mapping.StartState(x, model, start_data.get(), &ev.q0, &ev.qdot0, &why) > 0)
+      throw std::invalid_argument("EvaluateInput: the start lies outside the safe start set: " +
+                                  why);
+  }
+  RefinedDistance distance(refine_steps > 0 ? &model : nullptr, d0, refine_steps);
+  SimulationOptions options;
+  options.record_trace = false;
+  options.controller = controller.get();
+  options.q0 = &ev.q0;
+  options.qdot0 = &ev.qdot0;
+  options.max_wall_s = max_wall_s;
+  options.on_tick = [&](const TraceRow& row) {
+    const double vc = row.diag.V_c_hat;
+    if (std::isfinite(vc) && vc > 0 && std::isfinite(row.diag.E_A)) {
+      rb.energy_margin = std::min(rb.energy_margin, (vc - row.diag.E_A) / vc);
+      rb.max_energy = std::max(rb.max_energy, row.diag.E_A);
+      rb.energy_bound = vc;
+    }
+    distance.Observe(row.t, row.q, row.diag.d_star);
+  };
+  const SimulationResult r = Simulate(scenario, options);
+  rb.min_distance = distance.min_distance();
+  rb.min_distance_ticks = distance.min_distance_ticks();
+  rb.time_of_min = distance.time_of_min();
+  rb.q_at_min_distance = distance.q_at_min();
+  rb.refinements = distance.refinements();
+  if (std::isfinite(rb.min_distance) && d0 > 0) rb.distance_margin = rb.min_distance / d0;
+  else if (rb.min_distance <= 0) rb.distance_margin = rb.min_distance / d0;
+  if (!std::isfinite(rb.energy_bound)) rb.energy_bound = r.energy_bound;
+  rb.rho = std::min(rb.energy_margin, rb.distance_margin);
+  ev.completed = r.completed;
+  ev.saturated = r.saturated;
+  ev.max_saturation_ratio = r.max_saturation_ratio;
+  ev.failure = r.failure;
+  ev.classification = Classify(rb.rho, r);
+  return ev;
+}
+
+}  // namespace apverify::analysis

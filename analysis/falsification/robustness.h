@@ -1,0 +1,113 @@
+#pragma once
+/// @file
+/// The robustness of one closed-loop run, dense in time,
+///   rho = min over t of min((V_c_hat - E_A) / V_c_hat, d* / d0),
+/// rho <= 0 a violation; the one refinement of d* between control ticks
+/// (the falsifier's and the certification's); and the classification of a
+/// violation.
+
+#include <cmath>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "analysis/falsification/input_mapping.h"
+#include "analysis/simulation/scenario.h"
+#include "analysis/simulation/simulator.h"
+#include "model/robot_model.h"
+
+namespace apverify::analysis {
+
+/// The smallest d* [m] on the straight segment q_a -> q_b in configuration
+/// space, by golden-section search over the segment parameter (d* there
+/// assumed unimodal), `steps` fast-tier distance queries; never larger than
+/// min(d_a, d_b), the known values at the ends. *q_min (optional) receives
+/// the configuration of the result.
+double RefineSegmentMinDistance(const model::RobotModel& model, model::ModelData* data,
+                                const Eigen::VectorXd& q_a, double d_a,
+                                const Eigen::VectorXd& q_b, double d_b, int steps,
+                                Eigen::VectorXd* q_min = nullptr);
+
+/// The smallest d* of a run, dense in time: fed the ticks in order, it keeps
+/// the smallest tick value and, at every local minimum of the ticks' d*
+/// below d0, refines both segments around it (RefineSegmentMinDistance, in
+/// time order). One instance per run; allocates only while a refinement runs.
+class RefinedDistance {
+ public:
+  /// `model` null: the ticks only. `d0` [m] > 0: refine below it.
+  RefinedDistance(const model::RobotModel* model, double d0, int steps = 12);
+  void Observe(double t, const Eigen::VectorXd& q, double d_star);
+
+  double min_distance() const { return min_; }              ///< [m], refined
+  double min_distance_ticks() const { return min_ticks_; }  ///< [m], ticks only
+  double time_of_min() const { return t_min_; }  ///< [s] of the tick nearest the minimum
+  const Eigen::VectorXd& q_at_min() const { return q_min_; }  ///< empty before any tick
+  int refinements() const { return refinements_; }
+
+ private:
+  void Note(double d, const Eigen::VectorXd& q, double t);
+  const model::RobotModel* model_;
+  std::unique_ptr<model::ModelData> data_;
+  double d0_;
+  int steps_;
+  double min_{INFINITY}, min_ticks_{INFINITY}, t_min_{0};
+  Eigen::VectorXd q_min_;
+  // The last two ticks before the current one.
+  Eigen::VectorXd q_prev2_, q_prev1_, q_ref_;
+  double d_prev2_{INFINITY}, d_prev1_{INFINITY}, t_prev1_{0};
+  long seen_{0};
+  int refinements_{0};
+};
+
+/// The robustness of one run, dense in time.
+struct Robustness {
+  double rho{INFINITY};             ///< min(energy_margin, distance_margin)
+  double energy_margin{INFINITY};   ///< min over ticks of (V_c_hat - E_A) / V_c_hat
+  double distance_margin{INFINITY}; ///< min of d*/d0 over ticks and refined segments
+  double min_distance{INFINITY};    ///< [m], refined
+  double min_distance_ticks{INFINITY};  ///< [m], at the ticks only
+  double time_of_min{0};            ///< [s] of the tick nearest the smallest d*
+  Eigen::VectorXd q_at_min_distance;  ///< the critical configuration (refined)
+  double max_energy{-INFINITY};     ///< [J]
+  double energy_bound{NAN};         ///< V_c_hat [J]
+  int refinements{0};               ///< local minima refined between ticks
+};
+
+/// Why a run violated the property.
+enum class Violation {
+  kNone,        ///< rho > 0
+  kGuarantee,   ///< the run completed without saturation: a real counterexample
+  kAssumption,  ///< the actuators saturated: the guarantee's feasibility assumption is not met
+  kNumerical,   ///< the integrator failed or hit the wall-clock limit
+};
+/// "none", "guarantee", "assumption", "numerical".
+const char* ToString(Violation v);
+/// False (and *v untouched) for an unknown name.
+bool ParseViolation(const std::string& name, Violation* v);
+/// The class of a run with robustness rho.
+Violation Classify(double rho, const SimulationResult& result);
+/// Ranks violations for reporting: a real counterexample before a saturated
+/// one before a numerical failure (0, 1, 2; 3 for kNone).
+int Severity(Violation v);
+
+/// One simulation of a decision vector.
+struct Evaluation {
+  Eigen::VectorXd x;
+  Robustness robustness;
+  bool completed{false};
+  bool saturated{false};
+  double max_saturation_ratio{0};
+  Eigen::VectorXd q0, qdot0;  ///< the start state simulated
+  std::string failure;
+  Violation classification{Violation::kNone};
+};
+
+/// Runs the scenario with x's inputs (nominal controller, start state) and
+/// measures its robustness, d* refined between the ticks with `refine_steps`
+/// queries per segment (0: the ticks only). @throws std::invalid_argument if
+/// x's start lies outside the safe start set (check StartState first).
+Evaluation EvaluateInput(const Scenario& scenario, const InputMapping& mapping,
+                         const Eigen::VectorXd& x, double max_wall_s = 0,
+                         int refine_steps = 12);
+
+}  // namespace apverify::analysis

@@ -1,0 +1,115 @@
+#include "analysis/tuning/tune_run.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace apverify::analysis {
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// The main metric against the main parameter, the others held at the fit,
+// as one batch (its simulations in parallel).
+std::vector<SweepPoint> Sweep(const TuneConfig& c, const ApPlusParams& fitted, Metric main_metric,
+                              ReachabilityEvaluator* evaluator) {
+  const TuningProblem& problem = c.problem;
+  const FreeParam* plot_free = nullptr;
+  Eigen::VectorXd fitted_values(static_cast<Eigen::Index>(problem.free.size()));
+  int plot_index = 0;
+  for (size_t i = 0; i < problem.free.size(); ++i) {
+    fitted_values[static_cast<Eigen::Index>(i)] = GetParam(fitted, problem.free[i].param);
+    if (problem.free[i].param == c.plot_param) {
+      plot_free = &problem.free[i];
+      plot_index = static_cast<int>(i);
+    }
+  }
+  std::vector<double> values;
+  std::vector<MetricRequest> requests;
+  for (int k = 0; k < c.plot_points; ++k) {
+    const double v =
+        plot_free->lower + (plot_free->upper - plot_free->lower) * k / (c.plot_points - 1);
+    Eigen::VectorXd x = fitted_values;
+    x[plot_index] = v;
+    values.push_back(v);
+    requests.push_back({ProjectFeasible(problem, x), {main_metric}});
+  }
+  const std::vector<ReachabilityMetrics> metrics = evaluator->Evaluate(requests);
+  std::vector<SweepPoint> out;
+  for (int k = 0; k < c.plot_points; ++k) {
+    SweepPoint p;
+    p.value = values[k];
+    p.feasible = std::abs(GetParam(requests[k].params, c.plot_param) - p.value) <=
+                 1e-9 * std::abs(p.value);
+    if (p.feasible) {
+      p.metric = metrics[k].Hard(main_metric);
+      p.smooth = metrics[k].Smooth(main_metric);
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
+TuneRunResult RunTuning(const TuneConfig& c, const TuneRunHooks& hooks) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto stage = [&](const std::string& line) {
+    if (hooks.on_stage) hooks.on_stage(line);
+  };
+  TuneRunResult out;
+  const TuningProblem& problem = c.problem;
+  out.main_metric = problem.objectives.front().metric;
+  stage("  sampling " + std::to_string(c.samples) + " configurations and " +
+        std::to_string(c.paths.size()) + " reference paths...");
+  ReachabilityEvaluator evaluator(BuildReachabilitySetup(c));
+  out.setup_s = Seconds(start);
+  out.voxels = evaluator.setup().statics.voxel_max_d_star.size();
+  stage("  the tuning's simulations run on " +
+        (!c.plant ? std::string("each scenario's own integrator")
+                  : PlantName(c.plant) + " (the fast plant)") +
+        ", " + std::to_string(c.threads) + " thread(s)");
+  const MetricBatchFunction metric = [&](const std::vector<MetricPoint>& pts) {
+    std::vector<MetricRequest> requests;
+    requests.reserve(pts.size());
+    for (const auto& q : pts) requests.push_back({q.params, {q.metric}});
+    const std::vector<ReachabilityMetrics> m = evaluator.Evaluate(requests);
+    std::vector<double> values;
+    values.reserve(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) values.push_back(m[i].Smooth(pts[i].metric));
+    return values;
+  };
+  stage("  metrics with the start parameters...");
+  out.before = evaluator.Evaluate(problem.initial);
+  stage("  fitting with Ceres (up to " + std::to_string(problem.max_iterations) +
+        " iterations)...");
+  const auto fit_start = std::chrono::steady_clock::now();
+  const long sims_before_fit = evaluator.simulations_run();
+  const long hits_before_fit = evaluator.cache_hits();
+  out.fit = Tune(problem, metric);
+  out.fit_s = Seconds(fit_start);
+  out.fit_simulations = evaluator.simulations_run() - sims_before_fit;
+  out.fit_cache_hits = evaluator.cache_hits() - hits_before_fit;
+  out.after = evaluator.Evaluate(out.fit.fitted);
+  stage(std::string("  sweeping ") + ToString(c.plot_param) + " over " +
+        std::to_string(c.plot_points) + " points...");
+  out.sweep = Sweep(c, out.fit.fitted, out.main_metric, &evaluator);
+
+  stage("  falsifying " + c.falsify.scenario_path + " with the fitted parameters (budget " +
+        std::to_string(c.falsify.options.budget) + ")...");
+  out.falsify_scenario = SearchScenario(c.falsify.scenario, c.falsify.options);
+  out.falsify_scenario.method = Method::kApPlus;
+  out.falsify_scenario.params.ap_plus = out.fit.fitted;
+  const auto fal_start = std::chrono::steady_clock::now();
+  out.falsification = Falsify(out.falsify_scenario, c.falsify.options);
+  out.falsify_s = Seconds(fal_start);
+  out.held = !out.falsification.falsified;
+  out.simulations = evaluator.simulations_run();
+  out.cache_hits = evaluator.cache_hits();
+  out.simulation_cpu_s = evaluator.simulation_cpu_s();
+  out.total_s = Seconds(start);
+  return out;
+}
+
+}  // namespace apverify::analysis

@@ -1,0 +1,49 @@
+#pragma once
+/// @file
+/// One tuning run (`apverify tune`): the reachability data sampled, the
+/// metrics with the start parameters, the Ceres fit, a sweep of the main
+/// metric against the main parameter, the metrics with the fitted
+/// parameters, and a falsification of the fitted parameters. It writes
+/// nothing: reports/tune_outputs.h writes what it found.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "analysis/falsification/search.h"
+#include "analysis/simulation/scenario.h"
+#include "analysis/tuning/fit.h"
+#include "analysis/tuning/reachability.h"
+#include "analysis/tuning/tune_config.h"
+
+namespace apverify::analysis {
+
+/// One point of the sweep of the main metric against the main parameter.
+struct SweepPoint {
+  double value{0};       ///< of the swept parameter
+  bool feasible{false};  ///< the preconditions let the parameter take it
+  double metric{NAN}, smooth{NAN};  ///< the hard metric and its surrogate (if feasible)
+};
+
+struct TuneRunResult {
+  ReachabilityMetrics before, after;  ///< with the start and the fitted parameters
+  TuneResult fit;
+  long fit_simulations{0}, fit_cache_hits{0};  ///< of the fit alone
+  long simulations{0}, cache_hits{0};          ///< of the whole run
+  double simulation_cpu_s{0};
+  size_t voxels{0};                            ///< occupied by the static samples
+  Metric main_metric{Metric::kPositionAccess};
+  std::vector<SweepPoint> sweep;
+  Scenario falsify_scenario;                   ///< the falsification's, with the fitted parameters
+  FalsifierResult falsification;
+  bool held{false};                            ///< no violation with the fitted parameters
+  double setup_s{0}, fit_s{0}, falsify_s{0}, total_s{0};  ///< wall time [s]
+};
+
+struct TuneRunHooks {
+  std::function<void(const std::string& line)> on_stage;  ///< may be empty
+};
+
+TuneRunResult RunTuning(const TuneConfig& config, const TuneRunHooks& hooks = {});
+
+}  // namespace apverify::analysis

@@ -1,0 +1,64 @@
+#include "reports/campaign_outputs.h"
+
+#include <sstream>
+
+#include "reports/json_report.h"
+
+namespace apverify::reports {
+
+using nlohmann::json;
+
+std::string CampaignCsvHeader() {
+  return "scenario,run,seed,falsified,simulations,best_robustness,classification,wall_time_s,"
+         "simulations_run,violations,max_saturation_ratio,uniform_samples,"
+         "clopper_pearson_upper_95\n";
+}
+
+std::string CampaignCsvRow(const analysis::Scenario& sc, const analysis::CampaignRun& run) {
+  const analysis::FalsifierResult& res = run.result;
+  std::ostringstream csv;
+  csv << sc.name << "," << run.run << "," << run.seed << "," << (res.falsified ? 1 : 0) << ","
+      << (res.falsified ? res.first_violation_simulations : res.simulations) << ","
+      << res.best.robustness.rho << "," << analysis::ToString(res.classification) << ","
+      << run.wall_time_s << "," << res.simulations << "," << res.violations << ","
+      << res.best.max_saturation_ratio << "," << res.uniform_samples << ","
+      << res.violation_probability_upper << "\n";
+  return csv.str();
+}
+
+json CampaignSummaryJson(const std::vector<analysis::Scenario>& scenarios,
+                         const analysis::CampaignOptions& o, const analysis::CampaignResult& r,
+                         const Provenance& provenance) {
+  json summary;
+  summary["protocol"] = FalsifierOptionsToJson(o.search);
+  summary["protocol"]["runs"] = o.runs;
+  summary["provenance"] = ProvenanceToJson(provenance);
+  for (size_t s = 0; s < scenarios.size() && s < r.summaries.size(); ++s) {
+    const analysis::Scenario& sc = scenarios[s];
+    const analysis::CampaignSummary& x = r.summaries[s];
+    json classes = json::object();
+    for (const auto& [v, n] : x.classifications) classes[analysis::ToString(v)] = n;
+    summary["scenarios"][sc.name] = {
+        {"file", sc.source},
+        {"method", analysis::ToString(sc.method)},
+        {"parameters", ParamsToJson(sc.method, sc.params)},
+        {"falsification_rate", static_cast<double>(x.falsified_runs) / o.runs},
+        {"falsified_runs", x.falsified_runs},
+        {"mean_simulations", Number(x.mean_simulations)},
+        {"median_simulations", Number(x.median_simulations)},
+        {"best_robustness", Number(x.best_rho)},
+        {"classifications", classes},
+        {"actuator_scale", sc.actuator_scale},
+        {"control_rate", sc.control_rate},
+        {"duration", sc.duration},
+        {"uniform_samples", x.uniform_samples},
+        {"uniform_violations", x.uniform_violations},
+        {"uniform_incomplete", x.uniform_incomplete},
+        {"rejected_starts", x.rejected_starts},
+        {"clopper_pearson_upper_95", Number(x.clopper_pearson_upper_95)},
+        {"wall_time_s", x.wall_time_s}};
+  }
+  return summary;
+}
+
+}  // namespace apverify::reports

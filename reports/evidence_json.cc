@@ -1,0 +1,127 @@
+#include "reports/evidence.h"
+
+#include "reports/json_report.h"
+
+namespace apverify::reports {
+namespace {
+
+using analysis::Evidence;
+using analysis::FalsificationEvidence;
+using analysis::InvariantResult;
+using analysis::RateEvidence;
+using analysis::RunEvidence;
+using nlohmann::json;
+
+json InvariantJson(const InvariantResult& r) {
+  return {{"id", r.id},
+          {"rule", r.rule},
+          {"verdict", analysis::ToString(r.verdict)},
+          {"worst", Number(r.worst)},
+          {"limit", Number(r.limit)},
+          {"time", Number(r.time)},
+          {"ticks_checked", r.ticks_checked},
+          {"detail", r.detail}};
+}
+
+json ExactJson(const analysis::ExactDistanceCheck& c) {
+  return {{"evaluated", c.evaluated},
+          {"exact", Number(c.exact)},
+          {"fast", Number(c.fast)},
+          {"pair", {c.body_i, c.body_j}},
+          {"verdict", analysis::ToString(c.verdict)},
+          {"detail", c.detail}};
+}
+
+}  // namespace
+
+json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
+  json j;
+  j["command"] = e.command;
+  j["verdict"] = e.pass ? "pass" : "fail";
+  j["reasons"] = e.reasons;
+  j["config"] = {{"file", e.config_file}, {"name", e.config_name}, {"hash", e.config_hash}};
+  j["seed"] = e.seed;
+  j["provenance"] = ProvenanceToJson(provenance);
+  json dofs = json::array();
+  for (const auto& d : e.robot.dofs)
+    dofs.push_back({{"name", d.name}, {"type", d.type}, {"lower", d.lower}, {"upper", d.upper},
+                    {"effort", d.effort}});
+  j["robot"] = {{"name", e.robot.name},
+                {"file", e.robot.file},
+                {"total_mass", e.robot.total_mass},
+                {"moving_mass", e.robot.moving_mass},
+                {"collision_pairs", e.robot.collision_pairs},
+                {"dofs", dofs}};
+  j["parameters"] = ParamsToJson(e.method, e.params);
+  j["parameter_warnings"] = analysis::WarningTexts(e.warnings);
+  j["tolerances"] = {{"energy_rise", e.tolerances.energy_rise},
+                     {"limited_nominal", e.tolerances.limited_nominal},
+                     {"distance_agreement", e.tolerances.distance_agreement}};
+  json runs = json::array();
+  for (const RunEvidence& r : e.runs) {
+    json inv = json::array();
+    for (const auto& i : r.invariants) inv.push_back(InvariantJson(i));
+    runs.push_back({{"group", r.group},
+                    {"name", r.name},
+                    {"source", r.source},
+                    {"method", analysis::ToString(r.method)},
+                    {"counts_for_verdict", r.counts},
+                    {"duration", r.duration},
+                    {"control_rate", r.control_rate},
+                    {"integrator", analysis::ToString(r.integrator)},
+                    {"min_distance_refined_between_ticks", r.refined},
+                    {"min_distance", Number(r.min_distance)},
+                    {"max_energy", Number(r.max_energy)},
+                    {"energy_bound", Number(r.energy_bound)},
+                    {"collided", r.collided},
+                    {"saturated", r.saturated},
+                    {"completed", r.completed},
+                    {"failure", r.failure},
+                    {"wall_time_s", r.wall_time_s},
+                    {"invariants", inv},
+                    {"exact_distance", ExactJson(r.exact)}});
+  }
+  j["runs"] = runs;
+  json fal = json::array();
+  for (const FalsificationEvidence& f : e.falsification)
+    fal.push_back({{"scenario", f.scenario},
+                   {"source", f.source},
+                   {"optimizer", analysis::ToString(f.optimizer)},
+                   {"run", f.run},
+                   {"seed", f.seed},
+                   {"budget", f.budget},
+                   {"duration", f.duration},
+                   {"falsified", f.falsified},
+                   {"simulations", f.simulations},
+                   {"best_robustness", Number(f.best_rho)},
+                   {"energy_margin", Number(f.energy_margin)},
+                   {"distance_margin", Number(f.distance_margin)},
+                   {"min_distance", Number(f.min_distance)},
+                   {"classification", analysis::ToString(f.classification)},
+                   {"uniform_samples", f.uniform_samples},
+                   {"uniform_violations", f.uniform_violations},
+                   {"violation_probability_upper_95", Number(f.violation_probability_upper)},
+                   {"numerical_failures", f.numerical_failures},
+                   {"wall_time_s", f.wall_time_s},
+                   {"counterexample", f.counterexample_file},
+                   {"replay_command", f.replay_command}});
+  j["falsification"] = fal;
+  json sweep = json::array();
+  for (const RateEvidence& r : e.rate_sweep)
+    sweep.push_back({{"control_rate", r.rate},
+                     {"simulations", r.simulations},
+                     {"falsified", r.falsified},
+                     {"best_robustness", Number(r.best_rho)},
+                     {"classification", analysis::ToString(r.classification)},
+                     {"violation_probability_upper_95", Number(r.violation_probability_upper)}});
+  j["rate_sweep"] = {{"rates", sweep},
+                     {"slowest_safe_rate", Number(e.slowest_safe_rate)},
+                     {"configured_rate", Number(e.configured_rate)}};
+  json figs = json::array();
+  for (const auto& f : e.figures) figs.push_back({{"file", f.first}, {"caption", f.second}});
+  j["figures"] = figs;
+  j["wall_time_s"] = e.wall_time_s;
+  return j;
+}
+
+}  // namespace apverify::reports

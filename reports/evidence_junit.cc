@@ -1,0 +1,110 @@
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "analysis/safety/number_format.h"
+#include "reports/evidence.h"
+#include "reports/html.h"
+
+namespace apverify::reports {
+namespace {
+
+using analysis::Evidence;
+using analysis::FalsificationEvidence;
+using analysis::RunEvidence;
+using analysis::Verdict;
+
+std::string Seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", std::isfinite(t) && t > 0 ? t : 0.0);
+  return buf;
+}
+
+std::string XmlCase(const std::string& classname, const std::string& name, Verdict v,
+                    const std::string& message, double time) {
+  std::ostringstream x;
+  x << "    <testcase classname=\"" << EscapeXml(classname) << "\" name=\"" << EscapeXml(name)
+    << "\" time=\"" << Seconds(time) << "\"";
+  if (v == Verdict::kPass) {
+    x << "/>\n";
+  } else if (v == Verdict::kFail) {
+    x << ">\n      <failure message=\"" << EscapeXml(message) << "\">" << EscapeXml(message)
+      << "</failure>\n    </testcase>\n";
+  } else {
+    x << ">\n      <skipped message=\"" << EscapeXml(message) << "\"/>\n    </testcase>\n";
+  }
+  return x.str();
+}
+
+}  // namespace
+
+std::string EvidenceToJUnit(const Evidence& e) {
+  std::ostringstream x;
+  long tests = 0, failures = 0, skipped = 0;
+  std::ostringstream suites;
+  auto count = [&](Verdict v) {
+    ++tests;
+    if (v == Verdict::kFail) ++failures;
+    if (v == Verdict::kNotApplicable) ++skipped;
+  };
+  auto suite = [&](const std::string& name, const std::string& cases, long n, long f, long s) {
+    suites << "  <testsuite name=\"" << EscapeXml(name) << "\" tests=\"" << n << "\" failures=\""
+           << f << "\" skipped=\"" << s << "\">\n"
+           << cases << "  </testsuite>\n";
+  };
+  {
+    const Verdict v = analysis::AnyUnsafe(e.warnings) ? Verdict::kFail : Verdict::kPass;
+    std::string msg;
+    for (const auto& w : e.warnings) msg += w.text + "; ";
+    count(v);
+    suite("apverify.parameters",
+          XmlCase("apverify.parameters", "guarantee_preconditions", v, msg, 0), 1,
+          v == Verdict::kFail, 0);
+  }
+  for (const RunEvidence& r : e.runs) {
+    const std::string cls = "apverify." + r.group + "." + r.name;
+    std::string cases;
+    long n = 0, f = 0, s = 0;
+    auto add = [&](const std::string& name, Verdict v, const std::string& msg) {
+      // Comparison runs are reported, never failed.
+      const Verdict shown = (!r.counts && v == Verdict::kFail) ? Verdict::kNotApplicable : v;
+      const std::string m = (!r.counts && v == Verdict::kFail)
+                                ? "comparison run (does not decide the verdict): " + msg
+                                : msg;
+      cases += XmlCase(cls, name, shown, m, r.wall_time_s);
+      ++n;
+      f += shown == Verdict::kFail;
+      s += shown == Verdict::kNotApplicable;
+      count(shown);
+    };
+    for (const auto& i : r.invariants) add(i.id, i.verdict, i.detail);
+    add("exact_distance", r.exact.verdict, r.exact.detail);
+    suite(cls, cases, n, f, s);
+  }
+  if (!e.falsification.empty()) {
+    std::string cases;
+    long n = 0, f = 0;
+    for (const FalsificationEvidence& fe : e.falsification) {
+      const Verdict v = fe.falsified ? Verdict::kFail : Verdict::kPass;
+      const std::string msg = std::string(analysis::ToString(fe.classification)) + " violation after " +
+                              std::to_string(fe.simulations) + " simulations (rho " +
+                              analysis::FormatSignificant(fe.best_rho) + "); counterexample " + fe.counterexample_file +
+                              "; replay: " + fe.replay_command;
+      cases += XmlCase("apverify.falsification." + fe.scenario,
+                       std::string(analysis::ToString(fe.optimizer)) + "_run" + std::to_string(fe.run), v, msg,
+                       fe.wall_time_s);
+      ++n;
+      f += fe.falsified;
+      count(v);
+    }
+    suite("apverify.falsification", cases, n, f, 0);
+  }
+  x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+    << "<testsuites name=\"apverify " << EscapeXml(e.command) << " " << EscapeXml(e.config_name)
+    << "\" tests=\"" << tests << "\" failures=\"" << failures << "\" skipped=\"" << skipped
+    << "\" time=\"" << Seconds(e.wall_time_s) << "\">\n"
+    << suites.str() << "</testsuites>\n";
+  return x.str();
+}
+
+}  // namespace apverify::reports

@@ -1,0 +1,135 @@
+#include "reports/falsify_outputs.h"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+#include "reports/json_report.h"
+
+namespace apverify::reports {
+
+using nlohmann::json;
+
+namespace {
+
+std::string Printf(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string Printf(const char* fmt, ...) {
+  char buf[1024];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_end(args);
+  return buf;
+}
+
+}  // namespace
+
+json FalsifyResultJson(const std::string& scenario_file, const analysis::Scenario& scenario,
+                       const analysis::FalsifierOptions& o, const analysis::FalsifierResult& r,
+                       const std::string& counterexample_file, double wall,
+                       const Provenance& provenance) {
+  const analysis::Robustness& b = r.best.robustness;
+  json j;
+  j["falsified"] = r.falsified;
+  j["simulations"] = r.simulations;
+  j["best_robustness"] = Number(b.rho);
+  j["energy_margin"] = Number(b.energy_margin);
+  j["distance_margin"] = Number(b.distance_margin);
+  j["min_distance"] = Number(b.min_distance);
+  j["max_energy"] = Number(b.max_energy);
+  j["energy_bound"] = Number(b.energy_bound);
+  j["best_index"] = r.best_index;
+  j["first_violation_simulations"] = r.first_violation_simulations;
+  j["violations"] = r.violations;
+  j["restarts"] = r.restart_seeds.size();
+  j["max_saturation_ratio"] = r.best.max_saturation_ratio;
+  j["actuator_scale"] = scenario.actuator_scale;
+  j["classification"] = analysis::ToString(r.classification);
+  j["counterexample"] = counterexample_file.empty() ? json(nullptr) : json(counterexample_file);
+  j["search"] = FalsifierOptionsToJson(o);
+  // The protocol's keys at the top level too.
+  for (const char* key : {"seed", "optimizer", "budget", "threads", "control_points",
+                          "interpolation", "effort_fraction", "keep_going", "init_samples",
+                          "restart_after", "initial_step"})
+    j[key] = j["search"][key];
+  j["duration"] = scenario.duration;
+  j["numerical_failures"] = r.numerical_failures;
+  j["rejected_starts"] = r.rejected_starts;
+  j["uniform_samples"] = r.uniform_samples;
+  j["uniform_violations"] = r.uniform_violations;
+  j["clopper_pearson_upper_95"] = Number(r.violation_probability_upper);
+  j["wall_time_s"] = wall;
+  j["scenario"] = scenario_file;
+  j["method"] = analysis::ToString(scenario.method);
+  j["provenance"] = ProvenanceToJson(provenance);
+  return j;
+}
+
+std::string FalsifySummaryText(const analysis::Scenario& scenario,
+                               const analysis::FalsifierOptions& o,
+                               const analysis::FalsifierResult& r, double wall,
+                               const std::string& out, const std::string& counterexample_file) {
+  const analysis::Robustness& b = r.best.robustness;
+  std::string t = Printf("%s with %s, optimizer %s, seed %llu: %s after %ld simulations (%.1f s)\n",
+                         scenario.name.c_str(), analysis::ToString(scenario.method),
+                         analysis::ToString(o.optimizer), static_cast<unsigned long long>(o.seed),
+                         r.falsified ? "FALSIFIED" : "no violation found", r.simulations, wall);
+  t += Printf("  best rho = %.4f (energy margin %.4f, distance margin %.4f), %s\n", b.rho,
+              b.energy_margin, b.distance_margin, analysis::ToString(r.classification));
+  if (r.falsified)
+    t += Printf("  first violation at simulation %ld; %ld violating simulation(s)%s\n",
+                r.first_violation_simulations, r.violations,
+                o.keep_going ? "" : " (stopped at the first)");
+  if (o.space.search_start)
+    t += Printf("  %ld proposed start(s) outside the safe start set, not simulated\n",
+                r.rejected_starts);
+  if (!std::isnan(r.violation_probability_upper))
+    t += Printf("  violation probability <= %.4g (Clopper-Pearson 95%%, %ld uniform samples)\n",
+                r.violation_probability_upper, r.uniform_samples);
+  t += "  wrote " + out + "/result.json" +
+       (counterexample_file.empty() ? "" : " and " + counterexample_file) + "\n";
+  return t;
+}
+
+json ReplayJson(const std::string& file, const analysis::Counterexample& c,
+                const analysis::ReplayResult& r, double tolerance) {
+  const analysis::Robustness& b = r.evaluation.robustness;
+  json j;
+  j["reproduced"] = r.reproduced;
+  j["robustness"] = Number(b.rho);
+  j["expected_robustness"] = Number(c.expected_rho);
+  j["tolerance"] = tolerance;
+  j["energy_margin"] = Number(b.energy_margin);
+  j["distance_margin"] = Number(b.distance_margin);
+  j["min_distance"] = Number(b.min_distance);
+  j["exact_min_distance"] = Number(r.exact_min_distance);
+  j["inputs_within_bounds"] = r.inputs_within_bounds;
+  j["start_in_safe_set"] = r.start_in_safe_set;
+  j["start_matches"] = r.start_matches;
+  j["params_match"] = r.params_match;
+  j["classification"] = analysis::ToString(r.evaluation.classification);
+  j["expected_classification"] = analysis::ToString(c.classification);
+  j["integrator_accuracy"] = r.scenario.integrator.accuracy;
+  // The scenario's own plant (the reference), whichever the search ran on.
+  j["plant"] = analysis::ToString(r.scenario.integrator.type);
+  j["searched_plant"] = c.has_integrator_type ? analysis::ToString(c.integrator_type) : "";
+  j["counterexample"] = file;
+  return j;
+}
+
+std::string ReplaySummaryText(const std::string& file, const analysis::Counterexample& c,
+                              const analysis::ReplayResult& r, double tolerance) {
+  const analysis::Robustness& b = r.evaluation.robustness;
+  std::string t = Printf("%s: %s (rho %.5f, expected %.5f, tolerance %.3g; %s)\n", file.c_str(),
+                         r.reproduced ? "reproduced" : "NOT reproduced", b.rho, c.expected_rho,
+                         tolerance, analysis::ToString(r.evaluation.classification));
+  t += Printf("  inputs within bounds: %s; exact d* at the critical sample = %.6f m\n",
+              r.inputs_within_bounds ? "yes" : "NO", r.exact_min_distance);
+  t += Printf("  re-simulated on %s at accuracy %.3g (found on %s)\n",
+              analysis::ToString(r.scenario.integrator.type), r.scenario.integrator.accuracy,
+              c.has_integrator_type ? analysis::ToString(c.integrator_type)
+                                    : "an unrecorded plant");
+  return t;
+}
+
+}  // namespace apverify::reports

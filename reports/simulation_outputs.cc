@@ -1,0 +1,82 @@
+#include "reports/simulation_outputs.h"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+#include "reports/json_report.h"
+
+namespace apverify::reports {
+namespace {
+
+using nlohmann::json;
+
+std::string Printf(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string Printf(const char* fmt, ...) {
+  char buf[1024];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_end(args);
+  return buf;
+}
+
+}  // namespace
+
+json SimulationSummaryJson(const analysis::Scenario& s, const analysis::SimulationResult& r,
+                           const Provenance& provenance) {
+  json j;
+  j["scenario"] = s.name;
+  j["scenario_file"] = s.source;
+  j["robot"] = s.robot().name;
+  j["parameters"] = ParamsToJson(s.method, s.params);
+  j["control_rate_hz"] = s.control_rate;
+  j["integrator"] = {{"type", analysis::ToString(s.integrator.type)},
+                     {"accuracy", s.integrator.accuracy},
+                     {"max_step", s.integrator.max_step}};
+  j["duration"] = s.duration;
+  j["completed"] = r.completed;
+  j["failure"] = r.failure;
+  j["min_distance"] = Number(r.min_distance);
+  j["time_of_min_distance"] = r.time_of_min_distance;
+  j["max_energy"] = Number(r.max_energy);
+  j["energy_bound"] = Number(r.energy_bound);
+  j["energy_bound_exceeded"] = r.energy_bound_exceeded;
+  j["collided"] = r.collided;
+  j["saturated"] = r.saturated;
+  j["assumption"] = r.saturated ? "not met: actuator limits saturated" : "met";
+  j["saturated_ticks"] = r.saturated_ticks;
+  j["max_saturation_ratio"] = r.max_saturation_ratio;
+  j["max_tracking_error"] = Number(r.max_tracking_error);
+  j["final_tracking_error"] = Number(r.final_tracking_error);
+  j["sim_time_s"] = r.sim_time_s;
+  j["wall_time_s"] = r.wall_time_s;
+  j["real_time_factor"] = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
+  j["ticks"] = r.ticks;
+  j["warnings"] = analysis::WarningTexts(s.warnings);
+  j["provenance"] = ProvenanceToJson(provenance);
+  return j;
+}
+
+std::string SimulationSummaryText(const analysis::Scenario& scenario,
+                                  const analysis::SimulationResult& r, const std::string& out) {
+  std::string t = Printf("%s with %s: %s after %.2f s simulated in %.2f s wall (%.0fx real time)\n",
+                         scenario.name.c_str(), analysis::ToString(scenario.method),
+                         r.completed ? "completed" : "FAILED", r.sim_time_s, r.wall_time_s,
+                         r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0);
+  if (!r.failure.empty()) t += "  failure: " + r.failure + "\n";
+  t += Printf("  min d* = %.4f m at t = %.3f s%s\n", r.min_distance, r.time_of_min_distance,
+              r.collided ? "  COLLISION" : "");
+  t += Printf("  max E_A = %.1f J, bound V_c_hat = %.1f J%s\n", r.max_energy, r.energy_bound,
+              r.energy_bound_exceeded ? "  EXCEEDED" : "");
+  t += Printf("  actuators: %s (max |f|/effort = %.2f)\n",
+              r.saturated ? "saturated: the guarantee's assumption is not met" : "within limits",
+              r.max_saturation_ratio);
+  if (!std::isnan(r.final_tracking_error))
+    t += Printf("  tracking error: final %.4f m, max %.4f m\n", r.final_tracking_error,
+                r.max_tracking_error);
+  t += "  wrote " + out + "/trace.csv and " + out + "/summary.json\n";
+  return t;
+}
+
+}  // namespace apverify::reports

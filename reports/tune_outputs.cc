@@ -1,0 +1,297 @@
+#include "reports/tune_outputs.h"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "analysis/falsification/counterexample.h"
+#include "analysis/tuning/params_yaml.h"
+#include "model/description.h"
+#include "reports/atomic_file.h"
+#include "reports/counterexample_io.h"
+#include "reports/json_report.h"
+#include "reports/plots.h"
+
+namespace apverify::reports {
+namespace {
+
+using analysis::Metric;
+using nlohmann::json;
+
+std::string Printf(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string Printf(const char* fmt, ...) {
+  char buf[1024];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_end(args);
+  return buf;
+}
+
+json MetricsJson(const analysis::ReachabilityMetrics& m) {
+  json j;
+  for (int i = 0; i < analysis::kNumMetrics; ++i) {
+    const auto metric = static_cast<Metric>(i);
+    j[analysis::ToString(metric)] = {{"value", Number(m.Hard(metric))},
+                                     {"smooth", Number(m.Smooth(metric))}};
+  }
+  j["min_speed_scale"] = Number(m.min_speed_scale);
+  j["simulations"] = m.simulations;
+  j["failed_simulations"] = m.failed_simulations;
+  return j;
+}
+
+const char* MetricUnit(Metric m) { return m == Metric::kTrackingLag ? " s" : ""; }
+
+std::string Picked(const analysis::TuningProblem& problem) {
+  std::string picked;
+  for (const auto& f : problem.free)
+    picked += std::string(picked.empty() ? "" : ", ") + analysis::ToString(f.param);
+  return picked;
+}
+
+// OUT/sweep_PARAM.png: the main metric (and its surrogate) against the main
+// parameter, the start and the fit marked.
+std::string PlotSweep(const analysis::TuneConfig& c, const std::string& config_file,
+                      const analysis::TuneRunResult& r, const std::string& out) {
+  PlotSeries hard_series, smooth_series;
+  for (const analysis::SweepPoint& p : r.sweep) {
+    if (!p.feasible) continue;
+    hard_series.x.push_back(p.value);
+    hard_series.y.push_back(p.metric);
+    smooth_series.x.push_back(p.value);
+    smooth_series.y.push_back(p.smooth);
+  }
+  if (smooth_series.x.empty()) return "";
+  if (!GnuplotAvailable()) {
+    std::fprintf(stderr, "warning: gnuplot not found (Debian package gnuplot-nox): no figure\n");
+    return "";
+  }
+  PlotFigure fig;
+  fig.title = std::string(analysis::ToString(r.main_metric)) + " against " +
+              analysis::ToString(c.plot_param) + " (others at the fit)";
+  PlotPanel panel;
+  panel.xlabel = analysis::ToString(c.plot_param);
+  panel.ylabel = analysis::ToString(r.main_metric);
+  hard_series.title = "metric";
+  hard_series.color = "#000000";
+  smooth_series.title = "smooth surrogate";
+  smooth_series.color = "#cc0000";
+  smooth_series.dash = 2;
+  panel.series = {hard_series, smooth_series};
+  double lo = INFINITY, hi = -INFINITY;
+  for (double y : hard_series.y) lo = std::min(lo, y), hi = std::max(hi, y);
+  for (double y : smooth_series.y) lo = std::min(lo, y), hi = std::max(hi, y);
+  if (!(hi > lo)) hi = lo + 1;
+  const auto marker = [&](double x, const char* title, const char* color) {
+    PlotSeries s;
+    s.title = title;
+    s.x = {x, x};
+    s.y = {lo, hi};
+    s.color = color;
+    s.dash = 3;
+    return s;
+  };
+  panel.series.push_back(marker(GetParam(r.fit.start, c.plot_param), "start", "#0000cc"));
+  panel.series.push_back(marker(GetParam(r.fit.fitted, c.plot_param), "fitted", "#008800"));
+  panel.legend = "bottom right";
+  fig.panels = {panel};
+  fig.header_comments = {"apverify tune " + config_file, "seed " + std::to_string(c.seed),
+                         VersionString()};
+  const std::string stem = std::string("sweep_") + analysis::ToString(c.plot_param);
+  RenderPlot(fig, out, stem);
+  return out + "/" + stem + ".png";
+}
+
+}  // namespace
+
+TuneOutputs WriteTuneOutputs(const analysis::TuneConfig& c, const std::string& config_file,
+                             const analysis::TuneRunResult& r, const std::string& out,
+                             const std::string& certify_config, bool plots) {
+  TuneOutputs w;
+  if (plots) w.sweep_figure = PlotSweep(c, config_file, r, out);
+  const analysis::FalsifierResult& fr = r.falsification;
+  if (fr.falsified) {
+    analysis::Counterexample ce =
+        analysis::MakeCounterexample(r.falsify_scenario, c.falsify.options, fr);
+    ce.version = VersionString();
+    ce.scenario_path = std::filesystem::absolute(out + "/fitted_falsify.yaml").string();
+    w.counterexample = out + "/counterexample.json";
+    WriteCounterexample(w.counterexample, ce);
+  }
+  // The configs the other commands read.
+  std::ostringstream comment;
+  comment << "AP+ parameters fitted by apverify tune " << config_file << " (seed " << c.seed
+          << ", " << VersionString() << ")\n"
+          << "tuned: " << Picked(c.problem) << "; falsification: "
+          << (r.held ? "no violation" : "VIOLATED") << " in " << fr.simulations << " simulations";
+  const analysis::ApPlusParams& fitted = r.fit.fitted;
+  WriteFileAtomically(out + "/fitted_scenario.yaml",
+                      analysis::ScenarioWithParamsYaml(c.base_path, fitted, comment.str()));
+  WriteFileAtomically(out + "/fitted_falsify.yaml",
+                      analysis::ScenarioWithParamsYaml(c.falsify.scenario_path, fitted,
+                                                       comment.str()));
+  // The shipped certification is of the built-in M545: only parameters
+  // fitted for that robot go into it.
+  std::error_code ec;
+  w.fitted_certify =
+      std::filesystem::equivalent(c.base.robot_path, model::BuiltinRobotPath(), ec);
+  if (w.fitted_certify)
+    WriteFileAtomically(out + "/fitted_certify.yaml",
+                        analysis::CertifyConfigWithParamsYaml(certify_config, fitted,
+                                                              comment.str()));
+  else
+    std::fprintf(stderr,
+                 "note: no fitted_certify.yaml: the shipped certification config is of the "
+                 "built-in M545, the tuned robot is %s\n",
+                 c.base.robot_path.c_str());
+  WriteFileAtomically(out + "/ceres_summary.txt", r.fit.full_report);
+  return w;
+}
+
+json TuneJson(const analysis::TuneConfig& c, const std::string& config_file,
+              const analysis::TuneRunResult& r, const TuneOutputs& w, const std::string& out,
+              const Provenance& provenance) {
+  const analysis::TuningProblem& problem = c.problem;
+  json sweep = json::array();
+  for (const analysis::SweepPoint& p : r.sweep) {
+    json point = {{"value", p.value}, {"feasible", p.feasible}};
+    if (p.feasible) {
+      point["metric"] = Number(p.metric);
+      point["smooth"] = Number(p.smooth);
+    }
+    sweep.push_back(point);
+  }
+  analysis::SafetyParams initial_params, fitted_params;
+  initial_params.ap_plus = problem.initial;
+  fitted_params.ap_plus = r.fit.fitted;
+  json j;
+  j["config"] = config_file;
+  j["name"] = c.name;
+  j["seed"] = c.seed;
+  j["base"] = c.base_path;
+  json tuned = json::object();
+  for (const auto& f : problem.free)
+    tuned[analysis::ToString(f.param)] = {{"initial", GetParam(problem.initial, f.param)},
+                                          {"fitted", GetParam(r.fit.fitted, f.param)},
+                                          {"lower", f.lower},
+                                          {"upper", f.upper}};
+  j["tuned"] = tuned;
+  j["initial_parameters"] = ParamsToJson(analysis::Method::kApPlus, initial_params);
+  j["fitted_parameters"] = ParamsToJson(analysis::Method::kApPlus, fitted_params);
+  j["constraints"] = {{"energy_margin", problem.energy_margin},
+                      {"energy_gap", problem.energy_gap},
+                      {"distance_gap", problem.distance_gap}};
+  json objectives = json::array();
+  for (const auto& ob : problem.objectives)
+    objectives.push_back(
+        {{"metric", analysis::ToString(ob.metric)}, {"target", ob.target}, {"weight", ob.weight}});
+  j["objectives"] = objectives;
+  j["prior_weight"] = problem.prior_weight;
+  j["samples"] = c.samples;
+  j["voxel"] = c.voxel;
+  j["voxels"] = r.voxels;
+  j["simulation"] = {{"plant", analysis::PlantName(c.plant)},
+                     {"threads", c.threads},
+                     {"max_wall_s", c.max_wall_s},
+                     {"simulations", r.simulations},
+                     {"from_cache", r.cache_hits},
+                     {"simulation_wall_s", r.simulation_cpu_s},
+                     {"falsification_plant", analysis::ToString(c.falsify.scenario.integrator.type)}};
+  j["smoothing"] = {{"distance", c.widths.distance},
+                    {"energy", c.widths.energy},
+                    {"error", c.widths.error}};
+  j["metrics_before"] = MetricsJson(r.before);
+  j["metrics_after"] = MetricsJson(r.after);
+  j["ceres"] = {{"initial_cost", Number(r.fit.initial_cost)},
+                {"final_cost", Number(r.fit.final_cost)},
+                {"iterations", r.fit.iterations},
+                {"metric_evaluations", r.fit.evaluations},
+                {"simulations", r.fit_simulations},
+                {"simulations_from_cache", r.fit_cache_hits},
+                {"usable", r.fit.usable},
+                {"converged", r.fit.converged},
+                {"start_fractions", r.fit.start_fractions},
+                {"fitted_fractions", r.fit.fitted_fractions},
+                {"function_tolerance", problem.function_tolerance},
+                {"termination", r.fit.termination},
+                {"brief_report", r.fit.brief_report},
+                {"fd_step", problem.fd_step},
+                {"static_fd_step", problem.static_fd_step},
+                {"max_iterations", problem.max_iterations}};
+  j["sweep"] = {{"param", analysis::ToString(c.plot_param)},
+                {"metric", analysis::ToString(r.main_metric)},
+                {"points", sweep},
+                {"figure", w.sweep_figure.empty() ? json(nullptr) : json(w.sweep_figure)}};
+  const analysis::FalsifierResult& fr = r.falsification;
+  const analysis::Robustness& b = fr.best.robustness;
+  j["falsification"] = {{"scenario", c.falsify.scenario_path},
+                        {"optimizer", analysis::ToString(c.falsify.options.optimizer)},
+                        {"budget", c.falsify.options.budget},
+                        {"seed", c.falsify.options.seed},
+                        {"simulations", fr.simulations},
+                        {"falsified", fr.falsified},
+                        {"held", r.held},
+                        {"classification", analysis::ToString(fr.classification)},
+                        {"best_robustness", Number(b.rho)},
+                        {"energy_margin", Number(b.energy_margin)},
+                        {"distance_margin", Number(b.distance_margin)},
+                        {"max_energy", Number(b.max_energy)},
+                        {"energy_bound", Number(b.energy_bound)},
+                        {"clopper_pearson_upper_95",
+                         Number(fr.violation_probability_upper)},
+                        {"counterexample", w.counterexample.empty() ? json(nullptr) : json(w.counterexample)}};
+  j["outputs"] = {{"fitted_scenario", out + "/fitted_scenario.yaml"},
+                  {"fitted_falsify", out + "/fitted_falsify.yaml"},
+                  {"fitted_certify", out + "/fitted_certify.yaml"},
+                  {"ceres_summary", out + "/ceres_summary.txt"}};
+  j["wall_time_s"] = {{"setup", r.setup_s}, {"fit", r.fit_s}, {"falsify", r.falsify_s},
+                      {"total", r.total_s}};
+  j["provenance"] = ProvenanceToJson(provenance);
+  return j;
+}
+
+std::string TuneSummaryText(const analysis::TuneConfig& c, const analysis::TuneRunResult& r,
+                            const TuneOutputs& w, const std::string& out) {
+  const analysis::TuningProblem& problem = c.problem;
+  const std::string plant = !c.plant ? "each scenario's own integrator"
+                                     : analysis::PlantName(c.plant) + " (the fast plant)";
+  std::string t;
+  t += Printf("%s: %s after %d iterations, %ld metric evaluations, %ld simulations (+%ld "
+              "from the cache) on %s, %d thread(s) (%.1f s)\n",
+              c.name.c_str(), r.fit.usable ? "fitted" : "NO USABLE SOLUTION", r.fit.iterations,
+              r.fit.evaluations, r.fit_simulations, r.fit_cache_hits, plant.c_str(), c.threads, r.fit_s);
+  t += Printf("  Ceres: %s\n", r.fit.termination.c_str());
+  t += Printf("  Ceres: %s\n", r.fit.brief_report.c_str());
+  t += Printf("  %-10s %12s %12s %12s\n", "parameter", "start", "fitted", "bounds");
+  for (const auto& f : problem.free) {
+    char bounds[64];
+    std::snprintf(bounds, sizeof bounds, "[%g, %g]", f.lower, f.upper);
+    t += Printf("  %-10s %12.6g %12.6g %s\n", analysis::ToString(f.param),
+                GetParam(problem.initial, f.param), GetParam(r.fit.fitted, f.param), bounds);
+  }
+  t += Printf("  V_c_hat = alpha d0 = %.6g J, E_A_max = %.6g J (margin >= %g J)\n",
+              r.fit.fitted.VcHat(), r.fit.fitted.E_A_max, problem.energy_margin);
+  t += Printf("  %-16s %10s %10s %s\n", "metric", "before", "after", "");
+  for (int i = 0; i < analysis::kNumMetrics; ++i) {
+    const auto m = static_cast<Metric>(i);
+    if (std::isnan(r.before.Hard(m))) continue;
+    bool objective = false;
+    for (const auto& ob : problem.objectives) objective = objective || ob.metric == m;
+    t += Printf("  %-16s %10.4f %10.4f%s%s\n", analysis::ToString(m), r.before.Hard(m),
+                r.after.Hard(m), MetricUnit(m), objective ? "  (objective)" : "");
+  }
+  t += Printf("  falsification (%s on its %s plant, %s, %ld simulations): %s, best rho = %.4f\n",
+              c.falsify.scenario_path.c_str(), analysis::ToString(c.falsify.scenario.integrator.type),
+              analysis::ToString(c.falsify.options.optimizer), r.falsification.simulations,
+              r.held ? "no violation, the fitted parameters held" : "VIOLATION FOUND",
+              r.falsification.best.robustness.rho);
+  t += Printf("  wrote %s/tune.json, fitted_scenario.yaml, fitted_falsify.yaml, fitted_certify.yaml, "
+              "ceres_summary.txt%s\n",
+              out.c_str(), w.sweep_figure.empty() ? "" : (", " + w.sweep_figure).c_str());
+  return t;
+}
+
+}  // namespace apverify::reports

@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// What `apverify tune` writes: tune.json, the fitted scenario, falsification
+/// and certification configs, Ceres's summary, the sweep figure and, if the
+/// fitted parameters were falsified, the counterexample; and its console
+/// summary.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/tuning/tune_config.h"
+#include "analysis/tuning/tune_run.h"
+#include "reports/provenance.h"
+
+namespace apverify::reports {
+
+/// Where the outputs went (empty: not written).
+struct TuneOutputs {
+  std::string counterexample;   ///< OUT/counterexample.json
+  std::string sweep_figure;     ///< OUT/sweep_PARAM.png
+  bool fitted_certify{false};   ///< OUT/fitted_certify.yaml (built-in M545 only)
+};
+
+/// Writes every output into `out` but tune.json. `certify_config` is the
+/// default certification config the fitted one derives from; `plots` asks
+/// for the sweep figure (gnuplot).
+TuneOutputs WriteTuneOutputs(const analysis::TuneConfig& config, const std::string& config_file,
+                             const analysis::TuneRunResult& result, const std::string& out,
+                             const std::string& certify_config, bool plots);
+/// tune.json.
+nlohmann::json TuneJson(const analysis::TuneConfig& config, const std::string& config_file,
+                        const analysis::TuneRunResult& result, const TuneOutputs& outputs,
+                        const std::string& out, const Provenance& provenance);
+/// The console summary.
+std::string TuneSummaryText(const analysis::TuneConfig& config,
+                            const analysis::TuneRunResult& result, const TuneOutputs& outputs,
+                            const std::string& out);
+
+}  // namespace apverify::reports
