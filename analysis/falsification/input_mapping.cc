@@ -79,7 +79,7 @@ InputMapping::InputMapping(const Scenario& scenario, const model::RobotModel& mo
   q0_ = scenario.q0;
   qdot0_ = scenario.qdot0;
   if (search_start_) {
-    // The safe start set is AP+'s: E_A <= E_A,max. AP's E_A (eq. 10) sums
+    // The safe start set is AP+'s: E_A <= E_A,max. AP's V_A (eq. 6) sums
     // another potential over the pairs and has no ceiling, so a start of this
     // set could break AP's bound at t = 0, a violation of nothing.
     if (scenario.method != Method::kApPlus && scenario.method != Method::kApPlusSwitch)
@@ -192,7 +192,7 @@ double InputMapping::StartState(const Eigen::VectorXd& x, const model::RobotMode
     if (why) *why = rules;
     return outside;
   }
-  // E_A = T + V_A <= E_A,max (eq. 10 with eq. 14): T = s * start_speed *
+  // E_A = T + V_A <= E_A,max (sec. 2.1 with eq. 14): T = s * start_speed *
   // (E_A,max - V_A), shaved by 1e-12 so that round-off cannot cross it.
   Eigen::MatrixXd M;
   model.CalcMassMatrix(*data, &M);

@@ -482,7 +482,7 @@ TEST(Falsify, NloptInitSamplesAreRandomSearchSamples) {
 
 // The start dims (search_start) cover the safe start set: every start x maps
 // to has q within the joint limits, d* > d_end, V_A < E_A,max and E_A = T +
-// V_A <= E_A,max (eqs. 10, 14); a kinetic-energy share of 0 starts at rest
+// V_A <= E_A,max (E_A = T + V_A of sec. 2.1, V_A of eq. 14); a kinetic-energy share of 0 starts at rest
 // and of 1 on E_A = E_A,max exactly; a posture too close to the wheel is
 // rejected, naming the rule.
 TEST(InputMapping, StartStateCoversTheSafeStartSet) {
