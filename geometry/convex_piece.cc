@@ -1,6 +1,7 @@
 #include "geometry/convex_piece.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -104,6 +105,13 @@ ConvexPiece ConvexPiece::FromPoints(const std::vector<Eigen::Vector3d>& points,
   double radius = 0;
   for (const Eigen::Vector3d& v : piece.vertices_) radius = std::max(radius, (v - center).norm());
   piece.center_ = center;
+  // Tetrahedra from the centre (inside the hull) to each outward face.
+  double six_volume = 0;
+  for (const Eigen::Vector3i& t : piece.triangles_) {
+    six_volume += (piece.vertices_[t[0]] - center)
+                      .dot((piece.vertices_[t[1]] - center).cross(piece.vertices_[t[2]] - center));
+  }
+  piece.volume_ = six_volume / 6;
   // Round the radius up by a few ulps so the sphere contains every vertex
   // despite rounding in the norm; the broad phase relies on it.
   piece.radius_ = radius * (1 + 4 * std::numeric_limits<double>::epsilon());
@@ -113,6 +121,22 @@ ConvexPiece ConvexPiece::FromPoints(const std::vector<Eigen::Vector3d>& points,
 }
 
 ConvexPiece ConvexPiece::FromMeshFile(const std::string& path, const std::string& what) {
+  {
+    // Never open a FIFO or a device (opening a FIFO blocks; /dev/zero never
+    // ends), nor a file over the size cap.
+    std::error_code ec;
+    const auto status = std::filesystem::status(path, ec);
+    if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+      throw GeometryError(what + ": mesh file '" + path +
+                          "' is not a regular file; only regular files are read");
+    }
+    constexpr std::uintmax_t kMaxBytes = std::uintmax_t{256} << 20;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxBytes) {
+      throw GeometryError(what + ": mesh file '" + path + "' has " + std::to_string(size) +
+                          " bytes, over the limit of " + std::to_string(kMaxBytes) + " bytes");
+    }
+  }
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) {

@@ -32,8 +32,11 @@ class ConvexPiece {
                                 const std::string& what);
 
   /// Hull of the vertices of a mesh file read with CGAL's IO (OFF, OBJ, PLY,
-  /// STL). @throws GeometryError if the file is missing, unreadable or its
-  /// vertices do not span a volume.
+  /// STL). Refuses what is not a regular file and files over 256 MiB, but
+  /// CGAL trusts a header's counts (an OFF declaring 10^9 faces allocates
+  /// gigabytes): user input goes through model::ReadMesh, which is bounded.
+  /// @throws GeometryError if the file is missing, unreadable or its
+  ///         vertices do not span a volume.
   static ConvexPiece FromMeshFile(const std::string& path, const std::string& what);
 
   /// Vertices of the hull (only the extreme points) [m].
@@ -44,6 +47,8 @@ class ConvexPiece {
   /// Centre and radius of a sphere that contains the hull [m].
   const Eigen::Vector3d& bounding_center() const { return center_; }
   double bounding_radius() const { return radius_; }
+  /// Volume of the hull [m^3] > 0.
+  double volume() const { return volume_; }
 
  private:
   friend struct internal::PieceAccess;
@@ -52,6 +57,7 @@ class ConvexPiece {
   std::vector<Eigen::Vector3i> triangles_;
   Eigen::Vector3d center_{Eigen::Vector3d::Zero()};
   double radius_{0};
+  double volume_{0};
   // The fast tier's shape (vertices and faces in FCL's format), built once by
   // the factory and shared by copies; immutable.
   std::shared_ptr<const internal::FastGeometry> fast_;

@@ -1,4 +1,6 @@
 // ConvexPiece: hulls, bounding spheres, input errors and mesh files.
+#include <sys/stat.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -127,6 +129,31 @@ TEST(ConvexPieceErrors, NonFinite) {
   m = GeometryErrorMessage([&] { ConvexPiece::FromPoints(pts, kWhat); });
   EXPECT_THAT(m, HasSubstr("point 2"));
   EXPECT_THAT(m, HasSubstr("-inf"));
+}
+
+// The hull's volume: a 1 x 2 x 3 box (interior points ignored) is 6 m^3; the
+// tetrahedron of the unit axes 1/6 m^3.
+TEST(ConvexPiece, Volume) {
+  std::vector<Vector3d> pts = test::BoxPoints(Vector3d(0.5, 1, 1.5));  // half sides
+  pts.emplace_back(0.1, 0.2, -0.3);
+  EXPECT_NEAR(ConvexPiece::FromPoints(pts, kWhat).volume(), 6, 1e-14);
+  const ConvexPiece tet = ConvexPiece::FromPoints(
+      {Vector3d(0, 0, 0), Vector3d(1, 0, 0), Vector3d(0, 1, 0), Vector3d(0, 0, 1)}, kWhat);
+  EXPECT_NEAR(tet.volume(), 1.0 / 6, 1e-15);
+}
+
+// A mesh "file" that is a FIFO or a device is refused without opening it (a
+// FIFO would block, /dev/zero never ends).
+TEST(ConvexPieceErrors, MeshFileMustBeRegular) {
+  const std::string fifo = TempPath("pipe.off");
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string m = GeometryErrorMessage([&] { ConvexPiece::FromMeshFile(fifo, kWhat); });
+  EXPECT_THAT(m, HasSubstr(fifo));
+  EXPECT_THAT(m, HasSubstr("not a regular file"));
+  std::filesystem::remove(fifo);
+  m = GeometryErrorMessage([&] { ConvexPiece::FromMeshFile("/dev/zero", kWhat); });
+  EXPECT_THAT(m, HasSubstr("not a regular file"));
 }
 
 // A missing mesh file -> GeometryError naming the piece and the path.
