@@ -2,9 +2,13 @@ add_library(apverify_model
   yaml_reader.cc
   description.cc
   robot_model.cc
+  bounded_file.cc
+  mesh_io.cc
+  mesh_ply.cc
+  mesh_collada.cc
 )
 target_include_directories(apverify_model PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_model PUBLIC apverify_geometry Eigen3::Eigen yaml-cpp
-  PRIVATE SimTKsimbody SimTKmath SimTKcommon)
+  PRIVATE SimTKsimbody SimTKmath SimTKcommon assimp::assimp)
 target_compile_definitions(apverify_model PRIVATE APVERIFY_DATA_DIR="${APVERIFY_DATA_DIR}")
 apverify_simbody_sources(robot_model.cc)

@@ -10,6 +10,7 @@ packages=(
   libceres-dev libnlopt-cxx-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox fonts-dejavu-core
   chromium  # the report's render test (headless)
+  libassimp-dev  # COLLADA meshes
 )
 missing=()
 for p in "${packages[@]}"; do

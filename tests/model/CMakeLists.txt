@@ -6,3 +6,7 @@ apverify_simbody_sources(robot_model_test.cc)
 apverify_test(proximity_test SOURCES proximity_test.cc LIBS apverify_model)
 apverify_test(proximity_alloc_test SOURCES proximity_alloc_test.cc LIBS apverify_model
   apverify_counting_allocator)
+# Robot import and export: mesh files, URDF and SRDF, the YAML and URDF writers.
+apverify_test(robot_import_test
+  SOURCES mesh_io_test.cc
+  LIBS apverify_model)

@@ -1,0 +1,71 @@
+// COLLADA (.dae) through assimp, from the bytes already read and size-checked:
+// the node transforms and <unit meter> are applied (assimp scales the root
+// node by the unit), the <up_axis> is ignored as RViz and MoveIt do (URDF
+// meshes are in the link frame whatever the file's up axis says).
+#include <assimp/Importer.hpp>
+#include <assimp/config.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include "model/mesh_formats.h"
+
+namespace apverify::model::internal {
+namespace {
+
+// A COLLADA array or accessor with count="N" needs at least N bytes of the
+// file; refuse a larger count before assimp reserves memory for it.
+void CheckCounts(const std::string& bytes) {
+  const std::string key = "count=\"";
+  for (size_t at = bytes.find(key); at != std::string::npos; at = bytes.find(key, at + 1)) {
+    const size_t begin = at + key.size();
+    const size_t end = bytes.find('"', begin);
+    if (end == std::string::npos) return;  // malformed: assimp reports it
+    std::uint64_t n = 0;
+    if (!ParseCount(std::string_view(bytes).substr(begin, end - begin), &n)) continue;
+    if (n > bytes.size())
+      throw MeshError("declares count=\"" + std::to_string(n) + "\", more than its " +
+                      std::to_string(bytes.size()) + " bytes can hold");
+  }
+}
+
+void AddNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& X_parent,
+             TriangleMesh* out) {
+  const aiMatrix4x4 X = X_parent * node.mTransformation;
+  for (unsigned m = 0; m < node.mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
+    const int first = static_cast<int>(out->vertices.size());
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      const aiVector3D p = X * mesh.mVertices[v];
+      out->vertices.emplace_back(p.x, p.y, p.z);
+    }
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines carry no volume
+      out->triangles.emplace_back(first + static_cast<int>(face.mIndices[0]),
+                                  first + static_cast<int>(face.mIndices[1]),
+                                  first + static_cast<int>(face.mIndices[2]));
+    }
+  }
+  for (unsigned c = 0; c < node.mNumChildren; ++c) AddNode(scene, *node.mChildren[c], X, out);
+}
+
+}  // namespace
+
+TriangleMesh ParseCollada(const std::string& bytes) {
+  CheckCounts(bytes);
+  Assimp::Importer importer;
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  const aiScene* scene = nullptr;
+  try {
+    scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), aiProcess_Triangulate, "dae");
+  } catch (const std::exception& e) {
+    throw MeshError(std::string("is not a readable COLLADA file: ") + e.what());
+  }
+  if (!scene || !scene->mRootNode)
+    throw MeshError(std::string("is not a readable COLLADA file: ") + importer.GetErrorString());
+  TriangleMesh mesh;
+  AddNode(*scene, *scene->mRootNode, aiMatrix4x4(), &mesh);
+  return mesh;
+}
+
+}  // namespace apverify::model::internal
