@@ -3,6 +3,8 @@ add_library(apverify_model
   description.cc
   robot_model.cc
   bounded_file.cc
+  pose_util.cc
+  primitive_shapes.cc
   mesh_io.cc
   mesh_ply.cc
   mesh_collada.cc

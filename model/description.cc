@@ -1,5 +1,6 @@
 #include "model/description.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -8,6 +9,9 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include "model/mesh_io.h"
+#include "model/pose_util.h"
+#include "model/primitive_shapes.h"
 #include "model/yaml_reader.h"
 
 #ifndef APVERIFY_DATA_DIR
@@ -26,26 +30,10 @@ Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
 
 bool AllFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
-std::vector<Eigen::Vector3d> BoxPoints(const Eigen::Vector3d& size) {
-  std::vector<Eigen::Vector3d> pts;
-  for (int i = 0; i < 8; ++i)
-    pts.emplace_back((i & 1 ? 0.5 : -0.5) * size.x(), (i & 2 ? 0.5 : -0.5) * size.y(),
-                     (i & 4 ? 0.5 : -0.5) * size.z());
-  return pts;
-}
+using internal::BoxPoints;
+using internal::CylinderPoints;
 
-// A prism with `sides` faces around the z axis, circumscribing the cylinder
-// so that the convex piece is never smaller than the shape it stands for.
-std::vector<Eigen::Vector3d> CylinderPoints(double radius, double length, int sides) {
-  std::vector<Eigen::Vector3d> pts;
-  const double r = radius / std::cos(M_PI / sides);
-  for (int k = 0; k < sides; ++k) {
-    const double a = 2 * M_PI * (k + 0.5) / sides;
-    for (double z : {-0.5 * length, 0.5 * length})
-      pts.emplace_back(r * std::cos(a), r * std::sin(a), z);
-  }
-  return pts;
-}
+std::string Num(double x) { return internal::FormatDouble(x); }
 
 class DescriptionParser {
  public:
@@ -54,6 +42,7 @@ class DescriptionParser {
   RobotDescription Parse() {
     RobotDescription d;
     d.source = r_.path();
+    d.input_files.push_back(r_.path());
     const YAML::Node& root = r_.root();
     if (!r_.CheckMap(root, "", {"name", "gravity", "bodies", "joints", "disable_collisions"}))
       return d;
@@ -87,6 +76,7 @@ class DescriptionParser {
                r_.String(off[i], k, "reason", std::string())});
         }
     }
+    d.input_files.insert(d.input_files.end(), mesh_files_.begin(), mesh_files_.end());
     CheckNames(d, bodies, joints);
     CheckTree(d, joints);
     CheckDisabled(d, off);
@@ -148,6 +138,8 @@ class DescriptionParser {
     }
     const std::string what = k + " (body " + (b.name.empty() ? "?" : b.name) + ")";
     std::vector<Eigen::Vector3d> pts;
+    PieceSource src;
+    bool own_volume = false;  // the source's volume is the hull's
     try {
       if (n["box"].IsDefined()) {
         const std::string kb = Dot(k, "box");
@@ -159,6 +151,8 @@ class DescriptionParser {
           return;
         }
         pts = BoxPoints(size);
+        src.source = "box " + Num(size.x()) + " x " + Num(size.y()) + " x " + Num(size.z());
+        src.source_volume = size.prod();
       } else if (n["cylinder"].IsDefined()) {
         const std::string kc = Dot(k, "cylinder");
         const YAML::Node c = n["cylinder"];
@@ -174,6 +168,9 @@ class DescriptionParser {
         }
         if (!ok) return;
         pts = CylinderPoints(radius, length, sides);
+        src.source = "cylinder r " + Num(radius) + " l " + Num(length) + " (" +
+                     std::to_string(sides) + "-sided prism)";
+        src.source_volume = M_PI * radius * radius * length;
       } else if (n["vertices"].IsDefined()) {
         const YAML::Node v = n["vertices"];
         const std::string kv = Dot(k, "vertices");
@@ -184,19 +181,31 @@ class DescriptionParser {
         const size_t before = r_.errors().size();
         for (size_t i = 0; i < v.size(); ++i) pts.push_back(r_.AsVec3(v[i], Index(kv, i)));
         if (r_.errors().size() != before) return;
+        src.source = "vertices";
+        own_volume = true;
       } else {
         const std::string file = r_.String(n, k, "mesh");
         if (file.empty()) return;
         std::filesystem::path p(file);
         if (p.is_relative()) p = std::filesystem::path(r_.path()).parent_path() / p;
-        pts = geometry::ConvexPiece::FromMeshFile(p.string(), what).vertices();
+        const TriangleMesh mesh = ReadMesh(p.string());
+        if (std::find(mesh_files_.begin(), mesh_files_.end(), p.string()) == mesh_files_.end())
+          mesh_files_.push_back(p.string());
+        pts = mesh.vertices;
+        src.source = "mesh " + p.string();
+        src.file = p.string();
+        src.source_volume = CalcMeshVolume(mesh);
       }
       if (!AllFinite(xyz) || !AllFinite(rpy)) return;
       const Eigen::Matrix3d R = RotationFromRpy(rpy);
       for (auto& p : pts) p = R * p + xyz;
       b.collision.push_back(geometry::ConvexPiece::FromPoints(pts, what));
+      if (own_volume) src.source_volume = b.collision.back().volume();
+      b.collision_sources.push_back(src);
     } catch (const geometry::GeometryError& e) {
       r_.Error(n, k, e.what());
+    } catch (const MeshError& e) {
+      r_.Error(n, k, what + ": " + e.what());
     }
   }
 
@@ -214,7 +223,7 @@ class DescriptionParser {
     } else if (type == "revolute" || type == "prismatic") {
       j.type = type == "revolute" ? JointType::kRevolute : JointType::kPrismatic;
       r_.CheckMap(n, k, {"name", "type", "parent", "child", "xyz", "rpy", "axis", "lower",
-                         "upper", "effort", "damping"});
+                         "upper", "effort", "damping", "velocity"});
     } else {
       if (!type.empty()) r_.Error(n["type"], Dot(k, "type"), "must be revolute, prismatic or fixed");
       return j;
@@ -243,6 +252,9 @@ class DescriptionParser {
     j.damping = r_.Number(n, k, "damping", 0.0);
     if (std::isfinite(j.damping) && j.damping < 0)
       r_.Error(n["damping"], Dot(k, "damping"), "must be >= 0");
+    j.velocity = r_.Number(n, k, "velocity", 0.0);
+    if (std::isfinite(j.velocity) && j.velocity < 0)
+      r_.Error(n["velocity"], Dot(k, "velocity"), "must be >= 0 (0: no limit given)");
     return j;
   }
 
@@ -303,6 +315,7 @@ class DescriptionParser {
   }
 
   YamlReader& r_;
+  std::vector<std::string> mesh_files_;
 };
 
 }  // namespace

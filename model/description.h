@@ -9,6 +9,20 @@
 
 namespace apverify::model {
 
+/// Where a convex piece of a body came from, for `model show` and provenance.
+struct PieceSource {
+  /// What the piece stands for: "box 0.1 x 0.2 x 0.3", "cylinder r 0.05 l 0.2
+  /// (16-sided prism)", "sphere r 0.1 (42-vertex polyhedron)", "vertices", or
+  /// "mesh <file>" (with its scale if not 1).
+  std::string source;
+  std::string file;  ///< the mesh file read (resolved path), empty if none
+  /// [m^3] the volume of what the piece stands for: a mesh's own volume
+  /// (|sum of the signed volumes of its triangles|), a primitive's exact
+  /// volume, the hull's own for "vertices". Compare with the piece's
+  /// volume() (its convex hull) to see what the hull adds.
+  double source_volume{0};
+};
+
 /// A rigid body of a robot description.
 struct BodyDescription {
   std::string name;
@@ -16,6 +30,12 @@ struct BodyDescription {
   Eigen::Vector3d com{Eigen::Vector3d::Zero()};          ///< centre of mass in the body frame [m]
   Eigen::Matrix3d inertia_com{Eigen::Matrix3d::Zero()};  ///< about the centre of mass, body axes [kg m^2]
   std::vector<geometry::ConvexPiece> collision;          ///< convex pieces in the body frame
+  /// Parallel to `collision` when read from a file (same size); may be empty
+  /// for a description built in code.
+  std::vector<PieceSource> collision_sources;
+  /// URDF links folded into this body (massless frames welded to it, or the
+  /// links of a massless root's fixed base); empty for the YAML format.
+  std::vector<std::string> folded_links;
 };
 
 enum class JointType { kRevolute, kPrismatic, kFixed };
@@ -34,6 +54,7 @@ struct JointDescription {
   double lower{0}, upper{0};  ///< position limits [rad] or [m]
   double effort{0};           ///< actuator force or torque limit [N] or [N m]
   double damping{0};          ///< viscous damping [N m s/rad] or [N s/m]
+  double velocity{0};         ///< speed limit [rad/s] or [m/s]; 0 if none was given
 };
 
 /// A collision pair that is never checked (MoveIt's disable_collisions).
@@ -49,6 +70,12 @@ struct RobotDescription {
   std::vector<BodyDescription> bodies;
   std::vector<JointDescription> joints;
   std::vector<DisabledCollision> disabled_collisions;
+  /// What loading did that a user must know: joints frozen, continuous joints
+  /// given a range, links folded, meshes replaced by their hulls, ...
+  std::vector<std::string> notes;
+  /// Every file read, for provenance hashes: the description, then an SRDF
+  /// if any, then each mesh once.
+  std::vector<std::string> input_files;
 
   int FindBody(const std::string& name) const;   ///< -1 if absent
   int FindJoint(const std::string& name) const;  ///< -1 if absent
@@ -57,7 +84,9 @@ struct RobotDescription {
 
 /// Reads and validates a robot description (YAML). Every problem is reported
 /// at once; each message names file:line:column, the key, the value and the
-/// rule. Mesh paths are relative to the file.
+/// rule. Mesh paths are relative to the file; meshes are read by
+/// model::ReadMesh (bounded). A moving joint may give `velocity` (>= 0).
+/// model::LoadRobot (robot_source.h) also reads URDF.
 /// @throws InputError (model/yaml_reader.h) listing every problem.
 RobotDescription LoadRobotDescription(const std::string& path);
 /// The same from text held in memory; `path` names it in messages and anchors
