@@ -23,7 +23,9 @@ find_package(NLopt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-# COLLADA meshes (assimp).
+# Robot import: URDF (urdfdom), SRDF and package.xml (tinyxml2), COLLADA meshes (assimp).
+find_package(urdfdom REQUIRED)
+find_package(tinyxml2 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
 

@@ -10,7 +10,7 @@ packages=(
   libceres-dev libnlopt-cxx-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox fonts-dejavu-core
   chromium  # the report's render test (headless)
-  libassimp-dev  # COLLADA meshes
+  liburdfdom-dev libtinyxml2-dev libassimp-dev  # URDF, SRDF and COLLADA import
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -8,5 +8,5 @@ apverify_test(proximity_alloc_test SOURCES proximity_alloc_test.cc LIBS apverify
   apverify_counting_allocator)
 # Robot import and export: mesh files, URDF and SRDF, the YAML and URDF writers.
 apverify_test(robot_import_test
-  SOURCES mesh_io_test.cc
+  SOURCES mesh_io_test.cc urdf_import_test.cc urdf_errors_test.cc robot_source_test.cc
   LIBS apverify_model)
