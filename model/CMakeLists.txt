@@ -15,6 +15,7 @@ add_library(apverify_model
   urdf_collision.cc
   urdf_import.cc
   robot_source.cc
+  description_export.cc
 )
 target_include_directories(apverify_model PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_model PUBLIC apverify_geometry Eigen3::Eigen yaml-cpp

@@ -10,3 +10,4 @@ apverify_test(proximity_alloc_test SOURCES proximity_alloc_test.cc LIBS apverify
 apverify_test(robot_import_test
   SOURCES mesh_io_test.cc urdf_import_test.cc urdf_errors_test.cc robot_source_test.cc
   LIBS apverify_model)
+apverify_test(robot_export_test SOURCES robot_export_test.cc LIBS apverify_model)
