@@ -11,3 +11,8 @@ apverify_test(robot_import_test
   SOURCES mesh_io_test.cc urdf_import_test.cc urdf_errors_test.cc robot_source_test.cc
   LIBS apverify_model)
 apverify_test(robot_export_test SOURCES robot_export_test.cc LIBS apverify_model)
+# The UR5 of the public collection beside the repository (tests only; skipped
+# when it is not there).
+apverify_test(ur5_import_test SOURCES ur5_import_test.cc LIBS apverify_model tinyxml2::tinyxml2)
+target_compile_definitions(ur5_import_test PRIVATE
+  APVERIFY_SHARED_ROBOTS_DIR="${CMAKE_SOURCE_DIR}/../shared/robots")
