@@ -3,19 +3,36 @@ add_library(apverify_proximity INTERFACE)
 target_include_directories(apverify_proximity INTERFACE ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_proximity INTERFACE Eigen3::Eigen)
 
-# Robot descriptions, the model (own kinematics and dynamics, the collision
-# world) and the Simbody plant. Simbody stays private.
+# Robot descriptions (the project's YAML, URDF with SRDF, meshes, packages,
+# export), the model (own kinematics and dynamics, the collision world) and
+# the Simbody plant. Simbody, urdfdom, tinyxml2 and assimp stay private.
 add_library(apverify_model
-  yaml_reader.cc
+  bounded_file.cc
   description.cc
-  robot_model.cc
-  simbody_system.cc
-  simbody_plant.cc
+  description_export.cc
   file_hash.cc
+  joint_options.cc
+  mass_properties.cc
+  mesh_collada.cc
+  mesh_io.cc
+  mesh_ply.cc
+  package_path.cc
   pair_survey.cc
+  pose_util.cc
+  primitive_shapes.cc
+  robot_model.cc
+  robot_source.cc
+  simbody_plant.cc
+  simbody_system.cc
+  srdf.cc
+  urdf_collision.cc
+  urdf_import.cc
+  yaml_reader.cc
 )
 target_include_directories(apverify_model PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_model PUBLIC apverify_geometry apverify_proximity Eigen3::Eigen
-  yaml-cpp PRIVATE SimTKsimbody SimTKmath SimTKcommon)
+  yaml-cpp
+  PRIVATE SimTKsimbody SimTKmath SimTKcommon
+          urdfdom::urdfdom_model tinyxml2::tinyxml2 assimp::assimp)
 target_compile_definitions(apverify_model PRIVATE APVERIFY_DATA_DIR="${APVERIFY_DATA_DIR}")
 apverify_simbody_sources(robot_model.cc simbody_plant.cc simbody_system.cc)
