@@ -7,7 +7,8 @@
 ///  - no_collision:  d* > 0 at every tick (eq. 5);
 ///  - dissipation:   while E_A > E_A,max, E_A does not rise from one tick to
 ///                   the next by more than a tolerance (lambda_E = 0 there,
-///                   eqs. 19-22, so dE_A/dt = qdot^T lambda_D f_D <= 0);
+///                   eqs. 19-22, so by eq. 3 dE_A/dt = qdot^T ((omega_A - 1)
+///                   f_A + f_D) <= 0);
 ///  - limiting:      |f_o^L| = 0 whenever E_A >= E_A,max (eqs. 18, 19);
 ///  - feasible_forces: no actuator saturated (the guarantee's assumption);
 ///  - completed:     the integrator reached the end time.

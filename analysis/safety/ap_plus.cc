@@ -197,7 +197,7 @@ class ApPlusSwitchModule final : public SafetyModule {
   }
 
   double energy_bound() const override { return p_.VcHat(); }
-  // Eqs. (14)-(28) use the closest pair only: no pair list to fill.
+  // Eqs. (13)-(17) use the closest pair only: no pair list to fill.
   double ProximityCutoff() const override { return 0.0; }
   const char* name() const override { return ToString(method()); }
   Method method() const override { return Method::kApPlusSwitch; }

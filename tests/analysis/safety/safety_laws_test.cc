@@ -1,5 +1,5 @@
-// The equations of the safety laws one by one (paper eqs. 7-28), each
-// against numbers worked out by hand.
+// The equations of the safety laws one by one (paper eqs. 7-10, 14-17,
+// 19-21, 23, mu after 26, and 28), each against numbers worked out by hand.
 #include <cmath>
 #include <limits>
 #include <random>
