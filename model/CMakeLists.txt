@@ -1,7 +1,8 @@
-# The proximity types the safety laws read (header only: Eigen).
-add_library(apverify_proximity INTERFACE)
-target_include_directories(apverify_proximity INTERFACE ${CMAKE_SOURCE_DIR})
-target_link_libraries(apverify_proximity INTERFACE Eigen3::Eigen)
+# The value types the safety laws read (header only, Eigen): proximity.h and
+# number_format.h.
+add_library(apverify_model_types INTERFACE)
+target_include_directories(apverify_model_types INTERFACE ${CMAKE_SOURCE_DIR})
+target_link_libraries(apverify_model_types INTERFACE Eigen3::Eigen)
 
 # Robot descriptions (the project's YAML, URDF with SRDF, meshes, packages,
 # export), the model (own kinematics and dynamics, the collision world) and
@@ -30,7 +31,7 @@ add_library(apverify_model
   yaml_reader.cc
 )
 target_include_directories(apverify_model PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(apverify_model PUBLIC apverify_geometry apverify_proximity Eigen3::Eigen
+target_link_libraries(apverify_model PUBLIC apverify_geometry apverify_model_types Eigen3::Eigen
   yaml-cpp
   PRIVATE SimTKsimbody SimTKmath SimTKcommon
           urdfdom::urdfdom_model tinyxml2::tinyxml2 assimp::assimp)

@@ -1,4 +1,5 @@
 #include "model/description.h"
+#include "model/number_format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -21,19 +22,13 @@
 namespace apverify::model {
 namespace {
 
-Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
-  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
+using internal::RotationFromRpy;
 
 bool AllFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 using internal::BoxPoints;
 using internal::CylinderPoints;
 
-std::string Num(double x) { return internal::FormatDouble(x); }
 
 class DescriptionParser {
  public:
@@ -151,7 +146,7 @@ class DescriptionParser {
           return;
         }
         pts = BoxPoints(size);
-        src.source = "box " + Num(size.x()) + " x " + Num(size.y()) + " x " + Num(size.z());
+        src.source = "box " + FormatNumber(size.x()) + " x " + FormatNumber(size.y()) + " x " + FormatNumber(size.z());
         src.source_volume = size.prod();
       } else if (n["cylinder"].IsDefined()) {
         const std::string kc = Dot(k, "cylinder");
@@ -168,7 +163,7 @@ class DescriptionParser {
         }
         if (!ok) return;
         pts = CylinderPoints(radius, length, sides);
-        src.source = "cylinder r " + Num(radius) + " l " + Num(length) + " (" +
+        src.source = "cylinder r " + FormatNumber(radius) + " l " + FormatNumber(length) + " (" +
                      std::to_string(sides) + "-sided prism)";
         src.source_volume = M_PI * radius * radius * length;
       } else if (n["vertices"].IsDefined()) {

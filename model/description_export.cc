@@ -1,4 +1,5 @@
 #include "model/description_export.h"
+#include "model/number_format.h"
 
 #include <set>
 #include <sstream>
@@ -8,7 +9,6 @@
 namespace apverify::model {
 namespace {
 
-using internal::FormatDouble;
 using internal::FormatVector;
 
 std::string YamlQuote(const std::string& s) {
@@ -80,11 +80,11 @@ std::string DescriptionToYaml(const RobotDescription& d) {
   for (const BodyDescription& b : d.bodies) {
     const Eigen::Matrix3d& I = b.inertia_com;
     o << "  - name: " << YamlQuote(b.name) << "\n";
-    o << "    mass: " << FormatDouble(b.mass) << "\n";
+    o << "    mass: " << FormatNumber(b.mass) << "\n";
     o << "    com: " << YamlVector(b.com) << "\n";
-    o << "    inertia: {ixx: " << FormatDouble(I(0, 0)) << ", iyy: " << FormatDouble(I(1, 1))
-      << ", izz: " << FormatDouble(I(2, 2)) << ", ixy: " << FormatDouble(I(0, 1))
-      << ", ixz: " << FormatDouble(I(0, 2)) << ", iyz: " << FormatDouble(I(1, 2)) << "}\n";
+    o << "    inertia: {ixx: " << FormatNumber(I(0, 0)) << ", iyy: " << FormatNumber(I(1, 1))
+      << ", izz: " << FormatNumber(I(2, 2)) << ", ixy: " << FormatNumber(I(0, 1))
+      << ", ixz: " << FormatNumber(I(0, 2)) << ", iyz: " << FormatNumber(I(1, 2)) << "}\n";
     if (b.collision.empty()) continue;
     o << "    collision:\n";
     for (size_t k = 0; k < b.collision.size(); ++k) {
@@ -104,11 +104,11 @@ std::string DescriptionToYaml(const RobotDescription& d) {
     o << "    rpy: " << YamlVector(j.rpy) << "\n";
     if (j.type == JointType::kFixed) continue;
     o << "    axis: " << YamlVector(j.axis) << "\n";
-    o << "    lower: " << FormatDouble(j.lower) << "\n";
-    o << "    upper: " << FormatDouble(j.upper) << "\n";
-    o << "    effort: " << FormatDouble(j.effort) << "\n";
-    o << "    damping: " << FormatDouble(j.damping) << "\n";
-    if (j.velocity > 0) o << "    velocity: " << FormatDouble(j.velocity) << "\n";
+    o << "    lower: " << FormatNumber(j.lower) << "\n";
+    o << "    upper: " << FormatNumber(j.upper) << "\n";
+    o << "    effort: " << FormatNumber(j.effort) << "\n";
+    o << "    damping: " << FormatNumber(j.damping) << "\n";
+    if (j.velocity > 0) o << "    velocity: " << FormatNumber(j.velocity) << "\n";
   }
   if (!d.disabled_collisions.empty()) o << "disable_collisions:\n";
   for (const DisabledCollision& p : d.disabled_collisions)
@@ -136,10 +136,10 @@ UrdfExport DescriptionToUrdf(const RobotDescription& d, const std::string& mesh_
     o << "  <link name=\"" << XmlEscape(b.name) << "\">\n";
     o << "    <inertial>\n";
     o << "      <origin xyz=\"" << FormatVector(b.com) << "\" rpy=\"0 0 0\"/>\n";
-    o << "      <mass value=\"" << FormatDouble(b.mass) << "\"/>\n";
-    o << "      <inertia ixx=\"" << FormatDouble(I(0, 0)) << "\" ixy=\"" << FormatDouble(I(0, 1))
-      << "\" ixz=\"" << FormatDouble(I(0, 2)) << "\" iyy=\"" << FormatDouble(I(1, 1))
-      << "\" iyz=\"" << FormatDouble(I(1, 2)) << "\" izz=\"" << FormatDouble(I(2, 2))
+    o << "      <mass value=\"" << FormatNumber(b.mass) << "\"/>\n";
+    o << "      <inertia ixx=\"" << FormatNumber(I(0, 0)) << "\" ixy=\"" << FormatNumber(I(0, 1))
+      << "\" ixz=\"" << FormatNumber(I(0, 2)) << "\" iyy=\"" << FormatNumber(I(1, 1))
+      << "\" iyz=\"" << FormatNumber(I(1, 2)) << "\" izz=\"" << FormatNumber(I(2, 2))
       << "\"/>\n";
     o << "    </inertial>\n";
     for (size_t k = 0; k < b.collision.size(); ++k) {
@@ -166,10 +166,10 @@ UrdfExport DescriptionToUrdf(const RobotDescription& d, const std::string& mesh_
       << "\"/>\n";
     if (j.type != JointType::kFixed) {
       o << "    <axis xyz=\"" << FormatVector(j.axis) << "\"/>\n";
-      o << "    <limit lower=\"" << FormatDouble(j.lower) << "\" upper=\"" << FormatDouble(j.upper)
-        << "\" effort=\"" << FormatDouble(j.effort) << "\" velocity=\""
-        << FormatDouble(j.velocity) << "\"/>\n";
-      o << "    <dynamics damping=\"" << FormatDouble(j.damping) << "\"/>\n";
+      o << "    <limit lower=\"" << FormatNumber(j.lower) << "\" upper=\"" << FormatNumber(j.upper)
+        << "\" effort=\"" << FormatNumber(j.effort) << "\" velocity=\""
+        << FormatNumber(j.velocity) << "\"/>\n";
+      o << "    <dynamics damping=\"" << FormatNumber(j.damping) << "\"/>\n";
     }
     o << "  </joint>\n";
   }

@@ -1,4 +1,5 @@
 #include "model/joint_options.h"
+#include "model/number_format.h"
 
 #include <cmath>
 
@@ -7,7 +8,7 @@
 namespace apverify::model::internal {
 namespace {
 
-std::string Num(double x) { return FormatDouble(x); }
+std::string Num(double x) { return FormatNumber(x); }
 
 int FindJoint(const std::vector<JointDescription>& joints, const std::string& name) {
   for (size_t i = 0; i < joints.size(); ++i)

@@ -1,5 +1,7 @@
 #include "model/pose_util.h"
 
+#include "model/number_format.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -33,15 +35,8 @@ Eigen::Isometry3d PoseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector
   return X;
 }
 
-std::string FormatDouble(double x) {
-  if (x == 0) return "0";  // also -0
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
-
 std::string FormatVector(const Eigen::Vector3d& v, const char* separator) {
-  return FormatDouble(v.x()) + separator + FormatDouble(v.y()) + separator + FormatDouble(v.z());
+  return FormatNumber(v.x()) + separator + FormatNumber(v.y()) + separator + FormatNumber(v.z());
 }
 
 }  // namespace apverify::model::internal

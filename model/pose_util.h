@@ -15,9 +15,7 @@ Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy);
 Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R);
 Eigen::Isometry3d PoseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy);
 
-/// The shortest decimal text that reads back to exactly `x` (std::to_chars).
-std::string FormatDouble(double x);
-/// "x y z" (URDF) with FormatDouble.
+/// "x y z" (URDF), each number as model::FormatNumber writes it.
 std::string FormatVector(const Eigen::Vector3d& v, const char* separator = " ");
 
 }  // namespace apverify::model::internal

@@ -5,17 +5,13 @@
 #include <set>
 #include <stdexcept>
 
+#include "model/pose_util.h"
 #include "model/simbody_access.h"
 
 namespace apverify::model {
 namespace {
 
-Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
-  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
+using internal::RotationFromRpy;
 
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "model/urdf_collision.h"
+#include "model/number_format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +13,7 @@
 namespace apverify::model::internal {
 namespace {
 
-std::string Num(double x) { return FormatDouble(x); }
+std::string Num(double x) { return FormatNumber(x); }
 
 // Volumes in notes: four significant digits are enough to read.
 std::string Short(double x) {

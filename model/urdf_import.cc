@@ -2,6 +2,7 @@
 // line and for the document order of links and joints), then the links and
 // joints become the project's bodies and joints (robot_source.h says how).
 #include "model/urdf_import.h"
+#include "model/number_format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -27,7 +28,7 @@
 namespace apverify::model::internal {
 namespace {
 
-std::string Num(double x) { return FormatDouble(x); }
+std::string Num(double x) { return FormatNumber(x); }
 
 // urdfdom reports its errors through console_bridge's process-wide handler:
 // collect them for the message (and keep them off stderr).

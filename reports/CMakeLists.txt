@@ -26,6 +26,7 @@ add_library(apverify_reports
   json_report.cc
   model_outputs.cc
   plots.cc
+  printf.cc
   provenance.cc
   simulation_outputs.cc
   tune_outputs.cc

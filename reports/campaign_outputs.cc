@@ -1,8 +1,10 @@
 #include "reports/campaign_outputs.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "reports/json_report.h"
+#include "reports/printf.h"
 
 namespace apverify::reports {
 
@@ -24,6 +26,32 @@ std::string CampaignCsvRow(const analysis::Scenario& sc, const analysis::Campaig
       << res.best.max_saturation_ratio << "," << res.uniform_samples << ","
       << res.violation_probability_upper << "\n";
   return csv.str();
+}
+
+std::string CampaignRunLine(const analysis::Scenario& sc, const analysis::CampaignRun& run,
+                            int runs, double elapsed_s) {
+  const analysis::FalsifierResult& res = run.result;
+  return Printf("campaign: %s run %d/%d: %s after %ld simulations, best rho %.4f (%s), %.1f s; "
+                "%.0f s so far",
+                sc.name.c_str(), run.run + 1, runs, res.falsified ? "falsified" : "not falsified",
+                res.falsified ? res.first_violation_simulations : res.simulations,
+                res.best.robustness.rho, analysis::ToString(res.classification), run.wall_time_s,
+                elapsed_s);
+}
+
+std::string CampaignSummaryText(const std::vector<analysis::Scenario>& scenarios,
+                                const analysis::CampaignResult& r, int runs) {
+  std::string t;
+  for (size_t s = 0; s < scenarios.size() && s < r.summaries.size(); ++s) {
+    const analysis::CampaignSummary& x = r.summaries[s];
+    t += Printf("%-40s falsified %ld/%d  mean %.1f  median %.1f simulations  best rho %.4f  %.1f s\n",
+                scenarios[s].name.c_str(), x.falsified_runs, runs, x.mean_simulations,
+                x.median_simulations, x.best_rho, x.wall_time_s);
+    if (!std::isnan(x.clopper_pearson_upper_95))
+      t += Printf("%-40s violation probability <= %.3g (Clopper-Pearson 95%%, %ld uniform "
+                  "samples)\n", "", x.clopper_pearson_upper_95, x.uniform_samples);
+  }
+  return t;
 }
 
 json CampaignSummaryJson(const std::vector<analysis::Scenario>& scenarios,

@@ -1,7 +1,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "analysis/safety/number_format.h"
+#include "model/number_format.h"
 #include "reports/evidence.h"
 #include "reports/html.h"
 #include "reports/json_report.h"
@@ -16,8 +16,8 @@ using analysis::RunEvidence;
 using analysis::Verdict;
 using nlohmann::json;
 
-std::string Fixed(double x, int digits) { return analysis::FormatFixed(x, digits); }
-std::string Sci(double x) { return analysis::FormatSignificant(x); }
+std::string Fixed(double x, int digits) { return model::FormatFixed(x, digits); }
+std::string Sci(double x) { return model::FormatSignificant(x); }
 
 std::string VerdictCell(Verdict v) {
   switch (v) {

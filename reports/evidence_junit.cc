@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "analysis/safety/number_format.h"
+#include "model/number_format.h"
 #include "reports/evidence.h"
 #include "reports/html.h"
 
@@ -88,7 +88,7 @@ std::string EvidenceToJUnit(const Evidence& e) {
       const Verdict v = fe.falsified ? Verdict::kFail : Verdict::kPass;
       const std::string msg = std::string(analysis::ToString(fe.classification)) + " violation after " +
                               std::to_string(fe.simulations) + " simulations (rho " +
-                              analysis::FormatSignificant(fe.best_rho) + "); counterexample " + fe.counterexample_file +
+                              model::FormatSignificant(fe.best_rho) + "); counterexample " + fe.counterexample_file +
                               "; replay: " + fe.replay_command;
       cases += XmlCase("apverify.falsification." + fe.scenario,
                        std::string(analysis::ToString(fe.optimizer)) + "_run" + std::to_string(fe.run), v, msg,

@@ -1,5 +1,7 @@
 #include "reports/falsify_outputs.h"
 
+#include "reports/printf.h"
+
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -9,20 +11,6 @@
 namespace apverify::reports {
 
 using nlohmann::json;
-
-namespace {
-
-std::string Printf(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-std::string Printf(const char* fmt, ...) {
-  char buf[1024];
-  va_list args;
-  va_start(args, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, args);
-  va_end(args);
-  return buf;
-}
-
-}  // namespace
 
 json FalsifyResultJson(const std::string& scenario_file, const analysis::Scenario& scenario,
                        const analysis::FalsifierOptions& o, const analysis::FalsifierResult& r,

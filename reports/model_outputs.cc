@@ -1,5 +1,7 @@
 #include "reports/model_outputs.h"
 
+#include "reports/printf.h"
+
 #include <cstdarg>
 #include <cstdio>
 
@@ -7,16 +9,6 @@ namespace apverify::reports {
 namespace {
 
 using nlohmann::json;
-
-std::string Printf(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-std::string Printf(const char* fmt, ...) {
-  char buf[1024];
-  va_list args;
-  va_start(args, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, args);
-  va_end(args);
-  return buf;
-}
 
 std::string Verdict(const model::PairSurvey& s, size_t p, double d0) {
   if (s.samples == 0) return "";

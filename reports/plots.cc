@@ -1,6 +1,6 @@
 #include "reports/plots.h"
 
-#include "analysis/safety/number_format.h"
+#include "model/number_format.h"
 
 #include <cmath>
 #include <cstdio>
@@ -28,7 +28,7 @@ std::string Quote(const std::string& s) {
 }
 
 // gnuplot reads NaN as a missing point.
-std::string Num(double x) { return std::isfinite(x) ? analysis::FormatNumber(x) : "NaN"; }
+std::string Num(double x) { return std::isfinite(x) ? model::FormatNumber(x) : "NaN"; }
 
 // Single-quoted for /bin/sh.
 std::string ShellQuote(const std::string& s) {

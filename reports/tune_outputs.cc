@@ -1,5 +1,7 @@
 #include "reports/tune_outputs.h"
 
+#include "reports/printf.h"
+
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -19,16 +21,6 @@ namespace {
 
 using analysis::Metric;
 using nlohmann::json;
-
-std::string Printf(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-std::string Printf(const char* fmt, ...) {
-  char buf[1024];
-  va_list args;
-  va_start(args, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, args);
-  va_end(args);
-  return buf;
-}
 
 json MetricsJson(const analysis::ReachabilityMetrics& m) {
   json j;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <iostream>
 #include <sstream>
 
 #include <unistd.h>
@@ -51,29 +52,13 @@ int RunCampaign(CampaignOptions o) {
     }
     csv << reports::CampaignCsvRow(sc, run);
     if (tty) std::fprintf(stderr, "\r\033[K");
-    char line[400];
-    std::snprintf(line, sizeof line,
-                  "campaign: %s run %d/%d: %s after %ld simulations, best rho %.4f (%s), "
-                  "%.1f s; %.0f s so far",
-                  sc.name.c_str(), run.run + 1, o.campaign.runs,
-                  res.falsified ? "falsified" : "not falsified",
-                  res.falsified ? res.first_violation_simulations : res.simulations,
-                  res.best.robustness.rho, analysis::ToString(res.classification),
-                  run.wall_time_s,
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    Log(line);
+    Log(reports::CampaignRunLine(
+        sc, run, o.campaign.runs,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()));
   };
   for (const auto& sc : scenarios) reports::MakeDirectories(o.out + "/" + sc.name);
   const analysis::CampaignResult r = analysis::RunCampaign(scenarios, o.campaign, hooks);
-  for (size_t s = 0; s < scenarios.size(); ++s) {
-    const analysis::CampaignSummary& x = r.summaries[s];
-    std::printf("%-40s falsified %ld/%d  mean %.1f  median %.1f simulations  best rho %.4f  %.1f s\n",
-                scenarios[s].name.c_str(), x.falsified_runs, o.campaign.runs, x.mean_simulations,
-                x.median_simulations, x.best_rho, x.wall_time_s);
-    if (!std::isnan(x.clopper_pearson_upper_95))
-      std::printf("%-40s violation probability <= %.3g (Clopper-Pearson 95%%, %ld uniform "
-                  "samples)\n", "", x.clopper_pearson_upper_95, x.uniform_samples);
-  }
+  std::cout << reports::CampaignSummaryText(scenarios, r, o.campaign.runs);
   reports::WriteFileAtomically(o.out + "/campaign.csv", csv.str());
   reports::WriteJson(o.out + "/summary.json", reports::CampaignSummaryJson(
                                                    scenarios, o.campaign, r,

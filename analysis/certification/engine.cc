@@ -5,7 +5,7 @@
 
 #include "analysis/certification/run_watch.h"
 #include "model/file_hash.h"
-#include "analysis/safety/number_format.h"
+#include "model/number_format.h"
 #include "analysis/simulation/simulator.h"
 
 namespace apverify::analysis {

@@ -1,6 +1,6 @@
 // The verdict of a certification: what fails it, in one place.
 #include "analysis/certification/evidence.h"
-#include "analysis/safety/number_format.h"
+#include "model/number_format.h"
 
 namespace apverify::analysis {
 
@@ -26,7 +26,7 @@ void DecideVerdict(Evidence* e) {
                            "limit): inconclusive");
     if (f.falsified)
       e->reasons.push_back(run + ToString(f.classification) + " violation, rho = " +
-                           FormatSignificant(f.best_rho) + " after " + std::to_string(f.simulations) +
+                           model::FormatSignificant(f.best_rho) + " after " + std::to_string(f.simulations) +
                            " simulations; replay: " + f.replay_command);
   }
   e->pass = e->reasons.empty();

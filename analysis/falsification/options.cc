@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "analysis/safety/number_format.h"
+#include "model/number_format.h"
 
 namespace apverify::analysis {
 namespace {
@@ -62,7 +62,7 @@ bool ParsePlantChoice(const std::string& name, PlantChoice* plant) {
 std::vector<OptionViolation> FalsifierOptions::Validate() const {
   std::vector<OptionViolation> v;
   const auto rule = [&](const char* field, double value, bool ok, const char* text) {
-    if (!ok) v.push_back({field, FormatNumber(value), text});
+    if (!ok) v.push_back({field, model::FormatNumber(value), text});
   };
   const auto in_unit = [](double x) { return x >= 0 && x <= 1; };
   rule("budget", static_cast<double>(budget), budget >= 1, "must be >= 1");

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "analysis/falsification/input_mapping.h"
-#include "analysis/safety/number_format.h"
+#include "model/number_format.h"
 #include "analysis/safety/safety_laws.h"
 #include "model/yaml_reader.h"
 
@@ -61,7 +61,7 @@ ReplayResult Replay(const Counterexample& c, const std::string& file,
   Scenario& scenario = out.scenario;
   scenario = LoadScenario(c.scenario_path);
   if (!(c.duration > 0))
-    throw model::InputError({file + ": key scenario.duration = " + FormatNumber(c.duration) +
+    throw model::InputError({file + ": key scenario.duration = " + model::FormatNumber(c.duration) +
                              "; must be > 0"});
   scenario.method = c.method;
   scenario.duration = c.duration;

@@ -11,6 +11,35 @@
 namespace apverify::analysis::internal {
 namespace {
 
+// What AP+ and the switching law compute first, at the closest pair: T, V_A
+// of eq. (14), E_A = T + V_A (sec. 2.1) and f_A of eq. (15) (into *f_A).
+struct Energy {
+  double T, V_A, E_A;
+};
+Energy EnergyAt(const SafetyInput& in, const ApPlusParams& p, double d_star,
+                const Eigen::VectorXd& grad, Eigen::VectorXd* M_qdot, Eigen::VectorXd* f_A) {
+  M_qdot->noalias() = in.M * in.qdot;
+  const double T = 0.5 * in.qdot.dot(*M_qdot);
+  const double V_A = ApPlusPotential(d_star, p.d0, p.alpha);  // eq. (14)
+  ApPlusPotentialForce(grad, d_star, p.d0, p.alpha, *f_A);    // eq. (15)
+  return {T, V_A, T + V_A};
+}
+
+// The diagnostics both laws share: the pair, the energies, V_c_hat and
+// eq. (3)'s E_A_dot with f~ = f - g - f_A (f_A = -dV_A/dq^T, unscaled).
+void FillEnergy(const SafetyInput& in, const ApPlusParams& p, bool has_pair, double d_star,
+                const Energy& e, const Eigen::VectorXd& f, const Eigen::VectorXd& f_A,
+                SafetyDiagnostics* diag) {
+  *diag = SafetyDiagnostics{};
+  FillClosest(in.prox, diag);
+  diag->num_pairs = (has_pair && d_star <= p.d0) ? 1 : 0;
+  diag->V_A = e.V_A;
+  diag->T = e.T;
+  diag->E_A = e.E_A;
+  diag->V_c_hat = p.VcHat();
+  diag->E_A_dot = in.qdot.dot(f) - in.qdot.dot(in.g) - in.qdot.dot(f_A);
+}
+
 
 // Transitional law, eq. (22): f = f_o^L + g + lambda_A omega_A f_A +
 // lambda_D f_D.
@@ -36,13 +65,8 @@ class ApPlusModule final : public SafetyModule {
     const double d_star = ClosestDistance(in, &grad_);  // eq. (5), J_1*^T e_1* + J_2*^T e_2*
     const bool has_pair = HasPair(closest);
 
-    // Energies (sec. 2.1): T = 1/2 qdot^T M qdot, V_A of eq. (14).
-    M_qdot_.noalias() = in.M * in.qdot;
-    const double T = 0.5 * in.qdot.dot(M_qdot_);
-    const double V_A = ApPlusPotential(d_star, p_.d0, p_.alpha);  // eq. (14)
-    const double E_A = T + V_A;
-
-    ApPlusPotentialForce(grad_, d_star, p_.d0, p_.alpha, f_A_);  // eq. (15)
+    const Energy energy = EnergyAt(in, p_, d_star, grad_, &M_qdot_, &f_A_);
+    const double E_A = energy.E_A;
     // eq. (16): d*_dot = e_1*^T (J_1* - J_2*) qdot, then omega_A.
     const double d_star_dot = grad_.dot(in.qdot);
     const double omega_A =
@@ -100,15 +124,7 @@ class ApPlusModule final : public SafetyModule {
     if (damping_on) *f += lambda_D * f_D_;
 
     if (diag == nullptr) return;
-    *diag = SafetyDiagnostics{};
-    FillClosest(in.prox, diag);
-    diag->num_pairs = (has_pair && d_star <= p_.d0) ? 1 : 0;
-    diag->V_A = V_A;
-    diag->T = T;
-    diag->E_A = E_A;
-    diag->V_c_hat = energy_bound();
-    // eq. (3) with f~ = f - g - f_A (f_A = -dV_A/dq^T of eq. 15, unscaled).
-    diag->E_A_dot = in.qdot.dot(*f) - in.qdot.dot(in.g) - in.qdot.dot(f_A_);
+    FillEnergy(in, p_, has_pair, d_star, energy, *f, f_A_, diag);
     diag->lambda_E = lambda_E;
     diag->lambda_D = lambda_D;
     diag->lambda_A = lambda_A;
@@ -162,11 +178,8 @@ class ApPlusSwitchModule final : public SafetyModule {
     const model::PairProximity& closest = in.prox.closest;
     const double d_star = ClosestDistance(in, &grad_);  // eq. (5), J_1*^T e_1* + J_2*^T e_2*
     const bool has_pair = HasPair(closest);
-    M_qdot_.noalias() = in.M * in.qdot;
-    const double T = 0.5 * in.qdot.dot(M_qdot_);
-    const double V_A = ApPlusPotential(d_star, p_.d0, p_.alpha);  // eq. (14)
-    const double E_A = T + V_A;
-    ApPlusPotentialForce(grad_, d_star, p_.d0, p_.alpha, f_A_);  // eq. (15)
+    const Energy energy = EnergyAt(in, p_, d_star, grad_, &M_qdot_, &f_A_);
+    const double E_A = energy.E_A;
 
     if (f->size() != num_dofs()) f->resize(num_dofs());
     const bool avoid = E_A > p_.E_A_max;  // eq. (13)
@@ -183,14 +196,7 @@ class ApPlusSwitchModule final : public SafetyModule {
     }
 
     if (diag == nullptr) return;
-    *diag = SafetyDiagnostics{};
-    FillClosest(in.prox, diag);
-    diag->num_pairs = (has_pair && d_star <= p_.d0) ? 1 : 0;
-    diag->V_A = V_A;
-    diag->T = T;
-    diag->E_A = E_A;
-    diag->V_c_hat = energy_bound();
-    diag->E_A_dot = in.qdot.dot(*f) - in.qdot.dot(in.g) - in.qdot.dot(f_A_);
+    FillEnergy(in, p_, has_pair, d_star, energy, *f, f_A_, diag);
     diag->d_star_dot = grad_.dot(in.qdot);
     diag->f_o_L_norm = avoid ? 0.0 : (in.f_o - in.g).norm();
     diag->zone = avoid ? Zone::kAvoidance : Zone::kNominal;

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "analysis/safety/number_format.h"
+#include "model/number_format.h"
 
 namespace apverify::analysis {
 namespace {
@@ -40,7 +40,7 @@ ParamWarning Warn(ParamWarning::Kind kind, const char* field, const std::string&
 }  // namespace
 
 std::string ParamViolation::Message(const char* type) const {
-  return std::string(type) + "." + field + " = " + FormatNumber(value) + " violates " + rule;
+  return std::string(type) + "." + field + " = " + model::FormatNumber(value) + " violates " + rule;
 }
 
 const char* ToString(Method method) {
@@ -88,14 +88,14 @@ std::vector<ParamViolation> ApPlusParams::Violations() const {
   const bool d_start_ok = CheckFinite(&v, "d_start", d_start);
   if (d_end_ok && !(d_end > 0.0)) Add(&v, "d_end", d_end, "0 < d_end < d_start");
   if (d_end_ok && d_start_ok && !(d_end < d_start))
-    Add(&v, "d_start", d_start, "0 < d_end < d_start (d_end = " + FormatNumber(d_end) + ")");
+    Add(&v, "d_start", d_start, "0 < d_end < d_start (d_end = " + model::FormatNumber(d_end) + ")");
   // eq. (19): 0 < E_A_trans < E_A_max.
   const bool trans_ok = CheckFinite(&v, "E_A_trans", E_A_trans);
   const bool max_ok = CheckFinite(&v, "E_A_max", E_A_max);
   if (trans_ok && !(E_A_trans > 0.0)) Add(&v, "E_A_trans", E_A_trans, "0 < E_A_trans < E_A_max");
   if (trans_ok && max_ok && !(E_A_trans < E_A_max))
     Add(&v, "E_A_max", E_A_max,
-        "0 < E_A_trans < E_A_max (E_A_trans = " + FormatNumber(E_A_trans) + ")");
+        "0 < E_A_trans < E_A_max (E_A_trans = " + model::FormatNumber(E_A_trans) + ")");
   return v;
 }
 
@@ -109,8 +109,8 @@ std::vector<ParamWarning> ApPlusParams::Warnings() const {
   // Sec. 3.1: the guarantee needs E_A_max < V_c_hat = alpha d0 (eqs. 11, 14).
   if (std::isfinite(E_A_max) && std::isfinite(VcHat()) && E_A_max >= VcHat())
     w.push_back(Warn(Kind::kUnsafe, "E_A_max",
-                     "ApPlusParams.E_A_max = " + FormatNumber(E_A_max) +
-                         " >= V_c_hat = alpha * d0 = " + FormatNumber(VcHat()) +
+                     "ApPlusParams.E_A_max = " + model::FormatNumber(E_A_max) +
+                         " >= V_c_hat = alpha * d0 = " + model::FormatNumber(VcHat()) +
                          ": the energy bound no longer excludes collisions (sec. 3.1 needs "
                          "E_A_max < V_c_hat)"));
   if (!enable_damping)

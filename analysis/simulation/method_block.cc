@@ -32,7 +32,7 @@ void Report(YamlReader& r, const YAML::Node& n, const std::string& k, const Para
   if (at.IsDefined())
     r.Error(at, Dot(k, v.field), "violates " + v.rule);
   else
-    r.ErrorAt(n.Mark(), Dot(k, v.field), FormatNumber(v.value) + " (default)",
+    r.ErrorAt(n.Mark(), Dot(k, v.field), model::FormatNumber(v.value) + " (default)",
               "violates " + v.rule);
 }
 

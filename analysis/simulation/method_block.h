@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/safety/number_format.h"
+#include "model/number_format.h"
 #include "analysis/safety/safety_params.h"
 #include "model/yaml_reader.h"
 

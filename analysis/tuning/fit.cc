@@ -8,7 +8,7 @@
 
 #include <ceres/ceres.h>
 
-#include "analysis/safety/number_format.h"
+#include "model/number_format.h"
 
 namespace apverify::analysis {
 namespace {
@@ -257,12 +257,12 @@ std::vector<std::string> ValidateProblem(const TuningProblem& p) {
   std::vector<std::string> m;
   const auto positive = [&](const char* field, double v) {
     if (!(std::isfinite(v) && v > 0))
-      m.push_back(std::string("TuningProblem.") + field + " = " + FormatNumber(v) + " violates " + field +
+      m.push_back(std::string("TuningProblem.") + field + " = " + model::FormatNumber(v) + " violates " + field +
                   " > 0");
   };
   const auto non_negative = [&](const char* field, double v) {
     if (!(std::isfinite(v) && v >= 0))
-      m.push_back(std::string("TuningProblem.") + field + " = " + FormatNumber(v) + " violates " + field +
+      m.push_back(std::string("TuningProblem.") + field + " = " + model::FormatNumber(v) + " violates " + field +
                   " >= 0");
   };
   positive("energy_margin", p.energy_margin);
@@ -283,16 +283,16 @@ std::vector<std::string> ValidateProblem(const TuningProblem& p) {
     const std::string name = std::string("TuningProblem.free.") + ToString(f.param);
     if (!seen.insert(f.param).second) m.push_back(name + " violates each parameter once");
     if (!(std::isfinite(f.lower) && f.lower > 0))
-      m.push_back(name + ".lower = " + FormatNumber(f.lower) + " violates lower > 0");
+      m.push_back(name + ".lower = " + model::FormatNumber(f.lower) + " violates lower > 0");
     if (!(std::isfinite(f.upper) && f.upper > f.lower))
-      m.push_back(name + ".upper = " + FormatNumber(f.upper) + " violates upper > lower (" +
-                  FormatNumber(f.lower) + ")");
+      m.push_back(name + ".upper = " + model::FormatNumber(f.upper) + " violates upper > lower (" +
+                  model::FormatNumber(f.lower) + ")");
   }
   for (const Objective& o : p.objectives) {
     const std::string name = std::string("TuningProblem.objectives.") + ToString(o.metric);
     if (!(std::isfinite(o.weight) && o.weight > 0))
-      m.push_back(name + ".weight = " + FormatNumber(o.weight) + " violates weight > 0");
-    if (!std::isfinite(o.target)) m.push_back(name + ".target = " + FormatNumber(o.target) + " violates finite");
+      m.push_back(name + ".weight = " + model::FormatNumber(o.weight) + " violates weight > 0");
+    if (!std::isfinite(o.target)) m.push_back(name + ".target = " + model::FormatNumber(o.target) + " violates finite");
   }
   for (const std::string& v : p.initial.Validate()) m.push_back("initial: " + v);
   return m;
@@ -346,19 +346,19 @@ std::vector<std::string> CheckFeasible(const TuningProblem& problem, const ApPlu
   for (const FreeParam& f : problem.free) {
     const double v = GetParam(p, f.param);
     if (!(v >= f.lower * (1 - tol) && v <= f.upper * (1 + tol)))
-      m.push_back(std::string(ToString(f.param)) + " = " + FormatNumber(v) + " violates its bounds [" +
-                  FormatNumber(f.lower) + ", " + FormatNumber(f.upper) + "]");
+      m.push_back(std::string(ToString(f.param)) + " = " + model::FormatNumber(v) + " violates its bounds [" +
+                  model::FormatNumber(f.lower) + ", " + model::FormatNumber(f.upper) + "]");
   }
   const double vc = p.VcHat();
   if (!(p.E_A_max <= vc - problem.energy_margin + tol * vc))
-    m.push_back("E_A_max = " + FormatNumber(p.E_A_max) + " violates E_A_max <= alpha d0 - margin = " +
-                FormatNumber(vc) + " - " + FormatNumber(problem.energy_margin));
+    m.push_back("E_A_max = " + model::FormatNumber(p.E_A_max) + " violates E_A_max <= alpha d0 - margin = " +
+                model::FormatNumber(vc) + " - " + model::FormatNumber(problem.energy_margin));
   if (!(p.E_A_trans <= p.E_A_max - problem.energy_gap + tol * p.E_A_max))
-    m.push_back("E_A_trans = " + FormatNumber(p.E_A_trans) + " violates E_A_trans <= E_A_max - gap = " +
-                FormatNumber(p.E_A_max) + " - " + FormatNumber(problem.energy_gap));
+    m.push_back("E_A_trans = " + model::FormatNumber(p.E_A_trans) + " violates E_A_trans <= E_A_max - gap = " +
+                model::FormatNumber(p.E_A_max) + " - " + model::FormatNumber(problem.energy_gap));
   if (!(p.d_end <= p.d_start - problem.distance_gap + tol))
-    m.push_back("d_end = " + FormatNumber(p.d_end) + " violates d_end <= d_start - gap = " +
-                FormatNumber(p.d_start) + " - " + FormatNumber(problem.distance_gap));
+    m.push_back("d_end = " + model::FormatNumber(p.d_end) + " violates d_end <= d_start - gap = " +
+                model::FormatNumber(p.d_start) + " - " + model::FormatNumber(problem.distance_gap));
   for (const std::string& v : p.Validate()) m.push_back(v);
   for (const ParamWarning& w : p.Warnings()) m.push_back(w.text);
   return m;

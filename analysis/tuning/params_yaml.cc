@@ -5,7 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "analysis/safety/number_format.h"
+#include "model/number_format.h"
 #include "model/yaml_reader.h"
 
 namespace apverify::analysis {
@@ -19,7 +19,7 @@ YAML::Node MethodNode(const ApPlusParams& p) {
   YAML::Node m;
   m["name"] = "ap+";
   for (const ParamField<ApPlusParams>& f : ApPlusParamFields()) {
-    if (f.number) m[f.key] = FormatNumber(p.*f.number);
+    if (f.number) m[f.key] = model::FormatNumber(p.*f.number);
     if (f.flag) m[f.key] = p.*f.flag;
   }
   return m;

@@ -6,7 +6,7 @@
 
 #include "analysis/falsification/options_yaml.h"
 #include "analysis/falsification/statistics.h"
-#include "analysis/safety/number_format.h"
+#include "model/number_format.h"
 #include "model/yaml_reader.h"
 
 namespace apverify::analysis {
@@ -124,7 +124,7 @@ class TuneParser {
         r_.Error(it->second["lower"], Dot(k, "lower"), "must be > 0");
       if (std::isfinite(f.lower) && std::isfinite(f.upper) && !(f.upper > f.lower))
         r_.Error(it->second["upper"], Dot(k, "upper"),
-                 "must be > lower (" + FormatNumber(f.lower) + ")");
+                 "must be > lower (" + model::FormatNumber(f.lower) + ")");
       c->problem.free.push_back(f);
     }
     parameters_node_ = n;

@@ -5,3 +5,8 @@ target_compile_definitions(certification_test PRIVATE
 
 # The verdict rule (no simulation).
 apverify_test(verdict_test SOURCES verdict_test.cc LIBS apverify_certification)
+
+# The engine's stages through the library, one at a time.
+apverify_test(engine_test SOURCES engine_test.cc LIBS apverify_certification)
+target_compile_definitions(engine_test PRIVATE
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")

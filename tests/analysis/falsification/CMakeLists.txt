@@ -2,3 +2,8 @@
 apverify_test(falsifier_test SOURCES falsifier_test.cc LIBS apverify_falsification)
 target_compile_definitions(falsifier_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+
+# Replay through the library.
+apverify_test(replay_test SOURCES replay_test.cc LIBS apverify_falsification)
+target_compile_definitions(replay_test PRIVATE
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")

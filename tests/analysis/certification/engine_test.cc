@@ -1,0 +1,140 @@
+// The certification engine stage by stage, through the library (no binary,
+// no files): what each stage adds to the evidence, what it hands its hooks,
+// and the verdict it leads to.
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "analysis/certification/certify_config.h"
+#include "analysis/certification/engine.h"
+#include "analysis/safety/safety_laws.h"
+
+namespace apverify::analysis {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kQuick = std::string(APVERIFY_TEST_DATA_DIR) + "/certify/quick.yaml";
+
+// Records what the engine hands its hooks.
+struct Recorder {
+  std::vector<std::string> stages;
+  std::map<std::string, Counterexample> counterexamples;
+  std::vector<std::string> experiments;
+  long progress_calls{0};
+  CertificationHooks Hooks() {
+    CertificationHooks h;
+    h.on_stage = [this](const std::string& line) { stages.push_back(line); };
+    h.on_search_progress = [this](const std::string&, long, long, double) { ++progress_calls; };
+    h.on_counterexample = [this](const Counterexample& c, const std::string& file) {
+      counterexamples[file] = c;
+      return true;
+    };
+    h.on_experiment = [this](const ExperimentResult& x) {
+      experiments.push_back(x.spec.key);
+      return std::vector<std::pair<std::string, std::string>>{{"figures/" + x.spec.key + ".png",
+                                                               x.spec.title}};
+    };
+    return h;
+  }
+};
+
+// Stage 1 (the constructor) summarises the robot; stage 2 adds one run per
+// scenario with every invariant judged and its closest approach checked by
+// the exact tier (which agrees with the fast tier to 1e-9 m).
+TEST(Certification, SuiteStageMonitorsEveryScenario) {
+  const CertifyConfig config = LoadCertifyConfig(kQuick);
+  Recorder rec;
+  Certification c(config, {}, rec.Hooks());
+  EXPECT_EQ(c.evidence().robot.dofs.size(), 5u);
+  EXPECT_EQ(c.evidence().robot.collision_pairs, 31);
+  c.RunSuite();
+  const Evidence& e = c.evidence();
+  ASSERT_EQ(e.runs.size(), config.scenarios.size());
+  const RunEvidence& r = e.runs.front();
+  EXPECT_EQ(r.group, "scenario");
+  EXPECT_TRUE(r.completed);
+  EXPECT_EQ(r.invariants.size(), InvariantIds().size());
+  EXPECT_TRUE(r.exact.evaluated);
+  EXPECT_NEAR(r.exact.exact, r.exact.fast, 1e-9);
+  EXPECT_GT(r.min_distance, 0);
+  EXPECT_THAT(rec.stages.front(), HasSubstr("validating the robot"));
+}
+
+// Stage 4 records one falsification run per scenario x optimizer x run,
+// re-simulates its worst input under the monitor, and hands a violation's
+// counterexample to the hook under a stable name with its replay command.
+TEST(Certification, FalsificationStageOnAMutantHandsOverTheCounterexample) {
+  CertifyConfig config = LoadCertifyConfig(kQuick);
+  // The 10 Hz mutant: a sampled-data violation a few random inputs find.
+  Scenario mutant = LoadScenario(std::string(APVERIFY_SCENARIO_DIR) + "/mutants/ap_plus_low_rate.yaml");
+  config.falsification.scenarios = {mutant};
+  config.falsification.search.budget = 6;
+  CertificationOptions o;
+  o.out = "OUT";
+  Recorder rec;
+  Certification c(config, o, rec.Hooks());
+  c.RunFalsification();
+  const Evidence& e = c.evidence();
+  ASSERT_EQ(e.falsification.size(), 1u);
+  const FalsificationEvidence& f = e.falsification.front();
+  ASSERT_TRUE(f.falsified) << "best rho " << f.best_rho;
+  EXPECT_LE(f.best_rho, 0);
+  EXPECT_EQ(f.counterexample_file, "counterexamples/1_ap_plus_low_rate_random_run0.json");
+  EXPECT_EQ(f.replay_command,
+            "apverify replay 'OUT/counterexamples/1_ap_plus_low_rate_random_run0.json'");
+  ASSERT_EQ(rec.counterexamples.count(f.counterexample_file), 1u);
+  const Counterexample& cx = rec.counterexamples[f.counterexample_file];
+  EXPECT_DOUBLE_EQ(cx.expected_rho, f.best_rho);
+  EXPECT_EQ(cx.control_rate, 10);
+  // The worst input re-simulated under the monitor is a run of its own.
+  ASSERT_EQ(e.runs.size(), 1u);
+  EXPECT_EQ(e.runs.front().group, "falsification");
+  EXPECT_GT(rec.progress_calls, 0);
+  const Evidence done = c.Finish();
+  EXPECT_FALSE(done.pass);
+  EXPECT_THAT(done.reasons.back(), HasSubstr("replay: apverify replay"));
+}
+
+// Stage 5 runs the sweep's rates in order on the same inputs; the slowest
+// safe rate is the slowest rate above every falsified one.
+TEST(Certification, RateStageOrdersTheRatesAndNamesTheSlowestSafeOne) {
+  CertifyConfig config = LoadCertifyConfig(kQuick);
+  config.rate_sweep.rates = {10, 1000};
+  config.rate_sweep.budget = 3;
+  config.falsification.search.duration = 2.5;
+  Certification c(config, {}, {});
+  c.RunRateSweep();
+  const Evidence& e = c.evidence();
+  ASSERT_EQ(e.rate_sweep.size(), 2u);
+  EXPECT_EQ(e.rate_sweep[0].rate, 10);
+  EXPECT_EQ(e.rate_sweep[1].rate, 1000);
+  EXPECT_TRUE(e.rate_sweep[0].falsified) << "10 Hz, best rho " << e.rate_sweep[0].best_rho;
+  EXPECT_FALSE(e.rate_sweep[1].falsified);
+  EXPECT_EQ(e.slowest_safe_rate, 1000);
+}
+
+// Stage 3 runs the three experiments, each AP run a comparison only, and
+// lists the figures the hook returns.
+TEST(Certification, ExperimentStageRunsBothMethodsAndListsTheFigures) {
+  CertifyConfig config = LoadCertifyConfig(kQuick);
+  config.experiment_duration = 0.3;
+  Recorder rec;
+  Certification c(config, {}, rec.Hooks());
+  c.RunExperiments();
+  const Evidence& e = c.evidence();
+  EXPECT_EQ(rec.experiments, (std::vector<std::string>{"exp1", "exp2", "exp3"}));
+  ASSERT_EQ(e.runs.size(), 6u);
+  for (size_t i = 0; i < e.runs.size(); ++i) {
+    EXPECT_EQ(e.runs[i].counts, i % 2 == 1) << e.runs[i].name;  // AP+ decides
+    EXPECT_EQ(e.runs[i].method, i % 2 == 1 ? Method::kApPlus : Method::kAp);
+  }
+  EXPECT_EQ(e.figures.size(), 3u);
+  EXPECT_THAT(e.experiments_table, HasSubstr("ap+"));
+}
+
+}  // namespace
+}  // namespace apverify::analysis
