@@ -218,7 +218,8 @@ class DescriptionParser {
     } else if (type == "revolute" || type == "prismatic") {
       j.type = type == "revolute" ? JointType::kRevolute : JointType::kPrismatic;
       r_.CheckMap(n, k, {"name", "type", "parent", "child", "xyz", "rpy", "axis", "lower",
-                         "upper", "effort", "damping", "velocity"});
+                         "upper", "effort", "damping", "velocity", "stop_stiffness",
+                         "stop_dissipation"});
     } else {
       if (!type.empty()) r_.Error(n["type"], Dot(k, "type"), "must be revolute, prismatic or fixed");
       return j;
@@ -250,6 +251,16 @@ class DescriptionParser {
     j.velocity = r_.Number(n, k, "velocity", 0.0);
     if (std::isfinite(j.velocity) && j.velocity < 0)
       r_.Error(n["velocity"], Dot(k, "velocity"), "must be >= 0 (0: no limit given)");
+    if (n["stop_stiffness"].IsDefined()) {
+      j.stop_stiffness = r_.Number(n, k, "stop_stiffness");
+      if (std::isfinite(*j.stop_stiffness) && !(*j.stop_stiffness > 0))
+        r_.Error(n["stop_stiffness"], Dot(k, "stop_stiffness"), "must be > 0");
+    }
+    if (n["stop_dissipation"].IsDefined()) {
+      j.stop_dissipation = r_.Number(n, k, "stop_dissipation");
+      if (std::isfinite(*j.stop_dissipation) && *j.stop_dissipation < 0)
+        r_.Error(n["stop_dissipation"], Dot(k, "stop_dissipation"), "must be >= 0");
+    }
     return j;
   }
 
@@ -279,11 +290,17 @@ class DescriptionParser {
       if (!j.child.empty() && j.child == j.parent)
         r_.Error(joints[i]["child"], Dot(k, "child"), "a joint cannot join a body to itself");
     }
-    int roots = 0;
-    for (const auto& b : d.bodies) roots += !b.name.empty() && !parent_joint.count(b.name);
-    if (!d.bodies.empty() && roots != 1)
-      r_.ErrorAt(r_.root().Mark(), "joints", std::to_string(roots) + " root bodies",
+    std::vector<std::string> roots;
+    for (const auto& b : d.bodies)
+      if (!b.name.empty() && !parent_joint.count(b.name)) roots.push_back(b.name);
+    if (!d.bodies.empty() && roots.size() != 1) {
+      std::string names;
+      for (const std::string& n : roots) names += (names.empty() ? "" : ", ") + n;
+      r_.ErrorAt(r_.root().Mark(), "joints",
+                 std::to_string(roots.size()) + " root bodies" +
+                     (names.empty() ? "" : " (" + names + ")"),
                  "the bodies must form one tree: exactly one body without a parent joint");
+    }
     // A cycle: following parents from a body comes back to it.
     for (size_t i = 0; i < d.joints.size(); ++i) {
       std::string at = d.joints[i].parent;

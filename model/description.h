@@ -1,4 +1,5 @@
 #pragma once
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,7 +56,31 @@ struct JointDescription {
   double effort{0};           ///< actuator force or torque limit [N] or [N m]
   double damping{0};          ///< viscous damping [N m s/rad] or [N s/m]
   double velocity{0};         ///< speed limit [rad/s] or [m/s]; 0 if none was given
+  /// The end stops at `lower` and `upper` (a hydraulic cylinder's end of
+  /// stroke, a joint's hard stop): the generalized force of Simbody's
+  /// MobilityLinearStop, f = -k x (1 + d qdot) beyond a limit (x the
+  /// overshoot, never pulling). Unset: k = effort / kDefaultStopDeflection,
+  /// d = kDefaultStopDissipation.
+  std::optional<double> stop_stiffness;    ///< k [N m/rad or N/m] > 0
+  std::optional<double> stop_dissipation;  ///< d [s/rad or s/m] >= 0
 };
+
+/// The overshoot of a default end stop under the joint's full actuator
+/// effort [rad or m]: a stop as stiff as the actuator is strong (k = effort /
+/// 1 mm, or / 1 mrad), a steel end of stroke rather than a soft bumper. A stop
+/// stores up to effort * deflection / 2 (120 J for the M545's boom), energy
+/// outside E_A that it can give back: softer stops (10 mm) stored enough for
+/// the falsifier to push E_A past V_c_hat (docs/formats.md, "End stops").
+constexpr double kDefaultStopDeflection = 0.001;
+/// The default Hunt-Crossley dissipation of an end stop [s/rad or s/m]: a
+/// cushioned end of stroke; an impact at 0.1 rad/s (or m/s) rebounds with
+/// about a third of its speed (restitution ~ 1 - 2/3 d v), faster ones not at
+/// all.
+constexpr double kDefaultStopDissipation = 10.0;
+/// How far a run may leave a joint's range [rad or m] (a few stop deflections
+/// under full effort) and still be a run the machine can make; beyond it the
+/// run is invalid, never evidence of anything.
+constexpr double kJointRangeTolerance = 0.05;
 
 /// A collision pair that is never checked (MoveIt's disable_collisions).
 struct DisabledCollision {

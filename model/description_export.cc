@@ -108,6 +108,9 @@ std::string DescriptionToYaml(const RobotDescription& d) {
     o << "    upper: " << FormatNumber(j.upper) << "\n";
     o << "    effort: " << FormatNumber(j.effort) << "\n";
     o << "    damping: " << FormatNumber(j.damping) << "\n";
+    if (j.stop_stiffness) o << "    stop_stiffness: " << FormatNumber(*j.stop_stiffness) << "\n";
+    if (j.stop_dissipation)
+      o << "    stop_dissipation: " << FormatNumber(*j.stop_dissipation) << "\n";
     if (j.velocity > 0) o << "    velocity: " << FormatNumber(j.velocity) << "\n";
   }
   if (!d.disabled_collisions.empty()) o << "disable_collisions:\n";

@@ -1,5 +1,6 @@
 #include "model/robot_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <set>
@@ -61,6 +62,8 @@ RobotModel::RobotModel(RobotDescription description)
         dof.upper = jd.upper;
         dof.effort = jd.effort;
         dof.damping = jd.damping;
+        dof.stop_stiffness = jd.stop_stiffness.value_or(jd.effort / kDefaultStopDeflection);
+        dof.stop_dissipation = jd.stop_dissipation.value_or(kDefaultStopDissipation);
         dofs_.push_back(dof);
       }
       links_.push_back(link);
@@ -130,6 +133,30 @@ Eigen::VectorXd RobotModel::effort_limits() const {
 }
 
 const std::vector<std::pair<int, int>>& RobotModel::collision_pairs() const { return pairs_; }
+
+double RobotModel::CalcStopForce(int k, double q, double qdot) const {
+  const Dof& d = dofs_[k];
+  if (q > d.upper) {
+    const double x = q - d.upper;
+    return std::min(0.0, -d.stop_stiffness * x * (1 + d.stop_dissipation * qdot));
+  }
+  if (q < d.lower) {
+    const double x = q - d.lower;
+    return std::max(0.0, -d.stop_stiffness * x * (1 - d.stop_dissipation * qdot));
+  }
+  return 0.0;
+}
+
+double RobotModel::CalcRangeExcursion(const Eigen::Ref<const Eigen::VectorXd>& q, int* dof) const {
+  double worst = 0;
+  int at = -1;
+  for (int k = 0; k < num_dofs() && k < q.size(); ++k) {
+    const double x = std::max(q[k] - dofs_[k].upper, dofs_[k].lower - q[k]);
+    if (x > worst || std::isnan(x)) worst = x, at = k;
+  }
+  if (dof) *dof = at;
+  return worst;
+}
 
 
 std::unique_ptr<ModelData> RobotModel::MakeData() const {

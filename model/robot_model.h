@@ -22,6 +22,8 @@ struct Dof {
   double lower{0}, upper{0};  ///< position limits [rad] or [m]
   double effort{0};     ///< actuator limit [N m] or [N]
   double damping{0};    ///< viscous damping
+  double stop_stiffness{0};    ///< end stops' k [N m/rad or N/m] (defaults applied)
+  double stop_dissipation{0};  ///< end stops' d [s/rad or s/m] (defaults applied)
 };
 
 class ModelData;
@@ -53,6 +55,15 @@ class RobotModel {
   Eigen::VectorXd lower_limits() const;
   Eigen::VectorXd upper_limits() const;
   Eigen::VectorXd effort_limits() const;
+
+  /// The end stop's generalized force on dof k at (q, qdot) (the law of
+  /// Simbody's MobilityLinearStop): 0 within [lower, upper], beyond the upper
+  /// limit min(0, -k x (1 + d qdot)) with x = q - upper, below the lower
+  /// max(0, -k x (1 - d qdot)) with x = q - lower [N m or N].
+  double CalcStopForce(int k, double q, double qdot) const;
+  /// How far q lies outside the joint ranges: the largest overshoot over the
+  /// dofs [rad or m] (0 within every range), and the dof (-1 if none).
+  double CalcRangeExcursion(const Eigen::Ref<const Eigen::VectorXd>& q, int* dof = nullptr) const;
 
   /// The collision pairs P_c: every pair of bodies with collision geometry,
   /// less bodies joined by a joint, pairs within the fixed base, and the

@@ -113,6 +113,11 @@ std::unique_ptr<SimbodySystem> RobotModel::BuildSimbody() const {
       if (jd.damping > 0)
         SimTK::Force::MobilityLinearDamper(s.forces, s.matter.getMobilizedBody(index),
                                            SimTK::MobilizerUIndex(0), jd.damping);
+      // The joint's end stops (the fast plant applies the same law, CalcStopForce).
+      const Dof& dof = dofs_[l.dof];
+      SimTK::Force::MobilityLinearStop(s.forces, s.matter.getMobilizedBody(index),
+                                       SimTK::MobilizerQIndex(0), dof.stop_stiffness,
+                                       dof.stop_dissipation, dof.lower, dof.upper);
     }
     s.mobod[c] = index;
   }

@@ -47,6 +47,12 @@ std::string CampaignSummaryText(const std::vector<analysis::Scenario>& scenarios
     t += Printf("%-40s falsified %ld/%d  mean %.1f  median %.1f simulations  best rho %.4f  %.1f s\n",
                 scenarios[s].name.c_str(), x.falsified_runs, runs, x.mean_simulations,
                 x.median_simulations, x.best_rho, x.wall_time_s);
+    if (x.saturated_runs > 0)
+      t += Printf("%-40s assumption not met: forces saturated in %ld simulation(s)\n", "",
+                  x.saturated_runs);
+    if (x.invalid_runs > 0 || x.numerical_failures > 0)
+      t += Printf("%-40s %ld simulation(s) left a joint range, %ld did not complete\n", "",
+                  x.invalid_runs, x.numerical_failures);
     if (!std::isnan(x.clopper_pearson_upper_95))
       t += Printf("%-40s violation probability <= %.3g (Clopper-Pearson 95%%, %ld uniform "
                   "samples)\n", "", x.clopper_pearson_upper_95, x.uniform_samples);
@@ -83,6 +89,10 @@ json CampaignSummaryJson(const std::vector<analysis::Scenario>& scenarios,
         {"uniform_violations", x.uniform_violations},
         {"uniform_incomplete", x.uniform_incomplete},
         {"rejected_starts", x.rejected_starts},
+        {"saturated_simulations", x.saturated_runs},
+        {"assumption", x.saturated_runs > 0 ? "not met: actuator limits saturated" : "met"},
+        {"invalid_simulations", x.invalid_runs},
+        {"incomplete_simulations", x.numerical_failures},
         {"clopper_pearson_upper_95", Number(x.clopper_pearson_upper_95)},
         {"wall_time_s", x.wall_time_s}};
   }

@@ -36,12 +36,15 @@ json FalsifyResultJson(const std::string& scenario_file, const analysis::Scenari
   j["counterexample"] = counterexample_file.empty() ? json(nullptr) : json(counterexample_file);
   j["search"] = FalsifierOptionsToJson(o);
   // The protocol's keys at the top level too.
-  for (const char* key : {"seed", "optimizer", "budget", "threads", "control_points",
+  for (const char* key : {"preset", "seed", "optimizer", "budget", "threads", "control_points",
                           "interpolation", "effort_fraction", "keep_going", "init_samples",
                           "restart_after", "initial_step"})
     j[key] = j["search"][key];
   j["duration"] = scenario.duration;
   j["numerical_failures"] = r.numerical_failures;
+  j["invalid_runs"] = r.invalid_runs;
+  j["saturated_runs"] = r.saturated_runs;
+  j["assumption"] = r.saturated_runs > 0 ? "not met: actuator limits saturated" : "met";
   j["rejected_starts"] = r.rejected_starts;
   j["uniform_samples"] = r.uniform_samples;
   j["uniform_violations"] = r.uniform_violations;
@@ -58,9 +61,11 @@ std::string FalsifySummaryText(const analysis::Scenario& scenario,
                                const analysis::FalsifierResult& r, double wall,
                                const std::string& out, const std::string& counterexample_file) {
   const analysis::Robustness& b = r.best.robustness;
-  std::string t = Printf("%s with %s, optimizer %s, seed %llu: %s after %ld simulations (%.1f s)\n",
+  const std::string preset = o.preset.empty() ? "" : "preset " + o.preset + ", ";
+  std::string t = Printf("%s with %s, %soptimizer %s, seed %llu: %s after %ld simulations (%.1f s)\n",
                          scenario.name.c_str(), analysis::ToString(scenario.method),
-                         analysis::ToString(o.optimizer), static_cast<unsigned long long>(o.seed),
+                         preset.c_str(), analysis::ToString(o.optimizer),
+                         static_cast<unsigned long long>(o.seed),
                          r.falsified ? "FALSIFIED" : "no violation found", r.simulations, wall);
   t += Printf("  best rho = %.4f (energy margin %.4f, distance margin %.4f), %s\n", b.rho,
               b.energy_margin, b.distance_margin, analysis::ToString(r.classification));
@@ -68,6 +73,16 @@ std::string FalsifySummaryText(const analysis::Scenario& scenario,
     t += Printf("  first violation at simulation %ld; %ld violating simulation(s)%s\n",
                 r.first_violation_simulations, r.violations,
                 o.keep_going ? "" : " (stopped at the first)");
+  if (r.saturated_runs > 0)
+    t += Printf("  assumption not met: the module's forces exceeded the actuator limits in %ld "
+                "of %ld simulations (the guarantee assumes feasible forces)\n",
+                r.saturated_runs, r.simulations);
+  if (r.invalid_runs > 0)
+    t += Printf("  %ld simulation(s) left a joint range by more than the tolerance: invalid, "
+                "no evidence either way\n",
+                r.invalid_runs);
+  if (r.numerical_failures > 0)
+    t += Printf("  %ld simulation(s) did not complete\n", r.numerical_failures);
   if (o.space.search_start)
     t += Printf("  %ld proposed start(s) outside the safe start set, not simulated\n",
                 r.rejected_starts);
@@ -95,6 +110,8 @@ json ReplayJson(const std::string& file, const analysis::Counterexample& c,
   j["start_in_safe_set"] = r.start_in_safe_set;
   j["start_matches"] = r.start_matches;
   j["params_match"] = r.params_match;
+  j["within_joint_ranges"] = r.within_joint_ranges;
+  j["max_range_excursion"] = Number(r.evaluation.max_range_excursion);
   j["classification"] = analysis::ToString(r.evaluation.classification);
   j["expected_classification"] = analysis::ToString(c.classification);
   j["integrator_accuracy"] = r.scenario.integrator.accuracy;
@@ -113,6 +130,8 @@ std::string ReplaySummaryText(const std::string& file, const analysis::Counterex
                          tolerance, analysis::ToString(r.evaluation.classification));
   t += Printf("  inputs within bounds: %s; exact d* at the critical sample = %.6f m\n",
               r.inputs_within_bounds ? "yes" : "NO", r.exact_min_distance);
+  t += Printf("  joints within their ranges: %s (largest excursion %.4g rad or m)\n",
+              r.within_joint_ranges ? "yes" : "NO", r.evaluation.max_range_excursion);
   t += Printf("  re-simulated on %s at accuracy %.3g (found on %s)\n",
               analysis::ToString(r.scenario.integrator.type), r.scenario.integrator.accuracy,
               c.has_integrator_type ? analysis::ToString(c.integrator_type)

@@ -66,7 +66,8 @@ analysis::SafetyParams ParamsFromJson(analysis::Method method, const json& j) {
 
 json FalsifierOptionsToJson(const analysis::FalsifierOptions& o) {
   const analysis::SearchSpace& sp = o.space;
-  return {{"optimizer", analysis::ToString(o.optimizer)},
+  return {{"preset", o.preset.empty() ? json(nullptr) : json(o.preset)},
+          {"optimizer", analysis::ToString(o.optimizer)},
           {"budget", o.budget},
           {"seed", o.seed},
           {"threads", o.threads},

@@ -2,6 +2,8 @@
 
 #include "reports/printf.h"
 
+#include "model/number_format.h"
+
 #include <cstdarg>
 #include <cstdio>
 
@@ -44,6 +46,11 @@ json ModelJson(const model::RobotModel& m) {
       jj["upper"] = jd.upper;
       jj["effort"] = jd.effort;
       jj["damping"] = jd.damping;
+      for (const model::Dof& x : m.dofs())
+        if (x.joint >= 0 && d.joints[x.joint].name == jd.name) {
+          jj["stop_stiffness"] = x.stop_stiffness;
+          jj["stop_dissipation"] = x.stop_dissipation;
+        }
     }
     j["joints"].push_back(jj);
   }
@@ -60,16 +67,25 @@ std::string ModelText(const model::RobotModel& m) {
   for (int b = 0; b < m.num_bodies(); ++b)
     t += Printf("  %-20s %9.1f  %-6zu %s\n", d.bodies[b].name.c_str(), d.bodies[b].mass,
                 d.bodies[b].collision.size(), m.is_base_body(b) ? "fixed base" : "");
-  t += Printf("\n  %-24s %-9s %-16s %-16s %9s %9s %10s %9s\n", "joint", "type", "parent",
-              "child", "lower", "upper", "effort", "damping");
+  // Limits, effort and damping as the description gives them (shortest
+  // round-trip form: a damping of 0.5 prints as 0.5); the end stops resolved.
+  t += Printf("\n  %-24s %-9s %-16s %-16s %9s %9s %10s %9s %11s %6s\n", "joint", "type",
+              "parent", "child", "lower", "upper", "effort", "damping", "stop k", "stop d");
+  const auto num = [](double x) { return model::FormatNumber(x); };
   for (const auto& jd : d.joints) {
-    if (jd.type == model::JointType::kFixed)
+    if (jd.type == model::JointType::kFixed) {
       t += Printf("  %-24s %-9s %-16s %-16s\n", jd.name.c_str(), "fixed", jd.parent.c_str(),
                   jd.child.c_str());
-    else
-      t += Printf("  %-24s %-9s %-16s %-16s %9.4f %9.4f %10.0f %9.0f\n", jd.name.c_str(),
-                  model::ToString(jd.type), jd.parent.c_str(), jd.child.c_str(), jd.lower,
-                  jd.upper, jd.effort, jd.damping);
+      continue;
+    }
+    const model::Dof* k = &m.dofs().front();
+    for (const model::Dof& x : m.dofs())
+      if (x.joint >= 0 && d.joints[x.joint].name == jd.name) k = &x;
+    t += Printf("  %-24s %-9s %-16s %-16s %9s %9s %10s %9s %11s %6s\n", jd.name.c_str(),
+                model::ToString(jd.type), jd.parent.c_str(), jd.child.c_str(),
+                num(jd.lower).c_str(), num(jd.upper).c_str(), num(jd.effort).c_str(),
+                num(jd.damping).c_str(), model::FormatSignificant(k->stop_stiffness, 4).c_str(),
+                num(k->stop_dissipation).c_str());
   }
   return t;
 }

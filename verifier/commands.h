@@ -47,6 +47,7 @@ int RunDistance(const DistanceOptions& o);
 struct SimulateOptions {
   std::string scenario;         ///< scenario file (YAML)
   std::string method;           ///< overrides the scenario's method if not empty
+  std::string params;           ///< file whose `method:` block replaces the scenario's
   std::string out{"out/simulate"};  ///< folder of trace.csv and summary.json
   bool json{false};             ///< print the summary as JSON
 };
@@ -66,7 +67,8 @@ int RunExperimentCommand(const ExperimentCommandOptions& o);
 /// The names of the search flags' enumerations, parsed into the options by
 /// ApplySearchFlags (verifier/common.h).
 struct SearchFlags {
-  std::string optimizer{"random"};
+  std::string preset{"benchmark"};  ///< analysis::Preset; its values fill unset flags
+  std::string optimizer{"neldermead"};
   std::string interpolation{"linear"};
   std::string plant{"scenario"};
 };

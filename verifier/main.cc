@@ -27,8 +27,19 @@ const CLI::Validator kPositive(
     },
     "> 0");
 
-// The search flags falsify and campaign share.
+// The search flags falsify and campaign share; their defaults are the
+// benchmark preset's.
 void AddSearchOptions(CLI::App* cmd, apverify::analysis::FalsifierOptions* s, SearchFlags* f) {
+  apverify::analysis::ApplyPreset(apverify::analysis::Preset::kBenchmark, s);
+  cmd->add_option("--preset", f->preset,
+                  "Search configuration: benchmark (the falsification benchmark's NLopt "
+                  "configuration: neldermead, --init-samples 1 --restart-after 10 "
+                  "--initial-step 1 --box-margin 0.5 --coarse-restarts 2 --saturation-weight "
+                  "0.05) or random (uniform random search); both --control-points 3 "
+                  "--interpolation linear --effort-fraction 0.5. Flags given explicitly "
+                  "override the preset; the outputs record it")
+      ->check(CLI::IsMember({"benchmark", "random"}))
+      ->capture_default_str();
   cmd->add_option("--optimizer", f->optimizer,
                   "Search method: " + apverify::analysis::OptimizerNames())
       ->capture_default_str();
@@ -112,6 +123,26 @@ void AddSearchOptions(CLI::App* cmd, apverify::analysis::FalsifierOptions* s, Se
       ->check(kPositive)
       ->capture_default_str();
 }
+// Fills the search settings the command line did not set from --preset.
+void ResolvePreset(const CLI::App* cmd, apverify::analysis::FalsifierOptions* s,
+                   SearchFlags* f) {
+  using namespace apverify::analysis;
+  Preset preset = Preset::kBenchmark;
+  ParsePreset(f->preset, &preset);  // CLI11 checked the name
+  const FalsifierOptions p = PresetOptions(preset);
+  const auto unset = [cmd](const char* flag) { return cmd->count(flag) == 0; };
+  if (unset("--optimizer")) f->optimizer = ToString(p.optimizer);
+  if (unset("--interpolation")) f->interpolation = ToString(p.space.interpolation);
+  if (unset("--control-points")) s->space.control_points = p.space.control_points;
+  if (unset("--effort-fraction")) s->space.effort_fraction = p.space.effort_fraction;
+  if (unset("--init-samples")) s->init_samples = p.init_samples;
+  if (unset("--restart-after")) s->restart_after = p.restart_after;
+  if (unset("--initial-step")) s->initial_step = p.initial_step;
+  if (unset("--box-margin")) s->box_margin = p.box_margin;
+  if (unset("--coarse-restarts")) s->coarse_restarts = p.coarse_restarts;
+  if (unset("--saturation-weight")) s->saturation_weight = p.saturation_weight;
+  s->preset = p.preset;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -149,7 +180,11 @@ int main(int argc, char** argv) {
   pairs_cmd->add_option("--sample", pairs.sample, "Random configurations to sample")
       ->check(CLI::NonNegativeNumber);
   pairs_cmd->add_option("--seed", pairs.seed, "Seed of the sampling");
-  pairs_cmd->add_option("--d0", pairs.d0, "Range of the potential [m]")->check(kPositive);
+  pairs_cmd->add_option("--d0", pairs.d0,
+                        "Range of the potential [m] for \"never within d0\"; the default is "
+                        "the M545's Table 1 value: give your robot's")
+      ->check(kPositive)
+      ->capture_default_str();
   pairs_cmd->add_flag("--json", pairs.json, "Print JSON");
 
   // ---- distance -------------------------------------------------------------
@@ -163,8 +198,10 @@ int main(int argc, char** argv) {
   dist_cmd->add_option("--backend", dist.backend,
                        "fast (FCL, double precision) or exact (CGAL, exact arithmetic)")
       ->check(CLI::IsMember({"fast", "exact"}));
-  dist_cmd->add_option("--d0", dist.d0, "List every pair within this distance [m]")
-      ->check(kPositive);
+  dist_cmd->add_option("--d0", dist.d0,
+                       "List every pair within this distance [m] (default: the M545's d0)")
+      ->check(kPositive)
+      ->capture_default_str();
   dist_cmd->add_flag("--json", dist.json, "Print JSON (keys d_star, pair, p1, p2, pairs)");
 
   // ---- simulate -------------------------------------------------------------
@@ -172,10 +209,19 @@ int main(int argc, char** argv) {
   auto* sim_cmd = app.add_subcommand(
       "simulate",
       "Run a scenario's closed loop (nominal controller, safety module, Simbody plant) and "
-      "write OUT/trace.csv and OUT/summary.json");
+      "write OUT/trace.csv and OUT/summary.json. Exit status: 0 the run completed without "
+      "collision and with E_A below V_c_hat; 1 it collided, broke the energy bound or did not "
+      "complete; 2 bad input");
   sim_cmd->add_option("scenario", sim.scenario, "Scenario file (YAML)")->required();
-  sim_cmd->add_option("--method", sim.method, "Override the scenario's method")
+  sim_cmd->add_option("--method", sim.method,
+                      "Run another safety law than the scenario's; its parameters come from "
+                      "--params, or from the scenario if it runs ap+ and ap+switch is asked "
+                      "(or back), or, for the built-in M545 only, from Table 1; printed")
       ->check(CLI::IsMember({"none", "ap", "ap+", "ap+switch"}));
+  sim_cmd->add_option("--params", sim.params,
+                      "YAML file with a `method:` block (name and parameters, as in a scenario) "
+                      "to run instead of the scenario's")
+      ->check(CLI::ExistingFile);
   sim_cmd->add_option("--out", sim.out, "Output folder")->capture_default_str();
   sim_cmd->add_flag("--json", sim.json, "Print the summary as JSON");
 
@@ -298,6 +344,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\nRun with --help for more information.\n", e.what());
     return kBadInput;
   }
+
+  if (*fal_cmd) ResolvePreset(fal_cmd, &fal.search, &fal.flags);
+  if (*camp_cmd) ResolvePreset(camp_cmd, &camp.campaign.search, &camp.flags);
 
   try {
     if (*show_cmd) return RunModelShow(show);

@@ -6,6 +6,7 @@
 #include "analysis/simulation/simulator.h"
 #include "reports/atomic_file.h"
 #include "reports/json_report.h"
+#include "reports/printf.h"
 #include "reports/simulation_outputs.h"
 #include "verifier/common.h"
 
@@ -13,12 +14,10 @@ namespace apverify::verifier {
 
 int RunSimulate(const SimulateOptions& o) {
   analysis::Scenario scenario = analysis::LoadScenario(o.scenario);
-  if (!o.method.empty()) {
-    if (!analysis::ParseMethod(o.method, &scenario.method))
-      throw UsageError("--method = " + o.method + "; must be none, ap, ap+ or ap+switch");
-    const auto errors = scenario.params.Validate(scenario.method);
-    if (!errors.empty()) throw UsageError(errors.front());
-    scenario.warnings = scenario.params.Warnings(scenario.method);
+  if (!o.method.empty() || !o.params.empty()) {
+    analysis::SwitchMethod(&scenario, o.method, o.params);
+    Log(std::string("method ") + analysis::ToString(scenario.method) + ", parameters: " +
+        scenario.params_source);
   }
   for (const auto& w : scenario.warnings) Log("warning: " + w.text);
   reports::MakeDirectories(o.out);
@@ -34,6 +33,12 @@ int RunSimulate(const SimulateOptions& o) {
     ProgressLine("simulating", percent, 100, extra);
   };
   const analysis::SimulationResult r = analysis::Simulate(scenario, options);
+  if (analysis::SaturationBeyondTolerance(r))
+    Log(reports::Printf("warning: the module's forces exceeded the actuator limits on %ld of %ld "
+                        "ticks (more than %g %%, max |f|/effort %.3g): the guarantee's "
+                        "assumption is not met",
+                        r.saturated_ticks, r.ticks, 100 * analysis::kSaturationTolerance,
+                        r.max_saturation_ratio));
   std::vector<std::string> names;
   for (const auto& d : scenario.model->dofs()) names.push_back(d.name);
   reports::WriteFileAtomically(o.out + "/trace.csv", analysis::TraceToCsv(names, r.trace));
@@ -43,7 +48,7 @@ int RunSimulate(const SimulateOptions& o) {
     std::cout << summary.dump(2) << "\n";
   else
     std::cout << reports::SimulationSummaryText(scenario, r, o.out);
-  return r.completed ? kOk : kFailed;
+  return r.completed && !r.collided && !r.energy_bound_exceeded ? kOk : kFailed;
 }
 
 }  // namespace apverify::verifier

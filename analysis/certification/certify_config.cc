@@ -41,7 +41,9 @@ class ConfigParser {
     Seed(root, &c);
     Robot(root, &c);
     const YAML::Node m = r_.Child(root, "", "method", true);
-    if (m.IsDefined()) method_ok_ = ReadMethodBlock(r_, m, "method", &c.method, &c.params, &c.warnings);
+    if (m.IsDefined())
+      method_ok_ = ReadMethodBlock(r_, m, "method", IsBuiltinRobot(c.robot_path), &c.method,
+                                   &c.params, &c.warnings, &c.params_source);
     c.scenarios = Scenarios(root, "", "scenarios", true, c);
     const double sd = Positive(root, "", "scenario_duration", 0, true);
     if (sd > 0)

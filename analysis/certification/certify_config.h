@@ -48,6 +48,7 @@ struct CertifyConfig {
   Method method{Method::kApPlus};
   SafetyParams params;          ///< Table 1 unless the config sets them
   std::vector<ParamWarning> warnings;  ///< of the parameters (e.g. E_A,max >= V_c_hat)
+  std::string params_source;  ///< where the parameters came from (DescribeParamsSource)
   /// The suite, method and parameters replaced by the config's (and the
   /// duration, if the config's `scenario_duration` is set).
   std::vector<Scenario> scenarios;

@@ -24,8 +24,9 @@ const char* ToString(Verdict v) {
 }
 
 const std::vector<std::string>& InvariantIds() {
-  static const std::vector<std::string> ids = {"energy_bound", "no_collision", "dissipation",
-                                               "limiting",     "feasible_forces", "completed"};
+  static const std::vector<std::string> ids = {"energy_bound", "no_collision",    "dissipation",
+                                               "limiting",     "feasible_forces", "joint_range",
+                                               "completed"};
   return ids;
 }
 
@@ -168,6 +169,25 @@ std::vector<InvariantResult> InvariantMonitor::Finish(const SimulationResult& re
     r.verdict = result.saturated ? Verdict::kFail : Verdict::kPass;
     r.detail = Format("max |f_i| / effort_i = %.4f, saturated on %.0f ticks",
                       result.max_saturation_ratio, static_cast<double>(result.saturated_ticks), 0.0);
+    out.push_back(r);
+  }
+  {
+    InvariantResult r;
+    r.id = "joint_range";
+    r.rule = "every joint within its range plus " + Format("%.3g", model::kJointRangeTolerance, 0, 0) +
+             " (rad or m): a run the machine can make (its end stops hold it)";
+    r.limit = model::kJointRangeTolerance;
+    r.worst = result.max_range_excursion;
+    r.time = result.time_of_max_range_excursion;
+    r.ticks_checked = result.ticks;
+    r.verdict = result.left_joint_range ? Verdict::kFail : Verdict::kPass;
+    r.detail = result.stop_ticks == 0
+                   ? "no end stop engaged"
+                   : Format("largest overshoot %.4g (rad or m) at t = %.3f s, an end stop engaged on "
+                            "%.0f ticks",
+                            result.max_range_excursion, result.time_of_max_range_excursion,
+                            static_cast<double>(result.stop_ticks));
+    if (result.left_joint_range) r.detail = "run invalid: " + r.detail;
     out.push_back(r);
   }
   {

@@ -11,6 +11,9 @@
 ///                   f_A + f_D) <= 0);
 ///  - limiting:      |f_o^L| = 0 whenever E_A >= E_A,max (eqs. 18, 19);
 ///  - feasible_forces: no actuator saturated (the guarantee's assumption);
+///  - joint_range:   every joint within its range plus
+///                   model::kJointRangeTolerance (its end stops hold it): a
+///                   run the machine can make, else the run is invalid;
 ///  - completed:     the integrator reached the end time.
 /// Plus the exact certification of the run's closest approach: d* recomputed
 /// at the critical configuration with the exact (CGAL) tier, compared with

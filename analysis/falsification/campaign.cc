@@ -28,6 +28,9 @@ void Add(const CampaignRun& run, CampaignSummary* s, std::vector<double>* sims) 
   s->uniform_violations += res.uniform_violations;
   s->uniform_incomplete += res.uniform_incomplete;
   s->rejected_starts += res.rejected_starts;
+  s->saturated_runs += res.saturated_runs;
+  s->invalid_runs += res.invalid_runs;
+  s->numerical_failures += res.numerical_failures;
   if (!res.falsified) return;
   ++s->falsified_runs;
   sims->push_back(static_cast<double>(res.first_violation_simulations));

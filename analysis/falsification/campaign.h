@@ -58,6 +58,9 @@ struct CampaignSummary {
   std::map<Violation, long> classifications;  ///< of the falsified runs
   long uniform_samples{0}, uniform_violations{0}, uniform_incomplete{0};
   long rejected_starts{0};
+  long saturated_runs{0};   ///< simulations whose forces saturated (assumption not met)
+  long invalid_runs{0};     ///< simulations that left a joint range
+  long numerical_failures{0};  ///< simulations that did not complete
   /// Clopper-Pearson 95% over every run's uniform samples (incomplete ones
   /// counted as violations); NaN where runs stopped at a violation among
   /// them, which biases the sample.

@@ -40,12 +40,18 @@ FalsifierResult NloptSearch(const Scenario& scenario, const InputMapping& mappin
     Evaluation ev = EvaluateInput(scenario, mapping, x, o.max_wall_s, o.refine_steps);
     const long index = out.simulations++;
     if (!ev.completed) ++out.numerical_failures;
+    if (ev.left_joint_range) ++out.invalid_runs;
+    if (ev.saturated) ++out.saturated_runs;
     const double rho = ev.robustness.rho;
+    // An invalid run (it left a joint range) is no violation: it ranks worse
+    // than any valid one the optimizer can reach.
     const double shaped =
-        rho - o.saturation_weight * std::max(0.0, ev.max_saturation_ratio - 1.0);
+        ev.classification == Violation::kInvalid
+            ? 1.0 + ev.max_range_excursion
+            : rho - o.saturation_weight * std::max(0.0, ev.max_saturation_ratio - 1.0);
     if (uniform) ++out.uniform_samples;
-    if (uniform && !ev.completed && rho > 0) ++out.uniform_incomplete;
-    if (rho <= 0) {
+    if (uniform && Inconclusive(ev)) ++out.uniform_incomplete;
+    if (ev.violates()) {
       ++out.violations;
       if (uniform) ++out.uniform_violations;
       if (out.first_violation_simulations < 0) out.first_violation_simulations = out.simulations;

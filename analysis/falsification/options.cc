@@ -59,6 +59,39 @@ bool ParsePlantChoice(const std::string& name, PlantChoice* plant) {
   return true;
 }
 
+const char* ToString(Preset preset) {
+  return preset == Preset::kRandom ? "random" : "benchmark";
+}
+
+bool ParsePreset(const std::string& name, Preset* preset) {
+  if (name == "benchmark") *preset = Preset::kBenchmark;
+  else if (name == "random") *preset = Preset::kRandom;
+  else return false;
+  return true;
+}
+
+void ApplyPreset(Preset preset, FalsifierOptions* o) {
+  const FalsifierOptions plain;
+  o->preset = ToString(preset);
+  o->space.control_points = 3;
+  o->space.interpolation = Interpolation::kLinear;
+  o->space.effort_fraction = 0.5;
+  const bool nlopt = preset == Preset::kBenchmark;
+  o->optimizer = nlopt ? Optimizer::kNelderMead : Optimizer::kRandom;
+  o->init_samples = nlopt ? 1 : plain.init_samples;
+  o->restart_after = nlopt ? 10 : plain.restart_after;
+  o->initial_step = nlopt ? 1.0 : plain.initial_step;
+  o->box_margin = nlopt ? 0.5 : plain.box_margin;
+  o->coarse_restarts = nlopt ? 2 : plain.coarse_restarts;
+  o->saturation_weight = nlopt ? 0.05 : plain.saturation_weight;
+}
+
+FalsifierOptions PresetOptions(Preset preset) {
+  FalsifierOptions o;
+  ApplyPreset(preset, &o);
+  return o;
+}
+
 std::vector<OptionViolation> FalsifierOptions::Validate() const {
   std::vector<OptionViolation> v;
   const auto rule = [&](const char* field, double value, bool ok, const char* text) {

@@ -35,6 +35,17 @@ enum class PlantChoice { kScenario, kFast };
 const char* ToString(PlantChoice plant);
 bool ParsePlantChoice(const std::string& name, PlantChoice* plant);
 
+/// Named search configurations of falsify and campaign (--preset). benchmark,
+/// the default: the falsification benchmark's NLopt configuration (docs/
+/// falsification.md), Nelder-Mead from one uniform sample, restarted after
+/// 10 simulations, initial simplex over the whole range, 0.5 box margin, 2
+/// coarse restarts, saturation weight 0.05; random: uniform random search.
+/// Both search 3 linearly interpolated control points in a box of half the
+/// actuator limits. Explicit flags override the preset's values.
+enum class Preset { kBenchmark, kRandom };
+const char* ToString(Preset preset);
+bool ParsePreset(const std::string& name, Preset* preset);
+
 /// The search space. By default the input is an open-loop torque schedule
 /// for every dof from K control points spread evenly over [0, duration],
 /// each dof bounded by center_i +- effort_fraction * effort_i (and always
@@ -127,9 +138,20 @@ struct FalsifierOptions {
   /// (random search) with the count so far and the best rho; may be empty.
   std::function<void(long simulations, double best_rho)> on_progress;
 
+  /// The preset the settings started from ("benchmark", "random"), recorded
+  /// in the outputs; empty when they were set one by one (a config file).
+  std::string preset;
+
   /// Every rule the settings break, each naming the field; empty if valid.
   std::vector<OptionViolation> Validate() const;
 };
+
+/// Sets `preset`'s search settings (optimizer, the NLopt settings, control
+/// points, interpolation, effort fraction) and its name; the other fields
+/// (budget, seed, plant, ...) are left as they are.
+void ApplyPreset(Preset preset, FalsifierOptions* options);
+/// FalsifierOptions{} with ApplyPreset.
+FalsifierOptions PresetOptions(Preset preset);
 
 /// The scenario as a search runs it: the plant and horizon overrides of
 /// `options` applied. @throws std::invalid_argument for the fast plant on a

@@ -40,7 +40,7 @@ FalsifierResult RandomSearch(const Scenario& scenario, const InputMapping& mappi
       if (i >= n || i > stop_at.load()) return;
       results[i] = EvaluateInput(scenario, mapping, samples[i], o.max_wall_s, o.refine_steps);
       done[i] = 1;
-      if (results[i].robustness.rho <= 0 && !o.keep_going) {
+      if (results[i].violates() && !o.keep_going) {
         long cur = stop_at.load();
         while (i < cur && !stop_at.compare_exchange_weak(cur, i)) {
         }
@@ -67,15 +67,15 @@ FalsifierResult RandomSearch(const Scenario& scenario, const InputMapping& mappi
   for (long i = 0; i <= last; ++i) {
     if (!done[i]) throw std::logic_error("RandomSearch: sample " + std::to_string(i) + " missing");
     ++out.simulations;
-    if (!results[i].completed) {
-      ++out.numerical_failures;
-      if (results[i].robustness.rho > 0) ++out.uniform_incomplete;
-    }
+    if (!results[i].completed) ++out.numerical_failures;
+    if (results[i].left_joint_range) ++out.invalid_runs;
+    if (results[i].saturated) ++out.saturated_runs;
+    if (Inconclusive(results[i])) ++out.uniform_incomplete;
     if (out.best_index < 0 || Better(results[i], out.best)) {
       out.best = results[i];
       out.best_index = i;
     }
-    if (results[i].robustness.rho <= 0) {
+    if (results[i].violates()) {
       ++out.violations;
       if (out.first_violation_simulations < 0) out.first_violation_simulations = i + 1;
     }

@@ -117,7 +117,8 @@ ReplayResult Replay(const Counterexample& c, const std::string& file,
   }
   const bool sign_agrees = (b.rho <= 0) == (c.expected_rho <= 0);
   const bool close = std::abs(b.rho - c.expected_rho) <= o.tolerance;
-  out.reproduced = out.inputs_within_bounds && sign_agrees && close;
+  out.within_joint_ranges = out.evaluation.completed && !out.evaluation.left_joint_range;
+  out.reproduced = out.inputs_within_bounds && out.within_joint_ranges && sign_agrees && close;
   return out;
 }
 

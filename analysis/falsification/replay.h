@@ -20,7 +20,7 @@ struct ReplayOptions {
 };
 
 struct ReplayResult {
-  bool reproduced{false};            ///< within bounds, same sign of rho, |drho| <= tolerance
+  bool reproduced{false};  ///< within bounds and joint ranges, same sign of rho, |drho| <= tolerance
   Scenario scenario;                 ///< as replayed (its own plant, tighter accuracy)
   Evaluation evaluation;             ///< the re-simulation (empty if the start was refused)
   double exact_min_distance{NAN};    ///< exact-tier d* at the critical configuration [m]
@@ -29,6 +29,9 @@ struct ReplayResult {
   std::string start_problem;         ///< why not (numbers)
   bool start_matches{false};         ///< the recorded start is the one x maps to
   bool params_match{true};           ///< the scenario file's parameters are the recorded ones
+  /// The re-simulation kept every joint within its range (to
+  /// model::kJointRangeTolerance): a run the machine could make.
+  bool within_joint_ranges{false};
 };
 
 /// Replays `c`, read from `file` (named in messages). @throws

@@ -20,10 +20,10 @@ double DistanceAt(const model::RobotModel& model, model::ModelData* data, model:
 }
 
 constexpr std::pair<Violation, const char*> kViolationNames[] = {
-    {Violation::kNone, "none"},
-    {Violation::kGuarantee, "guarantee"},
-    {Violation::kAssumption, "assumption"},
-    {Violation::kNumerical, "numerical"},
+    {Violation::kNone, "none"},           {Violation::kGuarantee, "guarantee"},
+    {Violation::kAssumption, "assumption"}, {Violation::kPrecondition, "precondition"},
+    {Violation::kBaseline, "baseline"},   {Violation::kNumerical, "numerical"},
+    {Violation::kInvalid, "invalid"},
 };
 
 }  // namespace
@@ -111,9 +111,18 @@ bool ParseViolation(const std::string& name, Violation* v) {
   return false;
 }
 
-Violation Classify(double rho, const SimulationResult& result) {
+bool PreconditionsHold(const Scenario& s) {
+  return (s.method == Method::kApPlus || s.method == Method::kApPlusSwitch) &&
+         !AnyUnsafe(s.params.Warnings(s.method));
+}
+
+Violation Classify(double rho, const SimulationResult& result, const Scenario& scenario) {
+  if (result.left_joint_range) return Violation::kInvalid;
   if (!(rho <= 0)) return Violation::kNone;
   if (!result.completed) return Violation::kNumerical;
+  if (scenario.method != Method::kApPlus && scenario.method != Method::kApPlusSwitch)
+    return Violation::kBaseline;
+  if (!PreconditionsHold(scenario)) return Violation::kPrecondition;
   if (result.saturated) return Violation::kAssumption;
   return Violation::kGuarantee;
 }
@@ -122,10 +131,13 @@ int Severity(Violation v) {
   switch (v) {
     case Violation::kGuarantee: return 0;
     case Violation::kAssumption: return 1;
-    case Violation::kNumerical: return 2;
-    case Violation::kNone: return 3;
+    case Violation::kPrecondition: return 2;
+    case Violation::kBaseline: return 3;
+    case Violation::kNumerical: return 4;
+    case Violation::kInvalid:
+    case Violation::kNone: return 5;
   }
-  return 3;
+  return 5;
 }
 
 Evaluation EvaluateInput(const Scenario& scenario, const InputMapping& mapping,
@@ -176,7 +188,9 @@ Evaluation EvaluateInput(const Scenario& scenario, const InputMapping& mapping,
   ev.saturated = r.saturated;
   ev.max_saturation_ratio = r.max_saturation_ratio;
   ev.failure = r.failure;
-  ev.classification = Classify(rb.rho, r);
+  ev.left_joint_range = r.left_joint_range;
+  ev.max_range_excursion = r.max_range_excursion;
+  ev.classification = Classify(rb.rho, r, scenario);
   return ev;
 }
 

@@ -73,22 +73,34 @@ struct Robustness {
   int refinements{0};               ///< local minima refined between ticks
 };
 
-/// Why a run violated the property.
+/// Why a run violated the property, or why it is no evidence.
 enum class Violation {
-  kNone,        ///< rho > 0
-  kGuarantee,   ///< the run completed without saturation: a real counterexample
-  kAssumption,  ///< the actuators saturated: the guarantee's feasibility assumption is not met
-  kNumerical,   ///< the integrator failed or hit the wall-clock limit
+  kNone,          ///< rho > 0
+  kGuarantee,     ///< an energy law (ap+, ap+switch) whose preconditions hold, the
+                  ///< forces feasible, the run complete: a real counterexample
+  kAssumption,    ///< the actuators saturated: the guarantee's feasibility assumption is not met
+  kPrecondition,  ///< the parameters break a precondition of the guarantee (UNSAFE warnings)
+  kBaseline,      ///< a method without a guarantee (none, ap)
+  kNumerical,     ///< the integrator failed or hit the wall-clock limit
+  /// The run left a joint range by more than model::kJointRangeTolerance:
+  /// not a run the machine can make, so no counterexample of anything
+  /// (whatever its rho).
+  kInvalid,
 };
-/// "none", "guarantee", "assumption", "numerical".
+/// "none", "guarantee", "assumption", "precondition", "baseline",
+/// "numerical", "invalid".
 const char* ToString(Violation v);
 /// False (and *v untouched) for an unknown name.
 bool ParseViolation(const std::string& name, Violation* v);
-/// The class of a run with robustness rho.
-Violation Classify(double rho, const SimulationResult& result);
-/// Ranks violations for reporting: a real counterexample before a saturated
-/// one before a numerical failure (0, 1, 2; 3 for kNone).
+/// The class of a run of `scenario` with robustness rho.
+Violation Classify(double rho, const SimulationResult& result, const Scenario& scenario);
+/// Ranks violations for reporting: a real counterexample first, then
+/// saturated, broken preconditions, baseline, numerical (0 to 4); 5 for
+/// kInvalid and kNone, which are no violations.
 int Severity(Violation v);
+/// Whether the guarantee's preconditions hold for the scenario's method and
+/// parameters: an energy law (ap+, ap+switch) without UNSAFE warnings.
+bool PreconditionsHold(const Scenario& scenario);
 
 /// One simulation of a decision vector.
 struct Evaluation {
@@ -100,6 +112,12 @@ struct Evaluation {
   Eigen::VectorXd q0, qdot0;  ///< the start state simulated
   std::string failure;
   Violation classification{Violation::kNone};
+  bool left_joint_range{false};
+  double max_range_excursion{0};  ///< [rad or m]
+  /// rho <= 0 in a valid run: a violation (of some class).
+  bool violates() const {
+    return robustness.rho <= 0 && classification != Violation::kInvalid;
+  }
 };
 
 /// Runs the scenario with x's inputs (nominal controller, start state) and

@@ -26,14 +26,18 @@ struct FalsifierResult {
   long violations{0};            ///< runs with rho <= 0
   Violation classification{Violation::kNone};
   long numerical_failures{0};    ///< runs that did not complete
+  long invalid_runs{0};          ///< runs that left a joint range (no evidence)
+  /// Runs in which the module asked for more than the actuators deliver: the
+  /// guarantee's assumption was not met there, violation or not.
+  long saturated_runs{0};
   /// Decision vectors whose start lay outside the safe start set: not
   /// simulated, not counted in `simulations` (search_start only).
   long rejected_starts{0};
   long uniform_samples{0};       ///< uniformly sampled runs (for the bound)
   long uniform_violations{0};
   /// Uniform samples that did not complete (integrator failure, wall-clock
-  /// limit) without a violation before they stopped: nothing is known of
-  /// their end, so the bound counts them as violations (conservative).
+  /// limit) or left a joint range without a violation before: nothing is
+  /// known of them, so the bound counts them as violations (conservative).
   long uniform_incomplete{0};
   /// Clopper-Pearson 95% upper bound on the violation probability of a
   /// uniform input, from the uniform samples (NaN if there were none, or if

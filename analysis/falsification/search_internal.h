@@ -25,11 +25,15 @@ inline Eigen::VectorXd UniformSample(int dim, uint64_t seed) {
   return x;
 }
 
-// The run to report: among violations the most severe class first (a real
-// counterexample before a saturated one before a numerical failure), then
-// the smaller rho.
+// The run to report: valid runs before invalid ones (that left a joint
+// range), violations first, among them the most severe class first (a real
+// counterexample before a saturated one before ...), then the smaller rho.
 inline bool Better(const Evaluation& a, const Evaluation& b) {
-  const bool va = a.robustness.rho <= 0, vb = b.robustness.rho <= 0;
+  const bool ia = a.classification == Violation::kInvalid;
+  const bool ib = b.classification == Violation::kInvalid;
+  if (ia != ib) return ib;
+  const bool va = a.violates(), vb = b.violates();
+  if (va != vb) return va;
   const int sa = Severity(a.classification), sb = Severity(b.classification);
   if (va && vb && sa != sb) return sa < sb;
   return a.robustness.rho < b.robustness.rho;
@@ -70,6 +74,12 @@ class UniformStream {
   long rejected_{0}, max_rejections_;
   Eigen::VectorXd q0_, qdot0_;
 };
+
+// A uniform sample the bound cannot count as a success: it did not complete
+// or left a joint range, without a violation before that.
+inline bool Inconclusive(const Evaluation& e) {
+  return !e.violates() && (!e.completed || e.classification == Violation::kInvalid);
+}
 
 FalsifierResult RandomSearch(const Scenario& scenario, const InputMapping& mapping,
                              const FalsifierOptions& o);

@@ -19,6 +19,7 @@ class ApModule final : public SafetyModule {
   void Compute(const SafetyInput& in, Eigen::VectorXd* f,
                SafetyDiagnostics* diag) override {
     CheckInputSizes(in);
+    if (!InputsFinite(in, true)) return SafeCommand(in, f, diag);
     const double d0 = params_.d0;
     f_A_.setZero();
     f_D_.setZero();

@@ -61,6 +61,7 @@ class ApPlusModule final : public SafetyModule {
   void Compute(const SafetyInput& in, Eigen::VectorXd* f,
                SafetyDiagnostics* diag) override {
     CheckInputSizes(in);
+    if (!InputsFinite(in, false)) return SafeCommand(in, f, diag);
     const model::PairProximity& closest = in.prox.closest;
     const double d_star = ClosestDistance(in, &grad_);  // eq. (5), J_1*^T e_1* + J_2*^T e_2*
     const bool has_pair = HasPair(closest);
@@ -175,6 +176,7 @@ class ApPlusSwitchModule final : public SafetyModule {
   void Compute(const SafetyInput& in, Eigen::VectorXd* f,
                SafetyDiagnostics* diag) override {
     CheckInputSizes(in);
+    if (!InputsFinite(in, false)) return SafeCommand(in, f, diag);
     const model::PairProximity& closest = in.prox.closest;
     const double d_star = ClosestDistance(in, &grad_);  // eq. (5), J_1*^T e_1* + J_2*^T e_2*
     const bool has_pair = HasPair(closest);

@@ -1,5 +1,6 @@
 #include "analysis/safety/safety_module.h"
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -16,6 +17,7 @@ const char* ToString(Zone zone) {
     case Zone::kLimitedAcceleration: return "limited-acceleration";
     case Zone::kTransitional: return "transitional";
     case Zone::kAvoidance: return "avoidance";
+    case Zone::kFault: return "fault";
   }
   return "unknown";
 }
@@ -42,6 +44,41 @@ void SafetyModule::CheckInputSizes(const SafetyInput& in) const {
   check(in.g.size(), "g");
   check(in.M.rows(), "M (rows)");
   check(in.M.cols(), "M (cols)");
+}
+
+namespace {
+
+bool PairFinite(const model::PairProximity& p) {
+  if (!internal::HasPair(p)) return true;
+  return std::isfinite(p.distance) && p.e_ij.allFinite() && p.J_i.allFinite() &&
+         p.J_j.allFinite();
+}
+
+}  // namespace
+
+bool SafetyModule::InputsFinite(const SafetyInput& in, bool all_within) const {
+  if (!(in.q.allFinite() && in.qdot.allFinite() && in.f_o.allFinite() && in.M.allFinite() &&
+        in.g.allFinite() && PairFinite(in.prox.closest)))
+    return false;
+  if (all_within)
+    for (int k = 0; k < in.prox.num_within; ++k)
+      if (!PairFinite(in.prox.within[k])) return false;
+  return true;
+}
+
+void SafetyModule::SafeCommand(const SafetyInput& in, Eigen::VectorXd* f,
+                               SafetyDiagnostics* diag) const {
+  if (f->size() != num_dofs()) f->resize(num_dofs());
+  if (in.g.allFinite())
+    *f = in.g;
+  else
+    f->setZero();
+  if (diag == nullptr) return;
+  *diag = SafetyDiagnostics{};
+  internal::FillClosest(in.prox, diag);
+  diag->V_c_hat = energy_bound();
+  diag->zone = Zone::kFault;
+  diag->fault = true;
 }
 
 double SafetyModule::ClosestDistance(const SafetyInput& in, Eigen::VectorXd* grad) const {

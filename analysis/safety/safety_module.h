@@ -54,9 +54,13 @@ enum class Zone {
   kLimitedAcceleration,
   kTransitional,
   kAvoidance,
+  /// The inputs were not finite (see SafetyModule::Compute): the module
+  /// commanded its safe command, not the law.
+  kFault,
 };
 
-/// "n/a", "nominal", "limited-acceleration", "transitional", "avoidance".
+/// "n/a", "nominal", "limited-acceleration", "transitional", "avoidance",
+/// "fault".
 const char* ToString(Zone zone);
 
 /// The AP+ zone (see Zone) of a state with shortest distance d_star [m] and
@@ -97,6 +101,9 @@ struct SafetyDiagnostics {
   Zone zone{Zone::kNotApplicable};
   bool acceleration_limited{false};  ///< stage 1 (eqs. 23-27) evaluated
   bool norm_limited{false};          ///< stage 2 (eq. 28) evaluated
+  /// An input was NaN or infinite (q, qdot, f_o, M, g, a pair's distance,
+  /// direction or Jacobians): f is the safe command and zone kFault.
+  bool fault{false};
 };
 
 /// A safety law f = F(f_o, q, qdot). Implementations are sized for N degrees
@@ -111,7 +118,10 @@ class SafetyModule {
 
   /// Computes the command *f (resized to N only if its size differs, which is
   /// the only allocation it may do) and, if diag != nullptr, fills *diag.
-  /// *f must not alias any input vector.
+  /// *f must not alias any input vector. Fail-safe: if any input the law
+  /// reads is NaN or infinite (d* = +infinity, no pair, excepted), AP, AP+
+  /// and ap+switch never pass the nominal command through: they command
+  /// SafeCommand() and flag diag->fault (zone kFault).
   /// Throws std::invalid_argument if an input has the wrong size, or if M is
   /// not positive definite when AP+ needs M^-1 (eq. 24).
   virtual void Compute(const SafetyInput& in, Eigen::VectorXd* f,
@@ -138,6 +148,14 @@ class SafetyModule {
   /// Throws std::invalid_argument unless q, qdot, f_o, g have size N and M is
   /// N x N.
   void CheckInputSizes(const SafetyInput& in) const;
+  /// Whether every input the law reads is finite: q, qdot, f_o, M, g, and the
+  /// closest pair's distance (or +infinity without a pair), direction and
+  /// Jacobians; with `all_within` also every pair of prox.within (AP).
+  bool InputsFinite(const SafetyInput& in, bool all_within) const;
+  /// The safe command on non-finite input: gravity compensation g (it holds
+  /// the robot still), or zero where g itself is not finite; no nominal
+  /// command, no potential force. Fills *diag (if not null) with zone kFault.
+  void SafeCommand(const SafetyInput& in, Eigen::VectorXd* f, SafetyDiagnostics* diag) const;
   /// Throws std::invalid_argument unless the pair's Jacobians are 3 x N.
   void CheckPairSizes(const model::PairProximity& pair) const;
   /// d* (eq. 5) of the input, and into `grad` the distance gradient

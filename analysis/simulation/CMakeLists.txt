@@ -5,6 +5,7 @@ add_library(apverify_simulation
   control_loop.cc
   experiments.cc
   method_block.cc
+  method_switch.cc
   nominal_controller.cc
   plant.cc
   scenario.cc

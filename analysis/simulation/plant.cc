@@ -70,6 +70,8 @@ void FastPlant::CalcAcceleration(const Eigen::VectorXd& q, const Eigen::VectorXd
   model_.CalcBiasForces(*data_, &c_);
   // M qddot = f - c - g - D qdot; M is symmetric positive definite.
   rhs_ = f - c_ - g_ - damping_.cwiseProduct(qdot);
+  // The end stops, as the Simbody plant's MobilityLinearStop (0 within range).
+  for (int k = 0; k < rhs_.size(); ++k) rhs_[k] += model_.CalcStopForce(k, q[k], qdot[k]);
   llt_.compute(M_);
   *qddot = rhs_;
   llt_.solveInPlace(*qddot);

@@ -14,8 +14,9 @@ namespace apverify::analysis {
 /// (model::RobotModel's M, c, g) and integrated by an explicit Runge-Kutta
 /// method in Eigen whose steps end on the control ticks. Between two calls of
 /// AdvanceTo the generalized forces are held (zero-order hold); joint damping
-/// is the description's viscous damping, as in the Simbody plant, and there
-/// are no joint stops in either. Once built it allocates nothing.
+/// is the description's viscous damping and the end stops are
+/// RobotModel::CalcStopForce, as in the Simbody plant. Once built it
+/// allocates nothing.
 class FastPlant {
  public:
   enum class Method {
@@ -46,7 +47,8 @@ class FastPlant {
   bool AdvanceTo(double t_end, const Eigen::VectorXd& f);
 
   /// The plant's equation of motion, M(q) qddot + c(q, qdot) + g(q) = f - D qdot
-  /// (D the diagonal joint damping), solved for qddot.
+  /// + f_stop(q, qdot) (D the diagonal joint damping, f_stop the end stops),
+  /// solved for qddot.
   void CalcAcceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                         const Eigen::VectorXd& f, Eigen::VectorXd* qddot);
 

@@ -382,7 +382,8 @@ class ScenarioParser {
   void MethodAndParams(const YAML::Node& root, Scenario* s) {
     const YAML::Node n = r_.Child(root, "", "method", true);
     if (!n.IsDefined()) return;
-    ReadMethodBlock(r_, n, "method", &s->method, &s->params, &s->warnings);
+    ReadMethodBlock(r_, n, "method", IsBuiltinRobot(s->robot_path), &s->method, &s->params,
+                    &s->warnings, &s->params_source);
   }
 
   YamlReader& r_;

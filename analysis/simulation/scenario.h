@@ -69,6 +69,9 @@ struct Scenario {
   /// description file's (1 = as described; < 1 weakens the actuators).
   double actuator_scale{1};
   std::vector<ParamWarning> warnings;  ///< e.g. E_A,max >= V_c_hat (unsafe by design)
+  /// Where the method's parameters came from (the scenario's method block,
+  /// Table 1 for the built-in M545, a --params file): DescribeParamsSource.
+  std::string params_source;
 };
 
 /// Reads and validates a scenario (YAML). Every problem of the file, and of
@@ -77,5 +80,16 @@ struct Scenario {
 /// @throws model::InputError listing every problem.
 Scenario LoadScenario(const std::string& path);
 Scenario ParseScenario(const std::string& path, const std::string& text);
+
+/// Switches `scenario` to another safety law (simulate --method / --params).
+/// The law's parameters come from `params_file`, a YAML file with a `method:`
+/// block as in a scenario (`method_name` may then be empty: the block's law),
+/// else from the scenario itself if it runs a law of the same parameters (ap+
+/// and ap+switch share theirs), else, for the built-in M545 only, from
+/// Table 1. For any other robot a law without parameters is an error naming
+/// the keys to give. Sets method, params, warnings and params_source.
+/// @throws model::InputError naming the file, key, value and rule.
+void SwitchMethod(Scenario* scenario, const std::string& method_name,
+                  const std::string& params_file);
 
 }  // namespace apverify::analysis

@@ -47,6 +47,7 @@ void FillRow(const ControlLoop& loop, double t, TraceRow* row) {
   row->f_applied = loop.f_applied();
   row->diag = loop.diag();
   row->tracking_error = NAN;
+  row->range_excursion = loop.model().CalcRangeExcursion(row->q);
   if (loop.controller().TrackedPoint(loop.context(t), &row->p_tracked, &row->p_ref))
     row->tracking_error = (row->p_tracked - row->p_ref).norm();
 }
@@ -64,6 +65,17 @@ void Observe(const ControlLoop& loop, double t, const Eigen::VectorXd& q, TraceR
   r->max_energy = std::max(r->max_energy, d.E_A);
   if (d.E_A >= r->energy_bound) r->energy_bound_exceeded = true;
   if (loop.tick_saturated()) ++r->saturated_ticks;
+  int dof = -1;
+  const double excursion = loop.model().CalcRangeExcursion(q, &dof);
+  if (excursion > 0) {
+    if (r->stop_ticks++ == 0) r->first_stop_time = t;
+    if (excursion > r->max_range_excursion) {
+      r->max_range_excursion = excursion;
+      r->range_excursion_dof = dof;
+      r->time_of_max_range_excursion = t;
+    }
+    if (excursion > model::kJointRangeTolerance) r->left_joint_range = true;
+  }
   ++r->ticks;
   if (want_row) FillRow(loop, t, row);
   if (want_row && !std::isnan(row->tracking_error)) {
@@ -166,6 +178,14 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
         simbody->GetState(&q, &qdot);
       }
       loop.Tick(t, q, qdot);
+      if (loop.diag().fault) {
+        // The module saw a non-finite input and commanded its safe command:
+        // the run is no evidence from here on.
+        r.failure = "safety module fault at t = " + std::to_string(t) +
+                    " s: a non-finite input (state, model terms or distance)";
+        Observe(loop, t, q, &row, true, &r);
+        break;
+      }
       const bool want_trace = options.record_trace && t >= next_trace - 1e-9;
       const bool want_row = want_trace || options.on_tick || k == num_ticks;
       Observe(loop, t, q, &row, want_row || k % 10 == 0, &r);
@@ -226,18 +246,25 @@ std::string TraceToCsv(const std::vector<std::string>& dof_names,
   for (const char* v : {"q", "qdot", "f_o", "f", "f_applied"})
     for (const auto& name : dof_names) out << "," << v << "_" << name;
   out << ",d_star,E_A,V_A,T,V_c_hat,zone,lambda_E,lambda_D,lambda_A,omega_A,d_star_dot,"
-         "lambda_d,mu,nu,f_o_L_norm,tracking_error,p_x,p_y,p_z,p_ref_x,p_ref_y,p_ref_z\n";
+         "lambda_d,mu,nu,f_o_L_norm,tracking_error,p_x,p_y,p_z,p_ref_x,p_ref_y,p_ref_z,"
+         "range_excursion\n";
   for (const TraceRow& r : trace) {
     out << r.t;
     for (const Eigen::VectorXd* v : {&r.q, &r.qdot, &r.f_o, &r.f, &r.f_applied})
       for (int i = 0; i < v->size(); ++i) out << "," << (*v)[i];
+    // A quantity that does not apply (V_c_hat without a module, the tracking
+    // columns without a tracked point) is held as NaN or inf: an empty cell.
+    const auto cell = [&out](double x) {
+      out << ",";
+      if (std::isfinite(x)) out << x;
+    };
     const SafetyDiagnostics& d = r.diag;
-    for (double x : {d.d_star, d.E_A, d.V_A, d.T, d.V_c_hat}) out << "," << x;
+    for (double x : {d.d_star, d.E_A, d.V_A, d.T, d.V_c_hat}) cell(x);
     out << "," << ToString(d.zone);
     for (double x : {d.lambda_E, d.lambda_D, d.lambda_A, d.omega_A, d.d_star_dot, d.lambda_d,
                      d.mu, d.nu, d.f_o_L_norm, r.tracking_error, r.p_tracked.x(), r.p_tracked.y(),
-                     r.p_tracked.z(), r.p_ref.x(), r.p_ref.y(), r.p_ref.z()})
-      out << "," << x;
+                     r.p_tracked.z(), r.p_ref.x(), r.p_ref.y(), r.p_ref.z(), r.range_excursion})
+      cell(x);
     out << "\n";
   }
   return out.str();

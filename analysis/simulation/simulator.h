@@ -23,6 +23,8 @@ struct TraceRow {
   double tracking_error{NAN};    ///< |p - p_ref| of the tracked point [m], if any
   Eigen::Vector3d p_tracked{Eigen::Vector3d::Constant(NAN)};  ///< world [m]
   Eigen::Vector3d p_ref{Eigen::Vector3d::Constant(NAN)};
+  /// How far q lies beyond the joint ranges (an end stop engaged) [rad or m].
+  double range_excursion{0};
 };
 
 /// What a closed-loop simulation showed.
@@ -41,6 +43,16 @@ struct SimulationResult {
   bool saturated{false};
   long saturated_ticks{0};
   double max_saturation_ratio{0};  ///< max over ticks and joints of |f_i| / effort_i
+  /// The end stops: ticks at which a joint was beyond its range, the first
+  /// such time, and the largest overshoot [rad or m] with its dof and time.
+  long stop_ticks{0};
+  double first_stop_time{NAN};
+  double max_range_excursion{0};
+  int range_excursion_dof{-1};
+  double time_of_max_range_excursion{NAN};
+  /// The run left a joint range by more than model::kJointRangeTolerance: not
+  /// a run the machine can make, evidence of nothing.
+  bool left_joint_range{false};
   double max_tracking_error{NAN};  ///< [m], if the controller tracks a point
   double final_tracking_error{NAN};
   double sim_time_s{0};
@@ -82,6 +94,15 @@ struct SimulationOptions {
 /// @throws std::invalid_argument for an invalid scenario (sizes, method, a
 /// fast plant with continuous control).
 SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& options = {});
+
+/// The share of ticks on which the module may ask for more than the
+/// actuators deliver before `simulate` warns (any saturated tick already
+/// marks the guarantee's assumption as not met).
+constexpr double kSaturationTolerance = 0.01;
+/// Whether more than kSaturationTolerance of the run's ticks saturated.
+inline bool SaturationBeyondTolerance(const SimulationResult& r) {
+  return r.ticks > 0 && r.saturated_ticks > kSaturationTolerance * r.ticks;
+}
 
 /// Writes a trace as CSV: time, q, qdot, f_o, f, f_applied, d*, E_A, V_A, T,
 /// zone and the lambdas, one row per trace sample.

@@ -182,11 +182,15 @@ TEST_F(M545Test, BiasForcesMatchLagrangeByFiniteDifferences) {
   }
 }
 
-// A passive simulation (gravity only, no torques, no damping) over 5 s keeps
-// T + V_g constant to 1e-6 of the largest kinetic energy reached.
+// A passive simulation (gravity only, no torques, no damping, end stops
+// without dissipation) over 5 s keeps T + V_g + V_stop constant to 1e-6 of the
+// largest kinetic energy reached; the arm falls into its stops on the way.
 TEST(M545Passive, ConservesEnergyWithoutDampingOrTorques) {
   RobotDescription d = LoadRobotDescription(BuiltinRobotPath());
-  for (auto& j : d.joints) j.damping = 0;
+  for (auto& j : d.joints) {
+    j.damping = 0;
+    j.stop_dissipation = 0.0;
+  }
   RobotModel model(d);
   const SimbodyLease lease(model);
   const SimbodySystem& s = lease.get();

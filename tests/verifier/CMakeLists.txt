@@ -15,3 +15,12 @@ target_compile_definitions(certify_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apve
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios"
   APVERIFY_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
 add_dependencies(certify_test apverify)
+
+# What a run may claim: explicit parameters and their source, simulate's exit
+# status, the default search preset, "assumption not met".
+apverify_test(runs_cli_test SOURCES runs_cli_test.cc LIBS nlohmann_json::nlohmann_json)
+target_include_directories(runs_cli_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(runs_cli_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>"
+  APVERIFY_DATA_DIR="${APVERIFY_DATA_DIR}"
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+add_dependencies(runs_cli_test apverify)

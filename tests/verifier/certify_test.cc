@@ -72,7 +72,7 @@ TEST_F(CertifyTest, QuickConfigPassesWithCompleteEvidence) {
   // 1 scenario, 3 experiments x 2 methods, 1 worst falsification input.
   ASSERT_EQ(e["runs"].size(), 8u);
   for (const json& run : e["runs"]) {
-    ASSERT_EQ(run["invariants"].size(), 6u) << run["name"];
+    ASSERT_EQ(run["invariants"].size(), 7u) << run["name"];
     EXPECT_TRUE(run["exact_distance"]["evaluated"]) << run["name"];
     if (run["counts_for_verdict"]) {
       for (const json& i : run["invariants"]) EXPECT_NE(i["verdict"], "fail") << run["name"] << i;
@@ -88,8 +88,9 @@ TEST_F(CertifyTest, QuickConfigPassesWithCompleteEvidence) {
   EXPECT_THAT(junit, HasSubstr("failures=\"0\""));
   EXPECT_THAT(junit, HasSubstr("name=\"energy_bound\""));
   EXPECT_THAT(junit, HasSubstr("name=\"dissipation\""));
-  // 1 precondition + 8 runs x 7 cases + 1 falsification run.
-  EXPECT_THAT(junit, HasSubstr("tests=\"58\""));
+  // 1 precondition + 8 runs x 8 cases (7 invariants, the exact distance) + 1
+  // falsification run.
+  EXPECT_THAT(junit, HasSubstr("tests=\"66\""));
 
   const std::string html = ReadFile((out / "report.html").string());
   EXPECT_THAT(html, HasSubstr("data-verdict=\"pass\""));
@@ -140,7 +141,7 @@ TEST_F(CertifyTest, MutantConfigFailsWithReplayableCounterexample) {
   ASSERT_EQ(e["falsification"].size(), 1u);
   const json& f = e["falsification"][0];
   EXPECT_TRUE(f["falsified"]);
-  EXPECT_EQ(f["classification"], "guarantee");
+  EXPECT_EQ(f["classification"], "precondition");  // E_A_max = 9000 J >= V_c_hat
   const std::string junit = ReadFile((out / "junit.xml").string());
   EXPECT_THAT(junit, HasSubstr("<failure message="));
   EXPECT_THAT(ReadFile((out / "report.html").string()), HasSubstr("data-verdict=\"fail\""));

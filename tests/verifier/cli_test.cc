@@ -532,7 +532,7 @@ TEST_F(CliTest, TuneSmallStaticProblem) {
 TEST_F(CliTest, FalsifyKeepGoingProgressAndActuatorScale) {
   const std::string mutant = std::string(APVERIFY_SCENARIO_DIR) + "/mutants/ap_plus_low_rate.yaml";
   const fs::path out = dir_ / "keep";
-  const CommandResult f = Apverify("falsify '" + mutant + "' --budget 3 --seed 4 --keep-going --out '" +
+  const CommandResult f = Apverify("falsify '" + mutant + "' --budget 3 --seed 4 --keep-going --preset random --out '" +
                                    out.string() + "' --json");
   ASSERT_EQ(f.exit_code, 1) << f.err;
   const json r = ParseJson(f);

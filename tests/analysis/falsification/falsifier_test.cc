@@ -223,8 +223,8 @@ FalsifierOptions MutantOptions() {
 // (run r uses seed DeriveSeed(1, r)).
 constexpr const char* kBenchOptimizer = "neldermead";
 constexpr int kBenchControlPoints = 3;
-constexpr int kCeilingRun = 2, kRateRun = 0, kWeakRun = 5;  // found after 2, 5 and 5
-constexpr long kCeilingBudget = 20, kRateBudget = 20, kWeakBudget = 20;
+constexpr int kCeilingRun = 2, kRateRun = 0, kWeakRun = 7;  // found after 2, 5 and 40
+constexpr long kCeilingBudget = 20, kRateBudget = 20, kWeakBudget = 45;
 FalsifierOptions BenchOptions() {
   FalsifierOptions o;
   o.space.control_points = kBenchControlPoints;
@@ -275,6 +275,50 @@ TEST(Falsify, FirstViolationIndependentOfThreads) {
   }
 }
 
+// A run that leaves a joint's range by more than kJointRangeTolerance is
+// one the machine could not make: classified invalid whatever its rho, and
+// never a violation. Here the turn joint has a stop 1000x softer than the
+// default, and the full effort drives it about 1 rad (effort / k) past its
+// upper limit.
+TEST(Classify, RunOutsideAJointRangeIsInvalid) {
+  model::RobotDescription d = M545();
+  model::JointDescription* turn = nullptr;
+  for (auto& j : d.joints)
+    if (j.type != model::JointType::kFixed && !turn) turn = &j;
+  ASSERT_NE(turn, nullptr);
+  turn->stop_stiffness = turn->effort / 1.0;  // 1 rad under the full effort
+  Scenario s = ShortScenario(2.0);
+  s.method = Method::kNone;  // the nominal command alone, unlimited
+  s.model = std::make_shared<const model::RobotModel>(d);
+  s.q0[0] = turn->upper - 0.05;
+  s.controller.torque_schedule = Trajectory(
+      {0.0}, {(Eigen::VectorXd(5) << turn->effort, 0, 0, 0, 0).finished()}, Interpolation::kConstant);
+  const SimulationResult r = Simulate(s);
+  ASSERT_TRUE(r.completed) << r.failure;
+  EXPECT_TRUE(r.left_joint_range);
+  EXPECT_EQ(r.range_excursion_dof, 0);
+  EXPECT_GT(r.max_range_excursion, 0.5);
+  EXPECT_LT(r.max_range_excursion, 1.5);
+  EXPECT_EQ(Classify(-1.0, r, s), Violation::kInvalid);
+  EXPECT_EQ(Classify(+1.0, r, s), Violation::kInvalid);
+  Evaluation e;
+  e.robustness.rho = -1.0;
+  e.classification = Violation::kInvalid;
+  EXPECT_FALSE(e.violates());
+  // The same run within its range classifies by rho, the method and the
+  // preconditions.
+  SimulationResult inside = r;
+  inside.left_joint_range = false;
+  EXPECT_EQ(Classify(-1.0, inside, s), Violation::kBaseline);
+  Scenario plus = s;
+  plus.method = Method::kApPlus;
+  inside.saturated = false;
+  EXPECT_EQ(Classify(+1.0, inside, plus), Violation::kNone);
+  EXPECT_EQ(Classify(-1.0, inside, plus), Violation::kGuarantee);
+  inside.saturated = true;
+  EXPECT_EQ(Classify(-1.0, inside, plus), Violation::kAssumption);
+}
+
 // A run that comes within d0 has its local minima of d* refined between
 // ticks; rho is the smaller of the two margins.
 TEST(EvaluateInput, RefinesAndCombinesMargins) {
@@ -283,15 +327,19 @@ TEST(EvaluateInput, RefinesAndCombinesMargins) {
   SearchSpace space;
   space.control_points = 3;
   const InputMapping m(s, model, space);
-  const uint64_t seed = DeriveSeed(1, 0);  // the random search's sample 0 for seed 1
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
+  // The first of the random search's samples (seed 1) that comes within d0.
   Eigen::VectorXd x(m.dim());
-  for (int i = 0; i < m.dim(); ++i) x[i] = u(rng);
-  const Evaluation e = EvaluateInput(s, m, x);
+  Evaluation e;
+  for (int k = 0; k < 20; ++k) {
+    std::mt19937_64 rng(DeriveSeed(1, k));
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int i = 0; i < m.dim(); ++i) x[i] = u(rng);
+    e = EvaluateInput(s, m, x);
+    if (e.robustness.min_distance_ticks < s.params.ap_plus.d0) break;
+  }
   const Robustness& r = e.robustness;
+  ASSERT_LT(r.min_distance_ticks, s.params.ap_plus.d0) << "no sample of 20 came within d0";
   EXPECT_EQ(r.rho, std::min(r.energy_margin, r.distance_margin));
-  EXPECT_LT(r.min_distance_ticks, s.params.ap_plus.d0);
   EXPECT_GT(r.refinements, 0);
   EXPECT_LE(r.min_distance, r.min_distance_ticks);
   EXPECT_NEAR(r.distance_margin, r.min_distance / s.params.ap_plus.d0, 1e-12);
@@ -657,8 +705,11 @@ TEST(InputMapping, ReferenceSearchDrivesTheClosedLoopController) {
 // benchmark's NLopt configuration (seeds of campaign runs that are quick);
 // the replay at 10x tighter integrator accuracy reproduces rho within 0.01
 // and its sign, and the exact tier confirms the distance at the critical
-// configuration. The weak-actuator mutant's violations are "assumption"
-// (saturated forces), the others "guarantee".
+// configuration. The classes name the cause: AP's violations are "baseline"
+// (the classic method has no guarantee), those of a law with parts switched
+// off or with E_A,max >= V_c_hat are "precondition" (the method's premises
+// are not met), the weak-actuator mutant's are "assumption" (saturated
+// forces), and the rate mutants' (the law as specified, sampled) "guarantee".
 struct MutantCase {
   const char* file;
   const char* optimizer;
@@ -693,6 +744,8 @@ void FalsifyAndReplay(const std::vector<MutantCase>& cases) {
     EXPECT_LE(replay.robustness.rho, 0) << c.file;
     EXPECT_NEAR(replay.robustness.rho, cex.expected_rho, 0.01) << c.file;
     EXPECT_STREQ(ToString(replay.classification), c.classification) << c.file;
+    EXPECT_FALSE(replay.left_joint_range) << c.file << ": a run the machine could not make";
+    EXPECT_LE(replay.max_range_excursion, model::kJointRangeTolerance) << c.file;
     ASSERT_EQ(replay.robustness.q_at_min_distance.size(), 5) << c.file;
     auto data = model.MakeData();
     model::Proximity prox = model.MakeProximity();
@@ -704,9 +757,9 @@ void FalsifyAndReplay(const std::vector<MutantCase>& cases) {
 
 TEST(Falsify, EasyMutantsFalsifiedAndReplayed) {
   FalsifyAndReplay({
-      {"ap_baseline.yaml", "random", 0, 5, "guarantee"},
-      {"ap_plus_ablated.yaml", "random", 0, 5, "guarantee"},
-      {"ap_plus_no_limiting.yaml", "random", 0, 5, "guarantee"},
+      {"ap_baseline.yaml", "random", 0, 5, "baseline"},
+      {"ap_plus_ablated.yaml", "random", 0, 5, "precondition"},
+      {"ap_plus_no_limiting.yaml", "random", 0, 5, "precondition"},
       {"ap_plus_low_rate.yaml", "random", 0, 5, "guarantee"},
   });
 }
@@ -714,7 +767,7 @@ TEST(Falsify, EasyMutantsFalsifiedAndReplayed) {
 TEST(Falsify, GradedMutantsFalsifiedAndReplayed) {
   FalsifyAndReplay({
       {"ap_plus_energy_ceiling_above_bound.yaml", kBenchOptimizer, kCeilingRun, kCeilingBudget,
-       "guarantee"},
+       "precondition"},
       {"ap_plus_moderate_rate.yaml", kBenchOptimizer, kRateRun, kRateBudget, "guarantee"},
       {"ap_plus_weak_actuators.yaml", kBenchOptimizer, kWeakRun, kWeakBudget, "assumption"},
   });

@@ -44,6 +44,8 @@ TEST(Replay, AFoundCounterexampleIsReproduced) {
   EXPECT_TRUE(r.inputs_within_bounds);
   EXPECT_TRUE(r.start_in_safe_set);
   EXPECT_TRUE(r.params_match);
+  EXPECT_TRUE(r.within_joint_ranges);
+  EXPECT_LE(r.evaluation.max_range_excursion, model::kJointRangeTolerance);
   EXPECT_LE(r.evaluation.robustness.rho, 0);
   EXPECT_NEAR(r.evaluation.robustness.rho, c.expected_rho, 0.01);
   EXPECT_DOUBLE_EQ(r.scenario.integrator.accuracy, 1e-7);  // 10x tighter than 1e-6

@@ -132,43 +132,66 @@ TEST(FastPlant, Rk4IsFourthOrderAndMersonMeetsItsAccuracy) {
   }
 }
 
-// A passive M545 run (f = 0, the arm falls and swings under gravity) keeps
-// its energy balance: without damping T + V_g stays constant to 1e-6 of the
-// kinetic energy reached; with the joint dampers the energy lost equals the
-// dissipated integral of qdot^T D qdot.
+// A passive M545 run (f = 0, the arm falls and swings under gravity, into its
+// end stops) keeps its energy balance: without damping (joint dampers and the
+// stops' dissipation off) T + V_g + V_stop stays constant to 1e-6 of the
+// kinetic energy reached, V_stop = sum k x^2 / 2 over the stops' penetration x;
+// with dampers the energy lost equals the dissipated integral of qdot^T D qdot
+// plus the power of the stops' dissipative part -(f_stop + k x) qdot.
 TEST(FastPlant, PassiveEnergyBalanceOnM545) {
   const Eigen::VectorXd q0 = Vec({0.0, 0.5, -0.5, 0.5, -0.8});
   for (bool damped : {false, true}) {
     model::RobotDescription d = M545();
     if (!damped) {
-      for (auto& j : d.joints) j.damping = 0;
+      for (auto& j : d.joints) {
+        j.damping = 0;
+        j.stop_dissipation = 0.0;
+      }
     }
     const model::RobotModel model(d);
     const int n = model.num_dofs();
     auto data = model.MakeData();
+    const auto penetration = [&](int i, double q) {
+      const model::Dof& dof = model.dofs()[i];
+      return q > dof.upper ? q - dof.upper : q < dof.lower ? q - dof.lower : 0.0;
+    };
     const auto energy = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
       model.SetState(q, v, data.get());
-      return model.CalcKineticEnergy(*data) + model.CalcGravityPotential(*data);
+      double e = model.CalcKineticEnergy(*data) + model.CalcGravityPotential(*data);
+      for (int i = 0; i < n; ++i) {
+        const double x = penetration(i, q[i]);
+        e += 0.5 * model.dofs()[i].stop_stiffness * x * x;
+      }
+      return e;
     };
-    Eigen::VectorXd D(n);
-    for (int i = 0; i < n; ++i) D[i] = model.dofs()[i].damping;
+    const auto dissipated_power = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+      double p = 0;
+      for (int i = 0; i < n; ++i) {
+        const double k = model.dofs()[i].stop_stiffness;
+        const double f_stop = model.CalcStopForce(i, q[i], v[i]);
+        p += model.dofs()[i].damping * v[i] * v[i] - (f_stop + k * penetration(i, q[i])) * v[i];
+      }
+      return p;
+    };
     FastPlant plant(model, FastPlant::Method::kRkMerson, 1e-9, 1e-3);
     plant.Reset(0, q0, Eigen::VectorXd::Zero(n));
     const Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
     const double E0 = energy(plant.q(), plant.qdot());
-    double dissipated = 0, max_T = 0, worst = 0;
-    double p_prev = 0;  // dissipated power qdot^T D qdot at the last sample
-    const double dt = 1e-4;
-    for (int k = 1; k <= 30000; ++k) {  // 3 s
+    double dissipated = 0, max_T = 0, worst = 0, max_x = 0;
+    double p_prev = 0;  // dissipated power at the last sample
+    const double dt = 2e-5;  // the stops' dissipation is integrated by trapezoids
+    for (int k = 1; k <= 150000; ++k) {  // 3 s
       ASSERT_TRUE(plant.AdvanceTo(k * dt, f)) << plant.failure();
       const Eigen::VectorXd& v = plant.qdot();
-      const double p = v.dot(D.cwiseProduct(v));
+      const double p = dissipated_power(plant.q(), v);
       dissipated += 0.5 * (p + p_prev) * dt;
       p_prev = p;
       model.SetState(plant.q(), v, data.get());
       max_T = std::max(max_T, model.CalcKineticEnergy(*data));
+      for (int i = 0; i < n; ++i) max_x = std::max(max_x, std::abs(penetration(i, plant.q()[i])));
       worst = std::max(worst, std::abs(energy(plant.q(), v) + dissipated - E0));
     }
+    EXPECT_GT(max_x, 0.0) << "the run should reach an end stop";
     ASSERT_GT(max_T, 1e3) << "the arm moves";
     if (damped) {
       ASSERT_GT(dissipated, 1e2);
@@ -319,7 +342,7 @@ TEST(FastPlant, SlowControlAgreesWithSimbody) {
 // Saturation behaves the same on both plants: a constant torque schedule
 // beyond the turn's and the boom's limits (80 and 240 kN m; a telescope push
 // within its limit) is cut to the effort limits at every tick, recorded
-// alike, and moves the arm alike.
+// alike, and moves the arm alike, into an end stop.
 TEST(FastPlant, SaturationAgreesWithSimbody) {
   Scenario s = TaskScenario(Method::kNone, 0.5);
   s.controller.type = ControllerSpec::Type::kTorqueSchedule;
@@ -340,8 +363,60 @@ TEST(FastPlant, SaturationAgreesWithSimbody) {
   EXPECT_DOUBLE_EQ(fast.trace.back().f_applied[3], 30000.0);
   const Deviation dev = Compare(ref, fast);
   EXPECT_GT((fast.trace.back().q - s.q0).norm(), 0.05) << "the arm moves";
+  std::printf("saturated push: stops %d/%d ticks, first at %.4f/%.4f s, excursion %.3g/%.3g\n",
+              ref.stop_ticks, fast.stop_ticks, ref.first_stop_time, fast.first_stop_time,
+              ref.max_range_excursion, fast.max_range_excursion);
+  // The push holds a joint in its end stop from 0.18 s on: both plants engage
+  // it at the same tick and keep it engaged alike; inside the stiff stop the
+  // velocities agree to 1e-4 (1e-5 in free motion, above).
+  EXPECT_GT(ref.stop_ticks, 0);
+  EXPECT_EQ(fast.stop_ticks, ref.stop_ticks);
+  EXPECT_DOUBLE_EQ(fast.first_stop_time, ref.first_stop_time);
+  EXPECT_NEAR(fast.max_range_excursion, ref.max_range_excursion, 1e-6);
   EXPECT_LT(dev.q, 1e-6);
-  EXPECT_LT(dev.qdot, 1e-5);
+  EXPECT_LT(dev.qdot, 1e-4);
+}
+
+// Under no safety module, the turn pushed at its full effort (80 kN m) from
+// 2.9 rad into its upper end stop (pi, the other joints left to fall into
+// theirs): both plants hold it within its range plus the tolerance, agree on
+// when and how far, and once settled it rests at upper + effort / k = pi +
+// 1 mrad (the stop's default deflection under full effort; the turn's axis is
+// vertical, so gravity adds no torque). The trace marks the stop: zero
+// excursion before the first engagement, positive once resting in it.
+TEST(FastPlant, EndStopHoldsAJointPushedIntoIt) {
+  Scenario s = TaskScenario(Method::kNone, 3.0);
+  s.q0 = Vec({2.9, 0.5, -0.2, 0.3, -0.6});
+  s.controller.type = ControllerSpec::Type::kTorqueSchedule;
+  s.controller.torque_schedule =
+      Trajectory({0.0}, {Vec({8e4, 0, 0, 0, 0})}, Interpolation::kConstant);
+  const SimulationResult ref = Simulate(s);
+  s.integrator.type = IntegratorType::kEigenRkMerson;
+  const SimulationResult fast = Simulate(s);
+  ASSERT_TRUE(ref.completed && fast.completed) << ref.failure << fast.failure;
+  const model::Dof& turn = s.model->dofs()[0];
+  const double resting = turn.upper + turn.effort / turn.stop_stiffness;
+  EXPECT_NEAR(resting - turn.upper, 1e-3, 1e-12) << "k = effort / 1 mrad by default";
+  for (const SimulationResult* r : {&ref, &fast}) {
+    EXPECT_GT(r->stop_ticks, 0);
+    EXPECT_FALSE(r->left_joint_range);
+    EXPECT_LE(r->max_range_excursion, model::kJointRangeTolerance);
+    EXPECT_GE(r->max_range_excursion, resting - turn.upper - 1e-6);
+    const TraceRow& last = r->trace.back();
+    EXPECT_NEAR(last.q[0], resting, 1e-5);
+    EXPECT_NEAR(last.qdot[0], 0.0, 1e-3);
+    EXPECT_GT(last.range_excursion, 0.0);
+    for (const TraceRow& row : r->trace)
+      if (row.t < r->first_stop_time - 1e-9) EXPECT_EQ(row.range_excursion, 0.0) << row.t;
+  }
+  std::printf("turn into its stop: first at %.3f/%.3f s, overshoot %.4g/%.4g rad, rests at "
+              "%.7f/%.7f (upper + 1 mrad = %.7f)\n",
+              ref.first_stop_time, fast.first_stop_time, ref.max_range_excursion,
+              fast.max_range_excursion, ref.trace.back().q[0], fast.trace.back().q[0], resting);
+  EXPECT_DOUBLE_EQ(fast.first_stop_time, ref.first_stop_time);
+  EXPECT_NEAR(fast.max_range_excursion, ref.max_range_excursion, 1e-6);
+  const Deviation dev = Compare(ref, fast);
+  EXPECT_LT(dev.q, 1e-5);
 }
 
 // Continuous control has no tick to end the fast plant's steps on: refused

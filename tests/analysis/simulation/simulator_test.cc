@@ -143,17 +143,21 @@ Trajectory RandomAttack(std::mt19937_64& rng, const model::RobotModel& model, do
 }
 
 // Over 50 seeded random nominal torque schedules that drive toward
-// collisions, AP+ in continuous mode keeps E_A < V_c_hat and d* > 0 whenever
-// its forces stay within the actuator limits; AP collides on some of them.
+// collisions (and into the end stops), AP+ at 1 kHz keeps E_A < V_c_hat and
+// d* > 0 whenever its forces stay within the actuator limits; AP collides on
+// some of them. Continuous control is not used here: pressed into an end stop
+// by a nominal command above f_max, eq. (28)'s nu jumps from 1 to
+// f_max / |f'_o| at E_A = E_A,trans and the continuous-time closed loop slides
+// along that surface, which an error-controlled integrator only crawls along.
 TEST(Simulator, ApPlusGuaranteeOverRandomSchedules) {
   const uint64_t master_seed = 2026;
   const model::RobotModel model(M545());
-  int ap_collisions = 0, ap_plus_checked = 0, ap_plus_saturated = 0, numerical = 0;
+  int ap_collisions = 0, ap_plus_checked = 0, ap_plus_saturated = 0, numerical = 0, stopped = 0;
   for (int run = 0; run < 50; ++run) {
     std::mt19937_64 rng(master_seed + run);
     Scenario s = BaseScenario();
     s.duration = 3.0;
-    s.control_rate = 0;  // continuous: the setting of the paper's proof
+    s.control_rate = 1000;
     s.trace_rate = 50;
     // The scenario's accuracy (1e-6) is kept: the energy margin (6800 J
     // against 8000 J) dwarfs the integration error at that accuracy.
@@ -169,6 +173,9 @@ TEST(Simulator, ApPlusGuaranteeOverRandomSchedules) {
                   static_cast<unsigned long long>(master_seed + run), plus.failure.c_str());
       continue;
     }
+    EXPECT_LE(plus.max_range_excursion, model::kJointRangeTolerance)
+        << "seed " << master_seed + run << ": the end stops hold the joints in range";
+    stopped += plus.stop_ticks > 0;
     if (plus.saturated) {
       ++ap_plus_saturated;
     } else {
@@ -186,8 +193,10 @@ TEST(Simulator, ApPlusGuaranteeOverRandomSchedules) {
   EXPECT_GE(ap_plus_checked, 45) << ap_plus_saturated << " AP+ runs saturated, " << numerical
                                   << " not completed";
   EXPECT_GE(ap_collisions, 1);
-  std::printf("AP+ runs checked %d (saturated %d, not completed %d), AP collisions %d of 50\n",
-              ap_plus_checked, ap_plus_saturated, numerical, ap_collisions);
+  EXPECT_GE(stopped, 1) << "some attacks reach an end stop";
+  std::printf("AP+ runs checked %d (saturated %d, not completed %d, %d in a stop), "
+              "AP collisions %d of 50\n",
+              ap_plus_checked, ap_plus_saturated, numerical, stopped, ap_collisions);
 }
 
 }  // namespace

@@ -426,9 +426,12 @@ TEST(TuningM545Test, StaticFitImprovesAndHolds) {
 }
 
 // A small M545 case of the simulated metrics on the fast plant: experiment 2
-// ending 0.15 m deeper in the passage (1.60 m), 9 s. With Table 1 AP+ stops
-// about 20 mm short (tolerance 10 mm: missed); with E_A,trans = 7300 J and
-// E_A,max = 7500 J (V_c_hat - 500 J) it gets there. The metric's figures are
+// (target 1.75 m in the passage), 9 s. With Table 1 AP+ gets there (final
+// error about 1 mm, tolerance 10 mm); with the energy held low
+// (E_A,trans = 3000 J, E_A,max = 3500 J) the module slows the arm and it is
+// about 0.19 m short at 9 s: missed. (A target deeper in the passage, 1.60 m,
+// lies beyond the dipper's lower end stop, -1.1 rad: unreachable with any
+// parameters, the end stops hold the joints in range.) The metric's figures are
 // those of the run itself (final error against the tolerance, the logistic
 // step of width error * tolerance); the lag case (experiment 3, 4 s) counts
 // the trace's samples above its tolerance.
@@ -436,20 +439,20 @@ TEST(TuningM545Test, DynamicMetricOnFastPlant) {
   const TuneConfig c = ParseTuneConfig(
       kScenarioDir + "/tune/test.yaml",
       Config("parameters: {E_A_trans: {lower: 3000, upper: 7300}, "
-             "E_A_max: {lower: 5000, upper: 7500}}\n"
+             "E_A_max: {lower: 3500, upper: 7500}}\n"
              "objectives: [{metric: dynamic_reach}, {metric: tracking_lag, weight: 0.1}]\n"
              "static: {samples: 10}\n"
-             "targets: [{name: passage_1.60, scenario: " + kScenarioDir +
-             "/exp2_narrow_passage.yaml, p: [1.60, 0.0, -0.45], duration: 9, tolerance: 0.01}]\n"
+             "targets: [{name: passage_1.75, scenario: " + kScenarioDir +
+             "/exp2_narrow_passage.yaml, p: [1.75, 0.0, -0.45], duration: 9, tolerance: 0.01}]\n"
              "lag: [{scenario: " + kScenarioDir + "/exp3_scratching.yaml, duration: 4, "
              "tolerance: 0.05}]\n"
              "smoothing: {error: 0.5}\n"
              "falsify: {scenario: " + kScenarioDir + "/mutants/ap_plus_control.yaml}\n"));
   const ReachabilitySetup setup = BuildReachabilitySetup(c);
-  ApPlusParams tuned;
-  tuned.E_A_trans = 7300;
-  tuned.E_A_max = 7500;
-  for (const ApPlusParams& p : {ApPlusParams{}, tuned}) {
+  ApPlusParams low;
+  low.E_A_trans = 3000;
+  low.E_A_max = 3500;
+  for (const ApPlusParams& p : {ApPlusParams{}, low}) {
     const ReachabilityMetrics m = EvaluateReachability(setup, p);
     Scenario s = setup.targets[0].scenario;
     s.params.ap_plus = p;
@@ -469,8 +472,8 @@ TEST(TuningM545Test, DynamicMetricOnFastPlant) {
     EXPECT_NEAR(m.Hard(Metric::kTrackingLag), lag, 1e-12);
     EXPECT_EQ(m.simulations, 2);
   }
-  EXPECT_EQ(EvaluateReachability(setup, ApPlusParams{}).Hard(Metric::kDynamicReach), 0.0);
-  EXPECT_EQ(EvaluateReachability(setup, tuned).Hard(Metric::kDynamicReach), 1.0);
+  EXPECT_EQ(EvaluateReachability(setup, ApPlusParams{}).Hard(Metric::kDynamicReach), 1.0);
+  EXPECT_EQ(EvaluateReachability(setup, low).Hard(Metric::kDynamicReach), 0.0);
 }
 
 // The batch evaluator gives the same figures bit for bit with 1 and 2
