@@ -23,6 +23,7 @@ add_library(apverify_reports
   falsify_outputs.cc
   figures.cc
   html.cc
+  html_page.cc
   json_report.cc
   model_outputs.cc
   plots.cc

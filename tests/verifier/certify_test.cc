@@ -5,13 +5,13 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/chromium.h"
 #include "tests/support/run_command.h"
 
 namespace apverify::verifier {
@@ -99,31 +99,30 @@ TEST_F(CertifyTest, QuickConfigPassesWithCompleteEvidence) {
   EXPECT_EQ(std::count(html.begin(), html.end(), '\n') > 50, true);
   ExpectNoTemporaries(out);
 
-  // The report in a real browser: it loads, shows the verdict and every
-  // embedded figure decodes. The screenshot is kept in the build tree.
+  // The report in a real browser, 1400 px wide: it loads, shows the
+  // verdict, every embedded figure decodes and every table fits the window
+  // (no table runs past it or scrolls in its box). The screenshot is kept in
+  // the build tree.
+  if (!test::ChromiumAvailable()) GTEST_SKIP() << "chromium (Debian package chromium) is missing";
   const fs::path shots = fs::path(APVERIFY_TEST_OUTPUT_DIR);
   fs::create_directories(shots);
-  const std::string chrome =
-      "chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage "
-      "--disable-background-networking --no-first-run --enable-logging=stderr --v=0 "
-      "--virtual-time-budget=10000 --window-size=1200,4000 ";
-  const std::string url = "file://" + fs::absolute(out / "report.html").string();
-  const auto dom = test::RunCommand("timeout 120 " + chrome + "--dump-dom '" + url + "'",
-                                    (dir_ / "chromium_dom.txt").string());
+  const std::string page = fs::absolute(out / "report.html").string();
+  const auto dom = test::ChromiumDom(page, (dir_ / "chromium_dom.txt").string());
   ASSERT_EQ(dom.exit_code, 0) << "chromium (Debian package chromium) failed:\n" << dom.err;
   EXPECT_THAT(dom.out, HasSubstr("data-verdict=\"pass\""));
   EXPECT_THAT(dom.out, HasSubstr("Verdict: <strong>PASS</strong>"));
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(dom.out, m, std::regex("data-images-loaded=\"(\\d+)/(\\d+)\"")))
+  int loaded = 0, images = 0, wide = 0, tables = 0;
+  ASSERT_TRUE(test::PageCounts(dom.out, "data-images-loaded", &loaded, &images))
       << "the page's load handler did not run";
-  EXPECT_EQ(m[1], m[2]) << "figures that did not decode";
-  EXPECT_GE(std::stoi(m[2]), 7);  // the certified zones + 2 per experiment
+  EXPECT_EQ(loaded, images) << "figures that did not decode";
+  EXPECT_GE(images, 7);  // the certified zones + 2 per experiment
+  ASSERT_TRUE(test::PageCounts(dom.out, "data-wide-tables", &wide, &tables));
+  EXPECT_EQ(wide, 0) << "tables wider than a 1400 px window, of " << tables;
+  EXPECT_GE(tables, 7);
   EXPECT_THAT(dom.err, Not(HasSubstr("Uncaught")));
   EXPECT_THAT(dom.err, Not(HasSubstr("net::ERR_")));
   const fs::path shot = shots / "report_screenshot.png";
-  const auto s = test::RunCommand(
-      "timeout 120 " + chrome + "--screenshot='" + shot.string() + "' '" + url + "'",
-      (dir_ / "chromium_shot.txt").string());
+  const auto s = test::ChromiumScreenshot(page, shot.string(), (dir_ / "chromium_shot.txt").string());
   ASSERT_EQ(s.exit_code, 0) << s.err;
   EXPECT_GT(fs::file_size(shot), 50000u) << shot;
   std::printf("report screenshot: %s\n", shot.c_str());
