@@ -2,6 +2,7 @@
 # config and the tuning run. Ceres stays private.
 add_library(apverify_tuning
   fit.cc
+  fit_rules.cc
   params_yaml.cc
   reachability.cc
   tune_config.cc

@@ -3,19 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <set>
 #include <stdexcept>
 
 #include <ceres/ceres.h>
 
-#include "model/number_format.h"
 
 namespace apverify::analysis {
 namespace {
-
-constexpr TunedParam kAllParams[] = {TunedParam::kEAMax,  TunedParam::kEATrans, TunedParam::kD0,
-                                     TunedParam::kAlpha,  TunedParam::kKappa,   TunedParam::kDStart,
-                                     TunedParam::kDEnd,   TunedParam::kFMax,    TunedParam::kAMax};
 
 double Clamp(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
 
@@ -200,104 +194,6 @@ class FitCost : public ceres::CostFunction {
 
 }  // namespace
 
-const FreeParam* FindFree(const TuningProblem& problem, TunedParam p) {
-  for (const FreeParam& f : problem.free)
-    if (f.param == p) return &f;
-  return nullptr;
-}
-
-Eigen::VectorXd FreeValues(const TuningProblem& problem, const ApPlusParams& p) {
-  Eigen::VectorXd v(static_cast<Eigen::Index>(problem.free.size()));
-  for (size_t i = 0; i < problem.free.size(); ++i)
-    v[static_cast<Eigen::Index>(i)] = GetParam(p, problem.free[i].param);
-  return v;
-}
-
-const char* ToString(TunedParam p) {
-  switch (p) {
-    case TunedParam::kEAMax: return "E_A_max";
-    case TunedParam::kEATrans: return "E_A_trans";
-    case TunedParam::kD0: return "d0";
-    case TunedParam::kAlpha: return "alpha";
-    case TunedParam::kKappa: return "kappa";
-    case TunedParam::kDStart: return "d_start";
-    case TunedParam::kDEnd: return "d_end";
-    case TunedParam::kFMax: return "f_max";
-    case TunedParam::kAMax: return "a_max";
-  }
-  return "?";
-}
-
-bool ParseTunedParam(const std::string& name, TunedParam* p) {
-  for (TunedParam t : kAllParams) {
-    if (name == ToString(t)) {
-      *p = t;
-      return true;
-    }
-  }
-  return false;
-}
-
-namespace {
-
-// The table's field of a tuned parameter (its key is ToString(p)).
-double ApPlusParams::*FieldOf(TunedParam p) {
-  for (const ParamField<ApPlusParams>& f : ApPlusParamFields())
-    if (f.number && std::string(f.key) == ToString(p)) return f.number;
-  throw std::logic_error(std::string("TunedParam ") + ToString(p) + " is no ApPlusParams field");
-}
-
-}  // namespace
-
-double GetParam(const ApPlusParams& q, TunedParam p) { return q.*FieldOf(p); }
-
-void SetParam(ApPlusParams* q, TunedParam p, double v) { q->*FieldOf(p) = v; }
-
-std::vector<std::string> ValidateProblem(const TuningProblem& p) {
-  std::vector<std::string> m;
-  const auto positive = [&](const char* field, double v) {
-    if (!(std::isfinite(v) && v > 0))
-      m.push_back(std::string("TuningProblem.") + field + " = " + model::FormatNumber(v) + " violates " + field +
-                  " > 0");
-  };
-  const auto non_negative = [&](const char* field, double v) {
-    if (!(std::isfinite(v) && v >= 0))
-      m.push_back(std::string("TuningProblem.") + field + " = " + model::FormatNumber(v) + " violates " + field +
-                  " >= 0");
-  };
-  positive("energy_margin", p.energy_margin);
-  positive("energy_gap", p.energy_gap);
-  positive("distance_gap", p.distance_gap);
-  positive("function_tolerance", p.function_tolerance);
-  non_negative("prior_weight", p.prior_weight);
-  positive("fd_step", p.fd_step);
-  positive("static_fd_step", p.static_fd_step);
-  if (p.max_iterations < 1)
-    m.push_back("TuningProblem.max_iterations = " + std::to_string(p.max_iterations) +
-                " violates max_iterations >= 1");
-  if (p.free.empty()) m.push_back("TuningProblem.free = [] violates at least one parameter");
-  if (p.objectives.empty())
-    m.push_back("TuningProblem.objectives = [] violates at least one objective");
-  std::set<TunedParam> seen;
-  for (const FreeParam& f : p.free) {
-    const std::string name = std::string("TuningProblem.free.") + ToString(f.param);
-    if (!seen.insert(f.param).second) m.push_back(name + " violates each parameter once");
-    if (!(std::isfinite(f.lower) && f.lower > 0))
-      m.push_back(name + ".lower = " + model::FormatNumber(f.lower) + " violates lower > 0");
-    if (!(std::isfinite(f.upper) && f.upper > f.lower))
-      m.push_back(name + ".upper = " + model::FormatNumber(f.upper) + " violates upper > lower (" +
-                  model::FormatNumber(f.lower) + ")");
-  }
-  for (const Objective& o : p.objectives) {
-    const std::string name = std::string("TuningProblem.objectives.") + ToString(o.metric);
-    if (!(std::isfinite(o.weight) && o.weight > 0))
-      m.push_back(name + ".weight = " + model::FormatNumber(o.weight) + " violates weight > 0");
-    if (!std::isfinite(o.target)) m.push_back(name + ".target = " + model::FormatNumber(o.target) + " violates finite");
-  }
-  for (const std::string& v : p.initial.Validate()) m.push_back("initial: " + v);
-  return m;
-}
-
 ApPlusParams ProjectFeasible(const TuningProblem& problem, const Eigen::VectorXd& values) {
   ApPlusParams p = problem.initial;
   if (values.size() != static_cast<Eigen::Index>(problem.free.size()))
@@ -338,30 +234,6 @@ ApPlusParams ProjectFeasible(const TuningProblem& problem, const Eigen::VectorXd
     p.E_A_trans = Clamp(p.E_A_trans, std::min(et->lower, hi), hi);
   }
   return p;
-}
-
-std::vector<std::string> CheckFeasible(const TuningProblem& problem, const ApPlusParams& p) {
-  std::vector<std::string> m;
-  const double tol = 1e-9;
-  for (const FreeParam& f : problem.free) {
-    const double v = GetParam(p, f.param);
-    if (!(v >= f.lower * (1 - tol) && v <= f.upper * (1 + tol)))
-      m.push_back(std::string(ToString(f.param)) + " = " + model::FormatNumber(v) + " violates its bounds [" +
-                  model::FormatNumber(f.lower) + ", " + model::FormatNumber(f.upper) + "]");
-  }
-  const double vc = p.VcHat();
-  if (!(p.E_A_max <= vc - problem.energy_margin + tol * vc))
-    m.push_back("E_A_max = " + model::FormatNumber(p.E_A_max) + " violates E_A_max <= alpha d0 - margin = " +
-                model::FormatNumber(vc) + " - " + model::FormatNumber(problem.energy_margin));
-  if (!(p.E_A_trans <= p.E_A_max - problem.energy_gap + tol * p.E_A_max))
-    m.push_back("E_A_trans = " + model::FormatNumber(p.E_A_trans) + " violates E_A_trans <= E_A_max - gap = " +
-                model::FormatNumber(p.E_A_max) + " - " + model::FormatNumber(problem.energy_gap));
-  if (!(p.d_end <= p.d_start - problem.distance_gap + tol))
-    m.push_back("d_end = " + model::FormatNumber(p.d_end) + " violates d_end <= d_start - gap = " +
-                model::FormatNumber(p.d_start) + " - " + model::FormatNumber(problem.distance_gap));
-  for (const std::string& v : p.Validate()) m.push_back(v);
-  for (const ParamWarning& w : p.Warnings()) m.push_back(w.text);
-  return m;
 }
 
 ApPlusParams FromFractions(const TuningProblem& problem, const Eigen::VectorXd& s) {
@@ -441,8 +313,30 @@ TuneResult Tune(const TuningProblem& problem, const MetricBatchFunction& metric)
   ceres::Solver::Summary summary;
   ceres::Solve(options, &cp, &summary);
 
-  result.fitted = FromFractions(problem, Eigen::Map<const Eigen::VectorXd>(s.data(), k));
+  const Eigen::Map<const Eigen::VectorXd> s_fit(s.data(), k);
+  result.fitted = FromFractions(problem, s_fit);
   result.fitted_fractions.assign(s.begin(), s.end());
+  // The Jacobian at the solution as Ceres evaluates it: the same cost
+  // function, so the same stencil (one more batch of metric evaluations;
+  // the simulated ones come from the evaluator's cache when Ceres accepted
+  // this point).
+  ceres::CRSMatrix crs;
+  std::vector<double> residuals;
+  double cost = 0;
+  if (cp.Evaluate(ceres::Problem::EvaluateOptions(), &cost, &residuals, nullptr, &crs)) {
+    result.jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+    for (int r = 0; r < crs.num_rows; ++r)
+      for (int at = crs.rows[r]; at < crs.rows[r + 1]; ++at)
+        result.jacobian(r, crs.cols[at]) = crs.values[at];
+    result.residuals = Eigen::Map<const Eigen::VectorXd>(
+        residuals.data(), static_cast<Eigen::Index>(residuals.size()));
+  }
+  result.fraction_scale.assign(static_cast<size_t>(k), 0.0);
+  ApPlusParams walk = problem.initial;
+  WalkIntervals(problem, &walk, [&](int i, const Interval& in) {
+    result.fraction_scale[i] = in.hi - in.lo;
+    SetParam(&walk, problem.free[i].param, in.At(s_fit[i]));
+  });
   result.initial_cost = summary.initial_cost;
   result.final_cost = summary.final_cost;
   result.usable = summary.IsSolutionUsable();

@@ -97,6 +97,20 @@ Eigen::VectorXd ToFractions(const TuningProblem& problem, const ApPlusParams& pa
 /// The preconditions and boxes `params` breaks (empty: none).
 std::vector<std::string> CheckFeasible(const TuningProblem& problem, const ApPlusParams& params);
 
+/// The residuals' names in the fit's order (TuneResult::jacobian's rows):
+/// "position_access" per objective, then "prior E_A_trans" per picked parameter.
+std::vector<std::string> ResidualNames(const TuningProblem& problem);
+
+/// The limits a picked parameter of `params` sits on (within a relative
+/// 1e-7): its box ("lower bound 0.05", "upper bound 7300") and the
+/// preconditions above ("E_A_max <= alpha d0 - energy_margin = 7500", ...),
+/// one list per picked parameter in problem.free's order (empty: interior).
+/// A precondition between two picked parameters is listed once, under the
+/// one placed after the other (E_A_trans's gap under E_A_trans, d_end's
+/// under d_end, the margin under E_A_max).
+std::vector<std::vector<std::string>> FindBindingLimits(const TuningProblem& problem,
+                                                        const ApPlusParams& params);
+
 /// The smooth value of a metric at a parameter set (the tuner's model).
 using MetricFunction = std::function<double(Metric, const ApPlusParams&)>;
 /// One metric at one parameter set, and a batch of them: returns the smooth
@@ -120,6 +134,16 @@ struct TuneResult {
   long evaluations{0};         ///< metric evaluations, finite differences included
   std::string termination;     ///< Ceres's termination type and message
   std::string brief_report, full_report;  ///< Ceres's summary
+  /// The Jacobian Ceres used at the solution, by the fit's own stencil:
+  /// d residual_r / d s_i, rows the objectives then the prior terms (one per
+  /// picked parameter), columns the picked parameters' fractions s_i.
+  Eigen::MatrixXd jacobian;
+  Eigen::VectorXd residuals;   ///< at the solution, rows as the Jacobian's
+  /// d p_i / d s_i at the solution: the width of each picked parameter's
+  /// interval given the ones before it, in the parameter's unit (0 for an
+  /// interval collapsed onto a point), so that jacobian(r, i) /
+  /// fraction_scale[i] is d residual_r / d p_i with the others' fractions held.
+  std::vector<double> fraction_scale;
 };
 
 /// Fits the problem with Ceres (Levenberg-Marquardt, box bounds).

@@ -118,7 +118,19 @@ StaticSamples SampleConfigurations(const model::RobotModel& model, int body,
     else
       it->second = std::max(it->second, d);
   }
-  for (const auto& [key, d] : voxels) out.voxel_max_d_star.push_back(d);
+  for (const auto& [key, d] : voxels) {
+    out.voxel_max_d_star.push_back(d);
+    out.voxel_center.emplace_back((key[0] + 0.5) * voxel, (key[1] + 0.5) * voxel,
+                                  (key[2] + 0.5) * voxel);
+  }
+  return out;
+}
+
+std::vector<bool> ReachableVoxels(const StaticSamples& samples, const ApPlusParams& params) {
+  const double d_req = RequiredDistance(params);
+  std::vector<bool> out;
+  out.reserve(samples.voxel_max_d_star.size());
+  for (double d : samples.voxel_max_d_star) out.push_back(d > d_req);
   return out;
 }
 
@@ -135,7 +147,7 @@ std::vector<PathSample> SampleReferencePath(const Scenario& scenario, double max
   std::vector<PathSample> out;
   out.reserve(r.trace.size());
   for (const TraceRow& row : r.trace)
-    out.push_back(PathSample{std::max(0.0, row.diag.d_star), row.diag.T});
+    out.push_back(PathSample{std::max(0.0, row.diag.d_star), row.diag.T, row.t});
   return out;
 }
 

@@ -65,8 +65,16 @@ struct StaticSamples {
   std::vector<double> d_star;            ///< d* of each configuration [m]
   std::vector<double> voxel_max_d_star;  ///< per occupied voxel, the largest d* of its
                                          ///< configurations [m]
+  /// Per occupied voxel (voxel_max_d_star's order), its centre in world [m]:
+  /// the cube [c - voxel/2, c + voxel/2)^3 held the tracked point.
+  std::vector<Eigen::Vector3d> voxel_center;
   double voxel_size{0};                  ///< [m]
 };
+
+/// Per occupied voxel, whether the tracked point is reachable there
+/// statically with `params`: the voxel's largest d* exceeds
+/// RequiredDistance(params) (what (a)'s position_access counts).
+std::vector<bool> ReachableVoxels(const StaticSamples& samples, const ApPlusParams& params);
 
 /// Draws `samples` configurations uniformly within the joint limits (seeded
 /// by `seed`), computes d* (fast tier) and the world position of the point
@@ -81,6 +89,7 @@ StaticSamples SampleConfigurations(const model::RobotModel& model, int body,
 struct PathSample {
   double d_star{0};  ///< [m]
   double T{0};       ///< kinetic energy of the task's speed [J]
+  double t{0};       ///< time along the path [s]
 };
 
 /// The path of a scenario's nominal controller with no safety module,
