@@ -5,6 +5,7 @@ add_library(apverify_tuning
   fit_rules.cc
   params_yaml.cc
   reachability.cc
+  tradeoff.cc
   tune_config.cc
   tune_run.cc
 )

@@ -34,7 +34,7 @@ class TuneParser {
     const YAML::Node& root = r_.root();
     if (!r_.CheckMap(root, "", {"name", "seed", "base", "parameters", "constraints",
                                 "objectives", "prior_weight", "static", "paths", "targets",
-                                "lag", "smoothing", "solver", "plot", "falsify"}))
+                                "lag", "smoothing", "solver", "plot", "falsify", "tradeoff"}))
       return c;
     c.name = r_.String(root, "", "name", std::string("tune"));
     const int seed = r_.Integer(root, "", "seed", 1);
@@ -54,6 +54,7 @@ class TuneParser {
     Solver(root, &c);
     Plot(root, &c);
     Falsify(root, &c);
+    Tradeoff(root, &c);
     CrossChecks(root, &c);
     return c;
   }
@@ -355,6 +356,35 @@ class TuneParser {
     f.options.threads = c->threads;  // random search gives the same result with any count
   }
 
+  // {margins: [J, strictly descending], falsify_budget, rates: [Hz, strictly ascending]}.
+  void Tradeoff(const YAML::Node& root, TuneConfig* c) {
+    const YAML::Node n = r_.Child(root, "", "tradeoff", false);
+    const std::string k = "tradeoff";
+    if (!n.IsDefined() || !r_.CheckMap(n, k, {"margins", "falsify_budget", "rates"})) return;
+    TradeoffSpec& t = c->tradeoff;
+    const auto list = [&](const char* name, bool required, bool descending) {
+      std::vector<double> v = r_.Numbers(n, k, name, -1, required);
+      const std::string key = Dot(k, name);
+      if (required && n[name].IsSequence() && v.empty())
+        r_.Error(n[name], key, "must list at least one margin [J]");
+      for (size_t i = 0; i < v.size(); ++i) {
+        const YAML::Node& at = n[name][i];
+        if (std::isfinite(v[i]) && !(v[i] > 0)) r_.Error(at, Index(key, i), "must be > 0");
+        if (i > 0 && std::isfinite(v[i]) && std::isfinite(v[i - 1]) &&
+            !(descending ? v[i] < v[i - 1] : v[i] > v[i - 1]))
+          r_.Error(at, Index(key, i),
+                   std::string(name) + " must be strictly " +
+                       (descending ? "descending (from large to small)" : "ascending"));
+      }
+      return v;
+    };
+    t.margins = list("margins", true, true);
+    margin_nodes_ = n["margins"];
+    t.falsify_budget = r_.Integer(n, k, "falsify_budget", static_cast<int>(t.falsify_budget));
+    if (t.falsify_budget < 1) r_.Error(n["falsify_budget"], Dot(k, "falsify_budget"), "must be >= 1");
+    if (n["rates"].IsDefined()) t.rates = list("rates", false, false);
+  }
+
   // Rules across sections: every objective has its data, the start is feasible.
   void CrossChecks(const YAML::Node& root, TuneConfig* c) {
     for (size_t i = 0; i < c->problem.objectives.size(); ++i) {
@@ -376,6 +406,17 @@ class TuneParser {
     for (const std::string& m : CheckFeasible(c->problem, start))
       r_.ErrorAt(parameters_node_.Mark(), "parameters", "(bounds)",
                  "no parameters within the bounds meet the preconditions: " + m);
+    // Each margin of the trade-off leaves a feasible start too.
+    for (size_t i = 0; i < c->tradeoff.margins.size(); ++i) {
+      TuningProblem p = c->problem;
+      p.energy_margin = c->tradeoff.margins[i];
+      const std::vector<std::string> bad =
+          CheckFeasible(p, ProjectFeasible(p, FreeValues(p, p.initial)));
+      if (!bad.empty())
+        r_.Error(margin_nodes_[i], Index("tradeoff.margins", i),
+                 "no parameters within the bounds meet the preconditions with this margin: " +
+                     bad.front());
+    }
   }
 
  public:
@@ -385,6 +426,7 @@ class TuneParser {
   YamlReader& r_;
   bool base_ok_{false};
   YAML::Node parameters_node_;
+  YAML::Node margin_nodes_;
   std::vector<YAML::Node> objective_nodes_;
   std::vector<size_t> objective_index_;  // each objective's index in the file's list
 };

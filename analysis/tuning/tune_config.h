@@ -25,6 +25,16 @@ struct TuneFalsifySpec {
   FalsifierOptions options;   ///< budget, optimizer, search space; seed from the master
 };
 
+/// The trade-off between reach and the energy margin (`tradeoff:`).
+struct TradeoffSpec {
+  /// [J] the energy margins V_c_hat - E_A,max to fit at, > 0, strictly
+  /// descending; empty: no trade-off.
+  std::vector<double> margins;
+  /// Simulations of each point's falsification and of each of its rates.
+  long falsify_budget{20};
+  std::vector<double> rates;  ///< [Hz] control rates tried at each point, strictly ascending
+};
+
 /// A loaded tune config.
 struct TuneConfig {
   std::string path;
@@ -55,6 +65,7 @@ struct TuneConfig {
   TunedParam plot_param{TunedParam::kEATrans};
   int plot_points{7};
   TuneFalsifySpec falsify;
+  TradeoffSpec tradeoff;
 };
 
 /// Reads and validates a tune config; every problem at once, each naming

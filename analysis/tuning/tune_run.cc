@@ -1,5 +1,6 @@
 #include "analysis/tuning/tune_run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -105,6 +106,23 @@ TuneRunResult RunTuning(const TuneConfig& c, const TuneRunHooks& hooks) {
   out.falsification = Falsify(out.falsify_scenario, c.falsify.options);
   out.falsify_s = Seconds(fal_start);
   out.held = !out.falsification.falsified;
+  if (!c.tradeoff.margins.empty()) {
+    const std::vector<double>& rates = c.tradeoff.rates;
+    const bool own_listed =
+        std::find(rates.begin(), rates.end(), c.falsify.scenario.control_rate) != rates.end();
+    stage("  trade-off over " + std::to_string(TradeoffMargins(c).size()) +
+          " energy margins (fit, metrics, falsification with " +
+          std::to_string(c.tradeoff.falsify_budget) + " simulations at " +
+          std::to_string(rates.size() + (own_listed ? 0 : 1)) + " rate(s) each), " +
+          std::to_string(c.threads) + " thread(s)...");
+    const auto t0 = std::chrono::steady_clock::now();
+    TradeoffHooks th;
+    th.on_point = hooks.on_stage;
+    out.tradeoff = RunTradeoff(c, evaluator.setup(), th);
+    out.tradeoff_s = Seconds(t0);
+  }
+  out.statics = evaluator.setup().statics;
+  out.paths = evaluator.setup().paths;
   out.simulations = evaluator.simulations_run();
   out.cache_hits = evaluator.cache_hits();
   out.simulation_cpu_s = evaluator.simulation_cpu_s();

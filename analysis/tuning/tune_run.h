@@ -3,7 +3,8 @@
 /// One tuning run (`apverify tune`): the reachability data sampled, the
 /// metrics with the start parameters, the Ceres fit, a sweep of the main
 /// metric against the main parameter, the metrics with the fitted
-/// parameters, and a falsification of the fitted parameters. It writes
+/// parameters, a falsification of the fitted parameters and, if the config
+/// asks for it, the trade-off between reach and energy margin. It writes
 /// nothing: reports/tune_outputs.h writes what it found.
 
 #include <functional>
@@ -14,6 +15,7 @@
 #include "analysis/simulation/scenario.h"
 #include "analysis/tuning/fit.h"
 #include "analysis/tuning/reachability.h"
+#include "analysis/tuning/tradeoff.h"
 #include "analysis/tuning/tune_config.h"
 
 namespace apverify::analysis {
@@ -32,12 +34,15 @@ struct TuneRunResult {
   long simulations{0}, cache_hits{0};          ///< of the whole run
   double simulation_cpu_s{0};
   size_t voxels{0};                            ///< occupied by the static samples
+  StaticSamples statics;                       ///< (a)'s samples, for the reach pictures
+  std::vector<std::vector<PathSample>> paths;  ///< (b)'s reference paths
   Metric main_metric{Metric::kPositionAccess};
   std::vector<SweepPoint> sweep;
   Scenario falsify_scenario;                   ///< the falsification's, with the fitted parameters
   FalsifierResult falsification;
   bool held{false};                            ///< no violation with the fitted parameters
-  double setup_s{0}, fit_s{0}, falsify_s{0}, total_s{0};  ///< wall time [s]
+  TradeoffResult tradeoff;                     ///< empty without a tradeoff block
+  double setup_s{0}, fit_s{0}, falsify_s{0}, tradeoff_s{0}, total_s{0};  ///< wall time [s]
 };
 
 struct TuneRunHooks {

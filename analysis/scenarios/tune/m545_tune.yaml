@@ -12,12 +12,18 @@
 # chassis there; with Table 1 AP+ stops near d_end = 0.144 m, 19 mm and 65 mm
 # short) and the lag case are measured before and after, on the fast plant
 # (solver.plant); m545_tune_dynamic.yaml fits them as objectives.
+# The trade-off refits at each energy margin of `tradeoff.margins` (and at
+# constraints.energy_margin, the chosen point), measures every metric and
+# falsifies each fit with the same 16 random inputs at the scenario's 1 kHz
+# and at 50-500 Hz. The boxes reach up to V_c_hat = alpha d0 = 8000 J so that
+# the margin, not a box, bounds E_A_max (the main fit is the same as with
+# the boxes at 7300 / 7500 J).
 name: m545_tune
 seed: 1
 base: ../exp2_narrow_passage.yaml
 parameters:
-  E_A_trans: {lower: 3000, upper: 7300}
-  E_A_max: {lower: 5000, upper: 7500}
+  E_A_trans: {lower: 3000, upper: 7800}
+  E_A_max: {lower: 5000, upper: 8000}
   d_end: {lower: 0.05, upper: 0.18}
 constraints: {energy_margin: 500, energy_gap: 200, distance_gap: 0.02}
 objectives:
@@ -35,3 +41,4 @@ smoothing: {distance: 0.02, energy: 200, error: 0.25}
 solver: {max_iterations: 25, fd_step: 0.02, max_wall_s: 30, plant: eigen-rk-merson, threads: 2}
 plot: {param: E_A_trans, points: 9}
 falsify: {scenario: ../mutants/ap_plus_control.yaml, budget: 20}
+tradeoff: {margins: [3000, 2000, 1500, 1000, 500, 250, 100], falsify_budget: 16, rates: [50, 100, 200, 500]}

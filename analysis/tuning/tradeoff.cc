@@ -1,0 +1,152 @@
+#include "analysis/tuning/tradeoff.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include "analysis/falsification/statistics.h"
+#include "model/file_hash.h"
+
+namespace apverify::analysis {
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// One point, on one thread: the fit (its own evaluator, one thread: the
+// figures do not depend on it), the metrics, the falsifications.
+TradeoffPoint RunPoint(const TuneConfig& c, const ReachabilitySetup& setup,
+                       const TradeoffMargin& margin, uint64_t seed) {
+  const auto start = std::chrono::steady_clock::now();
+  TradeoffPoint out;
+  out.margin = margin;
+  ReachabilitySetup own = setup;
+  own.threads = 1;
+  ReachabilityEvaluator evaluator(std::move(own));
+  TuningProblem problem = c.problem;
+  problem.energy_margin = margin.margin;
+  const MetricBatchFunction metric = [&](const std::vector<MetricPoint>& pts) {
+    std::vector<MetricRequest> requests;
+    requests.reserve(pts.size());
+    for (const auto& q : pts) requests.push_back({q.params, {q.metric}});
+    const std::vector<ReachabilityMetrics> m = evaluator.Evaluate(requests);
+    std::vector<double> values;
+    values.reserve(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) values.push_back(m[i].Smooth(pts[i].metric));
+    return values;
+  };
+  out.fit = Tune(problem, metric);
+  out.metrics = evaluator.Evaluate(out.fit.fitted);
+
+  FalsifierOptions fo = c.falsify.options;
+  fo.budget = c.tradeoff.falsify_budget;
+  fo.seed = seed;
+  fo.threads = 1;
+  fo.on_progress = nullptr;
+  Scenario s = SearchScenario(c.falsify.scenario, fo);
+  s.method = Method::kApPlus;
+  s.params.ap_plus = out.fit.fitted;
+  out.falsification = Falsify(s, fo);
+  // The listed rates and the scenario's own (its falsification above).
+  std::vector<double> rates = c.tradeoff.rates;
+  if (s.control_rate > 0 && std::find(rates.begin(), rates.end(), s.control_rate) == rates.end())
+    rates.insert(std::upper_bound(rates.begin(), rates.end(), s.control_rate), s.control_rate);
+  for (double rate : rates) {
+    if (rate == s.control_rate) {
+      out.rates.push_back({rate, out.falsification.falsified,
+                           out.falsification.best.robustness.rho, out.falsification.simulations});
+      continue;
+    }
+    Scenario at_rate = s;
+    at_rate.control_rate = rate;
+    const FalsifierResult r = Falsify(at_rate, fo);
+    out.rates.push_back({rate, r.falsified, r.best.robustness.rho, r.simulations});
+  }
+  for (auto it = out.rates.rbegin(); it != out.rates.rend() && !it->falsified; ++it)
+    out.slowest_safe_rate = it->rate;
+  for (auto it = out.rates.rbegin(); it != out.rates.rend(); ++it) {
+    if (it->falsified) {
+      out.fastest_violated_rate = it->rate;
+      break;
+    }
+  }
+  out.wall_s = Seconds(start);
+  return out;
+}
+
+std::string PointLine(const TradeoffPoint& p, size_t done, size_t total) {
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "  trade-off %zu/%zu: margin %.0f J%s: E_A_max %.0f J, position_access %.3f, "
+                "best rho %.4f%s (%.1f s)",
+                done, total, p.margin.margin, p.chosen() ? " (chosen)" : "", p.fit.fitted.E_A_max,
+                p.metrics.Hard(Metric::kPositionAccess), p.falsification.best.robustness.rho,
+                p.falsification.falsified ? ", VIOLATION" : "", p.wall_s);
+  return line;
+}
+
+}  // namespace
+
+std::vector<TradeoffMargin> TradeoffMargins(const TuneConfig& c) {
+  std::vector<TradeoffMargin> out;
+  if (c.tradeoff.margins.empty()) return out;
+  for (double m : c.tradeoff.margins)
+    out.push_back({m, m == c.problem.energy_margin ? MarginSource::kChosen : MarginSource::kConfig});
+  const bool listed = std::any_of(out.begin(), out.end(), [](const TradeoffMargin& m) {
+    return m.source == MarginSource::kChosen;
+  });
+  if (!listed) out.push_back({c.problem.energy_margin, MarginSource::kChosen});
+  std::stable_sort(out.begin(), out.end(), [](const TradeoffMargin& a, const TradeoffMargin& b) {
+    return a.margin > b.margin;
+  });
+  return out;
+}
+
+TradeoffResult RunTradeoff(const TuneConfig& c, const ReachabilitySetup& setup,
+                           const TradeoffHooks& hooks) {
+  const auto start = std::chrono::steady_clock::now();
+  TradeoffResult out;
+  const std::vector<TradeoffMargin> margins = TradeoffMargins(c);
+  if (margins.empty()) return out;
+  out.falsify_budget = c.tradeoff.falsify_budget;
+  // The same seed at every point and rate: they are compared on the same inputs.
+  out.falsify_seed = DeriveSeed(c.seed, model::Fnv1a64("tradeoff"));
+  out.threads = std::max(1, std::min(c.threads, static_cast<int>(margins.size())));
+  out.points.resize(margins.size());
+  std::atomic<size_t> next{0};
+  std::mutex lock;
+  size_t done = 0;
+  std::exception_ptr error;
+  auto worker = [&]() {
+    for (;;) {
+      const size_t i = next.fetch_add(1);
+      if (i >= margins.size()) return;
+      try {
+        out.points[i] = RunPoint(c, setup, margins[i], out.falsify_seed);
+      } catch (...) {
+        std::lock_guard<std::mutex> g(lock);
+        if (!error) error = std::current_exception();
+        continue;
+      }
+      std::lock_guard<std::mutex> g(lock);
+      ++done;
+      if (hooks.on_point) hooks.on_point(PointLine(out.points[i], done, margins.size()));
+    }
+  };
+  if (out.threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < out.threads; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  if (error) std::rethrow_exception(error);
+  out.wall_s = Seconds(start);
+  return out;
+}
+
+}  // namespace apverify::analysis
