@@ -67,8 +67,13 @@ void RenderPlot(const PlotFigure& fig, const std::string& dir, const std::string
     for (const PlotSeries& s : fig.panels[p].series) {
       d << "\n\n# index " << index << ": " << s.title << "\n";
       const size_t n = std::min(s.x.size(), s.y.size());
-      for (size_t k = 0; k < n; ++k) d << Num(s.x[k]) << " " << Num(s.y[k]) << "\n";
-      if (n == 0) d << "NaN NaN\n";
+      const bool boxes = s.style == PlotStyle::kBoxes;
+      for (size_t k = 0; k < n; ++k) {
+        d << Num(s.x[k]) << " " << Num(s.y[k]);
+        if (boxes) d << " " << Num(s.box_dx) << " " << Num(s.box_dy);
+        d << "\n";
+      }
+      if (n == 0) d << (boxes ? "NaN NaN NaN NaN\n" : "NaN NaN\n");
       indices[p].push_back(index++);
     }
   }
@@ -76,17 +81,24 @@ void RenderPlot(const PlotFigure& fig, const std::string& dir, const std::string
 
   std::ostringstream g;
   g << "# Renders " << stem << ".png from " << stem << ".dat: gnuplot " << stem << ".gp\n";
-  g << "set terminal pngcairo size " << fig.width_px << ","
-    << fig.height_px_per_panel * static_cast<int>(fig.panels.size())
+  const int columns = std::max(1, fig.columns);
+  const int rows = (static_cast<int>(fig.panels.size()) + columns - 1) / columns;
+  g << "set terminal pngcairo size " << fig.width_px << "," << fig.height_px_per_panel * rows
     << " enhanced font 'DejaVu Sans,10'\n";
   g << "set output " << Quote("." + stem + ".png.tmp") << "\n";
   g << "set datafile missing 'NaN'\n";
   g << "set grid\n";
-  g << "set multiplot layout " << fig.panels.size() << ",1 title " << Quote(fig.title)
+  g << "set multiplot layout " << rows << "," << columns << " title " << Quote(fig.title)
     << " noenhanced\n";
   for (size_t p = 0; p < fig.panels.size(); ++p) {
     const PlotPanel& panel = fig.panels[p];
     g << "unset object\nunset label\n";
+    if (p > 0 && (fig.panels[p - 1].equal_axes || fig.panels[p - 1].reverse_x))
+      g << "set size noratio\nset xrange [] noreverse\n";
+    if (!panel.title.empty())
+      g << "set title " << Quote(panel.title) << " noenhanced\n";
+    else if (p > 0 && !fig.panels[p - 1].title.empty())
+      g << "unset title\n";
     g << "set xlabel " << Quote(panel.xlabel) << " noenhanced\n";
     g << "set ylabel " << Quote(panel.ylabel) << " noenhanced\n";
     if (panel.xmin < panel.xmax)
@@ -98,6 +110,8 @@ void RenderPlot(const PlotFigure& fig, const std::string& dir, const std::string
     else
       g << "set autoscale y\n";
     g << "set key " << panel.legend << " opaque noenhanced\n";
+    if (panel.equal_axes) g << "set size ratio -1\n";
+    if (panel.reverse_x) g << "set xrange [] reverse\n";
     int obj = 1;
     for (const PlotRect& r : panel.rects) {
       g << "set object " << obj++ << " rect from " << Num(r.x0) << "," << Num(r.y0) << " to "
@@ -111,9 +125,22 @@ void RenderPlot(const PlotFigure& fig, const std::string& dir, const std::string
     for (size_t s = 0; s < panel.series.size(); ++s) {
       const PlotSeries& ser = panel.series[s];
       if (s > 0) g << ", \\\n     ";
-      g << Quote(stem + ".dat") << " index " << indices[p][s]
-        << " using 1:2 with lines lc rgb " << Quote(ser.color) << " dt " << ser.dash
-        << " lw " << Num(ser.width) << " title " << Quote(ser.title);
+      g << Quote(stem + ".dat") << " index " << indices[p][s];
+      switch (ser.style) {
+        case PlotStyle::kLines:
+          g << " using 1:2 with lines lc rgb " << Quote(ser.color) << " dt " << ser.dash
+            << " lw " << Num(ser.width);
+          break;
+        case PlotStyle::kPoints:
+          g << " using 1:2 with points lc rgb " << Quote(ser.color) << " pt " << ser.point_type
+            << " ps " << Num(ser.point_size) << " lw " << Num(ser.width);
+          break;
+        case PlotStyle::kBoxes:
+          g << " using 1:2:3:4 with boxxyerror fs solid 1.0 noborder lc rgb "
+            << Quote(ser.color);
+          break;
+      }
+      g << " title " << Quote(ser.title);
     }
     if (panel.series.empty()) g << "NaN notitle";
     g << "\n";
