@@ -30,6 +30,8 @@ add_library(apverify_reports
   printf.cc
   provenance.cc
   simulation_outputs.cc
+  tune_figures.cc
+  tune_html.cc
   tune_outputs.cc
 )
 target_include_directories(apverify_reports PUBLIC ${CMAKE_SOURCE_DIR})

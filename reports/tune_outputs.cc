@@ -11,16 +11,80 @@
 #include "analysis/falsification/counterexample.h"
 #include "analysis/tuning/params_yaml.h"
 #include "model/description.h"
+#include "model/number_format.h"
 #include "reports/atomic_file.h"
 #include "reports/counterexample_io.h"
 #include "reports/json_report.h"
 #include "reports/plots.h"
+#include "reports/tune_figures.h"
 
 namespace apverify::reports {
 namespace {
 
 using analysis::Metric;
 using nlohmann::json;
+
+json MetricsJson(const analysis::ReachabilityMetrics& m);
+
+json TradeoffJson(const analysis::TradeoffResult& t) {
+  json points = json::array();
+  for (const analysis::TradeoffPoint& p : t.points) {
+    json rates = json::array();
+    for (const analysis::TradeoffRate& q : p.rates)
+      rates.push_back({{"rate", q.rate},
+                       {"falsified", q.falsified},
+                       {"best_robustness", Number(q.best_rho)},
+                       {"simulations", q.simulations}});
+    const analysis::FalsifierResult& f = p.falsification;
+    points.push_back(
+        {{"energy_margin", p.margin.margin},
+         {"chosen", p.chosen()},
+         {"E_A_max", p.fit.fitted.E_A_max},
+         {"E_A_trans", p.fit.fitted.E_A_trans},
+         {"d_end", p.fit.fitted.d_end},
+         {"converged", p.fit.converged},
+         {"iterations", p.fit.iterations},
+         {"final_cost", Number(p.fit.final_cost)},
+         {"metrics", MetricsJson(p.metrics)},
+         {"falsification",
+          {{"falsified", f.falsified},
+           {"classification", analysis::ToString(f.classification)},
+           {"best_robustness", Number(f.best.robustness.rho)},
+           {"simulations", f.simulations},
+           {"clopper_pearson_upper_95", Number(f.violation_probability_upper)}}},
+         {"rates", rates},
+         {"slowest_safe_rate", Number(p.slowest_safe_rate)},
+         {"fastest_violated_rate", Number(p.fastest_violated_rate)},
+         {"wall_s", p.wall_s}});
+  }
+  return {{"falsify_budget", t.falsify_budget},
+          {"falsify_seed", t.falsify_seed},
+          {"threads", t.threads},
+          {"wall_s", t.wall_s},
+          {"points", points}};
+}
+
+json SensitivitiesJson(const analysis::TuningProblem& problem, const analysis::TuneResult& fit) {
+  json rows = json::array();
+  for (Eigen::Index r = 0; r < fit.jacobian.rows(); ++r) {
+    json row = json::array();
+    for (Eigen::Index i = 0; i < fit.jacobian.cols(); ++i) row.push_back(Number(fit.jacobian(r, i)));
+    rows.push_back(row);
+  }
+  json params = json::array(), binding = json::object();
+  const auto limits = analysis::FindBindingLimits(problem, fit.fitted);
+  for (size_t i = 0; i < problem.free.size(); ++i) {
+    params.push_back(analysis::ToString(problem.free[i].param));
+    binding[analysis::ToString(problem.free[i].param)] = limits[i];
+  }
+  return {{"residuals", analysis::ResidualNames(problem)},
+          {"parameters", params},
+          {"jacobian_d_residual_d_fraction", rows},
+          {"fraction_scale", fit.fraction_scale},
+          {"residual_values", std::vector<double>(fit.residuals.data(),
+                                                  fit.residuals.data() + fit.residuals.size())},
+          {"binding", binding}};
+}
 
 json MetricsJson(const analysis::ReachabilityMetrics& m) {
   json j;
@@ -44,66 +108,27 @@ std::string Picked(const analysis::TuningProblem& problem) {
   return picked;
 }
 
-// OUT/sweep_PARAM.png: the main metric (and its surrogate) against the main
-// parameter, the start and the fit marked.
-std::string PlotSweep(const analysis::TuneConfig& c, const std::string& config_file,
-                      const analysis::TuneRunResult& r, const std::string& out) {
-  PlotSeries hard_series, smooth_series;
-  for (const analysis::SweepPoint& p : r.sweep) {
-    if (!p.feasible) continue;
-    hard_series.x.push_back(p.value);
-    hard_series.y.push_back(p.metric);
-    smooth_series.x.push_back(p.value);
-    smooth_series.y.push_back(p.smooth);
-  }
-  if (smooth_series.x.empty()) return "";
-  if (!GnuplotAvailable()) {
-    std::fprintf(stderr, "warning: gnuplot not found (Debian package gnuplot-nox): no figure\n");
-    return "";
-  }
-  PlotFigure fig;
-  fig.title = std::string(analysis::ToString(r.main_metric)) + " against " +
-              analysis::ToString(c.plot_param) + " (others at the fit)";
-  PlotPanel panel;
-  panel.xlabel = analysis::ToString(c.plot_param);
-  panel.ylabel = analysis::ToString(r.main_metric);
-  hard_series.title = "metric";
-  hard_series.color = "#000000";
-  smooth_series.title = "smooth surrogate";
-  smooth_series.color = "#cc0000";
-  smooth_series.dash = 2;
-  panel.series = {hard_series, smooth_series};
-  double lo = INFINITY, hi = -INFINITY;
-  for (double y : hard_series.y) lo = std::min(lo, y), hi = std::max(hi, y);
-  for (double y : smooth_series.y) lo = std::min(lo, y), hi = std::max(hi, y);
-  if (!(hi > lo)) hi = lo + 1;
-  const auto marker = [&](double x, const char* title, const char* color) {
-    PlotSeries s;
-    s.title = title;
-    s.x = {x, x};
-    s.y = {lo, hi};
-    s.color = color;
-    s.dash = 3;
-    return s;
-  };
-  panel.series.push_back(marker(GetParam(r.fit.start, c.plot_param), "start", "#0000cc"));
-  panel.series.push_back(marker(GetParam(r.fit.fitted, c.plot_param), "fitted", "#008800"));
-  panel.legend = "bottom right";
-  fig.panels = {panel};
-  fig.header_comments = {"apverify tune " + config_file, "seed " + std::to_string(c.seed),
-                         VersionString()};
-  const std::string stem = std::string("sweep_") + analysis::ToString(c.plot_param);
-  RenderPlot(fig, out, stem);
-  return out + "/" + stem + ".png";
-}
-
 }  // namespace
 
 TuneOutputs WriteTuneOutputs(const analysis::TuneConfig& c, const std::string& config_file,
                              const analysis::TuneRunResult& r, const std::string& out,
                              const std::string& certify_config, bool plots) {
   TuneOutputs w;
-  if (plots) w.sweep_figure = PlotSweep(c, config_file, r, out);
+  if (plots && !GnuplotAvailable()) {
+    std::fprintf(stderr, "warning: gnuplot not found (Debian package gnuplot-nox): no figures\n");
+    plots = false;
+  }
+  if (plots) {
+    const std::string sweep = PlotSweep(c, config_file, r, out);
+    if (!sweep.empty()) w.sweep_figure = out + "/" + sweep;
+    MakeDirectories(out + "/figures");
+    const auto in_figures = [](const std::string& file) {
+      return file.empty() ? file : "figures/" + file;
+    };
+    w.reach_figure = in_figures(PlotReachMap(c, config_file, r, out + "/figures"));
+    w.speed_figure = in_figures(PlotSpeedBudget(c, config_file, r, out + "/figures"));
+    w.tradeoff_figure = in_figures(PlotTradeoff(c, config_file, r, out + "/figures"));
+  }
   const analysis::FalsifierResult& fr = r.falsification;
   if (fr.falsified) {
     analysis::Counterexample ce =
@@ -213,6 +238,7 @@ json TuneJson(const analysis::TuneConfig& c, const std::string& config_file,
                 {"fd_step", problem.fd_step},
                 {"static_fd_step", problem.static_fd_step},
                 {"max_iterations", problem.max_iterations}};
+  j["sensitivities"] = SensitivitiesJson(problem, r.fit);
   j["sweep"] = {{"param", analysis::ToString(c.plot_param)},
                 {"metric", analysis::ToString(r.main_metric)},
                 {"points", sweep},
@@ -235,12 +261,14 @@ json TuneJson(const analysis::TuneConfig& c, const std::string& config_file,
                         {"clopper_pearson_upper_95",
                          Number(fr.violation_probability_upper)},
                         {"counterexample", w.counterexample.empty() ? json(nullptr) : json(w.counterexample)}};
-  j["outputs"] = {{"fitted_scenario", out + "/fitted_scenario.yaml"},
+  if (!r.tradeoff.points.empty()) j["tradeoff"] = TradeoffJson(r.tradeoff);
+  j["outputs"] = {{"report", out + "/report.html"},
+                  {"fitted_scenario", out + "/fitted_scenario.yaml"},
                   {"fitted_falsify", out + "/fitted_falsify.yaml"},
                   {"fitted_certify", out + "/fitted_certify.yaml"},
                   {"ceres_summary", out + "/ceres_summary.txt"}};
   j["wall_time_s"] = {{"setup", r.setup_s}, {"fit", r.fit_s}, {"falsify", r.falsify_s},
-                      {"total", r.total_s}};
+                      {"tradeoff", r.tradeoff_s}, {"total", r.total_s}};
   j["provenance"] = ProvenanceToJson(provenance);
   return j;
 }
@@ -280,8 +308,25 @@ std::string TuneSummaryText(const analysis::TuneConfig& c, const analysis::TuneR
               analysis::ToString(c.falsify.options.optimizer), r.falsification.simulations,
               r.held ? "no violation, the fitted parameters held" : "VIOLATION FOUND",
               r.falsification.best.robustness.rho);
-  t += Printf("  wrote %s/tune.json, fitted_scenario.yaml, fitted_falsify.yaml, fitted_certify.yaml, "
-              "ceres_summary.txt%s\n",
+  if (!r.tradeoff.points.empty()) {
+    t += Printf("  trade-off (%zu fits, falsification %ld simulations each, %d thread(s), %.1f s):\n",
+                r.tradeoff.points.size(), r.tradeoff.falsify_budget, r.tradeoff.threads,
+                r.tradeoff.wall_s);
+    t += Printf("  %10s %9s %9s %15s %12s %10s %10s %12s\n", "margin [J]", "E_A_max", "E_A_trans",
+                analysis::ToString(r.main_metric), "speed_budget", "best rho", "violation",
+                "safe rate");
+    for (const analysis::TradeoffPoint& p : r.tradeoff.points)
+      t += Printf("  %10.0f %9.0f %9.0f %15.4f %12.4f %10.4f %10s %12s%s\n", p.margin.margin,
+                  p.fit.fitted.E_A_max, p.fit.fitted.E_A_trans, p.metrics.Hard(r.main_metric),
+                  p.metrics.Hard(Metric::kSpeedBudget), p.falsification.best.robustness.rho,
+                  p.falsification.falsified ? "FOUND" : "none",
+                  (std::isfinite(p.slowest_safe_rate) ? model::FormatFixed(p.slowest_safe_rate, 0) + " Hz"
+                                                      : std::string("none"))
+                      .c_str(),
+                  p.chosen() ? "  (chosen)" : "");
+  }
+  t += Printf("  wrote %s/report.html, tune.json, fitted_scenario.yaml, fitted_falsify.yaml, "
+              "fitted_certify.yaml, ceres_summary.txt%s\n",
               out.c_str(), w.sweep_figure.empty() ? "" : (", " + w.sweep_figure).c_str());
   return t;
 }

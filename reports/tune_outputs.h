@@ -19,12 +19,16 @@ namespace apverify::reports {
 struct TuneOutputs {
   std::string counterexample;   ///< OUT/counterexample.json
   std::string sweep_figure;     ///< OUT/sweep_PARAM.png
+  /// Relative to OUT: figures/reach_map.png, figures/speed_budget.png,
+  /// figures/tradeoff.png.
+  std::string reach_figure, speed_figure, tradeoff_figure;
   bool fitted_certify{false};   ///< OUT/fitted_certify.yaml (built-in M545 only)
 };
 
-/// Writes every output into `out` but tune.json. `certify_config` is the
-/// default certification config the fitted one derives from; `plots` asks
-/// for the sweep figure (gnuplot).
+/// Writes every output into `out` but tune.json and report.html.
+/// `certify_config` is the default certification config the fitted one
+/// derives from; `plots` asks for the figures (gnuplot; skipped with a
+/// warning if it is missing).
 TuneOutputs WriteTuneOutputs(const analysis::TuneConfig& config, const std::string& config_file,
                              const analysis::TuneRunResult& result, const std::string& out,
                              const std::string& certify_config, bool plots);
@@ -32,6 +36,11 @@ TuneOutputs WriteTuneOutputs(const analysis::TuneConfig& config, const std::stri
 nlohmann::json TuneJson(const analysis::TuneConfig& config, const std::string& config_file,
                         const analysis::TuneRunResult& result, const TuneOutputs& outputs,
                         const std::string& out, const Provenance& provenance);
+/// report.html: one self-contained page (reports/html_page.h) with the
+/// figures of `outputs` embedded.
+std::string TuneReportHtml(const analysis::TuneConfig& config, const std::string& config_file,
+                           const analysis::TuneRunResult& result, const TuneOutputs& outputs,
+                           const std::string& out, const Provenance& provenance);
 /// The console summary.
 std::string TuneSummaryText(const analysis::TuneConfig& config,
                             const analysis::TuneRunResult& result, const TuneOutputs& outputs,

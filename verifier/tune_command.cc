@@ -25,7 +25,10 @@ int RunTune(const TuneOptions& o) {
   const analysis::TuneRunResult r = analysis::RunTuning(c, hooks);
   const reports::TuneOutputs w =
       reports::WriteTuneOutputs(c, o.config, r, o.out, DefaultCertifyConfig(), o.plots);
-  const auto j = reports::TuneJson(c, o.config, r, w, o.out, reports::CurrentProvenance());
+  const reports::Provenance provenance = reports::CurrentProvenance();
+  reports::WriteFileAtomically(o.out + "/report.html",
+                               reports::TuneReportHtml(c, o.config, r, w, o.out, provenance));
+  const auto j = reports::TuneJson(c, o.config, r, w, o.out, provenance);
   reports::WriteJson(o.out + "/tune.json", j);
   if (o.json)
     std::cout << j.dump(2) << "\n";

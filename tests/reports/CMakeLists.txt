@@ -1,2 +1,6 @@
 # The certification evidence: verdict rule, JSON, JUnit and HTML.
 apverify_test(evidence_test SOURCES evidence_test.cc LIBS apverify_reports)
+# The tune report's reach projection and report.html on hand-made data.
+apverify_test(tune_html_test SOURCES tune_html_test.cc LIBS apverify_reports)
+target_compile_definitions(tune_html_test PRIVATE
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")

@@ -15,3 +15,10 @@ target_compile_definitions(certify_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apve
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios"
   APVERIFY_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
 add_dependencies(certify_test apverify)
+
+# tune end to end on a small config: report.html rendered in headless Chromium
+# (skipped without it), the trade-off in tune.json.
+apverify_test(tune_report_test SOURCES tune_report_test.cc LIBS nlohmann_json::nlohmann_json)
+target_include_directories(tune_report_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(tune_report_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>")
+add_dependencies(tune_report_test apverify)
