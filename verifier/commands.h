@@ -101,7 +101,7 @@ int RunCampaign(CampaignOptions o);
 struct TuneOptions {
   std::string config;            ///< tune config (YAML)
   std::string out{"out/tune"};   ///< folder of every output
-  bool plots{true};              ///< render the sweep figure with gnuplot
+  bool plots{true};              ///< render the figures with gnuplot
   bool json{false};              ///< print tune.json
 };
 /// Exit 0: fitted and no violation found with the fitted parameters; 1: the

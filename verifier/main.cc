@@ -250,15 +250,19 @@ int main(int argc, char** argv) {
       "paths), dynamic_reach (targets reached under AP+), tracking_lag (time off the "
       "reference near obstacles). Prints and writes the fitted parameters, the metrics before "
       "and after, Ceres's summary and a sweep figure of the main metric against the main "
-      "parameter, then falsifies the fitted parameters. Writes OUT/tune.json, "
+      "parameter, then falsifies the fitted parameters; with a tradeoff block, refits at each "
+      "energy margin (V_c_hat - E_A_max) and falsifies each fit at a few control rates. Writes "
+      "OUT/report.html (one self-contained page: the fit, the reach map, the speed budget, the "
+      "sensitivities, the trade-off, the falsification), OUT/tune.json, "
       "OUT/fitted_scenario.yaml (read by simulate), OUT/fitted_falsify.yaml (read by "
-      "falsify), OUT/ceres_summary.txt and OUT/sweep_PARAM.png. Exit 0: fitted and no "
-      "violation found; 1: a violation (or no usable fit); 2: bad input");
+      "falsify), OUT/fitted_certify.yaml (read by certify), OUT/ceres_summary.txt, "
+      "OUT/sweep_PARAM.png and OUT/figures/. Exit 0: fitted and no violation found; 1: a "
+      "violation (or no usable fit); 2: bad input");
   tune_cmd->add_option("config", tune.config,
                        "Tune config (YAML), e.g. analysis/scenarios/tune/m545_tune.yaml")
       ->required();
   tune_cmd->add_option("--out", tune.out, "Output folder")->capture_default_str();
-  tune_cmd->add_flag("!--no-plots", tune.plots, "Skip the sweep figure (no gnuplot needed)");
+  tune_cmd->add_flag("!--no-plots", tune.plots, "Skip the figures (no gnuplot needed)");
   tune_cmd->add_flag("--json", tune.json, "Print tune.json");
 
   // ---- certify / check --------------------------------------------------------
