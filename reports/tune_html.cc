@@ -295,15 +295,13 @@ std::string TuneReportHtml(const analysis::TuneConfig& c, const std::string& con
                    (r.held ? "found no violation" : "found a violation") + " in " +
                    std::to_string(r.falsification.simulations) + " simulations (best rho " +
                    Sig(r.falsification.best.robustness.rho) + ").");
-  page.Nav({{"parameters", "parameters"},
-            {"metrics", "metrics"},
-            {"reach", "reach"},
-            {"sensitivities", "sensitivities"},
-            {"ceres", "Ceres"},
-            {"tradeoff", "trade-off"},
-            {"falsification", "falsification"},
-            {"outputs", "outputs"},
-            {"provenance", "provenance"}});
+  HtmlRows nav = {{"parameters", "parameters"},   {"metrics", "metrics"},
+                  {"reach", "reach"},             {"sensitivities", "sensitivities"},
+                  {"ceres", "Ceres"},             {"tradeoff", "trade-off"},
+                  {"falsification", "falsification"}, {"outputs", "outputs"},
+                  {"provenance", "provenance"}};
+  if (r.tradeoff.points.empty()) nav.erase(nav.begin() + 5);
+  page.Nav(nav);
   std::string objectives;
   for (const auto& o : c.problem.objectives)
     objectives += std::string(objectives.empty() ? "" : ", ") + analysis::ToString(o.metric);
