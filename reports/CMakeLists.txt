@@ -23,12 +23,15 @@ add_library(apverify_reports
   falsify_outputs.cc
   figures.cc
   html.cc
+  html_page.cc
   json_report.cc
   model_outputs.cc
   plots.cc
   printf.cc
   provenance.cc
   simulation_outputs.cc
+  tune_figures.cc
+  tune_html.cc
   tune_outputs.cc
 )
 target_include_directories(apverify_reports PUBLIC ${CMAKE_SOURCE_DIR})

@@ -2,8 +2,10 @@
 # config and the tuning run. Ceres stays private.
 add_library(apverify_tuning
   fit.cc
+  fit_rules.cc
   params_yaml.cc
   reachability.cc
+  tradeoff.cc
   tune_config.cc
   tune_run.cc
 )
