@@ -117,7 +117,7 @@ bool PreconditionsHold(const Scenario& s) {
 }
 
 Violation Classify(double rho, const SimulationResult& result, const Scenario& scenario) {
-  if (result.left_joint_range) return Violation::kInvalid;
+  if (result.left_joint_range || result.module_fault) return Violation::kInvalid;
   if (!(rho <= 0)) return Violation::kNone;
   if (!result.completed) return Violation::kNumerical;
   if (scenario.method != Method::kApPlus && scenario.method != Method::kApPlusSwitch)

@@ -2,6 +2,7 @@
 // (eq. 22) with limiting of the nominal control (eqs. 23-28), and the basic
 // switching law (eq. 13) it refines.
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -68,6 +69,8 @@ class ApPlusModule final : public SafetyModule {
 
     const Energy energy = EnergyAt(in, p_, d_star, grad_, &M_qdot_, &f_A_);
     const double E_A = energy.E_A;
+    // Finite inputs can still overflow T = qdot^T M qdot / 2: fail safe.
+    if (!std::isfinite(E_A)) return SafeCommand(in, f, diag);
     // eq. (16): d*_dot = e_1*^T (J_1* - J_2*) qdot, then omega_A.
     const double d_star_dot = grad_.dot(in.qdot);
     const double omega_A =
@@ -182,6 +185,8 @@ class ApPlusSwitchModule final : public SafetyModule {
     const bool has_pair = HasPair(closest);
     const Energy energy = EnergyAt(in, p_, d_star, grad_, &M_qdot_, &f_A_);
     const double E_A = energy.E_A;
+    // Finite inputs can still overflow T = qdot^T M qdot / 2: fail safe.
+    if (!std::isfinite(E_A)) return SafeCommand(in, f, diag);
 
     if (f->size() != num_dofs()) f->resize(num_dofs());
     const bool avoid = E_A > p_.E_A_max;  // eq. (13)

@@ -179,6 +179,7 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
       }
       loop.Tick(t, q, qdot);
       if (loop.diag().fault) {
+        r.module_fault = true;
         // The module saw a non-finite input and commanded its safe command:
         // the run is no evidence from here on.
         r.failure = "safety module fault at t = " + std::to_string(t) +

@@ -53,6 +53,9 @@ struct SimulationResult {
   /// The run left a joint range by more than model::kJointRangeTolerance: not
   /// a run the machine can make, evidence of nothing.
   bool left_joint_range{false};
+  /// The safety module saw a non-finite input and commanded its safe command;
+  /// the run stopped there (not completed) and is no evidence: invalid.
+  bool module_fault{false};
   double max_tracking_error{NAN};  ///< [m], if the controller tracks a point
   double final_tracking_error{NAN};
   double sim_time_s{0};

@@ -319,6 +319,21 @@ TEST(Classify, RunOutsideAJointRangeIsInvalid) {
   EXPECT_EQ(Classify(-1.0, inside, plus), Violation::kAssumption);
 }
 
+// A start speed whose kinetic energy overflows (E_A = inf) makes the module
+// command its safe command and flag a fault: the loop stops the run there,
+// marks it, and the run is invalid (evidence of nothing), not a violation
+// nor "numerical".
+TEST(Classify, ModuleFaultMakesTheRunInvalid) {
+  Scenario s = ShortScenario(0.5);
+  s.qdot0[1] = 1e200;
+  const SimulationResult r = Simulate(s);
+  EXPECT_TRUE(r.module_fault);
+  EXPECT_FALSE(r.completed);
+  EXPECT_THAT(r.failure, ::testing::HasSubstr("safety module fault at t = 0"));
+  EXPECT_EQ(Classify(-1.0, r, s), Violation::kInvalid);
+  EXPECT_EQ(Classify(+1.0, r, s), Violation::kInvalid);
+}
+
 // A run that comes within d0 has its local minima of d* refined between
 // ticks; rho is the smaller of the two margins.
 TEST(EvaluateInput, RefinesAndCombinesMargins) {

@@ -65,6 +65,20 @@ TEST(FailSafe, NonFiniteInputGivesGravityCompensationOnly) {
   }
 }
 
+// Finite inputs whose kinetic energy overflows (qdot 1e200: T = inf) make
+// AP+ and ap+switch fail safe too, since E_A is what they regulate.
+TEST(FailSafe, OverflowingEnergyGivesGravityCompensationOnly) {
+  for (Method m : {Method::kApPlus, Method::kApPlusSwitch}) {
+    System s = HandSystem(0.375, kQdotA, Vec({50, -70, 90}));
+    s.qdot[0] = 1e200;
+    VectorXd f;
+    SafetyDiagnostics diag;
+    Make(m)->Compute(s.Input(), &f, &diag);
+    EXPECT_EQ(f, Vec({1, 2, 0})) << ToString(m);
+    EXPECT_TRUE(diag.fault) << ToString(m);
+  }
+}
+
 // A non-finite g itself: the safe command is zero, still never f_o.
 TEST(FailSafe, NonFiniteGravityGivesZero) {
   for (Method m : {Method::kAp, Method::kApPlus, Method::kApPlusSwitch}) {
