@@ -1,8 +1,8 @@
 #include "model/file_hash.h"
 
 #include <cstdio>
-#include <fstream>
-#include <sstream>
+
+#include "model/bounded_file.h"
 
 namespace apverify::model {
 
@@ -14,10 +14,14 @@ uint64_t Fnv1a64(const std::string& bytes, uint64_t h) {
 std::string HashFiles(const std::vector<std::string>& files) {
   uint64_t h = kFnvOffset;
   for (const auto& f : files) {
-    std::ifstream in(f, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    h = Fnv1a64(text.str(), h);
+    // Bounded like every read of an input (the loaders refused a file that is
+    // not regular or over the cap; one that changed since hashes as empty).
+    std::string text;
+    try {
+      text = ReadBoundedFile(f);
+    } catch (const FileError&) {
+    }
+    h = Fnv1a64(text, h);
     h = Fnv1a64(std::string(1, '\xff'), h);  // separates the files
   }
   char buf[17];

@@ -1,8 +1,15 @@
 #include "model/yaml_reader.h"
 
+#include <cerrno>
 #include <cmath>
-#include <fstream>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
 #include <sstream>
+
+#include <yaml-cpp/eventhandler.h>
+
+#include "model/bounded_file.h"
 
 namespace apverify::model {
 namespace {
@@ -13,7 +20,113 @@ std::string Join(const std::vector<std::string>& lines) {
   return out;
 }
 
-bool ParseDouble(const std::string& s, double* out) {
+// Thrown by the scan below to stop at the first breach of a limit.
+struct LimitBreach {
+  YAML::Mark mark;
+  std::string message;
+};
+
+// One pass over the parser's events before any node is built: bounds the
+// nesting depth and the size of the document with every alias expanded (a
+// "billion laughs" file is a few lines whose expansion is huge), refuses an
+// alias to a node that contains it (a cycle) and records every duplicate key
+// of a mapping (yaml-cpp keeps the first silently). Nothing here recurses.
+class DocumentScan : public YAML::EventHandler {
+ public:
+  std::vector<std::pair<YAML::Mark, std::string>> duplicates;
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    Leaf(mark, anchor, nullptr);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    if (anchor >= sizes_.size() || sizes_[anchor] < 0)
+      throw LimitBreach{mark, "an alias refers to a node that contains it (a cycle); aliases "
+                              "must refer to a complete earlier node"};
+    Add(mark, sizes_[anchor]);
+    Key(mark, nullptr);
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string& value) override {
+    Leaf(mark, anchor, &value);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    Open(mark, anchor, false);
+  }
+  void OnSequenceEnd() override { Close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    Open(mark, anchor, true);
+  }
+  void OnMapEnd() override { Close(); }
+
+ private:
+  struct Frame {
+    YAML::anchor_t anchor{0};
+    bool map{false};
+    std::size_t children{0};
+    double nodes{1};  // this node and everything under it, aliases expanded
+    std::set<std::string> keys;
+  };
+
+  void Anchor(YAML::anchor_t anchor, double size) {
+    if (anchor == 0) return;
+    if (sizes_.size() <= anchor) sizes_.resize(anchor + 1, -1);
+    sizes_[anchor] = size;
+  }
+  void Add(const YAML::Mark& mark, double n) {
+    total_ += n;
+    if (!stack_.empty()) stack_.back().nodes += n;
+    if (total_ > kMaxYamlNodes)
+      throw LimitBreach{mark, "the document has more than " +
+                                  std::to_string(static_cast<long>(kMaxYamlNodes)) +
+                                  " nodes with its aliases expanded (the limit)"};
+  }
+  // A child of the innermost collection; in a mapping every other child is a key.
+  void Key(const YAML::Mark& mark, const std::string* scalar) {
+    if (stack_.empty()) return;
+    Frame& f = stack_.back();
+    const bool is_key = f.map && f.children % 2 == 0;
+    ++f.children;
+    if (is_key && scalar != nullptr && !f.keys.insert(*scalar).second)
+      duplicates.push_back({mark, *scalar});
+  }
+  void Leaf(const YAML::Mark& mark, YAML::anchor_t anchor, const std::string* scalar) {
+    Add(mark, 1);
+    Key(mark, scalar);
+    Anchor(anchor, 1);
+  }
+  void Open(const YAML::Mark& mark, YAML::anchor_t anchor, bool map) {
+    Key(mark, nullptr);
+    if (stack_.size() >= static_cast<std::size_t>(kMaxYamlDepth))
+      throw LimitBreach{mark, "nesting is deeper than " + std::to_string(kMaxYamlDepth) +
+                                  " levels (the limit)"};
+    if (anchor != 0) Anchor(anchor, -1);  // open: an alias to it now is a cycle
+    Frame f;
+    f.anchor = anchor;
+    f.map = map;
+    stack_.push_back(std::move(f));
+    total_ += 1;
+  }
+  void Close() {
+    if (stack_.empty()) return;
+    const double nodes = stack_.back().nodes;
+    const YAML::anchor_t anchor = stack_.back().anchor;
+    stack_.pop_back();
+    if (!stack_.empty()) stack_.back().nodes += nodes;
+    Anchor(anchor, nodes);
+  }
+
+  std::vector<Frame> stack_;
+  std::vector<double> sizes_;  // by anchor id: the node's expanded size; -1 while open
+  double total_{0};
+};
+
+}  // namespace
+
+bool ParseNumber(const std::string& s, double* out) {
   // YAML spells infinities and NaN as .inf / .nan; they are read so that the
   // rule "must be finite" can name them.
   std::string t = s;
@@ -21,42 +134,71 @@ bool ParseDouble(const std::string& s, double* out) {
   if (t == ".inf" || t == "+.inf") { *out = INFINITY; return true; }
   if (t == "-.inf") { *out = -INFINITY; return true; }
   if (t == ".nan") { *out = NAN; return true; }
-  try {
-    size_t used = 0;
-    *out = std::stod(s, &used);
-    return used == s.size();
-  } catch (const std::exception&) {
-    return false;
-  }
+  if (s.empty() || std::isspace(static_cast<unsigned char>(s[0]))) return false;
+  // strtod, not stod: stod throws on ERANGE, which strtod also sets for a
+  // denormal such as 1e-320 (a number) and for an overflow (returned as
+  // +-HUGE_VAL = inf, which "must be finite" then names).
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size()) return false;
+  *out = v;
+  return true;
 }
-
-}  // namespace
 
 InputError::InputError(std::vector<std::string> messages)
     : std::runtime_error(Join(messages)), messages_(std::move(messages)) {}
 
 YamlReader::YamlReader(std::string path) : path_(std::move(path)) {
-  std::ifstream in(path_);
-  if (!in) {
-    errors_.push_back(path_ + ": cannot open the file");
+  std::string text;
+  try {
+    text = ReadBoundedFile(path_, kMaxTextFileBytes);
+  } catch (const FileError& e) {
+    std::error_code ec;
+    if (!std::filesystem::exists(std::filesystem::symlink_status(path_, ec)))
+      errors_.push_back(path_ + ": cannot open the file: no such file");
+    else
+      errors_.push_back(e.what());
     return;
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  try {
-    root_ = YAML::Load(ss.str());
-  } catch (const YAML::Exception& e) {
-    errors_.push_back(path_ + ":" + std::to_string(e.mark.line + 1) + ":" +
-                      std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
-  }
+  Load(text);
 }
 
 YamlReader::YamlReader(std::string path, const std::string& text) : path_(std::move(path)) {
+  if (text.size() > kMaxTextFileBytes) {
+    errors_.push_back("'" + path_ + "': size " + std::to_string(text.size()) +
+                      " bytes is over the limit of " + std::to_string(kMaxTextFileBytes) +
+                      " bytes");
+    return;
+  }
+  Load(text);
+}
+
+void YamlReader::Load(const std::string& text) {
+  const auto syntax = [this](const YAML::Exception& e) {
+    errors_.push_back(path_ + ":" + std::to_string(e.mark.line + 1) + ":" +
+                      std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+  };
+  // The limits first, on the parser's events: no node is built for a file
+  // that breaks them.
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentScan scan;
+    parser.HandleNextDocument(scan);
+    for (const auto& [mark, key] : scan.duplicates)
+      errors_.push_back(Where(mark) + ": " + key +
+                        "; duplicate key (a key may appear once in a mapping)");
+  } catch (const LimitBreach& b) {
+    errors_.push_back(Where(b.mark) + ": " + b.message);
+  } catch (const YAML::Exception& e) {
+    syntax(e);
+  }
+  if (!errors_.empty()) return;
   try {
     root_ = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    errors_.push_back(path_ + ":" + std::to_string(e.mark.line + 1) + ":" +
-                      std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+    syntax(e);
   }
 }
 
@@ -124,7 +266,7 @@ YAML::Node YamlReader::Child(const YAML::Node& map, const std::string& key, cons
 
 double YamlReader::AsNumber(const YAML::Node& node, const std::string& key) {
   double v = NAN;
-  if (!node.IsScalar() || !ParseDouble(node.Scalar(), &v)) {
+  if (!node.IsScalar() || !ParseNumber(node.Scalar(), &v)) {
     Error(node, key, "must be a number");
     return NAN;
   }

@@ -3,6 +3,7 @@
 // file:line:column, the dotted key, the offending value and the rule it
 // breaks, so that a user sees all of them at once. Internal to the project
 // (it exposes yaml-cpp); public APIs take and return plain structs.
+#include <cstddef>
 #include <initializer_list>
 #include <optional>
 #include <stdexcept>
@@ -13,6 +14,18 @@
 #include <yaml-cpp/yaml.h>
 
 namespace apverify::model {
+
+/// Largest YAML or JSON file read [bytes] (16 MiB; the shipped files are a few kB).
+constexpr std::size_t kMaxTextFileBytes = std::size_t{16} << 20;
+/// Deepest nesting of collections in a YAML document (the formats need 6).
+constexpr int kMaxYamlDepth = 64;
+/// Most nodes of a YAML document with its aliases expanded.
+constexpr double kMaxYamlNodes = 2e6;
+
+/// Parses a number as the YAML readers do: decimal or exponent notation (a
+/// denormal such as 1e-320 included), or YAML's .inf, -.inf and .nan (which
+/// the readers then name as not finite). False if `text` is not a number.
+bool ParseNumber(const std::string& text, double* out);
 
 /// Input that breaks one or more rules. what() holds every message, one a line.
 class InputError : public std::runtime_error {
@@ -27,8 +40,11 @@ class InputError : public std::runtime_error {
 /// Collects the problems found while reading one file.
 class YamlReader {
  public:
-  /// Parses `path`. A file that cannot be opened or parsed is reported as an
-  /// error (ok() is false and root() is null).
+  /// Parses `path`. A file that cannot be opened or parsed, that is not a
+  /// regular file or is over kMaxTextFileBytes, whose nesting is deeper than
+  /// kMaxYamlDepth, whose aliases expand past kMaxYamlNodes or that repeats
+  /// a key of a mapping is reported as an error (ok() is false and root() is
+  /// null); nothing is read from a FIFO or a device.
   explicit YamlReader(std::string path);
   /// Parses text held in memory; `path` only names it in messages.
   YamlReader(std::string path, const std::string& text);
@@ -79,6 +95,7 @@ class YamlReader {
   static std::string Render(const YAML::Node& node);
 
  private:
+  void Load(const std::string& text);
   std::string Where(const YAML::Mark& mark) const;
   std::string path_;
   YAML::Node root_;
