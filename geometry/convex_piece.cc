@@ -1,14 +1,11 @@
 #include "geometry/convex_piece.h"
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <vector>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
 
@@ -58,6 +55,12 @@ ConvexPiece ConvexPiece::FromPoints(const std::vector<Eigen::Vector3d>& points,
       throw GeometryError(what + ": point " + std::to_string(i) +
                           " has a non-finite coordinate " + FormatPoint(points[i]) +
                           "; every coordinate must be a finite number [m]");
+    }
+    if (points[i].cwiseAbs().maxCoeff() > kMaxCoordinate) {
+      throw GeometryError(what + ": point " + std::to_string(i) + " " + FormatPoint(points[i]) +
+                          " is farther than the limit |coordinate| <= " +
+                          std::to_string(static_cast<int>(kMaxCoordinate)) +
+                          " m from its body's origin");
     }
   }
   if (points.size() < 4) {
@@ -118,49 +121,6 @@ ConvexPiece ConvexPiece::FromPoints(const std::vector<Eigen::Vector3d>& points,
   internal::PieceAccess::SetFast(&piece,
                                  internal::MakeFastGeometry(piece.vertices_, piece.triangles_));
   return piece;
-}
-
-ConvexPiece ConvexPiece::FromMeshFile(const std::string& path, const std::string& what) {
-  {
-    // Never open a FIFO or a device (opening a FIFO blocks; /dev/zero never
-    // ends), nor a file over the size cap.
-    std::error_code ec;
-    const auto status = std::filesystem::status(path, ec);
-    if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
-      throw GeometryError(what + ": mesh file '" + path +
-                          "' is not a regular file; only regular files are read");
-    }
-    constexpr std::uintmax_t kMaxBytes = std::uintmax_t{256} << 20;
-    const std::uintmax_t size = std::filesystem::file_size(path, ec);
-    if (!ec && size > kMaxBytes) {
-      throw GeometryError(what + ": mesh file '" + path + "' has " + std::to_string(size) +
-                          " bytes, over the limit of " + std::to_string(kMaxBytes) + " bytes");
-    }
-  }
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) {
-      throw GeometryError(what + ": mesh file '" + path +
-                          "' is missing or cannot be opened for reading");
-    }
-  }
-  std::vector<Point> points;
-  std::vector<std::vector<std::size_t>> polygons;
-  bool ok = false;
-  try {
-    ok = CGAL::IO::read_polygon_soup(path, points, polygons, CGAL::parameters::verbose(false));
-  } catch (const std::exception& e) {
-    throw GeometryError(what + ": mesh file '" + path + "' is unreadable (" + e.what() +
-                        "); expected OFF, OBJ, PLY or STL");
-  }
-  if (!ok || points.empty()) {
-    throw GeometryError(what + ": mesh file '" + path +
-                        "' is unreadable or has no vertices; expected OFF, OBJ, PLY or STL");
-  }
-  std::vector<Eigen::Vector3d> vertices;
-  vertices.reserve(points.size());
-  for (const Point& p : points) vertices.emplace_back(p.x(), p.y(), p.z());
-  return FromPoints(vertices, what + " (mesh file '" + path + "')");
 }
 
 }  // namespace apverify::geometry

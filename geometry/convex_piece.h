@@ -20,24 +20,24 @@ class GeometryError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The largest |coordinate| of a piece's point [m]. The exact tier squares
+/// coordinates (CGAL's Polytope_distance_d overflows near 1e154 and then
+/// reads out of bounds): a physical bound keeps every product finite. Robot
+/// descriptions check the same bound with the key located.
+constexpr double kMaxCoordinate = 1e4;
+
 /// A convex polytope: the convex hull of a point set, in the frame of the body
 /// that carries it. Immutable once made.
 class ConvexPiece {
  public:
   /// Hull of `points` [m]. `what` names the piece in messages, for example
   /// "bodies[3] (shovel) collision[1]".
-  /// @throws GeometryError if a coordinate is NaN or infinite, or if there are
-  ///         fewer than four points that are not coplanar.
+  /// Mesh files are read by model::ReadMesh (bounded) and handed here.
+  /// @throws GeometryError if a coordinate is NaN or infinite or above
+  ///         kMaxCoordinate in magnitude, or if there are fewer than four
+  ///         points that are not coplanar.
   static ConvexPiece FromPoints(const std::vector<Eigen::Vector3d>& points,
                                 const std::string& what);
-
-  /// Hull of the vertices of a mesh file read with CGAL's IO (OFF, OBJ, PLY,
-  /// STL). Refuses what is not a regular file and files over 256 MiB, but
-  /// CGAL trusts a header's counts (an OFF declaring 10^9 faces allocates
-  /// gigabytes): user input goes through model::ReadMesh, which is bounded.
-  /// @throws GeometryError if the file is missing, unreadable or its
-  ///         vertices do not span a volume.
-  static ConvexPiece FromMeshFile(const std::string& path, const std::string& what);
 
   /// Vertices of the hull (only the extreme points) [m].
   const std::vector<Eigen::Vector3d>& vertices() const { return vertices_; }

@@ -30,6 +30,9 @@ using internal::BoxPoints;
 using internal::CylinderPoints;
 
 
+// "1e+07" as the messages spell a bound.
+std::string Limit(double v) { return FormatNumber(v); }
+
 class DescriptionParser {
  public:
   explicit DescriptionParser(YamlReader* r) : r_(*r) {}
@@ -43,6 +46,7 @@ class DescriptionParser {
       return d;
     d.name = r_.String(root, "", "name");
     d.gravity = r_.Vec3(root, "", "gravity", Eigen::Vector3d(0, 0, -9.81));
+    BoundVec3(root["gravity"], "gravity", d.gravity, kMaxGravity, "m/s^2");
 
     YAML::Node bodies = r_.Child(root, "", "bodies", true);
     if (bodies.IsDefined()) {
@@ -85,8 +89,10 @@ class DescriptionParser {
     if (!r_.CheckMap(n, k, {"name", "mass", "com", "inertia", "collision"})) return b;
     b.name = r_.String(n, k, "name");
     b.mass = r_.Number(n, k, "mass");
-    if (std::isfinite(b.mass) && b.mass <= 0) r_.Error(n["mass"], Dot(k, "mass"), "must be > 0");
+    if (std::isfinite(b.mass) && !(b.mass > 0 && b.mass <= kMaxMass))
+      r_.Error(n["mass"], Dot(k, "mass"), "must be > 0 and at most " + Limit(kMaxMass) + " kg");
     b.com = r_.Vec3(n, k, "com");
+    BoundVec3(n["com"], Dot(k, "com"), b.com, kMaxCoordinate, "m");
     YAML::Node in = r_.Child(n, k, "inertia", true);
     const std::string ki = Dot(k, "inertia");
     if (in.IsDefined() && r_.CheckMap(in, ki, {"ixx", "iyy", "izz", "ixy", "ixz", "iyz"})) {
@@ -94,7 +100,10 @@ class DescriptionParser {
                    izz = r_.Number(in, ki, "izz"), ixy = r_.Number(in, ki, "ixy", 0.0),
                    ixz = r_.Number(in, ki, "ixz", 0.0), iyz = r_.Number(in, ki, "iyz", 0.0);
       b.inertia_com << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
-      if (b.inertia_com.allFinite()) CheckInertia(b.inertia_com, in, ki);
+      bool bounded = true;
+      for (const char* e : {"ixx", "iyy", "izz", "ixy", "ixz", "iyz"})
+        bounded = Bound(in[e], Dot(ki, e), kMaxInertia, "kg m^2") && bounded;
+      if (b.inertia_com.allFinite() && bounded) CheckInertia(b.inertia_com, in, ki);
     }
     YAML::Node col = r_.Child(n, k, "collision", false);
     if (col.IsDefined()) {
@@ -104,6 +113,27 @@ class DescriptionParser {
         for (size_t p = 0; p < col.size(); ++p) Piece(col[p], Index(Dot(k, "collision"), p), b);
     }
     return b;
+  }
+
+  // False (and reported) if the scalar `node` holds a finite number whose
+  // magnitude is over `limit` (a physical bound); true otherwise.
+  bool Bound(const YAML::Node& node, const std::string& key, double limit, const char* unit) {
+    double v = 0;
+    if (!node.IsDefined() || !node.IsScalar() || !ParseNumber(node.Scalar(), &v) ||
+        !std::isfinite(v) || std::abs(v) <= limit)
+      return true;
+    r_.Error(node, key, "must be at most " + Limit(limit) + " " + unit +
+                            " in magnitude (a physical bound)");
+    return false;
+  }
+  // The same for each entry of a list of 3 read into `v`.
+  bool BoundVec3(const YAML::Node& node, const std::string& key, const Eigen::Vector3d& v,
+                 double limit, const char* unit) {
+    if (!node.IsDefined() || !node.IsSequence() || node.size() != 3 || !v.allFinite())
+      return true;
+    bool ok = true;
+    for (int i = 0; i < 3; ++i) ok = Bound(node[i], Index(key, i), limit, unit) && ok;
+    return ok;
   }
 
   void CheckInertia(const Eigen::Matrix3d& I, const YAML::Node& at, const std::string& key) {
@@ -125,6 +155,7 @@ class DescriptionParser {
     if (!r_.CheckMap(n, k, {"box", "cylinder", "vertices", "mesh", "xyz", "rpy"})) return;
     const Eigen::Vector3d xyz = r_.Vec3(n, k, "xyz", Eigen::Vector3d::Zero());
     const Eigen::Vector3d rpy = r_.Vec3(n, k, "rpy", Eigen::Vector3d::Zero());
+    if (!BoundVec3(n["xyz"], Dot(k, "xyz"), xyz, kMaxCoordinate, "m")) return;
     int kinds = 0;
     for (const char* kind : {"box", "cylinder", "vertices", "mesh"}) kinds += n[kind].IsDefined();
     if (kinds != 1) {
@@ -145,6 +176,7 @@ class DescriptionParser {
           r_.Error(n["box"]["size"], Dot(kb, "size"), "every side must be > 0");
           return;
         }
+        if (!BoundVec3(n["box"]["size"], Dot(kb, "size"), size, 2 * kMaxCoordinate, "m")) return;
         pts = BoxPoints(size);
         src.source = "box " + FormatNumber(size.x()) + " x " + FormatNumber(size.y()) + " x " + FormatNumber(size.z());
         src.source_volume = size.prod();
@@ -157,6 +189,8 @@ class DescriptionParser {
         bool ok = std::isfinite(radius) && std::isfinite(length);
         if (ok && radius <= 0) r_.Error(c["radius"], Dot(kc, "radius"), "must be > 0"), ok = false;
         if (ok && length <= 0) r_.Error(c["length"], Dot(kc, "length"), "must be > 0"), ok = false;
+        if (ok) ok = Bound(c["radius"], Dot(kc, "radius"), kMaxCoordinate, "m");
+        if (ok) ok = Bound(c["length"], Dot(kc, "length"), 2 * kMaxCoordinate, "m");
         if (sides < 3 || sides > 256) {
           r_.Error(c["sides"], Dot(kc, "sides"), "must be between 3 and 256");
           ok = false;
@@ -227,6 +261,7 @@ class DescriptionParser {
     j.parent = r_.String(n, k, "parent");
     j.child = r_.String(n, k, "child");
     j.xyz = r_.Vec3(n, k, "xyz", Eigen::Vector3d::Zero());
+    BoundVec3(n["xyz"], Dot(k, "xyz"), j.xyz, kMaxCoordinate, "m");
     j.rpy = r_.Vec3(n, k, "rpy", Eigen::Vector3d::Zero());
     if (j.type == JointType::kFixed) return j;
     j.axis = r_.Vec3(n, k, "axis");
@@ -238,18 +273,23 @@ class DescriptionParser {
     }
     j.lower = r_.Number(n, k, "lower");
     j.upper = r_.Number(n, k, "upper");
-    if (std::isfinite(j.lower) && std::isfinite(j.upper) && j.lower > j.upper)
+    const bool limits_bounded = Bound(n["lower"], Dot(k, "lower"), kMaxJointLimit, "m or rad") &
+                                Bound(n["upper"], Dot(k, "upper"), kMaxJointLimit, "m or rad");
+    if (limits_bounded && std::isfinite(j.lower) && std::isfinite(j.upper) && j.lower > j.upper)
       r_.Error(n["lower"], Dot(k, "lower"),
                "must not be above upper (" + YamlReader::Render(n["upper"]) + ")");
     j.effort = r_.Number(n, k, "effort");
     if (std::isfinite(j.effort) && j.effort <= 0)
       r_.Error(n["effort"], Dot(k, "effort"), "must be > 0");
+    Bound(n["effort"], Dot(k, "effort"), kMaxEffort, "N or N m");
     j.damping = r_.Number(n, k, "damping", 0.0);
     if (std::isfinite(j.damping) && j.damping < 0)
       r_.Error(n["damping"], Dot(k, "damping"), "must be >= 0");
+    Bound(n["damping"], Dot(k, "damping"), kMaxDamping, "N s/m or N m s/rad");
     j.velocity = r_.Number(n, k, "velocity", 0.0);
     if (std::isfinite(j.velocity) && j.velocity < 0)
       r_.Error(n["velocity"], Dot(k, "velocity"), "must be >= 0 (0: no limit given)");
+    Bound(n["velocity"], Dot(k, "velocity"), kMaxVelocity, "m/s or rad/s");
     return j;
   }
 
@@ -347,6 +387,43 @@ static RobotDescription ParseWith(YamlReader& reader) {
   RobotDescription d = DescriptionParser(&reader).Parse();
   reader.ThrowIfErrors();
   return d;
+}
+
+std::vector<std::string> PhysicalBoundViolations(const RobotDescription& d) {
+  std::vector<std::string> out;
+  const auto check = [&](const std::string& what, const std::string& key, double v,
+                         double limit, const char* unit) {
+    if (!(std::abs(v) <= limit))
+      out.push_back(what + ": " + key + " = " + FormatNumber(v) + "; must be at most " +
+                    Limit(limit) + " " + unit + " in magnitude (a physical bound)");
+  };
+  const auto check3 = [&](const std::string& what, const std::string& key,
+                          const Eigen::Vector3d& v, double limit, const char* unit) {
+    for (int i = 0; i < 3; ++i) check(what, Index(key, i), v[i], limit, unit);
+  };
+  check3("robot", "gravity", d.gravity, kMaxGravity, "m/s^2");
+  for (const BodyDescription& b : d.bodies) {
+    const std::string what = "body '" + b.name + "'";
+    if (!(b.mass <= kMaxMass))  // a mass <= 0 is each loader's own rule
+      out.push_back(what + ": mass = " + FormatNumber(b.mass) + "; must be > 0 and at most " +
+                    Limit(kMaxMass) + " kg");
+    check3(what, "com", b.com, kMaxCoordinate, "m");
+    for (int r = 0; r < 3; ++r)
+      for (int c = r; c < 3; ++c)
+        check(what, "inertia[" + std::to_string(r) + "][" + std::to_string(c) + "]",
+              b.inertia_com(r, c), kMaxInertia, "kg m^2");
+  }
+  for (const JointDescription& j : d.joints) {
+    const std::string what = "joint '" + j.name + "'";
+    check3(what, "xyz", j.xyz, kMaxCoordinate, "m");
+    if (j.type == JointType::kFixed) continue;
+    check(what, "lower", j.lower, kMaxJointLimit, "m or rad");
+    check(what, "upper", j.upper, kMaxJointLimit, "m or rad");
+    check(what, "effort", j.effort, kMaxEffort, "N or N m");
+    check(what, "damping", j.damping, kMaxDamping, "N s/m or N m s/rad");
+    check(what, "velocity", j.velocity, kMaxVelocity, "m/s or rad/s");
+  }
+  return out;
 }
 
 RobotDescription LoadRobotDescription(const std::string& path) {

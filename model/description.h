@@ -82,6 +82,22 @@ struct RobotDescription {
   double total_mass() const;
 };
 
+/// Physical bounds on a description's numbers, checked by every loader (YAML
+/// with the key located, URDF naming the link or joint): they keep the
+/// dynamics and the exact distance tier's products finite (docs/formats.md).
+constexpr double kMaxCoordinate = geometry::kMaxCoordinate;  ///< [m] |com|, |xyz|, pieces
+constexpr double kMaxMass = 1e7;        ///< [kg]; a mass is in (0, kMaxMass]
+constexpr double kMaxInertia = 1e12;    ///< [kg m^2] |entry| of an inertia
+constexpr double kMaxGravity = 1e3;     ///< [m/s^2] |component| of gravity
+constexpr double kMaxEffort = 1e9;      ///< [N] or [N m]
+constexpr double kMaxDamping = 1e9;     ///< [N s/m] or [N m s/rad]
+constexpr double kMaxVelocity = 1e6;    ///< [m/s] or [rad/s]
+constexpr double kMaxJointLimit = 1e4;  ///< [m] or [rad] |lower|, |upper|
+
+/// One line "body 'NAME': mass = V; must be in (0, 10000000] kg" (or joint,
+/// gravity) for every number of `d` outside the bounds above.
+std::vector<std::string> PhysicalBoundViolations(const RobotDescription& d);
+
 /// Reads and validates a robot description (YAML). Every problem is reported
 /// at once; each message names file:line:column, the key, the value and the
 /// rule. Mesh paths are relative to the file; meshes are read by

@@ -107,6 +107,7 @@ class UrdfImporter {
     Fold();
     RobotDescription d = Assemble();
     if (has_srdf_) MapSrdf(&d);
+    for (const std::string& m : PhysicalBoundViolations(d)) log_.errors.push_back(file_ + ": " + m);
     Throw();
     return d;
   }

@@ -1,9 +1,6 @@
-// ConvexPiece: hulls, bounding spheres, input errors and mesh files.
-#include <sys/stat.h>
-
+// ConvexPiece: hulls, bounding spheres and input errors (mesh files are read by
+// model::ReadMesh: tests/model/mesh_io_test.cc).
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <random>
 #include <string>
@@ -35,10 +32,6 @@ std::string GeometryErrorMessage(F f) {
   }
   ADD_FAILURE() << "no GeometryError thrown";
   return "";
-}
-
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::path(::testing::TempDir()) / name).string();
 }
 
 // A cube with interior and face points: only the 8 corners remain, 12
@@ -142,83 +135,18 @@ TEST(ConvexPiece, Volume) {
   EXPECT_NEAR(tet.volume(), 1.0 / 6, 1e-15);
 }
 
-// A mesh "file" that is a FIFO or a device is refused without opening it (a
-// FIFO would block, /dev/zero never ends).
-TEST(ConvexPieceErrors, MeshFileMustBeRegular) {
-  const std::string fifo = TempPath("pipe.off");
-  std::filesystem::remove(fifo);
-  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  std::string m = GeometryErrorMessage([&] { ConvexPiece::FromMeshFile(fifo, kWhat); });
-  EXPECT_THAT(m, HasSubstr(fifo));
-  EXPECT_THAT(m, HasSubstr("not a regular file"));
-  std::filesystem::remove(fifo);
-  m = GeometryErrorMessage([&] { ConvexPiece::FromMeshFile("/dev/zero", kWhat); });
-  EXPECT_THAT(m, HasSubstr("not a regular file"));
-}
-
-// A missing mesh file -> GeometryError naming the piece and the path.
-TEST(ConvexPieceErrors, MissingMeshFile) {
-  const std::string path = TempPath("no_such_mesh.off");
-  const std::string m = GeometryErrorMessage([&] { ConvexPiece::FromMeshFile(path, kWhat); });
+// A coordinate beyond the physical bound (1e154 m made CGAL's
+// Polytope_distance_d overflow and read out of bounds) -> GeometryError
+// naming the point and the limit; 1e4 m itself is accepted.
+TEST(ConvexPieceErrors, CoordinatesAreBounded) {
+  std::vector<Vector3d> pts = test::BoxPoints(Vector3d(0.5, 0.5, 0.5));
+  pts[3] = Vector3d(1e154, 0, 0);
+  const std::string m = GeometryErrorMessage([&] { ConvexPiece::FromPoints(pts, kWhat); });
   EXPECT_THAT(m, StartsWith(kWhat));
-  EXPECT_THAT(m, HasSubstr(path));
-  EXPECT_THAT(m, HasSubstr("missing"));
-}
-
-// Files that exist but are not meshes, or whose vertices are flat ->
-// GeometryError naming the piece and the path.
-TEST(ConvexPieceErrors, UnreadableMeshFile) {
-  const std::string garbage = TempPath("garbage.off");
-  std::ofstream(garbage) << "this is not an OFF file\n1 2 3\n";
-  std::string m = GeometryErrorMessage([&] { ConvexPiece::FromMeshFile(garbage, kWhat); });
-  EXPECT_THAT(m, StartsWith(kWhat));
-  EXPECT_THAT(m, HasSubstr(garbage));
-  EXPECT_THAT(m, HasSubstr("unreadable"));
-
-  const std::string unknown = TempPath("mesh.xyz_unknown");
-  std::ofstream(unknown) << "0 0 0\n";
-  m = GeometryErrorMessage([&] { ConvexPiece::FromMeshFile(unknown, kWhat); });
-  EXPECT_THAT(m, StartsWith(kWhat));
-  EXPECT_THAT(m, HasSubstr(unknown));
-
-  const std::string flat = TempPath("flat.off");
-  std::ofstream(flat) << "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
-  m = GeometryErrorMessage([&] { ConvexPiece::FromMeshFile(flat, kWhat); });
-  EXPECT_THAT(m, StartsWith(kWhat));
-  EXPECT_THAT(m, HasSubstr(flat));
-  EXPECT_THAT(m, HasSubstr("fewer than four non-coplanar points"));
-}
-
-// A cube written as OFF loads into the same hull and gives the same
-// distances as its vertex list, in both tiers.
-TEST(ConvexPiece, MeshFileMatchesVertexList) {
-  const std::vector<Vector3d> pts = test::BoxPoints(Vector3d(0.3, 0.2, 0.1));
-  const std::string path = TempPath("box.off");
-  {
-    std::ofstream off(path);
-    off.precision(17);
-    off << "OFF\n8 6 0\n";
-    for (const Vector3d& p : pts) off << p.x() << " " << p.y() << " " << p.z() << "\n";
-    // BoxPoints index = x + 2y + 4z bits; quads seen from outside.
-    off << "4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n4 2 6 7 3\n4 0 4 6 2\n4 1 3 7 5\n";
-  }
-  const ConvexPiece from_file = ConvexPiece::FromMeshFile(path, kWhat);
-  const ConvexPiece from_points = ConvexPiece::FromPoints(pts, kWhat);
-  EXPECT_EQ(from_file.vertices().size(), 8u);
-  EXPECT_EQ(from_file.triangles().size(), 12u);
-  const ConvexPiece other = test::Prism(12, 0.1, 0.2);
-  const std::uint64_t seed = 3;
-  std::mt19937_64 rng(seed);
-  for (int trial = 0; trial < 20; ++trial) {
-    const Isometry3d X_WA = test::RandomPose(rng, 0.5), X_WB = test::RandomPose(rng, 0.5);
-    const PairResult e_file = ExactPieceDistance(from_file, X_WA, other, X_WB);
-    const PairResult e_pts = ExactPieceDistance(from_points, X_WA, other, X_WB);
-    EXPECT_EQ(e_file.exact_sq_numerator, e_pts.exact_sq_numerator) << "seed 3 trial " << trial;
-    EXPECT_EQ(e_file.exact_sq_denominator, e_pts.exact_sq_denominator) << "seed 3 trial " << trial;
-    EXPECT_NEAR(FastPieceDistance(from_file, X_WA, other, X_WB).distance,
-                FastPieceDistance(from_points, X_WA, other, X_WB).distance, 1e-12)
-        << "seed 3 trial " << trial;
-  }
+  EXPECT_THAT(m, HasSubstr("point 3"));
+  EXPECT_THAT(m, HasSubstr("10000"));
+  pts = test::BoxPoints(Vector3d(kMaxCoordinate, kMaxCoordinate, kMaxCoordinate));
+  EXPECT_NO_THROW(ConvexPiece::FromPoints(pts, kWhat));
 }
 
 }  // namespace

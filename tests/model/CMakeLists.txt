@@ -16,3 +16,5 @@ apverify_test(robot_export_test SOURCES robot_export_test.cc LIBS apverify_model
 apverify_test(ur5_import_test SOURCES ur5_import_test.cc LIBS apverify_model tinyxml2::tinyxml2)
 target_compile_definitions(ur5_import_test PRIVATE
   APVERIFY_SHARED_ROBOTS_DIR="${CMAKE_SOURCE_DIR}/../shared/robots")
+# Hostile inputs (issue 15): bounds, YAML limits, special and huge files.
+apverify_test(model_input_limits_test SOURCES input_limits_test.cc LIBS apverify_model)

@@ -1,0 +1,235 @@
+// Hostile inputs to the model's loaders (issue 15), each rebuilt from the
+// report: a located InputError naming the file and the key or the limit,
+// within a second, never a crash, a hang or a blow-up.
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "model/description.h"
+#include "model/robot_source.h"
+#include "model/yaml_reader.h"
+#include "tests/model/temp_dir.h"
+#include "tests/support/input_error.h"
+
+namespace apverify::model {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using test::InputErrorOf;
+
+// One body with a box, one revolute joint to a second body: the smallest
+// valid description, with markers the cases replace.
+const char* kRobot = R"(name: tiny
+bodies:
+  - name: base
+    mass: 10
+    com: [0, 0, 0]
+    inertia: {ixx: 1, iyy: 1, izz: 1}
+    collision:
+      - box: {size: [1, 1, 0.2]}
+  - name: arm
+    mass: MASS
+    com: [COM, 0, 0]
+    inertia: {ixx: IXX, iyy: 0.2, izz: 0.2}
+    collision:
+      - box: {size: [BOX, 0.1, 0.1]}
+        xyz: [0.5, 0, 0]
+joints:
+  - name: j1
+    type: revolute
+    parent: base
+    child: arm
+    xyz: [XYZ, 0, 0.1]
+    axis: [0, 0, 1]
+    lower: -1
+    upper: 1
+    effort: EFFORT
+)";
+
+std::string Robot(const std::string& mass = "2", const std::string& com = "0.5",
+                  const std::string& ixx = "0.1", const std::string& box = "1",
+                  const std::string& xyz = "0", const std::string& effort = "100") {
+  std::string t = kRobot;
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"MASS", mass},
+                                 {"COM", com}, {"IXX", ixx}, {"BOX", box}, {"XYZ", xyz},
+                                 {"EFFORT", effort}})
+    t.replace(t.find(from), from.size(), to);
+  return t;
+}
+
+std::string ErrorOf(const std::string& text) {
+  return InputErrorOf([&] { ParseRobotDescription("robot.yaml", text); });
+}
+
+// The template itself loads (the cases below change one number each).
+TEST(DescriptionBounds, TemplateLoads) {
+  EXPECT_NO_THROW(ParseRobotDescription("robot.yaml", Robot()));
+  // The bounds themselves are inside.
+  EXPECT_NO_THROW(ParseRobotDescription("robot.yaml", Robot("1e7", "1e4", "0.1", "1e4")));
+}
+
+// A collision box of 1e154 m passed `model check` and crashed the exact
+// tier (CGAL's Polytope_distance_d); 1e140 m passed too. Both are refused
+// at the key, with the limit.
+TEST(DescriptionBounds, HugeBoxIsRefusedAtItsKey) {
+  for (const char* size : {"1e154", "1e140", "3e4"}) {
+    const std::string m = ErrorOf(Robot("2", "0.5", "0.1", size));
+    EXPECT_THAT(m, AllOf(HasSubstr("robot.yaml:14:"), HasSubstr("bodies[1].collision[0].box.size[0]"),
+                         HasSubstr(size), HasSubstr("must be at most 20000 m")))
+        << size;
+  }
+}
+
+// A vertex list or a piece offset beyond 1e4 m: the piece's own error.
+TEST(DescriptionBounds, FarVerticesAndOffsetsAreRefused) {
+  std::string t = Robot();
+  t.replace(t.find("box: {size: [1, 0.1, 0.1]}"), 26,
+            "vertices: [[0,0,0],[1,0,0],[0,1,0],[0,0,1e154]]");
+  EXPECT_THAT(ErrorOf(t), AllOf(HasSubstr("bodies[1].collision[0]"), HasSubstr("1e+154"),
+                                HasSubstr("10000 m")));
+  t = Robot();
+  t.replace(t.find("xyz: [0.5, 0, 0]"), 16, "xyz: [0.5, 0, -2e4]");
+  EXPECT_THAT(ErrorOf(t), AllOf(HasSubstr("bodies[1].collision[0].xyz[2] = -2e4"),
+                                HasSubstr("must be at most 10000 m")));
+}
+
+// Masses in (0, 1e7] kg, |com| and |joint xyz| <= 1e4 m, |inertia| <= 1e12
+// kg m^2, effort <= 1e9: each breach names its key and the bound.
+TEST(DescriptionBounds, MassComInertiaXyzEffort) {
+  EXPECT_THAT(ErrorOf(Robot("1e8")),
+              AllOf(HasSubstr("bodies[1].mass = 1e8"), HasSubstr("must be > 0 and at most 1e+07 kg")));
+  EXPECT_THAT(ErrorOf(Robot("2", "1e154")),
+              AllOf(HasSubstr("bodies[1].com[0] = 1e154"), HasSubstr("10000 m")));
+  EXPECT_THAT(ErrorOf(Robot("2", "0.5", "1e300")),
+              AllOf(HasSubstr("bodies[1].inertia.ixx = 1e300"), HasSubstr("1e+12 kg m^2")));
+  EXPECT_THAT(ErrorOf(Robot("2", "0.5", "0.1", "1", "-1e5")),
+              AllOf(HasSubstr("joints[0].xyz[0] = -1e5"), HasSubstr("10000 m")));
+  EXPECT_THAT(ErrorOf(Robot("2", "0.5", "0.1", "1", "0", "1e300")),
+              AllOf(HasSubstr("joints[0].effort = 1e300"), HasSubstr("1e+09")));
+}
+
+// A denormal is a number: 1e-320 used to read as "must be a number".
+TEST(YamlNumbers, DenormalsAreNumbers) {
+  double v = 0;
+  ASSERT_TRUE(ParseNumber("1e-320", &v));
+  EXPECT_EQ(v, 1e-320);
+  ASSERT_TRUE(ParseNumber("-4.9e-324", &v));
+  EXPECT_LT(v, 0);
+  ASSERT_TRUE(ParseNumber("1e400", &v));  // an overflow reads as inf: "must be finite"
+  EXPECT_TRUE(std::isinf(v));
+  EXPECT_FALSE(ParseNumber("1e-320x", &v));
+  EXPECT_FALSE(ParseNumber(" 1", &v));
+  const std::string m = ErrorOf(Robot("-1e-320"));
+  EXPECT_THAT(m, AllOf(HasSubstr("bodies[1].mass = -1e-320"), HasSubstr("must be > 0 and at most"),
+                       Not(HasSubstr("must be a number"))));
+  EXPECT_THAT(ErrorOf(Robot("1e400")), HasSubstr("bodies[1].mass = 1e400; must be a finite number"));
+}
+
+// yaml-cpp keeps the first of two equal keys silently: both names reported.
+TEST(YamlLimits, DuplicateKeysAreRefused) {
+  std::string t = Robot();
+  t.replace(t.find("    mass: 2\n"), 12, "    mass: 2\n    mass: 3\n");
+  const std::string m = ErrorOf(t);
+  EXPECT_THAT(m, AllOf(HasSubstr("robot.yaml:11:5: mass"), HasSubstr("duplicate key")));
+  EXPECT_THAT(ErrorOf("name: a\nname: b\nbodies: []\n"), HasSubstr("robot.yaml:2:1: name"));
+}
+
+// 100,000 nested lists, and nested mappings past the limit: refused before
+// any node is built, naming the limit.
+TEST(YamlLimits, DeepNestingIsRefused) {
+  const std::string deep = "bodies: " + std::string(100000, '[') + std::string(100000, ']');
+  EXPECT_THAT(ErrorOf(deep), AllOf(HasSubstr("robot.yaml:"), HasSubstr("deeper than 64 levels")));
+  std::string maps = "a:\n";
+  for (int i = 1; i < 80; ++i) maps += std::string(2 * i, ' ') + "a:\n";
+  EXPECT_THAT(ErrorOf(maps), HasSubstr("deeper than 64 levels"));
+}
+
+// A "billion laughs": nine levels of nine aliases is 9^9 nodes expanded.
+TEST(YamlLimits, AliasExpansionIsBounded) {
+  std::string t = "l0: &l0 [x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 9; ++i) {
+    const std::string p = "*l" + std::to_string(i - 1);
+    t += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [" + p;
+    for (int k = 1; k < 9; ++k) t += ", " + p;
+    t += "]\n";
+  }
+  EXPECT_THAT(ErrorOf(t), AllOf(HasSubstr("robot.yaml:"), HasSubstr("aliases expanded"),
+                                HasSubstr("2000000")));
+  // A few aliases are fine (the limit is on the expansion, not on aliases).
+  EXPECT_THAT(ErrorOf("a: &a [1, 2]\nb: *a\n"), Not(HasSubstr("aliases")));
+}
+
+// An alias inside the node it names would make a cyclic node graph.
+TEST(YamlLimits, CyclicAliasIsRefused) {
+  EXPECT_THAT(ErrorOf("bodies: &b [*b]\n"), HasSubstr("cycle"));
+}
+
+// /dev/zero, a FIFO, a directory and a 10 GB (sparse) file as the robot:
+// refused without reading them, naming the file.
+TEST(YamlLimits, SpecialAndHugeFilesAreRefused) {
+  EXPECT_THAT(InputErrorOf([] { LoadRobotDescription("/dev/zero"); }),
+              AllOf(HasSubstr("/dev/zero"), HasSubstr("character device")));
+  testing::TempDir dir;
+  const std::string fifo = dir.path() + "/robot.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THAT(InputErrorOf([&] { LoadRobotDescription(fifo); }),
+              AllOf(HasSubstr(fifo), HasSubstr("FIFO")));
+  EXPECT_THAT(InputErrorOf([&] { LoadRobotDescription(dir.path()); }),
+              AllOf(HasSubstr(dir.path()), HasSubstr("directory")));
+  const std::string big = dir.path() + "/big.yaml";
+  const int fd = ::open(big.c_str(), O_WRONLY | O_CREAT, 0600);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::ftruncate(fd, off_t{10} << 30), 0);  // 10 GiB, no block written
+  ::close(fd);
+  EXPECT_THAT(InputErrorOf([&] { LoadRobotDescription(big); }),
+              AllOf(HasSubstr(big), HasSubstr("over the limit of 16777216 bytes")));
+  // The same through LoadRobot (the CLI's --robot) and for a URDF.
+  RobotSource source;
+  source.path = "/dev/zero";
+  EXPECT_THAT(InputErrorOf([&] { LoadRobot(source); }), HasSubstr("/dev/zero"));
+  std::filesystem::create_symlink("/dev/zero", dir.path() + "/zero.urdf");
+  source.path = dir.path() + "/zero.urdf";
+  EXPECT_THAT(InputErrorOf([&] { LoadRobot(source); }),
+              AllOf(HasSubstr("zero.urdf"), HasSubstr("character device")));
+}
+
+// A URDF whose link mass, inertia or joint origin is beyond the bounds.
+TEST(UrdfBounds, MassInertiaAndOriginAreBounded) {
+  const auto urdf = [](const std::string& mass, const std::string& ixx, const std::string& x) {
+    return "<robot name='r'>"
+           "<link name='base'><inertial><mass value='1'/><inertia ixx='1' iyy='1' izz='1' "
+           "ixy='0' ixz='0' iyz='0'/></inertial><collision><geometry><box size='1 1 1'/>"
+           "</geometry></collision></link>"
+           "<link name='arm'><inertial><mass value='" + mass + "'/><inertia ixx='" + ixx +
+           "' iyy='" + ixx + "' izz='" + ixx + "' ixy='0' ixz='0' iyz='0'/></inertial></link>"
+           "<joint name='j' type='revolute'><parent link='base'/><child link='arm'/>"
+           "<origin xyz='" + x + " 0 0'/><axis xyz='0 0 1'/>"
+           "<limit lower='-1' upper='1' effort='10' velocity='1'/></joint></robot>";
+  };
+  testing::TempDir dir;
+  RobotSource source;
+  source.path = dir.Write("r.urdf", urdf("1", "1", "0"));
+  EXPECT_NO_THROW(LoadRobot(source));
+  source.path = dir.Write("r.urdf", urdf("1e9", "1", "0"));
+  EXPECT_THAT(InputErrorOf([&] { LoadRobot(source); }),
+              AllOf(HasSubstr("r.urdf"), HasSubstr("body 'arm': mass = 1e+09"),
+                    HasSubstr("1e+07")));
+  source.path = dir.Write("r.urdf", urdf("1", "1e13", "0"));
+  EXPECT_THAT(InputErrorOf([&] { LoadRobot(source); }),
+              AllOf(HasSubstr("body 'arm': inertia[0][0]"), HasSubstr("1e+12")));
+  source.path = dir.Write("r.urdf", urdf("1", "1", "1e154"));
+  EXPECT_THAT(InputErrorOf([&] { LoadRobot(source); }),
+              AllOf(HasSubstr("joint 'j': xyz[0] = 1e+154"), HasSubstr("10000 m")));
+}
+
+}  // namespace
+}  // namespace apverify::model
