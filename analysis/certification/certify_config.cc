@@ -8,6 +8,7 @@
 
 #include "analysis/falsification/options_yaml.h"
 #include "analysis/simulation/method_block.h"
+#include "model/number_format.h"
 #include "model/yaml_reader.h"
 
 namespace apverify::analysis {
@@ -43,7 +44,7 @@ class ConfigParser {
     const YAML::Node m = r_.Child(root, "", "method", true);
     if (m.IsDefined()) method_ok_ = ReadMethodBlock(r_, m, "method", &c.method, &c.params, &c.warnings);
     c.scenarios = Scenarios(root, "", "scenarios", true, c);
-    const double sd = Positive(root, "", "scenario_duration", 0, true);
+    const double sd = Duration(root, "", "scenario_duration");
     if (sd > 0)
       for (Scenario& s : c.scenarios) s.duration = sd;
     Experiments(root, &c);
@@ -145,6 +146,14 @@ class ConfigParser {
       r_.Error(map[name], Dot(key, name), allow_zero ? "must be >= 0" : "must be > 0");
     return v;
   }
+  // A duration [s] in [0, kMaxDurationS]; 0 (the fallback) keeps the scenario's.
+  double Duration(const YAML::Node& map, const std::string& key, const char* name) {
+    const double v = Positive(map, key, name, 0, true);
+    if (v > kMaxDurationS)
+      r_.Error(map[name], Dot(key, name),
+               "must be at most " + model::FormatNumber(kMaxDurationS) + " s");
+    return v;
+  }
   int PositiveInt(const YAML::Node& map, const std::string& key, const char* name, int fallback) {
     const int v = r_.Integer(map, key, name, fallback);
     if (v < 1) r_.Error(map[name], Dot(key, name), "must be an integer >= 1");
@@ -156,7 +165,7 @@ class ConfigParser {
     if (!n.IsDefined()) return;
     if (!r_.CheckMap(n, "experiments", {"enabled", "duration"})) return;
     c->experiments = r_.Bool(n, "experiments", "enabled", true);
-    c->experiment_duration = Positive(n, "experiments", "duration", 0, true);
+    c->experiment_duration = Duration(n, "experiments", "duration");
   }
 
   void Falsification(const YAML::Node& root, CertifyConfig* c) {
@@ -201,8 +210,9 @@ class ConfigParser {
     RateSweepPlan& s = c->rate_sweep;
     s.rates = r_.Numbers(n, k, "rates");
     for (size_t i = 0; i < s.rates.size(); ++i) {
-      if (!(s.rates[i] > 0))
-        r_.Error(n["rates"][i], Index(Dot(k, "rates"), i), "must be > 0 [Hz]");
+      if (!(s.rates[i] > 0 && s.rates[i] <= kMaxControlRateHz))
+        r_.Error(n["rates"][i], Index(Dot(k, "rates"), i),
+                 "must be > 0 and at most " + model::FormatNumber(kMaxControlRateHz) + " [Hz]");
       else if (i > 0 && !(s.rates[i] > s.rates[i - 1]))
         r_.Error(n["rates"][i], Index(Dot(k, "rates"), i), "rates must be strictly ascending");
     }

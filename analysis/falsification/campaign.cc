@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "analysis/falsification/input_mapping.h"
 #include "analysis/falsification/statistics.h"
+#include "model/bounded_file.h"
 #include "model/yaml_reader.h"
 
 namespace apverify::analysis {
@@ -47,9 +48,14 @@ std::vector<std::string> SuiteFiles(const std::string& suite) {
     if (!fs::exists(suite)) throw model::InputError({suite + ": no such scenario file"});
     files.push_back(suite);
   } else {
-    std::ifstream in(suite);
-    if (!in)
-      throw model::InputError({suite + ": cannot open the suite (a folder or a list of files)"});
+    std::string text;
+    try {
+      text = model::ReadBoundedFile(suite, model::kMaxTextFileBytes);
+    } catch (const model::FileError& e) {
+      throw model::InputError({std::string(e.what()) +
+                               " (the suite: a folder, a .yaml file or a list of files)"});
+    }
+    std::istringstream in(text);
     std::string line;
     for (int n = 1; std::getline(in, line); ++n) {
       line.erase(0, line.find_first_not_of(" \t"));

@@ -66,8 +66,9 @@ std::vector<OptionViolation> FalsifierOptions::Validate() const {
   };
   const auto in_unit = [](double x) { return x >= 0 && x <= 1; };
   rule("budget", static_cast<double>(budget), budget >= 1, "must be >= 1");
-  rule("threads", threads, threads >= 1, "must be >= 1");
-  rule("control_points", space.control_points, space.control_points >= 1, "must be >= 1");
+  rule("threads", threads, threads >= 1 && threads <= 256, "must be >= 1 and <= 256");
+  rule("control_points", space.control_points,
+       space.control_points >= 1 && space.control_points <= 10000, "must be >= 1 and <= 10000");
   rule("effort_fraction", space.effort_fraction,
        space.effort_fraction > 0 && space.effort_fraction <= 1, "must be > 0 and <= 1");
   rule("start_speed", space.start_speed, space.start_speed > 0 && space.start_speed <= 1,
@@ -84,8 +85,8 @@ std::vector<OptionViolation> FalsifierOptions::Validate() const {
        "must be >= 0");
   rule("saturation_weight", saturation_weight,
        saturation_weight >= 0 && std::isfinite(saturation_weight), "must be >= 0");
-  rule("duration", duration, duration >= 0 && std::isfinite(duration),
-       "must be >= 0 (0 keeps the scenario's)");
+  rule("duration", duration, duration >= 0 && duration <= kMaxDurationS,
+       "must be >= 0 (0 keeps the scenario's) and at most 3600 s");
   return v;
 }
 

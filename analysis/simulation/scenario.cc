@@ -1,5 +1,6 @@
 #include "analysis/simulation/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -42,8 +43,15 @@ class ScenarioParser {
     s.name = r_.String(root, "", "name");
     Robot(root, &s);
     s.duration = Positive(root, "", "duration", std::nullopt);
+    if (s.duration > kMaxDurationS)
+      r_.Error(root["duration"], "duration",
+               "must be at most " + Num(kMaxDurationS) + " s (the longest run simulated)");
     ControlRate(root, &s);
     s.trace_rate = Positive(root, "", "trace_rate", 100.0);
+    if (std::isfinite(s.duration) && s.trace_rate * std::min(s.duration, kMaxDurationS) >
+                                         kMaxTraceRows)
+      r_.Error(root["trace_rate"], "trace_rate",
+               "times duration must be at most " + Num(kMaxTraceRows) + " trace rows");
     ActuatorScale(root, &s);
     Integrator(root, &s);
     Initial(root, &s);
@@ -114,22 +122,22 @@ class ScenarioParser {
         s->control_rate = 0;
         return;
       }
-      bool numeric = false;
-      try {
-        size_t used = 0;
-        std::stod(t, &used);
-        numeric = used == t.size();
-      } catch (const std::exception&) {
-      }
-      // YAML's .inf and .nan are left to the number reader, which names them.
-      if (!numeric && t.find(".inf") == std::string::npos &&
-          t.find(".nan") == std::string::npos && t.find(".Inf") == std::string::npos &&
-          t.find(".NaN") == std::string::npos) {
+      double v = 0;
+      if (!model::ParseNumber(t, &v)) {
         r_.Error(n, "control_rate", "must be a number > 0 [Hz] or the word continuous");
         return;
       }
     }
     s->control_rate = Positive(root, "", "control_rate", 1000.0);
+    if (!(s->control_rate > 0)) return;  // reported
+    if (s->control_rate > kMaxControlRateHz)
+      r_.Error(n, "control_rate", "must be at most " + Num(kMaxControlRateHz) + " Hz");
+    // A rate below 1/duration never ticks: the run would simulate nothing.
+    else if (std::isfinite(s->duration) && s->duration > 0 &&
+             s->control_rate * s->duration < 1)
+      r_.Error(n, "control_rate",
+               "must be at least 1/duration = " + Num(1 / s->duration) +
+                   " Hz (one control tick in the run), or the word continuous");
   }
 
   // actuator_scale: a number > 0 multiplying every joint's effort limit.

@@ -12,6 +12,13 @@
 
 namespace apverify::analysis {
 
+/// Bounds of a run's timing, checked wherever a duration or rate is read (a
+/// scenario, a certification config, a counterexample): a simulation's
+/// length and its tick count stay bounded.
+constexpr double kMaxDurationS = 3600;     ///< [s] the longest simulated run
+constexpr double kMaxControlRateHz = 1e5;  ///< [Hz] the fastest sampled control
+constexpr double kMaxTraceRows = 1e6;      ///< duration * trace_rate at most
+
 /// The nominal controller of a scenario.
 struct ControllerSpec {
   enum class Type { kTaskPd, kJointPd, kTorqueSchedule };
@@ -61,8 +68,9 @@ struct Scenario {
   ControllerSpec controller;
   Method method{Method::kApPlus};
   SafetyParams params;
-  double duration{10};       ///< [s] > 0
-  double control_rate{1000}; ///< [Hz] > 0; 0 = evaluated continuously
+  double duration{10};       ///< [s] in (0, kMaxDurationS]
+  /// [Hz] in [1/duration, kMaxControlRateHz]; 0 = evaluated continuously
+  double control_rate{1000};
   IntegratorSpec integrator;
   double trace_rate{100};    ///< [Hz] > 0: rows of the trace per second
   /// > 0: every joint's effort limit in `model` is this times the

@@ -26,8 +26,12 @@ YAML::Node MethodNode(const ApPlusParams& p) {
 }
 
 YAML::Node LoadYamlFile(const std::string& path, const char* what) {
+  // Through the strict reader (bounded, depth and aliases limited, no
+  // duplicate keys), then the plain node for rewriting.
+  model::YamlReader reader(path);
+  reader.ThrowIfErrors();
   try {
-    return YAML::LoadFile(path);
+    return YAML::Clone(reader.root());
   } catch (const YAML::Exception& e) {
     throw InputError({path + ": cannot read the " + std::string(what) + ": " + e.what()});
   }

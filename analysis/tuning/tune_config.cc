@@ -171,8 +171,12 @@ class TuneParser {
     const std::string k = "static";
     if (n.IsDefined() && r_.CheckMap(n, k, {"samples", "voxel", "body", "point"})) {
       c->samples = r_.Integer(n, k, "samples", c->samples);
-      if (c->samples < 1) r_.Error(n["samples"], Dot(k, "samples"), "must be >= 1");
+      if (c->samples < 1 || c->samples > 10000000)
+        r_.Error(n["samples"], Dot(k, "samples"), "must be >= 1 and at most 10000000");
       c->voxel = PositiveNumber(n, k, "voxel", c->voxel);
+      // The voxel index is p / voxel as a long: bounded so that it fits.
+      if (c->voxel > 0 && !(c->voxel >= 1e-6 && c->voxel <= 1e3))
+        r_.Error(n["voxel"], Dot(k, "voxel"), "must be in [1e-06, 1000] m");
       if (n["body"].IsDefined()) {
         const std::string body = r_.String(n, k, "body");
         if (base_ok_ && !body.empty()) {
@@ -235,6 +239,9 @@ class TuneParser {
     *tolerance = PositiveNumber(node, k, "tolerance", 0.05);
     const bool has_duration = node["duration"].IsDefined();
     const double duration = has_duration ? PositiveNumber(node, k, "duration", 1.0) : 0.0;
+    if (duration > kMaxDurationS)
+      r_.Error(node["duration"], Dot(k, "duration"),
+               "must be at most " + model::FormatNumber(kMaxDurationS) + " s");
     if (!LoadScenarioAt(node["scenario"], Dot(k, "scenario"), file, s)) return false;
     if (s->controller.type != ControllerSpec::Type::kTaskPd) {
       r_.Error(node["scenario"], Dot(k, "scenario"),
@@ -300,7 +307,8 @@ class TuneParser {
       return;
     TuningProblem& p = c->problem;
     p.max_iterations = r_.Integer(n, k, "max_iterations", p.max_iterations);
-    if (p.max_iterations < 1) r_.Error(n["max_iterations"], Dot(k, "max_iterations"), "must be >= 1");
+    if (p.max_iterations < 1 || p.max_iterations > 1000000)
+      r_.Error(n["max_iterations"], Dot(k, "max_iterations"), "must be >= 1 and at most 1000000");
     p.fd_step = PositiveNumber(n, k, "fd_step", p.fd_step);
     if (p.fd_step >= 0.5)
       r_.Error(n["fd_step"], Dot(k, "fd_step"), "must be < 0.5 (of the parameter's interval)");
@@ -310,7 +318,8 @@ class TuneParser {
                "must be < 0.5 (of the parameter's interval)");
     p.function_tolerance = PositiveNumber(n, k, "function_tolerance", p.function_tolerance);
     c->threads = r_.Integer(n, k, "threads", c->threads);
-    if (c->threads < 1) r_.Error(n["threads"], Dot(k, "threads"), "must be >= 1");
+    if (c->threads < 1 || c->threads > 256)
+      r_.Error(n["threads"], Dot(k, "threads"), "must be >= 1 and at most 256");
     const std::string plant = r_.String(n, k, "plant", PlantName(c->plant));
     IntegratorType type{};
     if (plant == "scenario")
@@ -336,7 +345,8 @@ class TuneParser {
         r_.Error(n["param"], Dot(k, "param"), "must be one of the tuned parameters");
     }
     c->plot_points = r_.Integer(n, k, "points", c->plot_points);
-    if (c->plot_points < 2) r_.Error(n["points"], Dot(k, "points"), "must be >= 2");
+    if (c->plot_points < 2 || c->plot_points > 100000)
+      r_.Error(n["points"], Dot(k, "points"), "must be >= 2 and at most 100000");
   }
 
   void Falsify(const YAML::Node& root, TuneConfig* c) {

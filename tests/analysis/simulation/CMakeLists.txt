@@ -3,7 +3,7 @@
 # a counting allocator: it must stay the only file of this executable that
 # does.
 apverify_test(scenario_test
-  SOURCES trajectory_test.cc controller_test.cc scenario_test.cc
+  SOURCES trajectory_test.cc controller_test.cc scenario_test.cc scenario_limits_test.cc
   LIBS apverify_simulation apverify_counting_allocator)
 target_compile_definitions(scenario_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
