@@ -63,6 +63,10 @@ ReplayResult Replay(const Counterexample& c, const std::string& file,
   if (!(c.duration > 0))
     throw model::InputError({file + ": key scenario.duration = " + model::FormatNumber(c.duration) +
                              "; must be > 0"});
+  if (c.control_rate == 0 && scenario.control_rate != 0)
+    throw model::InputError({file + ": key scenario.control_rate = 0 (continuous); the "
+                             "scenario's control_rate is " +
+                             model::FormatNumber(scenario.control_rate) + " Hz, not continuous"});
   scenario.method = c.method;
   scenario.duration = c.duration;
   scenario.control_rate = c.control_rate;

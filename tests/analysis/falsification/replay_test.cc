@@ -82,5 +82,22 @@ TEST(Replay, WrongStartOrSizeIsNamed) {
   }
 }
 
+// A recorded control_rate of 0 (continuous) on a scenario whose control is
+// sampled ran continuous control silently: it is refused, naming the key.
+TEST(Replay, ContinuousRateOnASampledScenarioIsRefused) {
+  Counterexample c;
+  c.scenario_path = kMutant;
+  c.duration = 1;
+  c.control_rate = 0;
+  c.integrator_accuracy = 1e-6;
+  try {
+    Replay(c, "cex.json");
+    FAIL() << "replayed";
+  } catch (const model::InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("cex.json: key scenario.control_rate = 0"));
+    EXPECT_THAT(e.what(), HasSubstr("not continuous"));
+  }
+}
+
 }  // namespace
 }  // namespace apverify::analysis
