@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <ostream>
 #include <string>
 
 namespace apverify::model {
@@ -45,6 +46,18 @@ inline std::string FormatSignificant(double x, int digits = 4) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, x);
   return buf;
+}
+
+/// A number for a CSV field: `out << CsvNumber{x}` writes x with the
+/// stream's formatting, or nothing (an empty field) when x is NaN or
+/// infinite, so that no CSV the tool writes holds a non-finite number
+/// (docs/formats.md).
+struct CsvNumber {
+  double x;
+};
+inline std::ostream& operator<<(std::ostream& out, CsvNumber n) {
+  if (std::isfinite(n.x)) out << n.x;
+  return out;
 }
 
 }  // namespace apverify::model

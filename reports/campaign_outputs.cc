@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "model/number_format.h"
 #include "reports/json_report.h"
 #include "reports/printf.h"
 
@@ -18,13 +19,14 @@ std::string CampaignCsvHeader() {
 
 std::string CampaignCsvRow(const analysis::Scenario& sc, const analysis::CampaignRun& run) {
   const analysis::FalsifierResult& res = run.result;
+  using model::CsvNumber;  // a non-finite value is an empty field (docs/formats.md)
   std::ostringstream csv;
   csv << sc.name << "," << run.run << "," << run.seed << "," << (res.falsified ? 1 : 0) << ","
       << (res.falsified ? res.first_violation_simulations : res.simulations) << ","
-      << res.best.robustness.rho << "," << analysis::ToString(res.classification) << ","
-      << run.wall_time_s << "," << res.simulations << "," << res.violations << ","
-      << res.best.max_saturation_ratio << "," << res.uniform_samples << ","
-      << res.violation_probability_upper << "\n";
+      << CsvNumber{res.best.robustness.rho} << "," << analysis::ToString(res.classification)
+      << "," << CsvNumber{run.wall_time_s} << "," << res.simulations << "," << res.violations
+      << "," << CsvNumber{res.best.max_saturation_ratio} << "," << res.uniform_samples << ","
+      << CsvNumber{res.violation_probability_upper} << "\n";
   return csv.str();
 }
 

@@ -6,6 +6,7 @@
 #include <limits>
 #include <iostream>
 #include <sstream>
+#include <vector>
 
 #include <unistd.h>
 
@@ -17,13 +18,44 @@
 #include "verifier/common.h"
 
 namespace apverify::verifier {
+namespace {
+
+// Removes what an earlier campaign wrote into OUT (its table, its summary and
+// the counterexamples of its runs, OUT/SCENARIO/runN_counterexample.json), so
+// that no old run's counterexample survives beside this run's results.
+void ClearCampaignOutputs(const std::string& out) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::remove(out + "/campaign.csv", ec);
+  fs::remove(out + "/summary.json", ec);
+  const std::string suffix = "_counterexample.json";
+  std::vector<fs::path> files, dirs;
+  for (const fs::directory_entry& dir : fs::directory_iterator(out, ec)) {
+    if (!dir.is_directory(ec) || dir.is_symlink(ec)) continue;
+    const size_t before = files.size();
+    for (const fs::directory_entry& f : fs::directory_iterator(dir.path(), ec)) {
+      const std::string name = f.path().filename().string();
+      if (name.rfind("run", 0) == 0 && name.size() > suffix.size() &&
+          name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0 &&
+          f.is_regular_file(ec))
+        files.push_back(f.path());
+    }
+    if (files.size() > before) dirs.push_back(dir.path());  // emptied below: removed then
+  }
+  for (const fs::path& f : files) fs::remove(f, ec);
+  for (const fs::path& d : dirs)
+    if (fs::is_empty(d, ec)) fs::remove(d, ec);
+}
+
+}  // namespace
 
 int RunCampaign(CampaignOptions o) {
   if (o.campaign.runs < 1)
     throw UsageError("--runs = " + std::to_string(o.campaign.runs) + "; must be >= 1");
   ApplySearchFlags(o.flags, &o.campaign.search);
   const auto scenarios = analysis::LoadSuite(analysis::SuiteFiles(o.suite), o.campaign.search);
-  reports::MakeDirectories(o.out);
+  reports::PrepareOutputFolder(o.out);
+  ClearCampaignOutputs(o.out);
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const auto start = std::chrono::steady_clock::now();
   std::ostringstream csv;

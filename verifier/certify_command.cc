@@ -41,12 +41,16 @@ void PrintVerdict(const analysis::Evidence& e) {
                   f.replay_command.c_str());
 }
 
-// Removes what an earlier run left in OUT, so that a run that fails midway
-// cannot leave an old verdict (or old counterexamples) behind.
-void ClearOutputs(const std::string& out, const std::vector<std::string>& files) {
+// Removes what an earlier certify or check left in OUT (both write into the
+// same kind of folder), so that a run that fails midway, or a check after a
+// certify, cannot leave an old verdict, report or counterexample behind.
+void ClearOutputs(const std::string& out, const std::string& junit) {
   std::error_code ec;
-  for (const auto& f : files) std::filesystem::remove(f, ec);
-  std::filesystem::remove_all(out + "/counterexamples", ec);
+  for (const char* f : {"evidence.json", "junit.xml", "report.html"})
+    std::filesystem::remove(out + "/" + f, ec);
+  std::filesystem::remove(junit, ec);
+  for (const char* d : {"counterexamples", "figures", "experiments"})
+    std::filesystem::remove_all(out + "/" + d, ec);
 }
 
 // The engine's hooks: the log and progress on stderr, counterexamples and
@@ -108,11 +112,12 @@ int RunCertify(const CertifyOptions& o) {
     throw UsageError(
         "gnuplot not found on the PATH: the report's figures need it (Debian: apt-get install "
         "gnuplot-nox), or pass --no-plots");
+  reports::CheckOutputFolder(o.out);  // before anything is computed; created once loaded
   const analysis::CertifyConfig config = analysis::LoadCertifyConfig(ConfigPath(o.config));
-  reports::MakeDirectories(o.out);
+  reports::PrepareOutputFolder(o.out);
   const std::string evidence = o.out + "/evidence.json", junit = o.out + "/junit.xml",
                     report = o.out + "/report.html";
-  ClearOutputs(o.out, {evidence, junit, report});
+  ClearOutputs(o.out, junit);
   if (o.plots) reports::MakeDirectories(o.out + "/figures");
   const reports::Provenance provenance = reports::CurrentProvenance();
   analysis::CertificationOptions co;
@@ -144,11 +149,19 @@ int RunCertify(const CertifyOptions& o) {
 }
 
 int RunCheck(const CheckOptions& o) {
-  const analysis::CertifyConfig config = analysis::LoadCertifyConfig(ConfigPath(o.config));
-  reports::MakeDirectories(o.out);
+  reports::CheckOutputFolder(o.out);  // before anything is computed; created once loaded
   const std::string junit = o.junit.empty() ? o.out + "/junit.xml" : o.junit;
+  const std::filesystem::path junit_dir = std::filesystem::path(junit).parent_path();
+  if (!o.junit.empty()) {
+    reports::CheckOutputFolder(junit_dir.empty() ? "." : junit_dir.string(), "--junit's folder");
+    if (std::filesystem::is_directory(o.junit))
+      throw UsageError("--junit = " + o.junit + ": is a folder; it must name a file");
+  }
+  const analysis::CertifyConfig config = analysis::LoadCertifyConfig(ConfigPath(o.config));
+  reports::PrepareOutputFolder(o.out);
+  if (!o.junit.empty() && !junit_dir.empty()) reports::MakeDirectories(junit_dir.string());
   const std::string evidence = o.out + "/evidence.json";
-  ClearOutputs(o.out, {evidence, junit});
+  ClearOutputs(o.out, junit);
   const reports::Provenance provenance = reports::CurrentProvenance();
   analysis::CertificationOptions co;
   co.command = "check";

@@ -26,7 +26,7 @@ int RunExperimentCommand(const ExperimentCommandOptions& o) {
     throw UsageError("gnuplot not found on the PATH: the plots need it (Debian: apt-get install "
                      "gnuplot-nox), or pass --no-plots");
   const std::string scenario_dir = o.scenarios.empty() ? APVERIFY_SCENARIO_DIR : o.scenarios;
-  reports::MakeDirectories(o.out);
+  reports::PrepareOutputFolder(o.out);
   const reports::Provenance prov = reports::CurrentProvenance();
   std::vector<analysis::ExperimentResult> results;
   for (int number : numbers) {

@@ -31,7 +31,7 @@ int RunFalsify(FalsifyOptions o) {
         "falsifier runs it with max_wall_s = " + std::to_string(o.search.max_wall_s) +
         " s per simulation");
   for (const auto& w : scenario.warnings) Log("warning: " + w.text);
-  reports::MakeDirectories(o.out);
+  reports::PrepareOutputFolder(o.out);
   SearchProgress progress("falsifying", o.search.budget);
   o.search.on_progress = [&](long done, double best) { progress.Update(done, best); };
   const auto start = std::chrono::steady_clock::now();

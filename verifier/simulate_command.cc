@@ -21,7 +21,7 @@ int RunSimulate(const SimulateOptions& o) {
     scenario.warnings = scenario.params.Warnings(scenario.method);
   }
   for (const auto& w : scenario.warnings) Log("warning: " + w.text);
-  reports::MakeDirectories(o.out);
+  reports::PrepareOutputFolder(o.out);
   analysis::SimulationOptions options;
   long last_percent = -1;
   options.on_tick = [&](const analysis::TraceRow& row) {

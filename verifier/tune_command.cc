@@ -14,7 +14,7 @@ namespace apverify::verifier {
 
 int RunTune(const TuneOptions& o) {
   const analysis::TuneConfig c = analysis::LoadTuneConfig(o.config);
-  reports::MakeDirectories(o.out);
+  reports::PrepareOutputFolder(o.out);
   std::string picked;
   for (const auto& f : c.problem.free)
     picked += std::string(picked.empty() ? "" : ", ") + analysis::ToString(f.param);

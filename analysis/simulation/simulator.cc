@@ -1,4 +1,5 @@
 #include "analysis/simulation/simulator.h"
+#include "model/number_format.h"
 
 #include <chrono>
 #include <cmath>
@@ -228,16 +229,17 @@ std::string TraceToCsv(const std::vector<std::string>& dof_names,
   out << ",d_star,E_A,V_A,T,V_c_hat,zone,lambda_E,lambda_D,lambda_A,omega_A,d_star_dot,"
          "lambda_d,mu,nu,f_o_L_norm,tracking_error,p_x,p_y,p_z,p_ref_x,p_ref_y,p_ref_z\n";
   for (const TraceRow& r : trace) {
-    out << r.t;
+    using model::CsvNumber;  // a non-finite value is an empty field
+    out << CsvNumber{r.t};
     for (const Eigen::VectorXd* v : {&r.q, &r.qdot, &r.f_o, &r.f, &r.f_applied})
-      for (int i = 0; i < v->size(); ++i) out << "," << (*v)[i];
+      for (int i = 0; i < v->size(); ++i) out << "," << CsvNumber{(*v)[i]};
     const SafetyDiagnostics& d = r.diag;
-    for (double x : {d.d_star, d.E_A, d.V_A, d.T, d.V_c_hat}) out << "," << x;
+    for (double x : {d.d_star, d.E_A, d.V_A, d.T, d.V_c_hat}) out << "," << CsvNumber{x};
     out << "," << ToString(d.zone);
     for (double x : {d.lambda_E, d.lambda_D, d.lambda_A, d.omega_A, d.d_star_dot, d.lambda_d,
                      d.mu, d.nu, d.f_o_L_norm, r.tracking_error, r.p_tracked.x(), r.p_tracked.y(),
                      r.p_tracked.z(), r.p_ref.x(), r.p_ref.y(), r.p_ref.z()})
-      out << "," << x;
+      out << "," << CsvNumber{x};
     out << "\n";
   }
   return out.str();

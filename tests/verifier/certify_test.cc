@@ -162,12 +162,18 @@ TEST_F(CertifyTest, CheckGatesTheDefaultAndTheMutant) {
   fs::create_directories(bad / "counterexamples");
   std::ofstream(bad / "counterexamples" / "stale.json") << "{}";
   std::ofstream(bad / "evidence.json") << "{\"verdict\": \"pass\"}";
+  // A certify's report saying PASS beside check's failing evidence was stale.
+  std::ofstream(bad / "report.html") << "<p>verdict: PASS</p>";
+  fs::create_directories(bad / "figures");
+  std::ofstream(bad / "figures" / "fig2_zones.png") << "old";
   const auto m = Apverify("check '" + kMutant + "' --out '" + bad.string() + "' --junit '" +
                           (dir_ / "mutant.xml").string() + "'");
   ASSERT_EQ(m.exit_code, 1) << m.out << m.err;
   EXPECT_THAT(m.out, HasSubstr("replay: apverify replay "));
   EXPECT_THAT(ReadFile((dir_ / "mutant.xml").string()), HasSubstr("<failure"));
   EXPECT_FALSE(fs::exists(bad / "counterexamples" / "stale.json"));
+  EXPECT_FALSE(fs::exists(bad / "report.html"));
+  EXPECT_FALSE(fs::exists(bad / "figures"));
   EXPECT_EQ(Json(bad / "evidence.json")["verdict"], "fail");
 
   const fs::path good = dir_ / "good";
