@@ -28,6 +28,31 @@ void CheckCounts(const std::string& bytes) {
   }
 }
 
+// The text of every <TAG ...>...</TAG> element must hold only characters of
+// `allowed`: assimp's COLLADA reader loops without end (memory growing) on
+// an index list such as <p>0 2 n 1</p>, so such lists are refused here,
+// before assimp sees them.
+void CheckElementText(const std::string& bytes, const std::string& tag, const char* allowed,
+                      const char* what) {
+  const std::string open = "<" + tag, close = "</" + tag + ">";
+  for (size_t at = bytes.find(open); at != std::string::npos; at = bytes.find(open, at + 1)) {
+    const size_t after = at + open.size();
+    if (after >= bytes.size()) return;
+    const char next = bytes[after];
+    if (next != '>' && next != ' ' && next != '\t' && next != '\n' && next != '\r') continue;
+    const size_t begin = bytes.find('>', after);
+    if (begin == std::string::npos) return;  // malformed: assimp reports it
+    if (bytes[begin - 1] == '/') continue;   // <p/>: empty
+    const size_t end = bytes.find(close, begin);
+    if (end == std::string::npos) return;
+    const size_t bad = bytes.find_first_not_of(allowed, begin + 1);
+    if (bad < end)
+      throw MeshError("the <" + tag + "> element at byte " + std::to_string(at) + " holds '" +
+                      std::string(1, bytes[bad]) + "'; it must hold " + what);
+    at = end;
+  }
+}
+
 void AddNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& X_parent,
              TriangleMesh* out) {
   const aiMatrix4x4 X = X_parent * node.mTransformation;
@@ -53,6 +78,12 @@ void AddNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& X_pare
 
 TriangleMesh ParseCollada(const std::string& bytes) {
   CheckCounts(bytes);
+  static const char kSpace[] = " \t\r\n";
+  const std::string digits = std::string("0123456789") + kSpace;
+  for (const char* tag : {"p", "vcount", "h", "v"})
+    CheckElementText(bytes, tag, digits.c_str(), "whole numbers >= 0 (indices or counts)");
+  CheckElementText(bytes, "int_array", (digits + "-+").c_str(), "whole numbers");
+  CheckElementText(bytes, "float_array", (digits + "-+.eE").c_str(), "finite numbers");
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene = nullptr;

@@ -148,6 +148,7 @@ class UrdfImporter {
       (tag == "link" ? link_order_ : joint_order_).push_back(name);
       line_[tag + ":" + name] = e->GetLineNum();
     }
+    if (!JointsFormATree(*robot)) return;
     std::vector<std::string> messages;
     model_ = ParseWithUrdfdom(text, &messages);
     if (!model_) {
@@ -156,6 +157,48 @@ class UrdfImporter {
       log_.errors.push_back(file_ + ": not a valid URDF (urdfdom: " +
                             (why.empty() ? "no reason given" : why) + ")");
     }
+  }
+
+  // The links' parents by their joints must form a tree: urdfdom links a
+  // child into its parent's child_links before it checks, so a URDF whose
+  // joints close a cycle left a shared_ptr cycle (a leak in urdfdom, found by
+  // the URDF fuzzer). Checked on the XML before urdfdom sees it.
+  bool JointsFormATree(const tinyxml2::XMLElement& robot) {
+    std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child -> parent, joint
+    const size_t before = log_.errors.size();
+    for (auto* e = robot.FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+      const char* name = e->Attribute("name");
+      const auto* p = e->FirstChildElement("parent");
+      const auto* c = e->FirstChildElement("child");
+      const char* parent = p ? p->Attribute("link") : nullptr;
+      const char* child = c ? c->Attribute("link") : nullptr;
+      if (!name || !parent || !child) continue;  // urdfdom reports these
+      const std::string at = file_ + ":" + std::to_string(e->GetLineNum()) + ": joint '" + name +
+                             "': ";
+      if (std::string(parent) == child) {
+        log_.errors.push_back(at + "joins link '" + child + "' to itself");
+        continue;
+      }
+      if (!parent_of.emplace(child, std::make_pair(parent, name)).second) {
+        log_.errors.push_back(at + "link '" + child + "' already has a parent joint ('" +
+                              parent_of[child].second + "'); a link has at most one");
+        continue;
+      }
+    }
+    for (const auto& [child, pj] : parent_of) {
+      std::string at = pj.first;
+      for (size_t steps = 0; steps <= parent_of.size(); ++steps) {
+        if (at == child) {
+          log_.errors.push_back(file_ + ": joint '" + pj.second + "' closes a cycle of joints "
+                                "through link '" + child + "' (the links must form a tree)");
+          return false;  // one cycle named is enough
+        }
+        auto it = parent_of.find(at);
+        if (it == parent_of.end()) break;
+        at = it->second.first;
+      }
+    }
+    return log_.errors.size() == before;
   }
 
   void ReadJoints() {

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "model/description.h"
+#include "model/mesh_io.h"
 #include "model/robot_source.h"
 #include "model/yaml_reader.h"
 #include "tests/model/temp_dir.h"
@@ -229,6 +230,75 @@ TEST(UrdfBounds, MassInertiaAndOriginAreBounded) {
   source.path = dir.Write("r.urdf", urdf("1", "1", "1e154"));
   EXPECT_THAT(InputErrorOf([&] { LoadRobot(source); }),
               AllOf(HasSubstr("joint 'j': xyz[0] = 1e+154"), HasSubstr("10000 m")));
+}
+
+// Found by the URDF fuzzer: joints that close a cycle (j3 makes link1 the
+// child of link2, itself link1's child) left a shared_ptr cycle inside
+// urdfdom (a leak); they are refused before urdfdom sees them, naming the
+// joint. A link with two parents and a joint to itself too.
+TEST(FuzzFindings, UrdfJointCycleIsRefused) {
+  const auto urdf = [](const std::string& joints) {
+    std::string t = "<robot name='r'>";
+    for (const char* l : {"a", "b", "c"})
+      t += std::string("<link name='") + l + "'><inertial><mass value='1'/><inertia ixx='1' "
+           "iyy='1' izz='1' ixy='0' ixz='0' iyz='0'/></inertial></link>";
+    return t + joints + "</robot>";
+  };
+  const auto joint = [](const char* name, const char* parent, const char* child) {
+    return std::string("<joint name='") + name + "' type='revolute'><parent link='" + parent +
+           "'/><child link='" + child + "'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' "
+           "effort='1' velocity='1'/></joint>";
+  };
+  testing::TempDir dir;
+  RobotSource source;
+  source.path = dir.Write("r.urdf", urdf(joint("j1", "a", "b") + joint("j2", "b", "c") +
+                                         joint("j3", "c", "b")));
+  EXPECT_THAT(InputErrorOf([&] { LoadRobot(source); }),
+              AllOf(HasSubstr("r.urdf:1: joint 'j3'"), HasSubstr("already has a parent joint")));
+  source.path = dir.Write("r.urdf", urdf(joint("j1", "b", "c") + joint("j2", "c", "b")));
+  EXPECT_THAT(InputErrorOf([&] { LoadRobot(source); }),
+              AllOf(HasSubstr("r.urdf"), HasSubstr("closes a cycle of joints")));
+  source.path = dir.Write("r.urdf", urdf(joint("j1", "a", "a")));
+  EXPECT_THAT(InputErrorOf([&] { LoadRobot(source); }),
+              AllOf(HasSubstr("joint 'j1'"), HasSubstr("to itself")));
+}
+
+// Found by the mesh fuzzer: a COLLADA index list holding a word (<p>0 2 n
+// 1</p>) made assimp loop with memory growing (over 2 minutes, unbounded);
+// index, count and number lists are checked before assimp reads the file.
+TEST(FuzzFindings, ColladaListsMustHoldNumbers) {
+  testing::TempDir dir;
+  const std::string base =
+      "<?xml version='1.0'?><COLLADA xmlns='http://www.collada.org/2005/11/COLLADASchema' "
+      "version='1.4.1'><library_geometries><geometry id='g'><mesh><source id='s'>"
+      "<float_array id='a' count='12'>FLOATS</float_array><technique_common><accessor "
+      "source='#a' count='4' stride='3'><param name='X' type='float'/><param name='Y' "
+      "type='float'/><param name='Z' type='float'/></accessor></technique_common></source>"
+      "<vertices id='v'><input semantic='POSITION' source='#s'/></vertices><triangles "
+      "count='4'><input semantic='VERTEX' source='#v' offset='0'/><p>INDICES</p></triangles>"
+      "</mesh></geometry></library_geometries><library_visual_scenes><visual_scene id='vs'>"
+      "<node id='n'><instance_geometry url='#g'/></node></visual_scene>"
+      "</library_visual_scenes><scene><instance_visual_scene url='#vs'/></scene></COLLADA>";
+  const auto mesh = [&](const std::string& floats, const std::string& indices) {
+    std::string t = base;
+    t.replace(t.find("FLOATS"), 6, floats);
+    t.replace(t.find("INDICES"), 7, indices);
+    return dir.Write("m.dae", t);
+  };
+  const std::string floats = "0 0 0 1 0 0 0 1 0 0 0 1";
+  EXPECT_EQ(ReadMesh(mesh(floats, "0 2 1 0 1 3 0 3 2 1 2 3")).triangles.size(), 4u);
+  const auto error_of = [](const std::string& path) {
+    try {
+      ReadMesh(path);
+    } catch (const MeshError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(read)");
+  };
+  EXPECT_THAT(error_of(mesh(floats, "0 2 1 0 1 n 0 3 2 1 2 3")),
+              AllOf(HasSubstr("m.dae"), HasSubstr("<p> element"), HasSubstr("'n'")));
+  EXPECT_THAT(error_of(mesh("0 0 0 1 0 0 0 1 0 0 0 x", "0 2 1 0 1 3 0 3 2 1 2 3")),
+              AllOf(HasSubstr("<float_array> element"), HasSubstr("'x'")));
 }
 
 }  // namespace
