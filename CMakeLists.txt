@@ -13,6 +13,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(APVERIFY_BUILD_TESTS "Build the tests" ON)
 option(APVERIFY_BUILD_BENCH "Build the benchmarks" ON)
+# Hardening (docs/hardening.md): AddressSanitizer + UndefinedBehaviorSanitizer
+# over the project's code, and the libFuzzer targets of fuzz/ (clang only;
+# they need the sanitizers too).
+option(APVERIFY_SANITIZE "Build with ASan and UBSan (tests run with detect_leaks=1)" OFF)
+option(APVERIFY_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies APVERIFY_SANITIZE)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Simbody REQUIRED)
@@ -30,6 +35,26 @@ find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+if(APVERIFY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "APVERIFY_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  set(APVERIFY_SANITIZE ON)
+  # Coverage for the fuzzer in every object of the project; the targets link
+  # -fsanitize=fuzzer themselves (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(APVERIFY_SANITIZE)
+  # Recoverable UBSan so that tests/sanitizer/ubsan.supp can silence a
+  # dependency's finding; UBSAN_OPTIONS=halt_on_error=1 (scripts/sanitize.sh)
+  # makes every other one fatal. float-cast-overflow: GCC leaves it out of
+  # -fsanitize=undefined.
+  set(APVERIFY_SANITIZER_FLAGS -fsanitize=address,undefined,float-cast-overflow
+      -fno-omit-frame-pointer)
+  add_compile_options(${APVERIFY_SANITIZER_FLAGS} -g)
+  add_link_options(${APVERIFY_SANITIZER_FLAGS})
+endif()
 
 # Debian builds Simbody 3.7 without NDEBUG, and some of its inline classes
 # (SimTK::CacheEntryInfo) change layout with NDEBUG: a translation unit that
@@ -61,4 +86,7 @@ endif()
 if(APVERIFY_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(APVERIFY_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -5,8 +5,16 @@ function(apverify_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gmock_main)
   target_compile_definitions(${name} PRIVATE
     APVERIFY_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
-    WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  # Labelled by executable, so that a tree can run a chosen few (the
+  # sanitizer part of .ci/run: ctest -L). Under the sanitizers the tests are
+  # listed when ctest runs, not at build time (listing runs the binary).
+  if(APVERIFY_SANITIZE)
+    set(discovery DISCOVERY_MODE PRE_TEST)
+  else()
+    set(discovery)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 ${discovery}
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES LABELS ${name})
 endfunction()
 
 # Replaces the global allocator with a counting one: link it only into the
