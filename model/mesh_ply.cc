@@ -227,8 +227,11 @@ TriangleMesh ParsePly(const std::string& bytes) {
         face.clear();
         for (std::uint64_t j = 0; j < static_cast<std::uint64_t>(n); ++j) {
           const double i = r.Read(p.size, p.is_float, sign);
-          if (static_cast<int>(k) == list &&
-              (i < 0 || i != std::floor(i) || i >= static_cast<double>(mesh.vertices.size())))
+          // Another list (texture coordinates, ...) is read past, never cast:
+          // its values may be any float (a cast of NaN or 1e300 to an
+          // integer is undefined; found by the mesh fuzzer).
+          if (static_cast<int>(k) != list) continue;
+          if (!(i >= 0 && i == std::floor(i) && i < static_cast<double>(mesh.vertices.size())))
             throw MeshError("face " + std::to_string(item) + ": vertex index " +
                             std::to_string(i) + " is out of range (" +
                             std::to_string(mesh.vertices.size()) + " vertices)");

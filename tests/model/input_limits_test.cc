@@ -14,10 +14,22 @@
 
 #include "model/description.h"
 #include "model/mesh_io.h"
+#include "model/robot_model.h"
 #include "model/robot_source.h"
 #include "model/yaml_reader.h"
 #include "tests/model/temp_dir.h"
 #include "tests/support/input_error.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define APVERIFY_LSAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define APVERIFY_LSAN 1
+#endif
+#endif
+#ifdef APVERIFY_LSAN
+#include <sanitizer/lsan_interface.h>
+#endif
 
 namespace apverify::model {
 namespace {
@@ -299,6 +311,38 @@ TEST(FuzzFindings, ColladaListsMustHoldNumbers) {
               AllOf(HasSubstr("m.dae"), HasSubstr("<p> element"), HasSubstr("'n'")));
   EXPECT_THAT(error_of(mesh("0 0 0 1 0 0 0 1 0 0 0 x", "0 2 1 0 1 3 0 3 2 1 2 3")),
               AllOf(HasSubstr("<float_array> element"), HasSubstr("'x'")));
+}
+
+// Found by the mesh fuzzer: a list property of a PLY element other than the
+// faces' vertex_indices (here of an element "fqce") went through a
+// float-to-int cast whatever its value (1e154: undefined behaviour, caught
+// by UBSan in the sanitizer build). Such lists are read past.
+TEST(FuzzFindings, PlyListOfAnotherElementIsNotCast) {
+  testing::TempDir dir;
+  const std::string path = dir.Write(
+      "m.ply",
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement fqce 2\nproperty list uchar int vertex_indices\n"
+      "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 1e154 -7 0.5\n3 0 1 3\n");
+  try {
+    ReadMesh(path);
+    ADD_FAILURE() << "read a mesh without faces";
+  } catch (const MeshError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("m.ply"), HasSubstr("no triangles")));
+  }
+}
+
+// The 64-byte leak of every model (Simbody's DiscreteForces made with new
+// and never deleted) made every command exit 1 under LeakSanitizer: a model
+// built and destroyed leaves nothing (checked by LSan in the sanitizer
+// build; the CLI tests there run every command with detect_leaks=1).
+TEST(Leaks, ModelBuiltAndDestroyedLeavesNothing) {
+#ifdef APVERIFY_LSAN
+  { const RobotModel model(LoadRobotDescription(BuiltinRobotPath())); }
+  EXPECT_EQ(__lsan_do_recoverable_leak_check(), 0);
+#else
+  GTEST_SKIP() << "needs LeakSanitizer (the APVERIFY_SANITIZE build)";
+#endif
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "analysis/simulation/scenario.h"
+#include "analysis/simulation/simulator.h"
 #include "model/yaml_reader.h"
 #include "tests/support/input_error.h"
 
@@ -105,6 +106,21 @@ TEST(ScenarioLimits, SpecialFilesAreRefused) {
               AllOf(HasSubstr(fifo), HasSubstr("FIFO")));
   EXPECT_THAT(InputErrorOf([&] { LoadScenario(fifo); }), AllOf(HasSubstr(fifo), HasSubstr("FIFO")));
   fs::remove_all(dir);
+}
+
+// trace.csv held "nan" in every row of a run without a tracked point (and
+// "inf" for a d* without pairs): a non-finite value is an empty field.
+TEST(CsvOutputs, NonFiniteValuesAreEmptyFields) {
+  TraceRow row;
+  row.t = 0.5;
+  for (Eigen::VectorXd* v : {&row.q, &row.qdot, &row.f_o, &row.f, &row.f_applied})
+    *v = Eigen::VectorXd::Constant(1, 2.0);
+  row.q[0] = NAN;
+  row.diag.d_star = INFINITY;
+  const std::string csv = TraceToCsv({"j"}, {row});
+  for (const char* word : {"nan", "inf", "NaN", "Inf"}) EXPECT_THAT(csv, Not(HasSubstr(word)));
+  const std::string data = csv.substr(csv.find('\n') + 1);
+  EXPECT_EQ(data.rfind("0.5,,2,", 0), 0u) << data;  // t, q (NaN: empty), qdot
 }
 
 }  // namespace
