@@ -6,6 +6,7 @@
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <tinyxml2.h>
 
 #include "model/mesh_formats.h"
 
@@ -77,6 +78,16 @@ void AddNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& X_pare
 }  // namespace
 
 TriangleMesh ParseCollada(const std::string& bytes) {
+  // Well-formed XML first, checked by tinyxml2, which names the line
+  // (assimp's messages do not).
+  {
+    tinyxml2::XMLDocument doc;
+    if (doc.Parse(bytes.data(), bytes.size()) != tinyxml2::XML_SUCCESS)
+      throw MeshError("line " + std::to_string(doc.ErrorLineNum()) + ": not XML: " +
+                      doc.ErrorStr());
+    if (doc.FirstChildElement("COLLADA") == nullptr)
+      throw MeshError("has no <COLLADA> element; not a COLLADA file");
+  }
   CheckCounts(bytes);
   static const char kSpace[] = " \t\r\n";
   const std::string digits = std::string("0123456789") + kSpace;
