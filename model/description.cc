@@ -273,8 +273,10 @@ class DescriptionParser {
     }
     j.lower = r_.Number(n, k, "lower");
     j.upper = r_.Number(n, k, "upper");
-    const bool limits_bounded = Bound(n["lower"], Dot(k, "lower"), kMaxJointLimit, "m or rad") &
-                                Bound(n["upper"], Dot(k, "upper"), kMaxJointLimit, "m or rad");
+    // Both checked (each reports its own key), then combined.
+    const bool lower_bounded = Bound(n["lower"], Dot(k, "lower"), kMaxJointLimit, "m or rad");
+    const bool upper_bounded = Bound(n["upper"], Dot(k, "upper"), kMaxJointLimit, "m or rad");
+    const bool limits_bounded = lower_bounded && upper_bounded;
     if (limits_bounded && std::isfinite(j.lower) && std::isfinite(j.upper) && j.lower > j.upper)
       r_.Error(n["lower"], Dot(k, "lower"),
                "must not be above upper (" + YamlReader::Render(n["upper"]) + ")");

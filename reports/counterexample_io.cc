@@ -297,7 +297,9 @@ analysis::Counterexample ReadCounterexample(const std::string& path) {
     o.space = c.space;
     for (const analysis::OptionViolation& v : o.Validate())
       if (sp->contains(v.field)) r.Error(k + "." + v.field, v.value, v.rule);
-    if (r.Vector(*sp, k, "lower", &c.lower) & r.Vector(*sp, k, "upper", &c.upper)) {
+    const bool has_lower = r.Vector(*sp, k, "lower", &c.lower);  // both read, each reported
+    const bool has_upper = r.Vector(*sp, k, "upper", &c.upper);
+    if (has_lower && has_upper) {
       if (c.lower.size() != c.upper.size())
         r.Error("search_space.upper", "a list of " + std::to_string(c.upper.size()),
                 "must have as many entries as lower (" + std::to_string(c.lower.size()) + ")");
