@@ -4,3 +4,6 @@ apverify_test(evidence_test SOURCES evidence_test.cc LIBS apverify_reports)
 apverify_test(tune_html_test SOURCES tune_html_test.cc LIBS apverify_reports)
 target_compile_definitions(tune_html_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+
+# The counterexample reader against hostile files (issue 15).
+apverify_test(counterexample_io_test SOURCES counterexample_io_test.cc LIBS apverify_reports)
