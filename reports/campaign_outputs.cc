@@ -74,6 +74,8 @@ json CampaignSummaryJson(const std::vector<analysis::Scenario>& scenarios,
     const analysis::CampaignSummary& x = r.summaries[s];
     json classes = json::object();
     for (const auto& [v, n] : x.classifications) classes[analysis::ToString(v)] = n;
+    json margins = json::object();
+    for (const auto& [m, n] : x.margins) margins[analysis::ToString(m)] = n;
     summary["scenarios"][sc.name] = {
         {"file", sc.source},
         {"method", analysis::ToString(sc.method)},
@@ -84,6 +86,7 @@ json CampaignSummaryJson(const std::vector<analysis::Scenario>& scenarios,
         {"median_simulations", Number(x.median_simulations)},
         {"best_robustness", Number(x.best_rho)},
         {"classifications", classes},
+        {"broken_margins", margins},
         {"actuator_scale", sc.actuator_scale},
         {"control_rate", sc.control_rate},
         {"duration", sc.duration},

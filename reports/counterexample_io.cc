@@ -1,12 +1,16 @@
 #include "reports/counterexample_io.h"
 
 #include <cstdint>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <vector>
 
 #include "model/bounded_file.h"
 #include "model/number_format.h"
 #include "model/yaml_reader.h"
+#include "model/file_hash.h"
+#include "reports/atomic_file.h"
 #include "reports/json_report.h"
 
 namespace apverify::reports {
@@ -59,12 +63,45 @@ nlohmann::json CounterexampleToJson(const analysis::Counterexample& c) {
   j["expected"] = {{"robustness", Number(c.expected_rho)},
                    {"energy_margin", Number(c.energy_margin)},
                    {"distance_margin", Number(c.distance_margin)},
-                   {"classification", analysis::ToString(c.classification)}};
+                   {"classification", analysis::ToString(c.classification)},
+                   {"broken_margin", analysis::ToString(c.broken)},
+                   {"violation_time", Number(c.violation_time)}};
+  j["inputs"] = {{"scenario_hash", c.scenario_hash},
+                 {"robot_hash", c.robot_hash},
+                 {"params_hash", c.params_hash}};
   return j;
 }
 
+namespace {
+
+// FNV-1a of the document without its digest (nlohmann sorts the keys and
+// writes every number in its shortest round-trip form: the text is
+// canonical).
+std::string Digest(nlohmann::json j) {
+  j.erase("digest");
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx",
+                static_cast<unsigned long long>(model::Fnv1a64(j.dump())));
+  return hex;
+}
+
+}  // namespace
+
 void WriteCounterexample(const std::string& path, const analysis::Counterexample& c) {
-  WriteJson(path, CounterexampleToJson(c));
+  analysis::Counterexample out = c;
+  if (!c.effective_scenario_yaml.empty()) {
+    // The run's own scenario file, beside the counterexample.
+    std::string stem = path;
+    if (stem.size() > 5 && stem.compare(stem.size() - 5, 5, ".json") == 0)
+      stem.resize(stem.size() - 5);
+    const std::string scenario = stem + ".scenario.yaml";
+    WriteFileAtomically(scenario, c.effective_scenario_yaml);
+    out.scenario_path = std::filesystem::absolute(scenario).lexically_normal().string();
+    out.scenario_hash = model::HashFiles({out.scenario_path});
+  }
+  nlohmann::json j = CounterexampleToJson(out);
+  j["digest"] = Digest(j);
+  WriteJson(path, j);
 }
 
 namespace {
@@ -350,8 +387,22 @@ analysis::Counterexample ReadCounterexample(const std::string& path) {
     std::string cls;
     if (r.String(*ex, "expected", "classification", &cls) &&
         !analysis::ParseViolation(cls, &c.classification))
-      r.Error("expected.classification", cls, "must be none, guarantee, assumption or numerical");
+      r.Error("expected.classification", cls,
+              "must be none, guarantee, assumption, precondition, baseline, numerical or invalid");
+    optional("violation_time", &c.violation_time);
+    std::string margin;
+    if (r.String(*ex, "expected", "broken_margin", &margin, false) &&
+        !analysis::ParseMargin(margin, &c.broken))
+      r.Error("expected.broken_margin", margin, "must be none, energy or distance");
   }
+  // Absent in files written before the inputs were hashed.
+  if (const nlohmann::json* in = r.Child(j, "", "inputs", false)) {
+    r.String(*in, "inputs", "scenario_hash", &c.scenario_hash, false);
+    r.String(*in, "inputs", "robot_hash", &c.robot_hash, false);
+    r.String(*in, "inputs", "params_hash", &c.params_hash, false);
+  }
+  c.digest_matches = j.contains("digest") && j["digest"].is_string() &&
+                     j["digest"].get<std::string>() == Digest(j);
   std::vector<std::string>& errors = r.errors;
   if (errors.empty() && !c.space.search_reference && !c.space.search_start &&
       c.x.size() != c.space.control_points * c.lower.size())

@@ -2,6 +2,7 @@
 
 #include "reports/printf.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -33,6 +34,8 @@ json FalsifyResultJson(const std::string& scenario_file, const analysis::Scenari
   j["max_saturation_ratio"] = r.best.max_saturation_ratio;
   j["actuator_scale"] = scenario.actuator_scale;
   j["classification"] = analysis::ToString(r.classification);
+  j["broken_margin"] = analysis::ToString(r.best.robustness.broken);
+  j["violation_time"] = Number(r.best.robustness.violation_time);
   j["counterexample"] = counterexample_file.empty() ? json(nullptr) : json(counterexample_file);
   j["search"] = FalsifierOptionsToJson(o);
   // The protocol's keys at the top level too.
@@ -95,15 +98,24 @@ std::string FalsifySummaryText(const analysis::Scenario& scenario,
 }
 
 json ReplayJson(const std::string& file, const analysis::Counterexample& c,
-                const analysis::ReplayResult& r, double tolerance) {
+                const analysis::ReplayResult& r) {
   const analysis::Robustness& b = r.evaluation.robustness;
+  const analysis::Robustness& i = r.independent.robustness;
   json j;
+  j["status"] = analysis::ToString(r.status);
   j["reproduced"] = r.reproduced;
+  j["stale"] = r.stale;
+  j["reasons"] = r.reasons;
   j["robustness"] = Number(b.rho);
   j["expected_robustness"] = Number(c.expected_rho);
-  j["tolerance"] = tolerance;
+  j["tolerance"] = Number(r.rho_tolerance);
+  j["time_tolerance"] = Number(r.time_tolerance);
   j["energy_margin"] = Number(b.energy_margin);
   j["distance_margin"] = Number(b.distance_margin);
+  j["broken_margin"] = analysis::ToString(b.broken);
+  j["expected_broken_margin"] = analysis::ToString(c.broken);
+  j["violation_time"] = Number(b.violation_time);
+  j["expected_violation_time"] = Number(c.violation_time);
   j["min_distance"] = Number(b.min_distance);
   j["exact_min_distance"] = Number(r.exact_min_distance);
   j["inputs_within_bounds"] = r.inputs_within_bounds;
@@ -111,29 +123,53 @@ json ReplayJson(const std::string& file, const analysis::Counterexample& c,
   j["start_matches"] = r.start_matches;
   j["params_match"] = r.params_match;
   j["within_joint_ranges"] = r.within_joint_ranges;
-  j["max_range_excursion"] = Number(r.evaluation.max_range_excursion);
+  j["max_range_excursion"] = Number(std::max(r.evaluation.max_range_excursion,
+                                             r.independent.max_range_excursion));
+  j["completed"] = r.evaluation.completed && r.independent.completed;
   j["classification"] = analysis::ToString(r.evaluation.classification);
   j["expected_classification"] = analysis::ToString(c.classification);
   j["integrator_accuracy"] = r.scenario.integrator.accuracy;
+  j["max_step"] = r.scenario.integrator.max_step;
   // The scenario's own plant (the reference), whichever the search ran on.
   j["plant"] = analysis::ToString(r.scenario.integrator.type);
   j["searched_plant"] = c.has_integrator_type ? analysis::ToString(c.integrator_type) : "";
+  j["independent"] = {{"plant", r.independent_plant},
+                      {"robustness", Number(i.rho)},
+                      {"broken_margin", analysis::ToString(i.broken)},
+                      {"violation_time", Number(i.violation_time)},
+                      {"classification", analysis::ToString(r.independent.classification)},
+                      {"rho_difference", Number(std::abs(i.rho - b.rho))},
+                      {"time_difference", Number(std::abs(i.violation_time - b.violation_time))}};
   j["counterexample"] = file;
   return j;
 }
 
 std::string ReplaySummaryText(const std::string& file, const analysis::Counterexample& c,
-                              const analysis::ReplayResult& r, double tolerance) {
+                              const analysis::ReplayResult& r) {
   const analysis::Robustness& b = r.evaluation.robustness;
-  std::string t = Printf("%s: %s (rho %.5f, expected %.5f, tolerance %.3g; %s)\n", file.c_str(),
-                         r.reproduced ? "reproduced" : "NOT reproduced", b.rho, c.expected_rho,
-                         tolerance, analysis::ToString(r.evaluation.classification));
+  std::string t = Printf("%s: %s\n", file.c_str(), analysis::ToString(r.status));
+  for (const std::string& s : r.stale) t += "  stale: " + s + "\n";
+  for (const std::string& s : r.reasons) t += "  not reproduced: " + s + "\n";
+  if (r.status == analysis::ReplayStatus::kStale) {
+    t += "  the inputs changed since it was found: not re-simulated\n";
+    return t;
+  }
+  t += Printf("  rho %.6g (recorded %.6g, tolerance %.3g), %s margin broke at t = %.4g s "
+              "(recorded %s at %.4g s), class %s\n",
+              b.rho, c.expected_rho, r.rho_tolerance, analysis::ToString(b.broken),
+              b.violation_time, analysis::ToString(c.broken), c.violation_time,
+              analysis::ToString(r.evaluation.classification));
+  t += Printf("  independent check on %s: rho %.6g, %s at t = %.4g s, class %s\n",
+              r.independent_plant.c_str(), r.independent.robustness.rho,
+              analysis::ToString(r.independent.robustness.broken),
+              r.independent.robustness.violation_time,
+              analysis::ToString(r.independent.classification));
   t += Printf("  inputs within bounds: %s; exact d* at the critical sample = %.6f m\n",
               r.inputs_within_bounds ? "yes" : "NO", r.exact_min_distance);
-  t += Printf("  joints within their ranges: %s (largest excursion %.4g rad or m)\n",
-              r.within_joint_ranges ? "yes" : "NO", r.evaluation.max_range_excursion);
-  t += Printf("  re-simulated on %s at accuracy %.3g (found on %s)\n",
+  t += Printf("  joints within their ranges: %s\n", r.within_joint_ranges ? "yes" : "NO");
+  t += Printf("  re-simulated on %s at accuracy %.3g, max_step %.3g s (found on %s)\n",
               analysis::ToString(r.scenario.integrator.type), r.scenario.integrator.accuracy,
+              r.scenario.integrator.max_step,
               c.has_integrator_type ? analysis::ToString(c.integrator_type)
                                     : "an unrecorded plant");
   return t;

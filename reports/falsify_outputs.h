@@ -31,9 +31,9 @@ std::string FalsifySummaryText(const analysis::Scenario& scenario,
 /// A replay's JSON (keys reproduced, robustness, exact_min_distance,
 /// classification, ...).
 nlohmann::json ReplayJson(const std::string& file, const analysis::Counterexample& c,
-                          const analysis::ReplayResult& r, double tolerance);
+                          const analysis::ReplayResult& r);
 /// The console summary of a replay.
 std::string ReplaySummaryText(const std::string& file, const analysis::Counterexample& c,
-                              const analysis::ReplayResult& r, double tolerance);
+                              const analysis::ReplayResult& r);
 
 }  // namespace apverify::reports

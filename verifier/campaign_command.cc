@@ -96,6 +96,13 @@ int RunCampaign(CampaignOptions o) {
                                                    scenarios, o.campaign, r,
                                                    reports::CurrentProvenance()));
   std::printf("wrote %s/campaign.csv and %s/summary.json\n", o.out.c_str(), o.out.c_str());
+  long incomplete = 0;
+  for (const analysis::CampaignSummary& sm : r.summaries) incomplete += sm.numerical_failures;
+  if (incomplete > 0) {
+    Log("inconclusive: " + std::to_string(incomplete) +
+        " simulations did not complete (exit 3)");
+    return kIncomplete;
+  }
   return kOk;
 }
 

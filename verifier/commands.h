@@ -13,7 +13,9 @@
 
 namespace apverify::verifier {
 
-enum ExitCode { kOk = 0, kFailed = 1, kBadInput = 2 };
+/// 3: no violation found, but some simulations did not complete (falsify,
+/// campaign): the search is inconclusive, never a pass.
+enum ExitCode { kOk = 0, kFailed = 1, kBadInput = 2, kIncomplete = 3 };
 
 struct ModelShowOptions {
   std::string robot;  ///< description file; empty = the built-in M545
@@ -89,7 +91,7 @@ struct ReplayOptions {
   bool json{false};
 };
 /// Exit 0: reproduced; 1: not reproduced.
-int RunReplay(const ReplayOptions& o);
+int RunReplay(ReplayOptions o);
 
 struct CampaignOptions {
   std::string suite;                  ///< a folder of scenario files, or a file listing them

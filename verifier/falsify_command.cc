@@ -59,22 +59,25 @@ int RunFalsify(FalsifyOptions o) {
     std::cout << j.dump(2) << "\n";
   else
     std::cout << reports::FalsifySummaryText(scenario, o.search, r, wall, o.out, cex);
-  return r.falsified ? kFailed : kOk;
+  if (r.falsified) return kFailed;
+  if (r.numerical_failures > 0) {
+    Log("inconclusive: " + std::to_string(r.numerical_failures) + " of " +
+        std::to_string(r.simulations) + " simulations did not complete (exit 3)");
+    return kIncomplete;
+  }
+  return kOk;
 }
 
-int RunReplay(const ReplayOptions& o) {
+int RunReplay(ReplayOptions o) {
   const analysis::Counterexample c = reports::ReadCounterexample(o.file);
+  o.replay.current_version = reports::VersionString();
   const analysis::ReplayResult r = analysis::Replay(c, o.file, o.replay);
-  if (!r.params_match)
-    Log("note: " + o.file + ": replaying with its own scenario.params; those of " +
-        c.scenario_path + " differ");
-  if (!r.start_in_safe_set)
+  if (!r.start_in_safe_set && !r.start_problem.empty())
     Log(o.file + ": the start lies outside the safe start set: " + r.start_problem);
-  if (!r.start_matches) Log(o.file + ": key start differs from the start its x maps to");
   if (o.json)
-    std::cout << reports::ReplayJson(o.file, c, r, o.replay.tolerance).dump(2) << "\n";
+    std::cout << reports::ReplayJson(o.file, c, r).dump(2) << "\n";
   else
-    std::cout << reports::ReplaySummaryText(o.file, c, r, o.replay.tolerance);
+    std::cout << reports::ReplaySummaryText(o.file, c, r);
   return r.reproduced ? kOk : kFailed;
 }
 

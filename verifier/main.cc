@@ -260,15 +260,20 @@ int main(int argc, char** argv) {
   ReplayOptions rep;
   auto* rep_cmd = app.add_subcommand(
       "replay",
-      "Re-simulate a counterexample at 10x tighter integrator accuracy, check its inputs' "
-      "bounds and robustness, and recompute d* at the critical sample with the exact tier");
+      "Replay a counterexample from its scenario and robot as they are now: inputs changed "
+      "since it was found make it 'stale' (each field named); otherwise its input is re-run on "
+      "the scenario's plant 10x finer (accuracy and max_step) and on the other plant, and it "
+      "is 'reproduced' only if both complete within the joint ranges and agree with the record "
+      "(class, broken margin, rho, violation time; the exact tier's d* where the distance "
+      "broke). Exit 0 reproduced, 1 stale or not reproduced, 2 bad input");
   rep_cmd->add_option("file", rep.file, "counterexample.json")->required();
-  rep_cmd->add_option("--tolerance", rep.replay.tolerance, "Tolerance on rho")
-      ->check(kPositive)
-      ->capture_default_str();
+  rep_cmd->add_option("--tolerance", rep.replay.tolerance,
+                      "Tolerance on rho (default: the integrator's error bound, accuracy x "
+                      "steps, within [1e-4, 0.01])")
+      ->check(kPositive);
   rep_cmd->add_flag("--json", rep.json,
-                    "Print JSON (keys reproduced, robustness, exact_min_distance, "
-                    "classification)");
+                    "Print JSON (keys status, stale, reasons, robustness, broken_margin, "
+                    "violation_time, independent, exact_min_distance, classification)");
 
   // ---- campaign -------------------------------------------------------------
   CampaignOptions camp;

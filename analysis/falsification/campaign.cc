@@ -36,6 +36,7 @@ void Add(const CampaignRun& run, CampaignSummary* s, std::vector<double>* sims) 
   ++s->falsified_runs;
   sims->push_back(static_cast<double>(res.first_violation_simulations));
   ++s->classifications[res.classification];
+  ++s->margins[res.best.robustness.broken];
 }
 
 }  // namespace

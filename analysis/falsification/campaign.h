@@ -56,6 +56,7 @@ struct CampaignSummary {
   double mean_simulations{NAN}, median_simulations{NAN};  ///< to falsify, of the falsified runs
   double best_rho{INFINITY};
   std::map<Violation, long> classifications;  ///< of the falsified runs
+  std::map<Margin, long> margins;             ///< the margin each falsified run broke first
   long uniform_samples{0}, uniform_violations{0}, uniform_incomplete{0};
   long rejected_starts{0};
   long saturated_runs{0};   ///< simulations whose forces saturated (assumption not met)

@@ -47,7 +47,30 @@ struct Counterexample {
   double expected_rho{NAN};
   double energy_margin{NAN}, distance_margin{NAN};
   Violation classification{Violation::kNone};
+  Margin broken{Margin::kNone};  ///< the margin that broke first
+  double violation_time{NAN};    ///< [s] when
+  /// The inputs' identities when it was found (InputHashes): replay compares
+  /// them with the files as they are. Empty in a file that predates them.
+  std::string scenario_hash, robot_hash, params_hash;
+  /// Set when the run's method, parameters, duration or rate differ from its
+  /// scenario file's: the text of a scenario file that defines the run
+  /// (EffectiveScenarioYaml), which the writer saves beside the
+  /// counterexample and names as its scenario.
+  std::string effective_scenario_yaml;
+  /// Read from a file: whether its digest matched its content (false: the
+  /// file was edited after it was written, or has no digest).
+  bool digest_matches{true};
 };
+
+/// The identities of a run's inputs: FNV-1a of the scenario file, of the
+/// robot's files (its description, an SRDF, its meshes) and of the method's
+/// parameters (every field, exactly).
+struct InputHashes {
+  std::string scenario, robot, params;
+};
+InputHashes HashInputs(const Scenario& scenario);
+/// The parameters' hash alone (InputHashes::params).
+std::string ParamsHash(Method method, const SafetyParams& params);
 
 /// The counterexample of a result's best run (version left empty: the
 /// caller's reports::VersionString()).

@@ -1,91 +1,149 @@
 #include "analysis/falsification/replay.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
 #include "analysis/falsification/input_mapping.h"
+#include "analysis/falsification/search_internal.h"
+#include "analysis/simulation/scenario_yaml.h"
 #include "model/number_format.h"
-#include "analysis/safety/safety_laws.h"
 #include "model/yaml_reader.h"
 
 namespace apverify::analysis {
 namespace {
 
-// The fields of the method's parameters are equal.
-bool SameParams(Method method, const SafetyParams& a, const SafetyParams& b) {
-  const auto same = [](const auto& fields, const auto& x, const auto& y) {
-    for (const auto& f : fields) {
-      if (f.number && !(x.*f.number == y.*f.number)) return false;
-      if (f.flag && x.*f.flag != y.*f.flag) return false;
-    }
-    return true;
-  };
-  if (method == Method::kAp) return same(ApParamFields(), a.ap, b.ap);
-  if (method == Method::kNone) return true;
-  return same(ApPlusParamFields(), a.ap_plus, b.ap_plus);
-}
-
-// The start x maps to, inside the safe start set by its own numbers (d* >
-// d_end, E_A = T + V_A <= E_A,max: eq. 14 and E_A of sec. 2.1), computed
-// here apart from the mapping's rule.
-bool StartInSafeSet(const Scenario& scenario, const InputMapping& mapping,
-                    const Eigen::VectorXd& x, Eigen::VectorXd* q0, Eigen::VectorXd* qdot0,
-                    std::string* why) {
-  const model::RobotModel& model = *scenario.model;
-  auto data = model.MakeData();
-  if (mapping.StartState(x, model, data.get(), q0, qdot0, why) != 0) return false;
-  if (!mapping.searches_start()) return true;
-  const ApPlusParams& p = scenario.params.ap_plus;
-  model::Proximity prox = model.MakeProximity();
-  model.SetState(*q0, *qdot0, data.get());
-  model.CalcProximity(data.get(), 0.0, geometry::Backend::kFast, &prox);
-  Eigen::MatrixXd M;
-  model.CalcMassMatrix(*data, &M);
-  const double d = prox.closest.distance;
-  const double E_A = 0.5 * qdot0->dot(M * *qdot0) + ApPlusPotential(d, p.d0, p.alpha);
-  if (d > p.d_end && E_A <= p.E_A_max * (1 + 1e-9)) return true;
-  *why = "d* = " + std::to_string(d) + " m, E_A = " + std::to_string(E_A) + " J";
-  return false;
-}
+using model::FormatNumber;
 
 bool Close(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return a.size() == b.size() &&
          (a - b).cwiseAbs().maxCoeff() <= 1e-9 * (1 + b.cwiseAbs().maxCoeff());
 }
 
+// The scenario's own plant at 10x finer discretisation: accuracy and
+// max_step both 10x smaller (max_step governs a sampled run's steps).
+Scenario Finer(const Scenario& s) {
+  Scenario f = s;
+  f.integrator.accuracy = s.integrator.accuracy / 10;
+  f.integrator.max_step = (s.integrator.max_step > 0 ? s.integrator.max_step : 1e-3) / 10;
+  return f;
+}
+
+// The other plant: the fast plant for a Simbody scenario under sampled
+// control, Simbody's RK-Merson for a fast-plant one; continuous control has
+// no fast plant, so Simbody's RK3 (another scheme) stands in.
+Scenario OtherPlant(const Scenario& s) {
+  Scenario o = s;
+  if (IsFastPlant(s.integrator.type)) o.integrator.type = IntegratorType::kRkMerson;
+  else if (s.control_rate > 0) o.integrator.type = IntegratorType::kEigenRkMerson;
+  else o.integrator.type = s.integrator.type == IntegratorType::kRk3 ? IntegratorType::kRkMerson
+                                                                     : IntegratorType::kRk3;
+  return o;
+}
+
+double Steps(const Scenario& s) {
+  const double h = s.integrator.max_step > 0 ? s.integrator.max_step : 1e-3;
+  return std::max(1.0, s.duration / h);
+}
+
+// Compares the recorded inputs with the files as they are now.
+std::vector<std::string> StaleFields(const Counterexample& c, const Scenario& s,
+                                     const ReplayOptions& o, bool* params_match) {
+  std::vector<std::string> st;
+  const auto add = [&st](const std::string& field, const std::string& was,
+                         const std::string& now) {
+    st.push_back(field + ": recorded " + was + ", now " + now);
+  };
+  const InputHashes now = HashInputs(s);
+  if (c.scenario_hash.empty() && c.robot_hash.empty())
+    st.push_back("inputs: not recorded (a file written before inputs were hashed)");
+  if (!c.scenario_hash.empty() && c.scenario_hash != now.scenario)
+    add("inputs.scenario_hash (the scenario file " + c.scenario_path + ")", c.scenario_hash,
+        now.scenario);
+  if (!c.robot_hash.empty() && c.robot_hash != now.robot)
+    add("inputs.robot_hash (the robot description or its meshes)", c.robot_hash, now.robot);
+  if (c.method != s.method) add("scenario.method", ToString(c.method), ToString(s.method));
+  *params_match = !c.has_params || SameParams(s.method, c.params, s.params);
+  if (!*params_match) add("scenario.params", "other values", "the scenario's");
+  if (!c.params_hash.empty() && c.params_hash != ParamsHash(s.method, s.params))
+    add("inputs.params_hash (the method's parameters)", c.params_hash,
+        ParamsHash(s.method, s.params));
+  if (c.duration != s.duration)
+    add("scenario.duration", FormatNumber(c.duration), FormatNumber(s.duration));
+  if (c.control_rate != s.control_rate)
+    add("scenario.control_rate", FormatNumber(c.control_rate), FormatNumber(s.control_rate));
+  if (c.integrator_accuracy != s.integrator.accuracy)
+    add("scenario.integrator_accuracy", FormatNumber(c.integrator_accuracy),
+        FormatNumber(s.integrator.accuracy));
+  if (!o.current_version.empty() && c.version != o.current_version)
+    add("version", "'" + c.version + "'", "'" + o.current_version + "'");
+  return st;
+}
+
+// The margin that broke, by name, and its value.
+double MarginValue(const Robustness& r) {
+  return r.broken == Margin::kEnergy ? r.energy_margin : r.distance_margin;
+}
+
+// Agreement of one re-simulation with the record; a reason per field.
+void Agree(const std::string& run, const Evaluation& e, const Counterexample& c, double tol_rho,
+           double tol_t, std::vector<std::string>* why) {
+  const Robustness& b = e.robustness;
+  if (!e.completed) why->push_back(run + ": did not complete (" + e.failure + ")");
+  if (e.left_joint_range) why->push_back(run + ": left a joint range");
+  if (e.classification != c.classification)
+    why->push_back(run + ": expected.classification: recorded " +
+                   std::string(ToString(c.classification)) + ", replayed " +
+                   ToString(e.classification));
+  if (b.broken != c.broken)
+    why->push_back(run + ": expected.broken_margin: recorded " + std::string(ToString(c.broken)) +
+                   ", replayed " + ToString(b.broken));
+  if (!((b.rho <= 0) == (c.expected_rho <= 0)) || !(std::abs(b.rho - c.expected_rho) <= tol_rho))
+    why->push_back(run + ": expected.robustness: recorded " + FormatNumber(c.expected_rho) +
+                   ", replayed " + FormatNumber(b.rho) + " (tolerance " + FormatNumber(tol_rho) +
+                   ")");
+  if (std::isfinite(c.energy_margin) &&
+      !(std::abs(b.energy_margin - c.energy_margin) <= tol_rho))
+    why->push_back(run + ": expected.energy_margin: recorded " + FormatNumber(c.energy_margin) +
+                   ", replayed " + FormatNumber(b.energy_margin));
+  if (std::isfinite(c.distance_margin) &&
+      !(std::abs(b.distance_margin - c.distance_margin) <= tol_rho))
+    why->push_back(run + ": expected.distance_margin: recorded " +
+                   FormatNumber(c.distance_margin) + ", replayed " +
+                   FormatNumber(b.distance_margin));
+  if (std::isfinite(c.violation_time) || std::isfinite(b.violation_time))
+    if (!(std::abs(b.violation_time - c.violation_time) <= tol_t))
+      why->push_back(run + ": expected.violation_time: recorded " +
+                     FormatNumber(c.violation_time) + " s, replayed " +
+                     FormatNumber(b.violation_time) + " s (tolerance " + FormatNumber(tol_t) +
+                     " s)");
+}
+
 }  // namespace
 
-ReplayResult Replay(const Counterexample& c, const std::string& file,
-                    const ReplayOptions& o) {
-  ReplayResult out;
-  Scenario& scenario = out.scenario;
-  scenario = LoadScenario(c.scenario_path);
-  if (!(c.duration > 0))
-    throw model::InputError({file + ": key scenario.duration = " + model::FormatNumber(c.duration) +
-                             "; must be > 0"});
-  if (c.control_rate == 0 && scenario.control_rate != 0)
-    throw model::InputError({file + ": key scenario.control_rate = 0 (continuous); the "
-                             "scenario's control_rate is " +
-                             model::FormatNumber(scenario.control_rate) + " Hz, not continuous"});
-  scenario.method = c.method;
-  scenario.duration = c.duration;
-  scenario.control_rate = c.control_rate;
-  scenario.integrator.accuracy = c.integrator_accuracy / 10;  // 10x tighter
-  // RK4 has no error control: its step is what tightens.
-  if (scenario.integrator.type == IntegratorType::kEigenRk4)
-    scenario.integrator.max_step =
-        (scenario.integrator.max_step > 0 ? scenario.integrator.max_step : 1e-3) / 10;
-  // The run is replayed with the parameters the counterexample was found with
-  // (a certification may have set them over the scenario file's).
-  if (c.has_params) {
-    out.params_match = SameParams(c.method, c.params, scenario.params);
-    scenario.params = c.params;
+const char* ToString(ReplayStatus s) {
+  switch (s) {
+    case ReplayStatus::kReproduced: return "reproduced";
+    case ReplayStatus::kStale: return "stale";
+    case ReplayStatus::kNotReproduced: return "not_reproduced";
   }
+  return "not_reproduced";
+}
 
+double RhoTolerance(double accuracy, double steps) {
+  return std::clamp(accuracy * steps, 1e-4, 1e-2);
+}
+
+ReplayResult Replay(const Counterexample& c, const std::string& file, const ReplayOptions& o) {
+  ReplayResult out;
+  const Scenario as_is = LoadScenario(c.scenario_path);  // the source of truth
+  out.stale = StaleFields(c, as_is, o, &out.params_match);
+  out.scenario = Finer(as_is);
+  const Scenario& scenario = out.scenario;
   const model::RobotModel& model = *scenario.model;
   std::unique_ptr<InputMapping> mapping_ptr;
   try {
-    mapping_ptr = std::make_unique<InputMapping>(scenario, model, c.space);
+    mapping_ptr = std::make_unique<InputMapping>(as_is, model, c.space);
   } catch (const std::invalid_argument& e) {
     throw model::InputError({file + ": key search_space: " + e.what()});
   }
@@ -95,34 +153,92 @@ ReplayResult Replay(const Counterexample& c, const std::string& file,
                              " entries; the rule is control_points * coordinates" +
                              (mapping.searches_start() ? " + 2 * dofs + 1 start dims" : "") +
                              " = " + std::to_string(mapping.dim())});
-  bool within = mapping.WithinBounds(c.torques, 1e-9) && c.times.size() == mapping.times().size();
-  for (size_t k = 0; within && k < c.times.size(); ++k)  // the scenario's reference times
-    within = std::abs(c.times[k] - mapping.times()[k]) <= 1e-9 * (1 + std::abs(c.times[k]));
+  std::vector<std::string>& why = out.reasons;
+  if (!c.digest_matches)
+    why.push_back("digest: the file's content does not match its digest (edited after it was "
+                  "written)");
+
+  // The searched input: x, within the unit box; the rest recomputed from it.
+  bool within = true;
   for (double xi : c.x) within = within && xi >= 0 && xi <= 1;
+  if (!within) why.push_back("x: outside the unit box [0, 1]");
   const auto points = mapping.ControlPoints(c.x);
   const double scale = mapping.searches_reference() ? 1.0 : model.effort_limits().maxCoeff();
-  for (size_t k = 0; within && k < points.size(); ++k)
-    within = (points[k] - c.torques[k]).cwiseAbs().maxCoeff() <= 1e-6 * (1 + scale);
+  bool same_points = c.torques.size() == points.size() && c.times.size() == mapping.times().size();
+  for (size_t k = 0; same_points && k < points.size(); ++k)
+    same_points = c.torques[k].size() == points[k].size() &&
+                  (points[k] - c.torques[k]).cwiseAbs().maxCoeff() <= 1e-6 * (1 + scale) &&
+                  std::abs(c.times[k] - mapping.times()[k]) <= 1e-9 * (1 + std::abs(c.times[k]));
+  if (!same_points)
+    why.push_back("control_points: not the ones x maps to under the scenario's search space");
+  within = within && same_points && mapping.WithinBounds(points, 1e-9);
+  // The seed: random search's sample number simulation_index is a function
+  // of the seed alone.
+  if (c.optimizer == Optimizer::kRandom && c.simulation_index >= 0 &&
+      c.simulation_index < 1000000) {
+    internal::UniformStream stream(mapping, model, c.seed, c.simulation_index + 1);
+    Eigen::VectorXd x;
+    try {
+      for (long k = 0; k <= c.simulation_index; ++k) x = stream.Next();
+    } catch (const std::invalid_argument&) {
+      x.resize(0);
+    }
+    if (!Close(x, c.x))
+      why.push_back("seed: x is not sample " + std::to_string(c.simulation_index) +
+                    " of the random search with seed " + std::to_string(c.seed));
+  }
   Eigen::VectorXd q0, qdot0;
-  out.start_in_safe_set = StartInSafeSet(scenario, mapping, c.x, &q0, &qdot0, &out.start_problem);
-  // A searched start must be recorded; a fixed one, if recorded, must match.
+  std::string map_why;
+  const bool mapped = mapping.StartState(c.x, model, model.MakeData().get(), &q0, &qdot0,
+                                         &map_why) == 0;
+  out.start_in_safe_set = mapped && StartInSafeSet(as_is, q0, qdot0, &out.start_problem);
+  if (!mapped) out.start_problem = map_why;
   out.start_matches = !mapping.searches_start();
   if (c.q0.size() > 0) out.start_matches = Close(c.q0, q0) && Close(c.qdot0, qdot0);
-  out.inputs_within_bounds = within && out.start_in_safe_set && out.start_matches;
+  if (!out.start_matches) why.push_back("start: not the start x maps to");
+  out.inputs_within_bounds = within && mapped && out.start_matches;
 
-  if (out.start_in_safe_set) out.evaluation = EvaluateInput(scenario, mapping, c.x, o.max_wall_s);
+  out.rho_tolerance = o.tolerance > 0 ? o.tolerance
+                                      : RhoTolerance(as_is.integrator.accuracy, Steps(as_is));
+  const double period = as_is.control_rate > 0 ? 1 / as_is.control_rate : 0;
+  out.time_tolerance = 2 * std::max(period, as_is.integrator.max_step > 0
+                                                ? as_is.integrator.max_step
+                                                : 1e-3) +
+                       out.rho_tolerance * as_is.duration;
+  if (!out.stale.empty()) {
+    out.status = ReplayStatus::kStale;  // the run the file describes is not the scenario's now
+    return out;
+  }
+  if (!mapped) {
+    why.push_back("start: " + map_why);
+  } else {
+    out.evaluation = EvaluateInput(scenario, mapping, c.x, o.max_wall_s);
+    const Scenario other = OtherPlant(as_is);
+    out.independent_plant = ToString(other.integrator.type);
+    out.independent = EvaluateInput(other, mapping, c.x, o.max_wall_s);
+    Agree(std::string("replay on ") + ToString(scenario.integrator.type), out.evaluation, c,
+          out.rho_tolerance, out.time_tolerance, &why);
+    Agree("independent check on " + out.independent_plant, out.independent, c, out.rho_tolerance,
+          out.time_tolerance, &why);
+  }
   const Robustness& b = out.evaluation.robustness;
   if (b.q_at_min_distance.size() == model.num_dofs()) {
     auto data = model.MakeData();
     model::Proximity prox = model.MakeProximity();
     model.SetState(b.q_at_min_distance, Eigen::VectorXd::Zero(model.num_dofs()), data.get());
-    model.CalcProximity(data.get(), scenario.params.ap_plus.d0, geometry::Backend::kExact, &prox);
+    model.CalcProximity(data.get(), MethodD0(scenario), geometry::Backend::kExact, &prox);
     out.exact_min_distance = prox.closest.distance;
+    // Where the distance broke, the exact tier must confirm it.
+    if (b.broken == Margin::kDistance && !(out.exact_min_distance <= b.min_distance + 1e-6))
+      why.push_back("exact_min_distance: the exact tier's d* " +
+                    FormatNumber(out.exact_min_distance) + " m is above the fast tier's " +
+                    FormatNumber(b.min_distance) + " m");
   }
-  const bool sign_agrees = (b.rho <= 0) == (c.expected_rho <= 0);
-  const bool close = std::abs(b.rho - c.expected_rho) <= o.tolerance;
-  out.within_joint_ranges = out.evaluation.completed && !out.evaluation.left_joint_range;
-  out.reproduced = out.inputs_within_bounds && out.within_joint_ranges && sign_agrees && close;
+  out.within_joint_ranges = out.evaluation.completed && !out.evaluation.left_joint_range &&
+                            out.independent.completed && !out.independent.left_joint_range;
+  if (!(b.rho <= 0)) why.push_back("robustness: the replay found no violation");
+  out.reproduced = why.empty() && out.inputs_within_bounds && out.within_joint_ranges;
+  out.status = out.reproduced ? ReplayStatus::kReproduced : ReplayStatus::kNotReproduced;
   return out;
 }
 

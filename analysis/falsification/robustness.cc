@@ -5,12 +5,15 @@
 #include <stdexcept>
 #include <utility>
 
-namespace apverify::analysis {
-namespace {
+#include "analysis/safety/safety_laws.h"
+#include "model/number_format.h"
 
+namespace apverify::analysis {
 double MethodD0(const Scenario& s) {
   return s.method == Method::kAp ? s.params.ap.d0 : s.params.ap_plus.d0;
 }
+
+namespace {
 
 double DistanceAt(const model::RobotModel& model, model::ModelData* data, model::Proximity* prox,
                   const Eigen::VectorXd& q, const Eigen::VectorXd& zero, double cutoff) {
@@ -26,7 +29,22 @@ constexpr std::pair<Violation, const char*> kViolationNames[] = {
     {Violation::kInvalid, "invalid"},
 };
 
+constexpr std::pair<Margin, const char*> kMarginNames[] = {
+    {Margin::kNone, "none"}, {Margin::kEnergy, "energy"}, {Margin::kDistance, "distance"}};
+
 }  // namespace
+
+const char* ToString(Margin m) {
+  for (const auto& [v, name] : kMarginNames)
+    if (v == m) return name;
+  return "none";
+}
+
+bool ParseMargin(const std::string& name, Margin* m) {
+  for (const auto& [v, n] : kMarginNames)
+    if (name == n) return *m = v, true;
+  return false;
+}
 
 double RefineSegmentMinDistance(const model::RobotModel& model, model::ModelData* data,
                                 const Eigen::VectorXd& q_a, double d_a,
@@ -116,15 +134,41 @@ bool PreconditionsHold(const Scenario& s) {
          !AnyUnsafe(s.params.Warnings(s.method));
 }
 
-Violation Classify(double rho, const SimulationResult& result, const Scenario& scenario) {
+Violation Classify(const Robustness& rb, const SimulationResult& result, const Scenario& scenario,
+                   bool start_in_safe_set) {
   if (result.left_joint_range || result.module_fault) return Violation::kInvalid;
-  if (!(rho <= 0)) return Violation::kNone;
-  if (!result.completed) return Violation::kNumerical;
+  if (!(rb.rho <= 0) && rb.non_finite_ticks == 0) return Violation::kNone;
+  if (!result.completed || rb.non_finite_ticks > 0) return Violation::kNumerical;
   if (scenario.method != Method::kApPlus && scenario.method != Method::kApPlusSwitch)
     return Violation::kBaseline;
-  if (!PreconditionsHold(scenario)) return Violation::kPrecondition;
-  if (result.saturated) return Violation::kAssumption;
+  if (!PreconditionsHold(scenario) || !start_in_safe_set) return Violation::kPrecondition;
+  // Saturation counts only at or before the violation: forces that saturate
+  // afterwards did not cause it.
+  const double t_v = std::isfinite(rb.violation_time) ? rb.violation_time : INFINITY;
+  if (result.saturated && result.first_saturation_time <= t_v + 1e-12)
+    return Violation::kAssumption;
   return Violation::kGuarantee;
+}
+
+bool StartInSafeSet(const Scenario& s, const Eigen::VectorXd& q0, const Eigen::VectorXd& qdot0,
+                    std::string* why) {
+  if (s.method != Method::kApPlus && s.method != Method::kApPlusSwitch) return true;
+  const model::RobotModel& model = *s.model;
+  const ApPlusParams& p = s.params.ap_plus;
+  auto data = model.MakeData();
+  model::Proximity prox = model.MakeProximity();
+  model.SetState(q0, qdot0, data.get());
+  model.CalcProximity(data.get(), 0.0, geometry::Backend::kFast, &prox);
+  Eigen::MatrixXd M;
+  model.CalcMassMatrix(*data, &M);
+  const double d = prox.closest.distance;
+  const double E_A = 0.5 * qdot0.dot(M * qdot0) + ApPlusPotential(d, p.d0, p.alpha);
+  if (d > p.d_end && E_A <= p.E_A_max * (1 + 1e-9)) return true;
+  if (why)
+    *why = "d* = " + model::FormatNumber(d) + " m (d_end " + model::FormatNumber(p.d_end) +
+           "), E_A = " + model::FormatNumber(E_A) + " J (E_A,max " +
+           model::FormatNumber(p.E_A_max) + ")";
+  return false;
 }
 
 int Severity(Violation v) {
@@ -151,6 +195,9 @@ Evaluation EvaluateInput(const Scenario& scenario, const InputMapping& mapping,
   if (!mapping.searches_start()) {
     ev.q0 = scenario.q0;
     ev.qdot0 = scenario.qdot0;
+    // A fixed start is checked too: outside the safe set the guarantee
+    // promises nothing, so a violation is the precondition's.
+    ev.start_in_safe_set = StartInSafeSet(scenario, ev.q0, ev.qdot0);
   } else {
     std::unique_ptr<model::ModelData> start_data = model.MakeData();
     std::string why;
@@ -165,14 +212,30 @@ Evaluation EvaluateInput(const Scenario& scenario, const InputMapping& mapping,
   options.q0 = &ev.q0;
   options.qdot0 = &ev.qdot0;
   options.max_wall_s = max_wall_s;
+  const bool energy_law = scenario.method == Method::kApPlus ||
+                         scenario.method == Method::kApPlusSwitch;
+  const auto note_violation = [&rb](Margin m, double t) {
+    if (rb.broken == Margin::kNone) rb.broken = m, rb.violation_time = t;
+  };
   options.on_tick = [&](const TraceRow& row) {
     const double vc = row.diag.V_c_hat;
-    if (std::isfinite(vc) && vc > 0 && std::isfinite(row.diag.E_A)) {
-      rb.energy_margin = std::min(rb.energy_margin, (vc - row.diag.E_A) / vc);
-      rb.max_energy = std::max(rb.max_energy, row.diag.E_A);
-      rb.energy_bound = vc;
+    const double E_A = row.diag.E_A;
+    const double d = row.diag.d_star;
+    if ((energy_law && !std::isfinite(E_A)) || std::isnan(d) || d == -INFINITY) {
+      ++rb.non_finite_ticks;  // never skipped: a numerical failure
+      return;
     }
-    distance.Observe(row.t, row.q, row.diag.d_star);
+    // A tick that breaks both is a collision: the distance is named (with
+    // the bounded potential, d* <= 0 puts V_A at V_c_hat, so E_A >= V_c_hat
+    // there too).
+    if (d <= 0) note_violation(Margin::kDistance, row.t);
+    if (std::isfinite(vc) && vc > 0 && std::isfinite(E_A)) {
+      rb.energy_margin = std::min(rb.energy_margin, (vc - E_A) / vc);
+      rb.max_energy = std::max(rb.max_energy, E_A);
+      rb.energy_bound = vc;
+      if (E_A >= vc) note_violation(Margin::kEnergy, row.t);
+    }
+    distance.Observe(row.t, row.q, d);
   };
   const SimulationResult r = Simulate(scenario, options);
   rb.min_distance = distance.min_distance();
@@ -184,13 +247,17 @@ Evaluation EvaluateInput(const Scenario& scenario, const InputMapping& mapping,
   else if (rb.min_distance <= 0) rb.distance_margin = rb.min_distance / d0;
   if (!std::isfinite(rb.energy_bound)) rb.energy_bound = r.energy_bound;
   rb.rho = std::min(rb.energy_margin, rb.distance_margin);
+  // A d* <= 0 the refinement found between ticks, none at a tick.
+  if (rb.broken == Margin::kNone && rb.distance_margin <= 0)
+    rb.broken = Margin::kDistance, rb.violation_time = rb.time_of_min;
   ev.completed = r.completed;
   ev.saturated = r.saturated;
   ev.max_saturation_ratio = r.max_saturation_ratio;
   ev.failure = r.failure;
   ev.left_joint_range = r.left_joint_range;
   ev.max_range_excursion = r.max_range_excursion;
-  ev.classification = Classify(rb.rho, r, scenario);
+  ev.first_saturation_time = r.first_saturation_time;
+  ev.classification = Classify(rb, r, scenario, ev.start_in_safe_set);
   return ev;
 }
 

@@ -59,6 +59,14 @@ class RefinedDistance {
   int refinements_{0};
 };
 
+/// The margin a violation broke: the energy bound (E_A >= V_c_hat) or the
+/// distance (d* <= 0).
+enum class Margin { kNone, kEnergy, kDistance };
+/// "none", "energy", "distance".
+const char* ToString(Margin m);
+/// False (and *m untouched) for an unknown name.
+bool ParseMargin(const std::string& name, Margin* m);
+
 /// The robustness of one run, dense in time.
 struct Robustness {
   double rho{INFINITY};             ///< min(energy_margin, distance_margin)
@@ -71,6 +79,14 @@ struct Robustness {
   double max_energy{-INFINITY};     ///< [J]
   double energy_bound{NAN};         ///< V_c_hat [J]
   int refinements{0};               ///< local minima refined between ticks
+  /// The violation, if rho <= 0: which margin broke first and when [s] (the
+  /// first tick with E_A >= V_c_hat or d* <= 0; a d* <= 0 found only between
+  /// ticks by the refinement counts at its nearest tick).
+  Margin broken{Margin::kNone};
+  double violation_time{NAN};
+  /// Ticks whose E_A (under an energy law) or d* was NaN, or d* = -inf: a
+  /// numerical failure, never skipped.
+  long non_finite_ticks{0};
 };
 
 /// Why a run violated the property, or why it is no evidence.
@@ -92,8 +108,14 @@ enum class Violation {
 const char* ToString(Violation v);
 /// False (and *v untouched) for an unknown name.
 bool ParseViolation(const std::string& name, Violation* v);
-/// The class of a run of `scenario` with robustness rho.
-Violation Classify(double rho, const SimulationResult& result, const Scenario& scenario);
+/// The class of a run of `scenario` by the cause at its violation: invalid
+/// (left a joint range, or the module faulted), none (rho > 0), numerical
+/// (not completed, or a non-finite E_A or d*), baseline (no energy law),
+/// precondition (parameters UNSAFE, or a start outside the safe set),
+/// assumption (the actuators saturated at or before the violation time),
+/// else guarantee.
+Violation Classify(const Robustness& rb, const SimulationResult& result, const Scenario& scenario,
+                   bool start_in_safe_set = true);
 /// Ranks violations for reporting: a real counterexample first, then
 /// saturated, broken preconditions, baseline, numerical (0 to 4); 5 for
 /// kInvalid and kNone, which are no violations.
@@ -101,6 +123,13 @@ int Severity(Violation v);
 /// Whether the guarantee's preconditions hold for the scenario's method and
 /// parameters: an energy law (ap+, ap+switch) without UNSAFE warnings.
 bool PreconditionsHold(const Scenario& scenario);
+/// The method's d0 [m] (AP's or AP+'s), the scale of the distance margin.
+double MethodD0(const Scenario& scenario);
+/// Whether (q0, qdot0) lies in AP+'s safe start set by its own numbers: d* >
+/// d_end and E_A = T + V_A <= E_A,max (eq. 14 and sec. 2.1). True for a method
+/// without an energy law (no safe set). *why (optional) says why not.
+bool StartInSafeSet(const Scenario& scenario, const Eigen::VectorXd& q0,
+                    const Eigen::VectorXd& qdot0, std::string* why = nullptr);
 
 /// One simulation of a decision vector.
 struct Evaluation {
@@ -114,6 +143,8 @@ struct Evaluation {
   Violation classification{Violation::kNone};
   bool left_joint_range{false};
   double max_range_excursion{0};  ///< [rad or m]
+  bool start_in_safe_set{true};   ///< the start (fixed or searched) is in the safe start set
+  double first_saturation_time{NAN};  ///< [s]
   /// rho <= 0 in a valid run: a violation (of some class).
   bool violates() const {
     return robustness.rho <= 0 && classification != Violation::kInvalid;

@@ -9,6 +9,7 @@ add_library(apverify_simulation
   nominal_controller.cc
   plant.cc
   scenario.cc
+  scenario_yaml.cc
   simulator.cc
   trajectory.cc
 )

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "model/bounded_file.h"
 #include "model/description.h"
 
 namespace apverify::analysis {
@@ -84,13 +85,15 @@ bool IsBuiltinRobot(const std::string& robot_path) {
   if (std::filesystem::equivalent(robot_path, model::BuiltinRobotPath(), ec)) return true;
   // A byte-identical copy of the built-in description is the built-in M545;
   // any edit makes it another robot, whose parameters must be explicit.
+  // Read bounded (a regular file under the size cap): a FIFO or /dev/zero
+  // named as the robot is refused by the description loader, not read here.
   const auto slurp = [](const std::string& path, std::string* out) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return false;
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    *out = ss.str();
-    return true;
+    try {
+      *out = model::ReadBoundedFile(path);
+      return true;
+    } catch (const std::exception&) {
+      return false;
+    }
   };
   std::string a, b;
   return slurp(robot_path, &a) && slurp(model::BuiltinRobotPath(), &b) && a == b;

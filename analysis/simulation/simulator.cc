@@ -65,7 +65,7 @@ void Observe(const ControlLoop& loop, double t, const Eigen::VectorXd& q, TraceR
   if (d.d_star <= 0) r->collided = true;
   r->max_energy = std::max(r->max_energy, d.E_A);
   if (d.E_A >= r->energy_bound) r->energy_bound_exceeded = true;
-  if (loop.tick_saturated()) ++r->saturated_ticks;
+  if (loop.tick_saturated() && r->saturated_ticks++ == 0) r->first_saturation_time = t;
   int dof = -1;
   const double excursion = loop.model().CalcRangeExcursion(q, &dof);
   if (excursion > 0) {

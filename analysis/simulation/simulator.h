@@ -42,6 +42,7 @@ struct SimulationResult {
   /// "assumption not met", never hidden.
   bool saturated{false};
   long saturated_ticks{0};
+  double first_saturation_time{NAN};  ///< [s] of the first saturated tick, NaN if none
   double max_saturation_ratio{0};  ///< max over ticks and joints of |f_i| / effort_i
   /// The end stops: ticks at which a joint was beyond its range, the first
   /// such time, and the largest overshoot [rad or m] with its dof and time.

@@ -204,5 +204,45 @@ TEST_F(RunsCliTest, SaturatedSearchSaysAssumptionNotMet) {
   EXPECT_THAT(f.out, HasSubstr("assumption not met"));
 }
 
+// Simulations that did not complete (here a 1 ms wall-clock limit) make a
+// search inconclusive: falsify and campaign exit 3 with the count, never 0.
+TEST_F(RunsCliTest, IncompleteSimulationsExitThree) {
+  const std::string control =
+      std::string(APVERIFY_SCENARIO_DIR) + "/mutants/ap_plus_control.yaml";
+  const auto f = Apverify("falsify '" + control + "' --preset random --budget 2 --max-wall-s "
+                          "0.001 --out '" + (dir_ / "f").string() + "'");
+  EXPECT_EQ(f.exit_code, 3) << f.out << f.err;
+  EXPECT_THAT(f.err, HasSubstr("inconclusive: 2 of 2 simulations did not complete (exit 3)"));
+  const auto c = Apverify("campaign '" + control + "' --runs 1 --budget 2 --optimizer random "
+                          "--max-wall-s 0.001 --out '" + (dir_ / "c").string() + "'");
+  EXPECT_EQ(c.exit_code, 3) << c.out << c.err;
+  EXPECT_THAT(c.err, HasSubstr("inconclusive: 2 simulations did not complete (exit 3)"));
+}
+
+// replay --json of a fresh counterexample: reproduced, with the independent
+// check's figures; the same file repointed at another scenario: stale, exit 1.
+TEST_F(RunsCliTest, ReplayReportsStatusAndTheIndependentCheck) {
+  const std::string low = std::string(APVERIFY_SCENARIO_DIR) + "/mutants/ap_plus_low_rate.yaml";
+  const auto f = Apverify("falsify '" + low + "' --preset random --budget 5 --seed 3 --out '" +
+                          (dir_ / "l").string() + "'");
+  ASSERT_EQ(f.exit_code, 1) << f.err;
+  const fs::path cex = dir_ / "l" / "counterexample.json";
+  const auto r = Apverify("replay '" + cex.string() + "' --json");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j.at("status"), "reproduced");
+  EXPECT_EQ(j.at("independent").at("plant"), "eigen-rk-merson");
+  EXPECT_LE(j.at("independent").at("rho_difference").get<double>(),
+            j.at("tolerance").get<double>());
+  EXPECT_EQ(j.at("broken_margin"), j.at("expected_broken_margin"));
+  json edited = json::parse(test::ReadFile(cex));
+  edited["scenario"]["path"] = std::string(APVERIFY_SCENARIO_DIR) + "/mutants/ap_plus_control.yaml";
+  std::ofstream(dir_ / "repointed.json") << edited.dump(2);
+  const auto s = Apverify("replay '" + (dir_ / "repointed.json").string() + "'");
+  EXPECT_EQ(s.exit_code, 1);
+  EXPECT_THAT(s.out, HasSubstr("repointed.json: stale"));
+  EXPECT_THAT(s.out, HasSubstr("stale: scenario.control_rate: recorded 10, now 1000"));
+}
+
 }  // namespace
 }  // namespace apverify::verifier

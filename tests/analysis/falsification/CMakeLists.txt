@@ -4,6 +4,6 @@ target_compile_definitions(falsifier_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
 
 # Replay through the library.
-apverify_test(replay_test SOURCES replay_test.cc LIBS apverify_falsification)
+apverify_test(replay_test SOURCES replay_test.cc LIBS apverify_falsification apverify_reports)
 target_compile_definitions(replay_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")

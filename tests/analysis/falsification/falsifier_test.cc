@@ -15,6 +15,7 @@
 #include "analysis/falsification/input_mapping.h"
 #include "analysis/falsification/robustness.h"
 #include "analysis/falsification/search.h"
+#include "analysis/falsification/search_internal.h"
 #include "analysis/falsification/statistics.h"
 #include "analysis/simulation/scenario.h"
 #include "analysis/simulation/simulator.h"
@@ -275,6 +276,14 @@ TEST(Falsify, FirstViolationIndependentOfThreads) {
   }
 }
 
+// A robustness of rho whose violation (if rho <= 0) broke `m` at time t.
+Robustness Rho(double rho, double t = 0.5, Margin m = Margin::kDistance) {
+  Robustness r;
+  r.rho = rho;
+  if (rho <= 0) r.broken = m, r.violation_time = t;
+  return r;
+}
+
 // A run that leaves a joint's range by more than kJointRangeTolerance is
 // one the machine could not make: classified invalid whatever its rho, and
 // never a violation. Here the turn joint has a stop 1000x softer than the
@@ -299,8 +308,8 @@ TEST(Classify, RunOutsideAJointRangeIsInvalid) {
   EXPECT_EQ(r.range_excursion_dof, 0);
   EXPECT_GT(r.max_range_excursion, 0.5);
   EXPECT_LT(r.max_range_excursion, 1.5);
-  EXPECT_EQ(Classify(-1.0, r, s), Violation::kInvalid);
-  EXPECT_EQ(Classify(+1.0, r, s), Violation::kInvalid);
+  EXPECT_EQ(Classify(Rho(-1.0), r, s), Violation::kInvalid);
+  EXPECT_EQ(Classify(Rho(+1.0), r, s), Violation::kInvalid);
   Evaluation e;
   e.robustness.rho = -1.0;
   e.classification = Violation::kInvalid;
@@ -309,14 +318,15 @@ TEST(Classify, RunOutsideAJointRangeIsInvalid) {
   // preconditions.
   SimulationResult inside = r;
   inside.left_joint_range = false;
-  EXPECT_EQ(Classify(-1.0, inside, s), Violation::kBaseline);
+  EXPECT_EQ(Classify(Rho(-1.0), inside, s), Violation::kBaseline);
   Scenario plus = s;
   plus.method = Method::kApPlus;
   inside.saturated = false;
-  EXPECT_EQ(Classify(+1.0, inside, plus), Violation::kNone);
-  EXPECT_EQ(Classify(-1.0, inside, plus), Violation::kGuarantee);
+  EXPECT_EQ(Classify(Rho(+1.0), inside, plus), Violation::kNone);
+  EXPECT_EQ(Classify(Rho(-1.0), inside, plus), Violation::kGuarantee);
   inside.saturated = true;
-  EXPECT_EQ(Classify(-1.0, inside, plus), Violation::kAssumption);
+  inside.first_saturation_time = 0.1;  // before Rho's violation at 0.5 s
+  EXPECT_EQ(Classify(Rho(-1.0), inside, plus), Violation::kAssumption);
 }
 
 // A start speed whose kinetic energy overflows (E_A = inf) makes the module
@@ -330,8 +340,75 @@ TEST(Classify, ModuleFaultMakesTheRunInvalid) {
   EXPECT_TRUE(r.module_fault);
   EXPECT_FALSE(r.completed);
   EXPECT_THAT(r.failure, ::testing::HasSubstr("safety module fault at t = 0"));
-  EXPECT_EQ(Classify(-1.0, r, s), Violation::kInvalid);
-  EXPECT_EQ(Classify(+1.0, r, s), Violation::kInvalid);
+  EXPECT_EQ(Classify(Rho(-1.0), r, s), Violation::kInvalid);
+  EXPECT_EQ(Classify(Rho(+1.0), r, s), Violation::kInvalid);
+}
+
+// The class is the cause at the violation: saturation after the violation
+// did not cause it (guarantee), saturation at or before it did (assumption);
+// a non-finite E_A or d* is numerical, never skipped; a start outside the
+// safe set is the precondition's.
+TEST(Classify, ByCauseAtTheViolation) {
+  const Scenario s = ShortScenario(1.0);
+  SimulationResult r;
+  r.completed = true;
+  r.saturated = true;
+  r.first_saturation_time = 0.8;
+  EXPECT_EQ(Classify(Rho(-0.1, 0.3), r, s), Violation::kGuarantee) << "saturated after";
+  EXPECT_EQ(Classify(Rho(-0.1, 0.8), r, s), Violation::kAssumption) << "saturated at";
+  EXPECT_EQ(Classify(Rho(-0.1, 0.9), r, s), Violation::kAssumption) << "saturated before";
+  EXPECT_EQ(Classify(Rho(-0.1, 0.3), r, s, false), Violation::kPrecondition) << "start";
+  Robustness nf = Rho(0.2);
+  nf.non_finite_ticks = 1;
+  EXPECT_EQ(Classify(nf, r, s), Violation::kNumerical) << "a non-finite tick";
+}
+
+// Runs on the M545 that break each margin, from the mutants' first uniform
+// samples: the low-rate AP+ breaks the energy bound first (E_A >= V_c_hat,
+// with d* > 0 then). With the bounded potential E_A reaches V_c_hat before
+// d* reaches 0 whenever the robot moves, so the distance is named only
+// where one tick finds both broken: no module and ticks 0.5 s apart (2 Hz).
+TEST(Classify, EachMarginIsLabelled) {
+  struct Case {
+    const char* file;
+    Method method;
+    double rate;
+    Margin expect;
+  };
+  for (const Case& c : {Case{"ap_plus_low_rate.yaml", Method::kApPlus, 0, Margin::kEnergy},
+                        Case{"ap_baseline.yaml", Method::kNone, 2, Margin::kDistance}}) {
+    Scenario s = LoadScenario(MutantPath(c.file));
+    s.method = c.method;
+    if (c.rate > 0) s.control_rate = c.rate;
+    SearchSpace sp;
+    sp.control_points = 3;
+    sp.effort_fraction = 0.5;
+    const InputMapping m(s, *s.model, sp);
+    bool seen = false;
+    for (int k = 0; k < 30 && !seen; ++k) {
+      const Evaluation e =
+          EvaluateInput(s, m, internal::UniformSample(m.dim(), DeriveSeed(1, k)));
+      if (!e.violates()) continue;
+      const Robustness& b = e.robustness;
+      ASSERT_NE(b.broken, Margin::kNone) << c.file << " sample " << k;
+      ASSERT_TRUE(std::isfinite(b.violation_time)) << c.file << " sample " << k;
+      EXPECT_GE(b.violation_time, 0);
+      EXPECT_LE(b.violation_time, s.duration);
+      std::printf("%s sample %d: %s margin broke at %.4f s, rho %.4f, distance margin %.4f\n",
+                  c.file, k, ToString(b.broken), b.violation_time, b.rho, b.distance_margin);
+      if (b.broken != c.expect) continue;
+      seen = true;
+      if (c.expect == Margin::kEnergy) {
+        EXPECT_LE(b.energy_margin, 0) << c.file;
+        EXPECT_GE(b.max_energy, b.energy_bound) << c.file;
+      } else {
+        EXPECT_LE(b.distance_margin, 0) << c.file;
+        EXPECT_LE(b.min_distance, 0) << c.file;
+      }
+    }
+    EXPECT_TRUE(seen) << c.file << ": no sample of 30 broke the " << ToString(c.expect)
+                      << " margin first";
+  }
 }
 
 // A run that comes within d0 has its local minima of d* refined between
