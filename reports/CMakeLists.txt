@@ -17,6 +17,7 @@ add_library(apverify_reports
   campaign_outputs.cc
   counterexample_io.cc
   evidence_html.cc
+  evidence_claims.cc
   evidence_json.cc
   evidence_junit.cc
   experiment_outputs.cc

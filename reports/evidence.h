@@ -15,6 +15,13 @@
 namespace apverify::reports {
 
 nlohmann::json EvidenceToJson(const analysis::Evidence& e, const Provenance& provenance);
+
+/// What one rate's search showed, in the words every output uses: "violation
+/// found at R Hz ..." or "no violation found at R Hz in N simulations (95 %
+/// bound ...)", never "safe".
+std::string RateClaim(const analysis::RateEvidence& r);
+/// What the rate search showed about the boundary, as an interval of rates.
+std::string RateBoundaryClaim(const analysis::Evidence& e);
 /// JUnit XML: a testsuite per run (a test case per invariant and the exact
 /// distance check), one for the parameters' preconditions and one for the
 /// falsification (a test case per run).

@@ -158,19 +158,23 @@ void RateSweep(const Evidence& e, HtmlPage* page) {
   if (e.rate_sweep.empty()) return;
   page->Section("rate-sweep", "Control-rate sweep");
   HtmlTable t;
-  t.header = {"rate [Hz]", "simulations", "best rho", "violation", "95% upper bound"};
+  t.header = {"rate [Hz]", "searched by", "simulations", "best rho", "violation",
+              "what it shows"};
   for (const RateEvidence& r : e.rate_sweep)
-    t.rows.push_back({Num(Fixed(r.rate, 0)), Num(std::to_string(r.simulations)),
-                      Num(Sci(r.best_rho)),
+    t.rows.push_back({Num(Fixed(r.rate, 0)),
+                      TextCell(r.from_falsification ? "falsification stage"
+                                                    : (r.probe ? "bisection probe" : "sweep")),
+                      Num(std::to_string(r.simulations)), Num(Sci(r.best_rho)),
                       TextCell(r.falsified ? analysis::ToString(r.classification) : "none found",
                                r.falsified ? "fail" : "pass"),
-                      Num(Sci(r.violation_probability_upper))});
+                      TextCell(RateClaim(r))});
   page->Table(t);
-  page->Paragraph("Slowest rate with no violation found there or at any faster rate of the "
-                  "sweep: <strong>" +
-                      (std::isfinite(e.slowest_safe_rate) ? Fixed(e.slowest_safe_rate, 0) + " Hz"
-                                                          : std::string("none")) +
-                      "</strong> (the scenarios run at " + Fixed(e.configured_rate, 0) + " Hz).",
+  std::string required;
+  if (std::isfinite(e.required_rate))
+    required = " The controller is required to run at " + Fixed(e.required_rate, 0) +
+               " Hz or faster.";
+  page->Paragraph("<strong>" + EscapeXml(RateBoundaryClaim(e)) + "</strong> (the scenarios run at " +
+                      Fixed(e.configured_rate, 0) + " Hz)." + required,
                   "slowest-rate");
 }
 

@@ -109,13 +109,22 @@ json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
   json sweep = json::array();
   for (const RateEvidence& r : e.rate_sweep)
     sweep.push_back({{"control_rate", r.rate},
+                     {"bisection_probe", r.probe},
+                     {"from_falsification_stage", r.from_falsification},
                      {"simulations", r.simulations},
                      {"falsified", r.falsified},
                      {"best_robustness", Number(r.best_rho)},
                      {"classification", analysis::ToString(r.classification)},
-                     {"violation_probability_upper_95", Number(r.violation_probability_upper)}});
+                     {"uniform_samples", r.uniform_samples},
+                     {"violation_probability_upper_95", Number(r.violation_probability_upper)},
+                     {"counterexample", r.counterexample_file},
+                     {"replay_command", r.replay_command},
+                     {"claim", RateClaim(r)}});
   j["rate_sweep"] = {{"rates", sweep},
-                     {"slowest_safe_rate", Number(e.slowest_safe_rate)},
+                     {"fastest_falsified_rate", Number(e.fastest_falsified_rate)},
+                     {"slowest_unfalsified_rate", Number(e.slowest_unfalsified_rate)},
+                     {"required_rate", Number(e.required_rate)},
+                     {"boundary", RateBoundaryClaim(e)},
                      {"configured_rate", Number(e.configured_rate)}};
   json figs = json::array();
   for (const auto& f : e.figures) figs.push_back({{"file", f.first}, {"caption", f.second}});

@@ -99,6 +99,27 @@ std::string EvidenceToJUnit(const Evidence& e) {
     }
     suite("apverify.falsification", cases, n, f, 0);
   }
+  if (!e.rate_sweep.empty()) {
+    // A rate fails only where the verdict does (at or above a required rate);
+    // elsewhere a found violation is reported as skipped, with its claim.
+    std::string cases;
+    long n = 0, f = 0, s = 0;
+    for (const analysis::RateEvidence& r : e.rate_sweep) {
+      if (r.from_falsification) continue;  // the falsification suite holds it
+      const bool decides = std::isfinite(e.required_rate) && r.rate >= e.required_rate;
+      const Verdict v = !r.falsified ? Verdict::kPass
+                                     : (decides ? Verdict::kFail : Verdict::kNotApplicable);
+      cases += XmlCase("apverify.control_rate", "rate_" + model::FormatNumber(r.rate) + "Hz", v,
+                       RateClaim(r) + (r.replay_command.empty() ? "" : "; replay: " +
+                                                                      r.replay_command),
+                       0);
+      ++n;
+      f += v == Verdict::kFail;
+      s += v == Verdict::kNotApplicable;
+      count(v);
+    }
+    suite("apverify.control_rate", cases, n, f, s);
+  }
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<testsuites name=\"apverify " << EscapeXml(e.command) << " " << EscapeXml(e.config_name)
     << "\" tests=\"" << tests << "\" failures=\"" << failures << "\" skipped=\"" << skipped

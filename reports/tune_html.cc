@@ -201,7 +201,7 @@ void Tradeoff(const analysis::TuneConfig& c, const analysis::TuneRunResult& r,
   rob.header = {"margin [J]", "best rho", "violation", "95% upper bound"};
   const std::vector<analysis::TradeoffRate>& rates = t.points.front().rates;
   for (const auto& q : rates) rob.header.push_back("rho at " + model::FormatFixed(q.rate, 0) + " Hz");
-  rob.header.push_back("slowest safe rate [Hz]");
+  rob.header.push_back("slowest rate without a found violation [Hz]");
   rob.header.push_back("fastest violated rate [Hz]");
   for (const TradeoffPoint& p : t.points) {
     const analysis::FalsifierResult& f = p.falsification;
@@ -213,7 +213,7 @@ void Tradeoff(const analysis::TuneConfig& c, const analysis::TuneRunResult& r,
         Num(Sig(f.violation_probability_upper))};
     for (const auto& q : p.rates)
       row.push_back(Num(Sig(q.best_rho) + (q.falsified ? " ✗" : ""), q.falsified ? "num fail" : "num"));
-    row.push_back(Num(model::FormatFixed(p.slowest_safe_rate, 0, "none")));
+    row.push_back(Num(model::FormatFixed(p.slowest_unfalsified_rate, 0, "none")));
     row.push_back(Num(model::FormatFixed(p.fastest_violated_rate, 0, "none")));
     rob.rows.push_back(row);
   }

@@ -53,7 +53,7 @@ json TradeoffJson(const analysis::TradeoffResult& t) {
            {"simulations", f.simulations},
            {"clopper_pearson_upper_95", Number(f.violation_probability_upper)}}},
          {"rates", rates},
-         {"slowest_safe_rate", Number(p.slowest_safe_rate)},
+         {"slowest_unfalsified_rate", Number(p.slowest_unfalsified_rate)},
          {"fastest_violated_rate", Number(p.fastest_violated_rate)},
          {"wall_s", p.wall_s}});
   }
@@ -320,7 +320,7 @@ std::string TuneSummaryText(const analysis::TuneConfig& c, const analysis::TuneR
                   p.fit.fitted.E_A_max, p.fit.fitted.E_A_trans, p.metrics.Hard(r.main_metric),
                   p.metrics.Hard(Metric::kSpeedBudget), p.falsification.best.robustness.rho,
                   p.falsification.falsified ? "FOUND" : "none",
-                  (std::isfinite(p.slowest_safe_rate) ? model::FormatFixed(p.slowest_safe_rate, 0) + " Hz"
+                  (std::isfinite(p.slowest_unfalsified_rate) ? model::FormatFixed(p.slowest_unfalsified_rate, 0) + " Hz"
                                                       : std::string("none"))
                       .c_str(),
                   p.chosen() ? "  (chosen)" : "");

@@ -208,7 +208,9 @@ class ConfigParser {
     const std::string k = "rate_sweep";
     const YAML::Node n = root["rate_sweep"];
     if (!n.IsDefined()) return;
-    if (!r_.CheckMap(n, k, {"rates", "optimizer", "budget"})) return;
+    if (!r_.CheckMap(n, k, {"rates", "optimizer", "optimizers", "budget", "resolution",
+                            "max_probes", "required_rate"}))
+      return;
     RateSweepPlan& s = c->rate_sweep;
     s.rates = r_.Numbers(n, k, "rates");
     for (size_t i = 0; i < s.rates.size(); ++i) {
@@ -218,10 +220,39 @@ class ConfigParser {
       else if (i > 0 && !(s.rates[i] > s.rates[i - 1]))
         r_.Error(n["rates"][i], Index(Dot(k, "rates"), i), "rates must be strictly ascending");
     }
-    const std::string optimizer = r_.String(n, k, "optimizer", ToString(s.optimizer));
-    if (!ParseOptimizer(optimizer, &s.optimizer))
-      r_.Error(n["optimizer"], Dot(k, "optimizer"), "must be one of " + OptimizerNames());
-    s.budget = PositiveInt(n, k, "budget", static_cast<int>(s.budget));
+    std::vector<std::string> names;
+    if (n["optimizer"].IsDefined()) names.push_back(r_.String(n, k, "optimizer"));
+    if (n["optimizers"].IsDefined()) {
+      if (!n["optimizers"].IsSequence()) {
+        r_.Error(n["optimizers"], Dot(k, "optimizers"), "must be a list of optimizer names");
+      } else {
+        for (size_t i = 0; i < n["optimizers"].size(); ++i)
+          names.push_back(n["optimizers"][i].IsScalar() ? n["optimizers"][i].Scalar() : "");
+      }
+    }
+    for (const std::string& name : names) {
+      Optimizer o;
+      if (!ParseOptimizer(name, &o))
+        r_.Error(n["optimizers"].IsDefined() ? n["optimizers"] : n["optimizer"],
+                 Dot(k, "optimizers"), "'" + name + "' must be one of " + OptimizerNames());
+      else
+        s.optimizers.push_back(o);
+    }
+    if (n["budget"].IsDefined()) s.budget = PositiveInt(n, k, "budget", 1);
+    if (n["resolution"].IsDefined()) {
+      s.resolution = r_.Number(n, k, "resolution");
+      if (std::isfinite(s.resolution) && !(s.resolution >= 0.01 && s.resolution <= 10))
+        r_.Error(n["resolution"], Dot(k, "resolution"),
+                 "must be in [0.01, 10] (relative: stop when slow / fast <= 1 + resolution)");
+    }
+    if (n["max_probes"].IsDefined()) s.max_probes = PositiveInt(n, k, "max_probes", 4);
+    if (n["required_rate"].IsDefined()) {
+      s.required_rate = r_.Number(n, k, "required_rate");
+      if (std::isfinite(s.required_rate) &&
+          !(s.required_rate > 0 && s.required_rate <= kMaxControlRateHz))
+        r_.Error(n["required_rate"], Dot(k, "required_rate"),
+                 "must be > 0 and at most " + model::FormatNumber(kMaxControlRateHz) + " [Hz]");
+    }
   }
 
   void Invariants(const YAML::Node& root, CertifyConfig* c) {

@@ -32,11 +32,22 @@ struct FalsificationPlan {
   }()};
 };
 
-/// The sweep of control rates (run on the first falsification scenario).
+/// The control-rate search, on the first falsification scenario: at every
+/// rate of the sweep the falsification plan's full search (its options,
+/// start states included where it searches them) with each optimizer, then a
+/// bisection between the fastest rate where a violation was found and the
+/// next rate where none was, each probe a full search, until the two are
+/// within `resolution` (relative).
 struct RateSweepPlan {
   std::vector<double> rates;    ///< [Hz] > 0, ascending; empty: no sweep
-  Optimizer optimizer{Optimizer::kRandom};
-  long budget{16};              ///< simulations per rate
+  /// Empty: the falsification plan's.
+  std::vector<Optimizer> optimizers;
+  long budget{0};               ///< simulations per optimizer and rate; 0: the plan's
+  double resolution{0.1};       ///< stop when slow / fast rate <= 1 + resolution
+  int max_probes{4};            ///< bisection probes at most
+  /// [Hz] the rate the real controller runs at: a violation found there or at
+  /// any faster rate fails the verdict. NaN: none required.
+  double required_rate{NAN};
 };
 
 struct CertifyConfig {

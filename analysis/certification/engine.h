@@ -70,6 +70,8 @@ class Certification {
   void RunFalsification();
   /// Stage 5: the falsification scenario at every rate of the sweep.
   void RunRateSweep();
+  /// Every optimizer's full search of `base` at `rate` [Hz].
+  RateEvidence SearchRate(const Scenario& base, double rate, bool probe);
   /// The evidence with its verdict decided.
   Evidence Finish();
   const Evidence& evidence() const { return e_; }

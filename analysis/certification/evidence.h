@@ -63,14 +63,19 @@ struct FalsificationEvidence {
   std::string replay_command;
 };
 
-/// One control rate of the sweep.
+/// One control rate of the search: every optimizer's full search there.
 struct RateEvidence {
   double rate{0};                ///< [Hz]
+  bool probe{false};             ///< a bisection probe (not a rate of the config's sweep)
+  bool from_falsification{false};  ///< the falsification stage's result at the scenarios' rate
   long simulations{0};
   bool falsified{false};
   double best_rho{NAN};
   Violation classification{Violation::kNone};
+  long uniform_samples{0};       ///< of random search, which the bound counts
   double violation_probability_upper{NAN};
+  std::string counterexample_file;  ///< relative to the output folder; empty if none
+  std::string replay_command;
 };
 
 /// A robot's summary for the report.
@@ -97,7 +102,11 @@ struct Evidence {
   std::vector<RunEvidence> runs;
   std::vector<FalsificationEvidence> falsification;
   std::vector<RateEvidence> rate_sweep;
-  double slowest_safe_rate{NAN};  ///< [Hz]: no violation found there and at every faster rate
+  /// [Hz]: no violation found there nor at any faster rate searched; NaN if
+  /// a violation was found at the fastest.
+  double slowest_unfalsified_rate{NAN};
+  double fastest_falsified_rate{NAN};  ///< [Hz]: the fastest rate with a violation found
+  double required_rate{NAN};           ///< [Hz] from the config, NaN if none
   double configured_rate{NAN};    ///< the scenarios' control rate [Hz]
   /// Figures (PNG) in the output folder: file name and caption.
   std::vector<std::pair<std::string, std::string>> figures;

@@ -1,6 +1,8 @@
 // The certification's stages 3-5: the comparison experiments, the
 // falsification and the control-rate sweep.
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -11,6 +13,7 @@
 #include "analysis/falsification/statistics.h"
 #include "analysis/simulation/simulator.h"
 #include "model/file_hash.h"
+#include "model/number_format.h"
 
 #ifndef APVERIFY_SCENARIO_DIR
 #error "APVERIFY_SCENARIO_DIR must name the folder of the shipped scenarios"
@@ -190,44 +193,113 @@ void Certification::RunFalsification() {
   }
 }
 
-void Certification::RunRateSweep() {
+RateEvidence Certification::SearchRate(const Scenario& base, double rate, bool probe) {
   const FalsificationPlan& fp = c_.falsification;
-  if (c_.rate_sweep.rates.empty() || fp.scenarios.empty()) return;
-  Scenario s = SearchScenario(fp.scenarios.front(), fp.search);
-  for (size_t i = 0; i < c_.rate_sweep.rates.size(); ++i) {
-    s.control_rate = c_.rate_sweep.rates[i];
-    FalsifierOptions fo = RateOptions(fp);
-    fo.optimizer = c_.rate_sweep.optimizer;
-    fo.budget = c_.rate_sweep.budget;
+  const RateSweepPlan& rp = c_.rate_sweep;
+  Scenario s = base;
+  s.control_rate = rate;
+  RateEvidence re;
+  re.rate = rate;
+  re.probe = probe;
+  const std::vector<Optimizer>& optimizers = rp.optimizers.empty() ? fp.optimizers : rp.optimizers;
+  for (const Optimizer optimizer : optimizers) {
+    FalsifierOptions fo = fp.search;  // the plan's full search
+    fo.plant = PlantChoice::kFast;
+    fo.optimizer = optimizer;
+    fo.budget = rp.budget > 0 ? rp.budget : fp.search.budget;
     // The same seed at every rate: the rates are compared on the same inputs.
-    fo.seed = DeriveSeed(c_.seed, model::Fnv1a64("rate_sweep"));
-    char label[64];
-    std::snprintf(label, sizeof label, "rate %.0f Hz", s.control_rate);
-    Stage(std::string("control-rate sweep: ") + label + ", " + std::to_string(fo.budget) +
-          " simulations with " + ToString(fo.optimizer));
+    fo.seed = DeriveSeed(c_.seed, model::Fnv1a64(std::string("rate_sweep/") + ToString(optimizer)));
+    char label[96];
+    std::snprintf(label, sizeof label, "rate %s Hz, %s", model::FormatNumber(rate).c_str(),
+                  ToString(optimizer));
+    Stage(std::string("control-rate search") + (probe ? " (bisection)" : "") + ": " + label +
+          ", " + std::to_string(fo.budget) + " simulations");
     if (hooks_.on_search_progress)
       fo.on_progress = [&](long done, double best) {
         hooks_.on_search_progress(label, done, fo.budget, best);
       };
     const FalsifierResult res = Falsify(s, fo);
-    RateEvidence re;
-    re.rate = s.control_rate;
-    re.simulations = res.simulations;
-    re.falsified = res.falsified;
-    re.best_rho = res.best.robustness.rho;
-    re.classification = res.classification;
-    re.violation_probability_upper = res.violation_probability_upper;
-    e_.rate_sweep.push_back(re);
-    char line[160];
-    std::snprintf(line, sizeof line, "  %s, best rho %.4f after %ld simulations",
+    re.simulations += res.simulations;
+    if (optimizer == Optimizer::kRandom) {
+      re.uniform_samples += res.uniform_samples;
+      re.violation_probability_upper = res.violation_probability_upper;
+    }
+    if (!(res.best.robustness.rho >= re.best_rho)) re.best_rho = res.best.robustness.rho;
+    if (res.falsified && !re.falsified) {
+      re.falsified = true;
+      re.classification = res.classification;
+      if (hooks_.on_counterexample) {
+        Counterexample cx = MakeCounterexample(s, fo, res);
+        const std::string file = "counterexamples/rate_" + model::FormatNumber(rate) + "Hz_" +
+                                 ToString(optimizer) + ".json";
+        if (hooks_.on_counterexample(cx, file)) {
+          re.counterexample_file = file;
+          re.replay_command = "apverify replay " + ShellQuote(o_.out + "/" + file);
+        }
+      }
+    }
+    char line[200];
+    std::snprintf(line, sizeof line, "  %s after %ld simulations, best rho %.4f",
                   res.falsified
-                      ? ("violation (" + std::string(ToString(res.classification)) + ")").c_str()
-                      : "no violation",
-                  re.best_rho, res.simulations);
+                      ? ("VIOLATION (" + std::string(ToString(res.classification)) + ")").c_str()
+                      : "no violation found",
+                  res.simulations, res.best.robustness.rho);
     Stage(line);
+    if (res.falsified) break;  // one violation decides the rate
   }
+  return re;
+}
+
+void Certification::RunRateSweep() {
+  const FalsificationPlan& fp = c_.falsification;
+  const RateSweepPlan& rp = c_.rate_sweep;
+  e_.required_rate = rp.required_rate;
+  if (rp.rates.empty() || fp.scenarios.empty()) return;
+  // Searched on the fast plant (the same model, checked against Simbody);
+  // each counterexample names its scenario, which replays on Simbody.
+  FalsifierOptions fast = fp.search;
+  fast.plant = PlantChoice::kFast;
+  const Scenario base = SearchScenario(fp.scenarios.front(), fast);
+  for (double rate : rp.rates) e_.rate_sweep.push_back(SearchRate(base, rate, false));
+  // The falsification stage searched the same scenario at its own rate: its
+  // violation there is a violation of that rate (one story per report).
+  for (const FalsificationEvidence& f : e_.falsification)
+    if (f.falsified && f.scenario == base.name) {
+      RateEvidence re;
+      re.rate = base.control_rate;
+      re.from_falsification = true;
+      re.falsified = true;
+      re.best_rho = f.best_rho;
+      re.classification = f.classification;
+      re.simulations = f.simulations;
+      re.counterexample_file = f.counterexample_file;
+      re.replay_command = f.replay_command;
+      e_.rate_sweep.push_back(re);
+      break;
+    }
+  const auto by_rate = [](const RateEvidence& a, const RateEvidence& b) { return a.rate < b.rate; };
+  std::stable_sort(e_.rate_sweep.begin(), e_.rate_sweep.end(), by_rate);
+  // Bisection between the fastest falsified rate and the next unfalsified.
+  for (int probe = 0; probe < rp.max_probes; ++probe) {
+    double fast = NAN, slow = NAN;  // falsified below, unfalsified above
+    for (const RateEvidence& r : e_.rate_sweep)
+      if (r.falsified) fast = r.rate;
+    if (!std::isfinite(fast)) break;
+    for (const RateEvidence& r : e_.rate_sweep)
+      if (r.rate > fast && !r.falsified) {
+        slow = r.rate;
+        break;
+      }
+    if (!std::isfinite(slow) || slow / fast <= 1 + rp.resolution) break;
+    const double mid = std::round(std::sqrt(fast * slow));
+    if (mid <= fast || mid >= slow) break;
+    e_.rate_sweep.push_back(SearchRate(base, mid, true));
+    std::stable_sort(e_.rate_sweep.begin(), e_.rate_sweep.end(), by_rate);
+  }
+  for (const RateEvidence& r : e_.rate_sweep)
+    if (r.falsified) e_.fastest_falsified_rate = r.rate;
   for (auto it = e_.rate_sweep.rbegin(); it != e_.rate_sweep.rend() && !it->falsified; ++it)
-    e_.slowest_safe_rate = it->rate;
+    e_.slowest_unfalsified_rate = it->rate;
 }
 
 }  // namespace apverify::analysis

@@ -1,5 +1,7 @@
 // The verdict of a certification: what fails it, in one place.
 #include "analysis/certification/evidence.h"
+#include <cmath>
+
 #include "model/number_format.h"
 
 namespace apverify::analysis {
@@ -29,6 +31,17 @@ void DecideVerdict(Evidence* e) {
                            model::FormatSignificant(f.best_rho) + " after " + std::to_string(f.simulations) +
                            " simulations; replay: " + f.replay_command);
   }
+  // The rate the real controller runs at: a violation found there or at any
+  // faster rate fails (one found only at slower rates is reported, not a
+  // failure of that rate).
+  if (std::isfinite(e->required_rate))
+    for (const RateEvidence& r : e->rate_sweep)
+      if (r.falsified && !r.from_falsification && r.rate >= e->required_rate)
+        e->reasons.push_back("control rate " + model::FormatNumber(r.rate) + " Hz (required: " +
+                             model::FormatNumber(e->required_rate) + " Hz or faster): " +
+                             ToString(r.classification) + " violation, rho = " +
+                             model::FormatSignificant(r.best_rho) +
+                             (r.replay_command.empty() ? "" : "; replay: " + r.replay_command));
   e->pass = e->reasons.empty();
 }
 

@@ -67,7 +67,7 @@ TradeoffPoint RunPoint(const TuneConfig& c, const ReachabilitySetup& setup,
     out.rates.push_back({rate, r.falsified, r.best.robustness.rho, r.simulations});
   }
   for (auto it = out.rates.rbegin(); it != out.rates.rend() && !it->falsified; ++it)
-    out.slowest_safe_rate = it->rate;
+    out.slowest_unfalsified_rate = it->rate;
   for (auto it = out.rates.rbegin(); it != out.rates.rend(); ++it) {
     if (it->falsified) {
       out.fastest_violated_rate = it->rate;

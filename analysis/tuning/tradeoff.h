@@ -60,7 +60,7 @@ struct TradeoffPoint {
   std::vector<TradeoffRate> rates;
   /// The slowest rate of the list with no violation found there and at every
   /// faster rate of it (NaN: none), as certify's sweep reports it.
-  double slowest_safe_rate{NAN};
+  double slowest_unfalsified_rate{NAN};
   /// The fastest rate of the list at which a violation was found (NaN: none).
   double fastest_violated_rate{NAN};
   double wall_s{0};

@@ -22,6 +22,44 @@ using analysis::Verdict;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
+// Each rate claim says what the search showed and nothing more: a violation
+// with its class and rho; no violation with the simulations spent, and the
+// 95 % bound only where uniform samples were drawn; never "safe".
+TEST(RateClaims, WordingMatchesTheEvidence) {
+  analysis::RateEvidence hit;
+  hit.rate = 100;
+  hit.falsified = true;
+  hit.simulations = 5;
+  hit.best_rho = -0.0396;
+  hit.classification = analysis::Violation::kGuarantee;
+  EXPECT_EQ(RateClaim(hit), "violation found at 100 Hz (guarantee, rho -0.0396) after 5 simulations");
+  analysis::RateEvidence none;
+  none.rate = 1000;
+  none.simulations = 120;
+  none.best_rho = 0.1555;
+  EXPECT_EQ(RateClaim(none), "no violation found at 1000 Hz in 120 simulations (best rho 0.1555)");
+  none.uniform_samples = 60;
+  none.violation_probability_upper = 0.0487;
+  EXPECT_THAT(RateClaim(none), HasSubstr("; 95 % bound on the violation probability of a uniform "
+                                         "input: 0.0487 (60 uniform samples)"));
+  Evidence e;
+  EXPECT_EQ(RateBoundaryClaim(e), "no control-rate search was run");
+  e.rate_sweep = {hit, none};
+  e.fastest_falsified_rate = 100;
+  e.slowest_unfalsified_rate = 1000;
+  EXPECT_THAT(RateBoundaryClaim(e), HasSubstr("lies in (100, 1000] Hz"));
+  EXPECT_THAT(RateBoundaryClaim(e), HasSubstr("not a proof of safety"));
+  e.fastest_falsified_rate = NAN;
+  EXPECT_THAT(RateBoundaryClaim(e), HasSubstr("no violation found at any rate searched (100 to "
+                                              "1000 Hz)"));
+  e.fastest_falsified_rate = 1000;
+  e.slowest_unfalsified_rate = NAN;
+  EXPECT_THAT(RateBoundaryClaim(e),
+              HasSubstr("a violation was found at the fastest rate searched (1000 Hz)"));
+  for (const std::string& t : {RateClaim(hit), RateClaim(none), RateBoundaryClaim(e)})
+    EXPECT_THAT(t, Not(HasSubstr("safe rate"))) << t;
+}
+
 TEST(Base64, Rfc4648TestVectors) {
   EXPECT_EQ(Base64(""), "");
   EXPECT_EQ(Base64("f"), "Zg==");

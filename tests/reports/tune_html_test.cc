@@ -65,7 +65,7 @@ analysis::TradeoffPoint Point(double margin, bool chosen, bool falsified, double
       falsified ? analysis::Violation::kGuarantee : analysis::Violation::kNone;
   p.rates = {{100, true, -0.5, 2}, {1000, falsified, p.falsification.best.robustness.rho, 2}};
   p.fastest_violated_rate = falsified ? 1000 : 100;
-  p.slowest_safe_rate = falsified ? NAN : 1000;
+  p.slowest_unfalsified_rate = falsified ? NAN : 1000;
   return p;
 }
 

@@ -89,8 +89,14 @@ TEST_F(CertifyTest, QuickConfigPassesWithCompleteEvidence) {
   EXPECT_THAT(junit, HasSubstr("name=\"energy_bound\""));
   EXPECT_THAT(junit, HasSubstr("name=\"dissipation\""));
   // 1 precondition + 8 runs x 8 cases (7 invariants, the exact distance) + 1
-  // falsification run.
-  EXPECT_THAT(junit, HasSubstr("tests=\"66\""));
+  // falsification run + 2 control rates.
+  EXPECT_THAT(junit, HasSubstr("tests=\"68\""));
+  EXPECT_THAT(junit, HasSubstr("name=\"rate_50Hz\""));
+  // What the rate search showed, in its own words, in every output.
+  for (const json& r : e["rate_sweep"]["rates"])
+    EXPECT_THAT(r["claim"].get<std::string>(),
+                HasSubstr(r["falsified"] ? "violation found at " : "no violation found at "));
+  EXPECT_THAT(e["rate_sweep"]["boundary"].get<std::string>(), Not(HasSubstr("safe rate")));
 
   const std::string html = ReadFile((out / "report.html").string());
   EXPECT_THAT(html, HasSubstr("data-verdict=\"pass\""));

@@ -28,10 +28,10 @@ falsification:            # adversarial nominal torque schedules
   box_margin: 0.5
   coarse_restarts: 2
   saturation_weight: 0.05
-rate_sweep:               # the falsification scenario at other control rates
-  rates: [50, 100, 200, 500, 1000, 2000]   # [Hz]
-  optimizer: random
-  budget: 16
+rate_sweep:               # the falsification plan's full search at other control rates
+  rates: [50, 100, 200, 500, 1000, 2000]   # [Hz]; then bisection at the boundary
+  resolution: 0.2         # stop when slow / fast rate <= 1.2
+  required_rate: 1000     # [Hz] the controller's rate: a violation there or faster fails
 invariants:
   energy_rise_tolerance: 1.0e-4        # x V_c_hat per tick while E_A > E_A,max
   limited_nominal_tolerance: 1.0e-9    # |f_o^L| above E_A,max [N, N m]

@@ -99,22 +99,52 @@ TEST(Certification, FalsificationStageOnAMutantHandsOverTheCounterexample) {
   EXPECT_THAT(done.reasons.back(), HasSubstr("replay: apverify replay"));
 }
 
-// Stage 5 runs the sweep's rates in order on the same inputs; the slowest
-// safe rate is the slowest rate above every falsified one.
-TEST(Certification, RateStageOrdersTheRatesAndNamesTheSlowestSafeOne) {
+// Stage 5 searches every rate of the sweep, then bisects between the fastest
+// falsified rate and the next unfalsified one; the boundary is the interval
+// between them; a violation at or above the required rate fails the verdict,
+// one below it does not.
+TEST(Certification, RateSearchBisectsTheBoundaryAndGatesTheRequiredRate) {
   CertifyConfig config = LoadCertifyConfig(kQuick);
   config.rate_sweep.rates = {10, 1000};
   config.rate_sweep.budget = 3;
+  config.rate_sweep.max_probes = 2;
+  config.rate_sweep.required_rate = 1000;
   config.falsification.search.duration = 2.5;
   Certification c(config, {}, {});
   c.RunRateSweep();
-  const Evidence& e = c.evidence();
-  ASSERT_EQ(e.rate_sweep.size(), 2u);
-  EXPECT_EQ(e.rate_sweep[0].rate, 10);
-  EXPECT_EQ(e.rate_sweep[1].rate, 1000);
-  EXPECT_TRUE(e.rate_sweep[0].falsified) << "10 Hz, best rho " << e.rate_sweep[0].best_rho;
-  EXPECT_FALSE(e.rate_sweep[1].falsified);
-  EXPECT_EQ(e.slowest_safe_rate, 1000);
+  Evidence e = c.evidence();
+  ASSERT_GE(e.rate_sweep.size(), 3u) << "a bisection probe between 10 and 1000 Hz";
+  ASSERT_LE(e.rate_sweep.size(), 4u);
+  long probes = 0;
+  for (size_t i = 0; i < e.rate_sweep.size(); ++i) {
+    if (i > 0) EXPECT_LT(e.rate_sweep[i - 1].rate, e.rate_sweep[i].rate) << "ascending";
+    probes += e.rate_sweep[i].probe;
+    EXPECT_GT(e.rate_sweep[i].simulations, 0);
+  }
+  EXPECT_EQ(probes, static_cast<long>(e.rate_sweep.size()) - 2);
+  EXPECT_EQ(e.rate_sweep.front().rate, 10);
+  EXPECT_TRUE(e.rate_sweep.front().falsified) << "10 Hz, best rho " << e.rate_sweep[0].best_rho;
+  EXPECT_FALSE(e.rate_sweep.back().falsified);
+  // The first probe is the geometric mean, sqrt(10 * 1000) = 100; the next
+  // halves whichever side of it the boundary lies (sqrt(10 * 100) = 32 or
+  // sqrt(100 * 1000) = 316).
+  bool has_100 = false;
+  for (const RateEvidence& r : e.rate_sweep) {
+    has_100 = has_100 || r.rate == 100;
+    if (r.probe) EXPECT_TRUE(r.rate == 100 || r.rate == 32 || r.rate == 316) << r.rate;
+  }
+  EXPECT_TRUE(has_100);
+  ASSERT_TRUE(std::isfinite(e.fastest_falsified_rate));
+  EXPECT_LT(e.fastest_falsified_rate, e.slowest_unfalsified_rate);
+  for (const RateEvidence& r : e.rate_sweep)
+    if (r.rate > e.fastest_falsified_rate) EXPECT_FALSE(r.falsified) << r.rate;
+  DecideVerdict(&e);
+  EXPECT_TRUE(e.pass) << "no violation at 1000 Hz: " << (e.reasons.empty() ? "" : e.reasons[0]);
+  e.required_rate = 10;
+  DecideVerdict(&e);
+  EXPECT_FALSE(e.pass);
+  ASSERT_FALSE(e.reasons.empty());
+  EXPECT_THAT(e.reasons.front(), HasSubstr("control rate 10 Hz (required: 10 Hz or faster)"));
 }
 
 // Stage 3 runs the three experiments, each AP run a comparison only, and

@@ -162,9 +162,9 @@ TEST(TradeoffM545Test, SmallTradeoffIsMonotoneMarkedAndThreadIndependent) {
     EXPECT_EQ(p.rates[1].falsified, p.falsification.falsified);
     EXPECT_EQ(p.rates[1].best_rho, p.falsification.best.robustness.rho);
     if (!p.falsification.falsified) {
-      EXPECT_EQ(p.slowest_safe_rate, 1000);
+      EXPECT_EQ(p.slowest_unfalsified_rate, 1000);
     } else {
-      EXPECT_TRUE(std::isnan(p.slowest_safe_rate));
+      EXPECT_TRUE(std::isnan(p.slowest_unfalsified_rate));
     }
     // Independent of the thread count.
     const TradeoffPoint& q = one.points[i];
@@ -195,7 +195,7 @@ TEST(TradeoffM545Test, ViolationsAreMarked) {
     EXPECT_NE(p.falsification.classification, Violation::kNone);
     ASSERT_EQ(p.rates.size(), 1u);
     EXPECT_EQ(p.fastest_violated_rate, 10);
-    EXPECT_TRUE(std::isnan(p.slowest_safe_rate));
+    EXPECT_TRUE(std::isnan(p.slowest_unfalsified_rate));
   }
 }
 
