@@ -411,6 +411,27 @@ TEST(Classify, EachMarginIsLabelled) {
   }
 }
 
+// A fixed start outside the safe start set (here E_A(0) far above V_c_hat:
+// the turn joint at 2 rad/s) is no test of the guarantee: its violation is
+// the precondition's, found through EvaluateInput's own check of the start.
+TEST(Classify, FixedStartOutsideTheSafeSetIsPrecondition) {
+  Scenario s = ShortScenario(0.2);
+  s.qdot0[0] = 2.0;
+  std::string why;
+  ASSERT_FALSE(StartInSafeSet(s, s.q0, s.qdot0, &why));
+  EXPECT_THAT(why, ::testing::HasSubstr("E_A = "));
+  SearchSpace space;
+  space.control_points = 1;
+  const InputMapping m(s, *s.model, space);
+  const Evaluation e = EvaluateInput(s, m, Eigen::VectorXd::Constant(m.dim(), 0.5));
+  EXPECT_FALSE(e.start_in_safe_set);
+  ASSERT_LE(e.robustness.rho, 0) << "E_A(0) above V_c_hat";
+  EXPECT_EQ(e.robustness.violation_time, 0.0);
+  EXPECT_EQ(e.classification, Violation::kPrecondition);
+  // The default start (at rest, clear of contact) is inside.
+  EXPECT_TRUE(StartInSafeSet(ShortScenario(0.2), s.q0, Eigen::VectorXd::Zero(5)));
+}
+
 // A run that comes within d0 has its local minima of d* refined between
 // ticks; rho is the smaller of the two margins.
 TEST(EvaluateInput, RefinesAndCombinesMargins) {
