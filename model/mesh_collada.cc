@@ -8,6 +8,9 @@
 #include <assimp/scene.h>
 #include <tinyxml2.h>
 
+#include <map>
+#include <vector>
+
 #include "model/mesh_formats.h"
 
 namespace apverify::model::internal {
@@ -54,6 +57,75 @@ void CheckElementText(const std::string& bytes, const std::string& tag, const ch
   }
 }
 
+std::uint64_t CountTokens(const char* text) {
+  std::uint64_t n = 0;
+  for (bool in = false; text != nullptr && *text != '\0'; ++text) {
+    const bool space = *text == ' ' || *text == '\t' || *text == '\n' || *text == '\r';
+    if (!space && !in) ++n;
+    in = !space;
+  }
+  return n;
+}
+
+// A whole-number attribute of `e` (`fallback` if absent).
+std::uint64_t CountAttribute(const tinyxml2::XMLElement& e, const char* name,
+                             const std::string& at, bool required, std::uint64_t fallback) {
+  const char* value = e.Attribute(name);
+  if (value == nullptr) {
+    if (required) throw MeshError(at + " has no " + name + " attribute; COLLADA requires one");
+    return fallback;
+  }
+  std::uint64_t n = 0;
+  if (!ParseCount(value, &n))
+    throw MeshError(at + " has " + name + "=\"" + value + "\"; it must be a whole number >= 0");
+  return n;
+}
+
+// Every <..._array> must declare count="N" and hold N values, and every
+// <accessor> must read inside the array it names: assimp reads through an
+// accessor without checking it against its array (an array without count,
+// so empty, read through an accessor made it dereference a null pointer,
+// found by the mesh fuzzer), and assimp is not instrumented by the
+// sanitizers, so an over-read short of a fault would pass unseen.
+void CheckArraysAndAccessors(const tinyxml2::XMLElement& root) {
+  std::map<std::string, std::uint64_t> sizes;  // array id -> values
+  std::vector<const tinyxml2::XMLElement*> accessors, stack{&root};
+  while (!stack.empty()) {
+    const tinyxml2::XMLElement* e = stack.back();
+    stack.pop_back();
+    for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
+    const std::string tag = e->Name();
+    if (tag == "accessor") accessors.push_back(e);
+    if (tag.size() <= 6 || tag.compare(tag.size() - 6, 6, "_array") != 0) continue;
+    const std::string at = "the <" + tag + "> at line " + std::to_string(e->GetLineNum());
+    const std::uint64_t count = CountAttribute(*e, "count", at, true, 0);
+    const std::uint64_t held = CountTokens(e->GetText());
+    if (held != count)
+      throw MeshError(at + " declares count=\"" + std::to_string(count) + "\" but holds " +
+                      std::to_string(held) + " values");
+    if (const char* id = e->Attribute("id")) sizes[id] = count;
+  }
+  for (const tinyxml2::XMLElement* a : accessors) {
+    const char* source = a->Attribute("source");
+    const auto it = sizes.find(source != nullptr && source[0] == '#' ? source + 1 : "");
+    if (it == sizes.end()) continue;  // assimp refuses an unresolved source
+    const std::string at = "the <accessor> at line " + std::to_string(a->GetLineNum());
+    const std::uint64_t count = CountAttribute(*a, "count", at, true, 0);
+    const std::uint64_t stride = CountAttribute(*a, "stride", at, false, 1);
+    const std::uint64_t offset = CountAttribute(*a, "offset", at, false, 0);
+    std::uint64_t params = 0;
+    for (auto* p = a->FirstChildElement("param"); p; p = p->NextSiblingElement("param")) ++params;
+    if (stride == 0 || params > stride)
+      throw MeshError(at + " has stride=\"" + std::to_string(stride) + "\" for " +
+                      std::to_string(params) + " <param>; it must be >= 1 and >= the params");
+    const std::uint64_t size = it->second;
+    if (count > 0 && (offset > size || count > (size - offset) / stride))
+      throw MeshError(at + " reads " + std::to_string(count) + " x stride " +
+                      std::to_string(stride) + " values from offset " + std::to_string(offset) +
+                      " of array '" + it->first + "', which holds " + std::to_string(size));
+  }
+}
+
 void AddNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& X_parent,
              TriangleMesh* out) {
   const aiMatrix4x4 X = X_parent * node.mTransformation;
@@ -85,8 +157,9 @@ TriangleMesh ParseCollada(const std::string& bytes) {
     if (doc.Parse(bytes.data(), bytes.size()) != tinyxml2::XML_SUCCESS)
       throw MeshError("line " + std::to_string(doc.ErrorLineNum()) + ": not XML: " +
                       doc.ErrorStr());
-    if (doc.FirstChildElement("COLLADA") == nullptr)
-      throw MeshError("has no <COLLADA> element; not a COLLADA file");
+    const tinyxml2::XMLElement* collada = doc.FirstChildElement("COLLADA");
+    if (collada == nullptr) throw MeshError("has no <COLLADA> element; not a COLLADA file");
+    CheckArraysAndAccessors(*collada);
   }
   CheckCounts(bytes);
   static const char kSpace[] = " \t\r\n";

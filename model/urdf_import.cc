@@ -141,14 +141,24 @@ class UrdfImporter {
       log_.errors.push_back(file_ + ": no <robot> element; not a URDF");
       return;
     }
+    // Every link and joint needs a name: urdfdom (through TinyXML) took a
+    // <link> without one as a link named "" and made it the root, which is no
+    // link of the document's order (found by the URDF fuzzer).
+    const size_t before = log_.errors.size();
     for (auto* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string tag = e->Name();
+      if (tag != "link" && tag != "joint") continue;
       const char* name = e->Attribute("name");
-      if (!name || (tag != "link" && tag != "joint")) continue;
+      if (!name || !*name) {
+        log_.errors.push_back(file_ + ":" + std::to_string(e->GetLineNum()) + ": <" + tag +
+                              "> has " + (name ? "an empty name" : "no name attribute") +
+                              "; every link and joint needs a non-empty name");
+        continue;
+      }
       (tag == "link" ? link_order_ : joint_order_).push_back(name);
       line_[tag + ":" + name] = e->GetLineNum();
     }
-    if (!JointsFormATree(*robot)) return;
+    if (log_.errors.size() != before || !JointsFormATree(*robot)) return;
     std::vector<std::string> messages;
     model_ = ParseWithUrdfdom(text, &messages);
     if (!model_) {
@@ -285,14 +295,24 @@ class UrdfImporter {
       index[name] = static_cast<int>(links_.size());
       links_.push_back(l);
     }
+    // urdfdom's links and the document's must agree (a name urdfdom reads
+    // differently from tinyxml2 is refused, never looked up blindly).
+    const auto link_index = [&](const std::string& name) {
+      const auto it = index.find(name);
+      if (it != index.end()) return it->second;
+      log_.errors.push_back(file_ + ": link '" + name + "', as urdfdom read it, is no <link> "
+                            "of the file as tinyxml2 reads it; check the link's name attribute");
+      Throw();
+      return -1;
+    };
     for (size_t j = 0; j < joints_.size(); ++j) {
-      const int parent = index.at(joints_[j].parent), child = index.at(joints_[j].child);
+      const int parent = link_index(joints_[j].parent), child = link_index(joints_[j].child);
       links_[parent].child_joints.push_back(static_cast<int>(j));
       links_[child].parent_joint = static_cast<int>(j);
       parent_link_.push_back(parent);
       child_link_.push_back(child);
     }
-    root_ = index.at(model_->getRoot()->name);
+    root_ = link_index(model_->getRoot()->name);
   }
 
   void ReadInertial(const urdf::Inertial& in, LinkInfo* l) {

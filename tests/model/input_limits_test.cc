@@ -275,6 +275,33 @@ TEST(FuzzFindings, UrdfJointCycleIsRefused) {
               AllOf(HasSubstr("joint 'j1'"), HasSubstr("to itself")));
 }
 
+// Found by the URDF fuzzer: <link name\xff\xff="base"> (the attribute's
+// name mutated) is a link without a name; urdfdom took it as a link named ""
+// and the root, which no <link> of the document's order held (an uncaught
+// std::out_of_range). A link or joint without a name, or with an empty one,
+// is refused before urdfdom.
+TEST(FuzzFindings, UrdfLinkOrJointWithoutANameIsRefused) {
+  const std::string inertial =
+      "<inertial><mass value='1'/><inertia ixx='1' iyy='1' izz='1' ixy='0' ixz='0' "
+      "iyz='0'/></inertial>";
+  testing::TempDir dir;
+  RobotSource source;
+  source.path = dir.Write("r.urdf", "<robot name='r'>\n<link name\xff\xff='base'>" + inertial +
+                                        "</link>\n</robot>");
+  EXPECT_THAT(InputErrorOf([&] { LoadRobot(source); }),
+              AllOf(HasSubstr("r.urdf:2: <link> has no name attribute"),
+                    HasSubstr("non-empty name")));
+  source.path = dir.Write("r.urdf", "<robot name='r'><link name=''>" + inertial + "</link></robot>");
+  EXPECT_THAT(InputErrorOf([&] { LoadRobot(source); }),
+              HasSubstr("r.urdf:1: <link> has an empty name"));
+  source.path = dir.Write("r.urdf", "<robot name='r'><link name='a'>" + inertial +
+                                        "</link><link name='b'>" + inertial +
+                                        "</link><joint type='fixed'><parent link='a'/><child "
+                                        "link='b'/></joint></robot>");
+  EXPECT_THAT(InputErrorOf([&] { LoadRobot(source); }),
+              HasSubstr("r.urdf:1: <joint> has no name attribute"));
+}
+
 // Found by the mesh fuzzer: a COLLADA index list holding a word (<p>0 2 n
 // 1</p>) made assimp loop with memory growing (over 2 minutes, unbounded);
 // index, count and number lists are checked before assimp reads the file.
@@ -311,6 +338,55 @@ TEST(FuzzFindings, ColladaListsMustHoldNumbers) {
               AllOf(HasSubstr("m.dae"), HasSubstr("<p> element"), HasSubstr("'n'")));
   EXPECT_THAT(error_of(mesh("0 0 0 1 0 0 0 1 0 0 0 x", "0 2 1 0 1 3 0 3 2 1 2 3")),
               AllOf(HasSubstr("<float_array> element"), HasSubstr("'x'")));
+}
+
+// Found by the mesh fuzzer: a <float_array> whose count attribute was
+// mutated away (kount="24") is read as empty, and assimp, reading it through
+// an accessor of count 8, dereferenced a null pointer (SEGV inside assimp,
+// which the sanitizers do not instrument). Every array must declare its
+// count and hold that many values, and every accessor must read inside its
+// array.
+TEST(FuzzFindings, ColladaArraysAndAccessorsMustAgree) {
+  testing::TempDir dir;
+  const auto mesh = [&](const std::string& array, const std::string& accessor) {
+    return dir.Write(
+        "m.dae",
+        "<?xml version='1.0'?><COLLADA xmlns='http://www.collada.org/2005/11/COLLADASchema' "
+        "version='1.4.1'><library_geometries><geometry id='g'><mesh><source id='s'>"
+        "<float_array id='a' " + array + ">0 0 0 1 0 0 0 1 0 0 0 1</float_array>"
+        "<technique_common><accessor source='#a' " + accessor + "><param name='X' "
+        "type='float'/><param name='Y' type='float'/><param name='Z' type='float'/></accessor>"
+        "</technique_common></source><vertices id='v'><input semantic='POSITION' "
+        "source='#s'/></vertices><triangles count='4'><input semantic='VERTEX' source='#v' "
+        "offset='0'/><p>0 2 1 0 1 3 0 3 2 1 2 3</p></triangles></mesh></geometry>"
+        "</library_geometries><library_visual_scenes><visual_scene id='vs'><node id='n'>"
+        "<instance_geometry url='#g'/></node></visual_scene></library_visual_scenes><scene>"
+        "<instance_visual_scene url='#vs'/></scene></COLLADA>");
+  };
+  const auto error_of = [](const std::string& path) {
+    try {
+      ReadMesh(path);
+    } catch (const MeshError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(read)");
+  };
+  const std::string fits = "count='4' stride='3'";
+  EXPECT_EQ(ReadMesh(mesh("count='12'", fits)).triangles.size(), 4u);
+  EXPECT_THAT(error_of(mesh("kount='12'", fits)),
+              AllOf(HasSubstr("m.dae"), HasSubstr("<float_array> at line 1 has no count")));
+  EXPECT_THAT(error_of(mesh("count='0'", fits)),
+              HasSubstr("declares count=\"0\" but holds 12 values"));
+  EXPECT_THAT(error_of(mesh("count='x'", fits)), HasSubstr("count=\"x\"; it must be a whole"));
+  EXPECT_THAT(error_of(mesh("count='12'", "count='5' stride='3'")),
+              HasSubstr("<accessor> at line 1 reads 5 x stride 3 values from offset 0 of array "
+                        "'a', which holds 12"));
+  EXPECT_THAT(error_of(mesh("count='12'", "count='4' stride='3' offset='1'")),
+              HasSubstr("from offset 1"));
+  EXPECT_THAT(error_of(mesh("count='12'", "count='4' stride='2'")),
+              HasSubstr("stride=\"2\" for 3 <param>"));
+  EXPECT_THAT(error_of(mesh("count='12'", "stride='3'")),
+              HasSubstr("<accessor> at line 1 has no count attribute"));
 }
 
 // Found by the mesh fuzzer: a list property of a PLY element other than the
