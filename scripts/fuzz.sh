@@ -10,7 +10,7 @@
 #                                                 # scenario certify_config
 #                                                 # tune_config counterexample
 # Environment: FUZZ_JOBS (parallel targets, default 1), BUILD_DIR (build-fuzz),
-# FUZZ_NO_BUILD=1 (use the tree as it is).
+# JOBS (parallel compile jobs, default nproc), FUZZ_NO_BUILD=1 (use the tree as it is).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -37,10 +37,13 @@ export UBSAN_OPTIONS="halt_on_error=1:abort_on_error=1:print_stacktrace=1:suppre
 export LSAN_OPTIONS="suppressions=$root/tests/sanitizer/lsan.supp:print_suppressions=0"
 
 if [ "${FUZZ_NO_BUILD:-0}" != 1 ]; then
+  mkdir -p "$build"
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++-14 \
-    -DAPVERIFY_FUZZ=ON -DAPVERIFY_BUILD_BENCH=OFF > "$build.configure.log"
-  cmake --build "$build" -j"$(nproc 2>/dev/null || echo 2)" --target \
-    $(printf '%s_fuzzer ' "${targets[@]}")
+    -DAPVERIFY_FUZZ=ON -DAPVERIFY_BUILD_BENCH=OFF > "$build/configure.log"
+  # Every target at once (apverify_fuzzers) builds in parallel; named ones one by one.
+  goal=apverify_fuzzers
+  [ $# -gt 0 ] && goal=$(printf '%s_fuzzer ' "${targets[@]}")
+  cmake --build "$build" -j"${JOBS:-$(nproc 2>/dev/null || echo 2)}" --target $goal
 fi
 
 # Seed corpora from the shipped files (and fuzz/seeds/), made afresh.

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what apverify needs from Debian's packages (idempotent) and builds
 # it in ./build. Run as root (or with sudo available) on Debian 12.
+# Environment: JOBS (parallel compile jobs, default nproc).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -24,6 +25,6 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-jobs=$(nproc 2>/dev/null || echo 2)
+jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$jobs"

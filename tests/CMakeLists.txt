@@ -27,3 +27,11 @@ foreach(dir geometry model analysis reports verifier)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The tests that scripts/sanitize.sh --fast runs (APVERIFY_FAST_TESTS, given
+# by the script) as one target: the targets given to cmake --build one by one
+# are built one after another, this one in parallel.
+if(APVERIFY_FAST_TESTS)
+  add_custom_target(apverify_fast_tests)
+  add_dependencies(apverify_fast_tests ${APVERIFY_FAST_TESTS})
+endif()
