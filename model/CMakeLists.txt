@@ -28,6 +28,7 @@ add_library(apverify_model
   srdf.cc
   urdf_collision.cc
   urdf_import.cc
+  urdf_xml_check.cc
   yaml_reader.cc
 )
 target_include_directories(apverify_model PUBLIC ${CMAKE_SOURCE_DIR})

@@ -23,6 +23,7 @@
 #include "model/pose_util.h"
 #include "model/srdf.h"
 #include "model/urdf_collision.h"
+#include "model/urdf_xml_check.h"
 #include "model/yaml_reader.h"  // InputError
 
 namespace apverify::model::internal {
@@ -117,8 +118,8 @@ class UrdfImporter {
     if (!log_.errors.empty()) throw InputError(log_.errors);
   }
   std::string At(const char* kind, const std::string& name) const {
-    auto it = line_.find(std::string(kind) + ":" + name);
-    return file_ + (it == line_.end() ? "" : ":" + std::to_string(it->second)) + ": " + kind +
+    auto it = xml_.line.find(std::string(kind) + ":" + name);
+    return file_ + (it == xml_.line.end() ? "" : ":" + std::to_string(it->second)) + ": " + kind +
            " '" + name + "': ";
   }
 
@@ -141,24 +142,7 @@ class UrdfImporter {
       log_.errors.push_back(file_ + ": no <robot> element; not a URDF");
       return;
     }
-    // Every link and joint needs a name: urdfdom (through TinyXML) took a
-    // <link> without one as a link named "" and made it the root, which is no
-    // link of the document's order (found by the URDF fuzzer).
-    const size_t before = log_.errors.size();
-    for (auto* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
-      const std::string tag = e->Name();
-      if (tag != "link" && tag != "joint") continue;
-      const char* name = e->Attribute("name");
-      if (!name || !*name) {
-        log_.errors.push_back(file_ + ":" + std::to_string(e->GetLineNum()) + ": <" + tag +
-                              "> has " + (name ? "an empty name" : "no name attribute") +
-                              "; every link and joint needs a non-empty name");
-        continue;
-      }
-      (tag == "link" ? link_order_ : joint_order_).push_back(name);
-      line_[tag + ":" + name] = e->GetLineNum();
-    }
-    if (log_.errors.size() != before || !JointsFormATree(*robot)) return;
+    if (!CheckUrdfXml(*robot, file_, &xml_, &log_.errors)) return;
     std::vector<std::string> messages;
     model_ = ParseWithUrdfdom(text, &messages);
     if (!model_) {
@@ -169,48 +153,6 @@ class UrdfImporter {
     }
   }
 
-  // The links' parents by their joints must form a tree: urdfdom links a
-  // child into its parent's child_links before it checks, so a URDF whose
-  // joints close a cycle left a shared_ptr cycle (a leak in urdfdom, found by
-  // the URDF fuzzer). Checked on the XML before urdfdom sees it.
-  bool JointsFormATree(const tinyxml2::XMLElement& robot) {
-    std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child -> parent, joint
-    const size_t before = log_.errors.size();
-    for (auto* e = robot.FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
-      const char* name = e->Attribute("name");
-      const auto* p = e->FirstChildElement("parent");
-      const auto* c = e->FirstChildElement("child");
-      const char* parent = p ? p->Attribute("link") : nullptr;
-      const char* child = c ? c->Attribute("link") : nullptr;
-      if (!name || !parent || !child) continue;  // urdfdom reports these
-      const std::string at = file_ + ":" + std::to_string(e->GetLineNum()) + ": joint '" + name +
-                             "': ";
-      if (std::string(parent) == child) {
-        log_.errors.push_back(at + "joins link '" + child + "' to itself");
-        continue;
-      }
-      if (!parent_of.emplace(child, std::make_pair(parent, name)).second) {
-        log_.errors.push_back(at + "link '" + child + "' already has a parent joint ('" +
-                              parent_of[child].second + "'); a link has at most one");
-        continue;
-      }
-    }
-    for (const auto& [child, pj] : parent_of) {
-      std::string at = pj.first;
-      for (size_t steps = 0; steps <= parent_of.size(); ++steps) {
-        if (at == child) {
-          log_.errors.push_back(file_ + ": joint '" + pj.second + "' closes a cycle of joints "
-                                "through link '" + child + "' (the links must form a tree)");
-          return false;  // one cycle named is enough
-        }
-        auto it = parent_of.find(at);
-        if (it == parent_of.end()) break;
-        at = it->second.first;
-      }
-    }
-    return log_.errors.size() == before;
-  }
-
   void ReadJoints() {
     std::set<std::string> passive;
     for (const SrdfPassiveJoint& p : srdf_.passive_joints) {
@@ -219,7 +161,7 @@ class UrdfImporter {
                               p.name + "' names no joint of " + file_);
       passive.insert(p.name);
     }
-    for (const std::string& name : joint_order_) {
+    for (const std::string& name : xml_.joint_order) {
       const urdf::JointConstSharedPtr uj = model_->getJoint(name);
       if (!uj) continue;
       const std::string at = At("joint", name);
@@ -285,7 +227,7 @@ class UrdfImporter {
 
   void ReadLinks() {
     std::map<std::string, int> index;
-    for (const std::string& name : link_order_) {
+    for (const std::string& name : xml_.link_order) {
       const urdf::LinkConstSharedPtr ul = model_->getLink(name);
       if (!ul || index.count(name)) continue;
       LinkInfo l;
@@ -537,8 +479,7 @@ class UrdfImporter {
   urdf::ModelInterfaceSharedPtr model_;
   Srdf srdf_;
   bool has_srdf_{false};
-  std::vector<std::string> link_order_, joint_order_;
-  std::map<std::string, int> line_;
+  UrdfXmlIndex xml_;  // the document's links and joints, in order, with their lines
   std::vector<JointDescription> joints_;
   std::vector<JointExtra> extra_;
   std::vector<LinkInfo> links_;
