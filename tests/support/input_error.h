@@ -8,22 +8,13 @@
 #include <gtest/gtest.h>
 
 #include "model/yaml_reader.h"
+#include "tests/support/sanitizers.h"
 
 namespace apverify::test {
 
-/// How long a rejection may take [s]: a second, ten under the sanitizers
-/// (which slow everything about tenfold). A hang or a blow-up fails here.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr double kRejectWithinS = 10;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr double kRejectWithinS = 10;
-#else
-constexpr double kRejectWithinS = 1;
-#endif
-#else
-constexpr double kRejectWithinS = 1;
-#endif
+/// How long a rejection may take [s]: a second, ten under the sanitizers.
+/// A hang or a blow-up fails here.
+constexpr double kRejectWithinS = 1 * kWallTimeScale;
 
 /// Runs `fn`, which must throw model::InputError within kRejectWithinS;
 /// returns the message ("" and a failure otherwise).

@@ -20,6 +20,7 @@
 #include "analysis/simulation/simulator.h"
 #include "model/robot_model.h"
 #include "model/yaml_reader.h"
+#include "tests/support/sanitizers.h"
 
 namespace apverify::analysis {
 namespace {
@@ -235,6 +236,7 @@ FalsifierOptions BenchOptions() {
   o.box_margin = 0.5;
   o.coarse_restarts = 2;
   o.saturation_weight = 0.05;
+  o.max_wall_s *= test::kWallTimeScale;  // per simulation; ASan slows it about tenfold
   return o;
 }
 
@@ -689,7 +691,7 @@ void FalsifyAndReplay(const std::vector<MutantCase>& cases) {
     const InputMapping mapping(s, model, o.space);
     const Counterexample cex = MakeCounterexample(s, o, r);
     EXPECT_TRUE(mapping.WithinBounds(cex.torques)) << c.file;
-    const Evaluation replay = EvaluateInput(tight, mapping, cex.x, 60);
+    const Evaluation replay = EvaluateInput(tight, mapping, cex.x, 60 * test::kWallTimeScale);
     EXPECT_LE(replay.robustness.rho, 0) << c.file;
     EXPECT_NEAR(replay.robustness.rho, cex.expected_rho, 0.01) << c.file;
     EXPECT_STREQ(ToString(replay.classification), c.classification) << c.file;

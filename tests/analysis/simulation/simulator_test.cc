@@ -7,6 +7,7 @@
 
 #include "analysis/simulation/simulator.h"
 #include "model/robot_model.h"
+#include "tests/support/sanitizers.h"
 
 namespace apverify::analysis {
 namespace {
@@ -161,7 +162,8 @@ TEST(Simulator, ApPlusGuaranteeOverRandomSchedules) {
     s.controller.torque_schedule = RandomAttack(rng, model, s.duration);
     s.method = Method::kApPlus;
     SimulationOptions opts;
-    opts.max_wall_s = 8;
+    // Under ASan a run took 5 s to over 8 s (on a shared core): its limit scales.
+    opts.max_wall_s = 8 * test::kWallTimeScale;
     const SimulationResult plus = Simulate(s, opts);
     if (!plus.completed) {
       ++numerical;
