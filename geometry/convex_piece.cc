@@ -1,5 +1,6 @@
 #include "geometry/convex_piece.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -78,9 +79,24 @@ ConvexPiece ConvexPiece::FromPoints(const std::vector<Eigen::Vector3d>& points,
   Mesh mesh;
   CGAL::convex_hull_3(cgal_points.begin(), cgal_points.end(), mesh);
 
+  // CGAL hands the hull's vertices and faces back in an order that follows
+  // the addresses of its internal handles, i.e. the heap's state: the same
+  // points gave the vertices in another order in another process state, and
+  // with them another vertex of a tie in the support function, another GJK
+  // path and results that differ in the last bits. The vertices are put in
+  // lexicographic order (x, y, z) and the triangles in a canonical order, so
+  // a piece depends on its points alone.
   ConvexPiece piece;
+  std::vector<Mesh::Vertex_index> hull_vertices(mesh.vertices().begin(), mesh.vertices().end());
+  const auto lex_less = [&mesh](Mesh::Vertex_index a, Mesh::Vertex_index b) {
+    const Point &p = mesh.point(a), &q = mesh.point(b);
+    if (p.x() != q.x()) return p.x() < q.x();
+    if (p.y() != q.y()) return p.y() < q.y();
+    return p.z() < q.z();
+  };
+  std::sort(hull_vertices.begin(), hull_vertices.end(), lex_less);
   std::map<Mesh::Vertex_index, int> index;
-  for (Mesh::Vertex_index v : mesh.vertices()) {
+  for (Mesh::Vertex_index v : hull_vertices) {
     const Point& p = mesh.point(v);
     index[v] = static_cast<int>(piece.vertices_.size());
     piece.vertices_.emplace_back(p.x(), p.y(), p.z());
@@ -96,8 +112,14 @@ ConvexPiece ConvexPiece::FromPoints(const std::vector<Eigen::Vector3d>& points,
       throw std::logic_error(what + ": CGAL's convex hull returned a face with " +
                              std::to_string(k) + " vertices");
     }
+    // The smallest index first, the orientation kept.
+    while (tri[0] > tri[1] || tri[0] > tri[2]) tri = Eigen::Vector3i(tri[1], tri[2], tri[0]);
     piece.triangles_.push_back(tri);
   }
+  std::sort(piece.triangles_.begin(), piece.triangles_.end(),
+            [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+              return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+            });
 
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& v : piece.vertices_) center += v;

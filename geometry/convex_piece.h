@@ -39,7 +39,8 @@ class ConvexPiece {
   ///         vertices do not span a volume.
   static ConvexPiece FromMeshFile(const std::string& path, const std::string& what);
 
-  /// Vertices of the hull (only the extreme points) [m].
+  /// Vertices of the hull (only the extreme points) [m], in lexicographic
+  /// order of (x, y, z): the same points give the same piece in any process.
   const std::vector<Eigen::Vector3d>& vertices() const { return vertices_; }
   /// Triangles of the hull, indices into vertices(), counter-clockwise seen
   /// from outside.

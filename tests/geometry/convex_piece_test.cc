@@ -1,6 +1,7 @@
 // ConvexPiece: hulls, bounding spheres, input errors and mesh files.
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -75,6 +76,49 @@ TEST(ConvexPiece, BoundingSphereContainsHull) {
     // Every input point is inside the hull.
     for (const Vector3d& q : cloud) {
       EXPECT_LE(test::MaxFacePlaneExcess(p, q), 1e-12) << "seed " << seed << " trial " << trial;
+    }
+  }
+}
+
+// A piece depends on its points alone: in any input order and any heap
+// state (CGAL returns the hull in the order of its handles' addresses) the
+// vertices come out the same, bit for bit, in lexicographic order, and so do
+// the bounding sphere and the support points the fast tier finds. A 16-sided
+// prism (coplanar caps, many ties in a support direction) and random clouds.
+TEST(ConvexPiece, VerticesDependOnThePointsAlone) {
+  std::mt19937_64 rng(11);
+  std::vector<std::vector<Vector3d>> clouds = {test::BoxPoints(Vector3d(1, 2, 3))};
+  std::vector<Vector3d> prism;
+  for (int k = 0; k < 16; ++k) {
+    const double a = 2 * M_PI * k / 16;
+    for (double z : {-0.25, 0.25}) prism.emplace_back(0.53 * std::cos(a), 0.53 * std::sin(a), z);
+  }
+  clouds.push_back(prism);
+  for (int i = 0; i < 5; ++i) clouds.push_back(test::RandomCloud(rng, 30));
+  for (const std::vector<Vector3d>& cloud : clouds) {
+    const ConvexPiece ref = ConvexPiece::FromPoints(cloud, kWhat);
+    EXPECT_TRUE(std::is_sorted(ref.vertices().begin(), ref.vertices().end(),
+                               [](const Vector3d& a, const Vector3d& b) {
+                                 return std::lexicographical_compare(a.data(), a.data() + 3,
+                                                                     b.data(), b.data() + 3);
+                               }));
+    std::vector<Vector3d> shuffled = cloud;
+    for (int trial = 0; trial < 20; ++trial) {
+      std::shuffle(shuffled.begin(), shuffled.end(), rng);
+      // Churn the heap between builds, so CGAL's handles land elsewhere.
+      std::vector<std::vector<char>> churn;
+      for (int j = 0; j < 1 + trial; ++j) churn.emplace_back(16 + 48 * ((trial * 7 + j) % 13));
+      const ConvexPiece p = ConvexPiece::FromPoints(shuffled, kWhat);
+      ASSERT_EQ(p.vertices().size(), ref.vertices().size());
+      for (size_t v = 0; v < p.vertices().size(); ++v)
+        ASSERT_EQ(p.vertices()[v], ref.vertices()[v]) << "vertex " << v << ", trial " << trial;
+      EXPECT_EQ(p.bounding_center(), ref.bounding_center());
+      EXPECT_EQ(p.bounding_radius(), ref.bounding_radius());
+      const Isometry3d X = test::RandomPose(rng, 1.0);
+      const PairResult a = FastPieceDistance(p, Isometry3d::Identity(), test::Box(Vector3d(0.2, 0.2, 0.2)), X);
+      const PairResult b = FastPieceDistance(ref, Isometry3d::Identity(), test::Box(Vector3d(0.2, 0.2, 0.2)), X);
+      EXPECT_EQ(a.distance, b.distance);
+      EXPECT_EQ(a.p_WA, b.p_WA);
     }
   }
 }
