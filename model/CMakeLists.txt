@@ -21,6 +21,7 @@ add_library(apverify_model
   pair_survey.cc
   pose_util.cc
   primitive_shapes.cc
+  robot_dynamics.cc
   robot_model.cc
   robot_source.cc
   simbody_plant.cc

@@ -70,6 +70,10 @@ RobotModel::RobotModel(RobotDescription description)
       todo.push_back(c);
     }
   }
+  for (size_t i = 0; i < links_.size(); ++i)
+    if (!base_body_[links_[i].body]) moving_links_.push_back(static_cast<int>(i));
+  for (int b = 0; b < nb; ++b)
+    if (!base_body_[b]) moving_bodies_.push_back(b);
   // The first Simbody system: it checks that Simbody accepts the model.
   std::unique_ptr<SimbodySystem> first = BuildSimbody();
   impl_->free.push_back(std::move(first));
@@ -167,14 +171,16 @@ std::unique_ptr<ModelData> RobotModel::MakeData() const {
   data->v_WBo_.assign(num_bodies(), Eigen::Vector3d::Zero());
   data->axis_W_.assign(n, Eigen::Vector3d::Zero());
   data->origin_W_.assign(n, Eigen::Vector3d::Zero());
-  data->Jv_.setZero(3, n);
-  data->Jw_.setZero(3, n);
-  data->IJw_.setZero(3, n);
+  data->jv_.assign(n, Eigen::Vector3d::Zero());
+  data->ijw_.assign(n, Eigen::Vector3d::Zero());
   data->acc_.setZero(3, num_bodies());
   data->alpha_.setZero(3, num_bodies());
   data->q_ = Eigen::VectorXd::Zero(n);
   data->qdot_ = Eigen::VectorXd::Zero(n);
-  SetState(data->q_, data->qdot_, data.get());
+  // Every link once, the fixed base's included: SetState and the dynamics
+  // leave those (constant) entries as they are from here on.
+  for (const Link& l : links_) LinkKinematics(l, data->q_, data->qdot_, data.get());
+  for (const Link& l : links_) LinkBiasAcceleration(l, *data);
   return data;
 }
 
@@ -187,148 +193,42 @@ void RobotModel::SetState(const Eigen::Ref<const Eigen::VectorXd>& q,
                                 " entries; the model has " + std::to_string(n) + " dofs");
   data->q_ = q;
   data->qdot_ = qdot;
+  for (int i : moving_links_) LinkKinematics(links_[i], q, qdot, data);
+}
+
+void RobotModel::LinkKinematics(const Link& l, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const Eigen::Ref<const Eigen::VectorXd>& qdot,
+                                ModelData* data) const {
   // Forward kinematics, parents first: X_WB = X_WP X_PJ X_JB(q), where the
   // joint moves the child about or along its axis.
-  for (const Link& l : links_) {
-    Eigen::Isometry3d& X = data->X_WB_[l.body];
-    if (l.parent < 0) {
-      X.setIdentity();
-      data->w_WB_[l.body].setZero();
-      data->v_WBo_[l.body].setZero();
-      continue;
-    }
-    const Eigen::Isometry3d& X_WP = data->X_WB_[l.parent];
-    X = X_WP * l.X_PJ;
-    const Eigen::Vector3d& w_P = data->w_WB_[l.parent];
-    const Eigen::Vector3d r = X.translation() - X_WP.translation();
-    Eigen::Vector3d w = w_P;
-    Eigen::Vector3d v = data->v_WBo_[l.parent] + w_P.cross(r);
-    if (l.dof >= 0) {
-      const double qk = q[l.dof], qdk = qdot[l.dof];
-      const Eigen::Vector3d a_W = X.linear() * l.axis;
-      if (l.type == JointType::kRevolute) {
-        X.linear() = X.linear() * Eigen::AngleAxisd(qk, l.axis).toRotationMatrix();
-        w += qdk * a_W;
-      } else {
-        X.translation() += qk * a_W;
-        v += w_P.cross(qk * a_W) + qdk * a_W;
-      }
-      data->axis_W_[l.dof] = a_W;
-      data->origin_W_[l.dof] = X.translation();
-    }
-    data->w_WB_[l.body] = w;
-    data->v_WBo_[l.body] = v;
+  Eigen::Isometry3d& X = data->X_WB_[l.body];
+  if (l.parent < 0) {
+    X.setIdentity();
+    data->w_WB_[l.body].setZero();
+    data->v_WBo_[l.body].setZero();
+    return;
   }
-}
-
-namespace {
-
-// The 3xN Jacobians of a body's centre of mass (Jv) and of its rotation (Jw).
-void BodyJacobians(const std::vector<int>& dofs, const std::vector<Dof>& dof_info,
-                   const std::vector<Eigen::Vector3d>& axis_W,
-                   const std::vector<Eigen::Vector3d>& origin_W, const Eigen::Vector3d& p_Wcom,
-                   Eigen::Matrix3Xd* Jv, Eigen::Matrix3Xd* Jw) {
-  Jv->setZero();
-  Jw->setZero();
-  for (int k : dofs) {
-    if (dof_info[k].type == JointType::kRevolute) {
-      Jw->col(k) = axis_W[k];
-      Jv->col(k) = axis_W[k].cross(p_Wcom - origin_W[k]);
+  const Eigen::Isometry3d& X_WP = data->X_WB_[l.parent];
+  X = X_WP * l.X_PJ;
+  const Eigen::Vector3d& w_P = data->w_WB_[l.parent];
+  const Eigen::Vector3d r = X.translation() - X_WP.translation();
+  Eigen::Vector3d w = w_P;
+  Eigen::Vector3d v = data->v_WBo_[l.parent] + w_P.cross(r);
+  if (l.dof >= 0) {
+    const double qk = q[l.dof], qdk = qdot[l.dof];
+    const Eigen::Vector3d a_W = X.linear() * l.axis;
+    if (l.type == JointType::kRevolute) {
+      X.linear() = X.linear() * Eigen::AngleAxisd(qk, l.axis).toRotationMatrix();
+      w += qdk * a_W;
     } else {
-      Jv->col(k) = axis_W[k];
+      X.translation() += qk * a_W;
+      v += w_P.cross(qk * a_W) + qdk * a_W;
     }
+    data->axis_W_[l.dof] = a_W;
+    data->origin_W_[l.dof] = X.translation();
   }
-}
-
-}  // namespace
-
-void RobotModel::CalcMassMatrix(const ModelData& data, Eigen::MatrixXd* M) const {
-  // M = sum over moving bodies of m Jv^T Jv + Jw^T I_W Jw (virtual work).
-  const int n = num_dofs();
-  M->resize(n, n);
-  M->setZero();
-  for (int b = 0; b < num_bodies(); ++b) {
-    if (base_body_[b]) continue;
-    const BodyDescription& bd = description_.bodies[b];
-    const Eigen::Isometry3d& X = data.X_WB_[b];
-    BodyJacobians(body_dofs_[b], dofs_, data.axis_W_, data.origin_W_, X * bd.com, &data.Jv_,
-                  &data.Jw_);
-    const Eigen::Matrix3d I_W = X.linear() * bd.inertia_com * X.linear().transpose();
-    data.IJw_.noalias() = I_W * data.Jw_;
-    M->noalias() += bd.mass * data.Jv_.transpose() * data.Jv_;
-    M->noalias() += data.Jw_.transpose() * data.IJw_;
-  }
-}
-
-void RobotModel::CalcGravityCompensation(const ModelData& data, Eigen::VectorXd* g) const {
-  // The generalized force of gravity is sum Jv^T m g_W; g is its negative.
-  g->resize(num_dofs());
-  g->setZero();
-  for (int b = 0; b < num_bodies(); ++b) {
-    if (base_body_[b]) continue;
-    const BodyDescription& bd = description_.bodies[b];
-    const Eigen::Vector3d p = data.X_WB_[b] * bd.com;
-    const Eigen::Vector3d weight = bd.mass * description_.gravity;
-    for (int k : body_dofs_[b]) {
-      const Eigen::Vector3d col = dofs_[k].type == JointType::kRevolute
-                                      ? Eigen::Vector3d(data.axis_W_[k].cross(p - data.origin_W_[k]))
-                                      : data.axis_W_[k];
-      (*g)[k] -= col.dot(weight);
-    }
-  }
-}
-
-void RobotModel::CalcBiasForces(const ModelData& data, Eigen::VectorXd* c) const {
-  // c = sum over bodies of Jv^T m a_c + Jw^T (I_W alpha + w x I_W w), with the
-  // accelerations a_c (centre of mass) and alpha that the velocities cause at
-  // zero qddot, found parents first.
-  const int n = num_dofs();
-  c->resize(n);
-  c->setZero();
-  const int nb = num_bodies();
-  // Accelerations of each body's origin and its angular acceleration, held
-  // in the mutable scratch columns (3 x num_bodies) of the data.
-  Eigen::Matrix3Xd& acc = data.acc_;
-  Eigen::Matrix3Xd& alpha = data.alpha_;
-  for (const Link& l : links_) {
-    if (l.parent < 0) {
-      acc.col(l.body).setZero();
-      alpha.col(l.body).setZero();
-      continue;
-    }
-    const Eigen::Vector3d& w_P = data.w_WB_[l.parent];
-    const Eigen::Vector3d r = data.X_WB_[l.body].translation() - data.X_WB_[l.parent].translation();
-    Eigen::Vector3d a = acc.col(l.parent) + alpha.col(l.parent).cross(r) + w_P.cross(w_P.cross(r));
-    Eigen::Vector3d al = alpha.col(l.parent);
-    if (l.dof >= 0) {
-      const Eigen::Vector3d& a_W = data.axis_W_[l.dof];
-      const double qdk = data.qdot_[l.dof];
-      if (l.type == JointType::kRevolute)
-        al += w_P.cross(qdk * a_W);
-      else
-        a += 2 * w_P.cross(qdk * a_W);
-    }
-    acc.col(l.body) = a;
-    alpha.col(l.body) = al;
-  }
-  for (int b = 0; b < nb; ++b) {
-    if (base_body_[b]) continue;
-    const BodyDescription& bd = description_.bodies[b];
-    const Eigen::Isometry3d& X = data.X_WB_[b];
-    const Eigen::Vector3d rc = X.linear() * bd.com;
-    const Eigen::Vector3d& w = data.w_WB_[b];
-    const Eigen::Vector3d a_c = acc.col(b) + alpha.col(b).cross(rc) + w.cross(w.cross(rc));
-    const Eigen::Matrix3d I_W = X.linear() * bd.inertia_com * X.linear().transpose();
-    const Eigen::Vector3d F = bd.mass * a_c;
-    const Eigen::Vector3d T = I_W * alpha.col(b) + w.cross(I_W * w);
-    for (int k : body_dofs_[b]) {
-      if (dofs_[k].type == JointType::kRevolute)
-        (*c)[k] += data.axis_W_[k].cross(X * bd.com - data.origin_W_[k]).dot(F) +
-                   data.axis_W_[k].dot(T);
-      else
-        (*c)[k] += data.axis_W_[k].dot(F);
-    }
-  }
+  data->w_WB_[l.body] = w;
+  data->v_WBo_[l.body] = v;
 }
 
 double RobotModel::CalcKineticEnergy(const ModelData& data) const {

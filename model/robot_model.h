@@ -85,6 +85,11 @@ class RobotModel {
 
   /// Mass matrix M(q) (NxN) at the data's state.
   void CalcMassMatrix(const ModelData& data, Eigen::MatrixXd* M) const;
+  /// M, g and c of the data's state at once (each may be null): bit for bit
+  /// what CalcMassMatrix, CalcGravityCompensation and CalcBiasForces give,
+  /// sharing the bodies' Jacobians and world inertias (model/robot_dynamics.cc).
+  void CalcDynamicsTerms(const ModelData& data, Eigen::MatrixXd* M, Eigen::VectorXd* g,
+                         Eigen::VectorXd* c) const;
   /// M(q)^-1 computed by Simbody's O(n) operator, not by inverting M: an
   /// independent check of CalcMassMatrix (not for the control loop: it
   /// borrows a Simbody system and allocates).
@@ -122,6 +127,7 @@ class RobotModel {
 
  private:
   friend struct SimbodyAccess;  // model/simbody_access.h
+  friend struct DynamicsReference;  // the tests' reference dynamics
   struct Impl;
   std::unique_ptr<SimbodySystem> BuildSimbody() const;
   RobotDescription description_;
@@ -139,6 +145,16 @@ class RobotModel {
     Eigen::Vector3d axis{Eigen::Vector3d::UnitZ()};          // in the joint (= child) frame
   };
   std::vector<Link> links_;
+  // The links of the fixed base (the root and what is welded to it) have
+  // constant poses, velocities and bias accelerations: MakeData computes
+  // them once, and the state-dependent computations run over these only.
+  std::vector<int> moving_links_;   // indices into links_, parents first
+  std::vector<int> moving_bodies_;  // bodies not of the fixed base, in index order
+  // Forward kinematics of one link into the data (parents first).
+  void LinkKinematics(const Link& l, const Eigen::Ref<const Eigen::VectorXd>& q,
+                      const Eigen::Ref<const Eigen::VectorXd>& qdot, ModelData* data) const;
+  // The bias accelerations (acc_, alpha_ of the data) of one link.
+  void LinkBiasAcceleration(const Link& l, const ModelData& data) const;
   std::vector<std::pair<int, int>> pairs_;
   std::unique_ptr<geometry::CollisionWorld> world_;
   std::unique_ptr<Impl> impl_;
@@ -152,6 +168,7 @@ class ModelData {
 
  private:
   friend class RobotModel;
+  friend struct DynamicsReference;
   ModelData() = default;
   Eigen::VectorXd q_, qdot_;
   std::vector<Eigen::Isometry3d> X_WB_;
@@ -160,9 +177,9 @@ class ModelData {
   std::vector<Eigen::Vector3d> axis_W_, origin_W_;
   // Per body: angular velocity and the velocity of its origin, world frame.
   std::vector<Eigen::Vector3d> w_WB_, v_WBo_;
-  // Scratch of the dynamics: the 3xN Jacobians of a body's centre of mass
-  // and of its rotation.
-  mutable Eigen::Matrix3Xd Jv_, Jw_, IJw_;
+  // Scratch of the dynamics, per dof of one body: the columns of its centre
+  // of mass's Jacobian and I_W times those of its rotation's.
+  mutable std::vector<Eigen::Vector3d> jv_, ijw_;
   mutable Eigen::Matrix3Xd acc_, alpha_;  // per body: bias accelerations
 };
 

@@ -35,9 +35,7 @@ ControlLoop::ControlLoop(const Scenario& scenario, const NominalController& cont
 
 void ControlLoop::Tick(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) {
   model_.SetState(q, qdot, data_.get());
-  model_.CalcMassMatrix(*data_, &M_);
-  model_.CalcGravityCompensation(*data_, &g_);
-  model_.CalcBiasForces(*data_, &c_);
+  model_.CalcDynamicsTerms(*data_, &M_, &g_, &c_);
   model_.CalcProximity(data_.get(), cutoff_, geometry::Backend::kFast, &prox_);
   controller_->Compute(context(t), &f_o_);
   const SafetyInput in{q, qdot, f_o_, M_, g_, prox_};

@@ -65,9 +65,7 @@ void FastPlant::CalcAcceleration(const Eigen::VectorXd& q, const Eigen::VectorXd
                                  const Eigen::VectorXd& f, Eigen::VectorXd* qddot) {
   ++evaluations_;
   model_.SetState(q, qdot, data_.get());
-  model_.CalcMassMatrix(*data_, &M_);
-  model_.CalcGravityCompensation(*data_, &g_);
-  model_.CalcBiasForces(*data_, &c_);
+  model_.CalcDynamicsTerms(*data_, &M_, &g_, &c_);
   // M qddot = f - c - g - D qdot; M is symmetric positive definite.
   rhs_ = f - c_ - g_ - damping_.cwiseProduct(qdot);
   // The end stops, as the Simbody plant's MobilityLinearStop (0 within range).

@@ -3,6 +3,9 @@ apverify_test(model_test
   LIBS apverify_model SimTKsimbody SimTKmath SimTKcommon)
 target_compile_definitions(model_test PRIVATE APVERIFY_DATA_DIR="${APVERIFY_DATA_DIR}")
 apverify_simbody_sources(robot_model_test.cc)
+# The fast dynamics against the straightforward form they replaced, bit for bit.
+apverify_test(dynamics_identity_test
+  SOURCES dynamics_identity_test.cc dynamics_reference.cc LIBS apverify_model)
 apverify_test(proximity_test SOURCES proximity_test.cc LIBS apverify_model)
 apverify_test(proximity_alloc_test SOURCES proximity_alloc_test.cc LIBS apverify_model
   apverify_counting_allocator)
