@@ -32,6 +32,10 @@ class ControlLoop : public model::ForceCallback {
   void CalcForce(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                  Eigen::VectorXd* tau) override;
 
+  /// M, g and c of the last tick's state (data().q(), data().qdot()).
+  const Eigen::MatrixXd& M() const { return M_; }
+  const Eigen::VectorXd& g() const { return g_; }
+  const Eigen::VectorXd& c() const { return c_; }
   const Eigen::VectorXd& f_o() const { return f_o_; }
   const Eigen::VectorXd& f() const { return f_; }
   const Eigen::VectorXd& f_applied() const { return f_applied_; }

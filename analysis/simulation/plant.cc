@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace apverify::analysis {
@@ -58,19 +59,26 @@ void FastPlant::Reset(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&
   q_ = q;
   v_ = qdot;
   h_next_ = 0;
+  stage0_valid_ = false;
   failure_.clear();
 }
 
 void FastPlant::CalcAcceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                                  const Eigen::VectorXd& f, Eigen::VectorXd* qddot) {
-  ++evaluations_;
   model_.SetState(q, qdot, data_.get());
   model_.CalcDynamicsTerms(*data_, &M_, &g_, &c_);
+  Solve(q, qdot, f, M_, g_, c_, qddot);
+}
+
+void FastPlant::Solve(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                      const Eigen::VectorXd& f, const Eigen::MatrixXd& M,
+                      const Eigen::VectorXd& g, const Eigen::VectorXd& c, Eigen::VectorXd* qddot) {
+  ++evaluations_;
   // M qddot = f - c - g - D qdot; M is symmetric positive definite.
-  rhs_ = f - c_ - g_ - damping_.cwiseProduct(qdot);
+  rhs_ = f - c - g - damping_.cwiseProduct(qdot);
   // The end stops, as the Simbody plant's MobilityLinearStop (0 within range).
   for (int k = 0; k < rhs_.size(); ++k) rhs_[k] += model_.CalcStopForce(k, q[k], qdot[k]);
-  llt_.compute(M_);
+  llt_.compute(M);
   *qddot = rhs_;
   llt_.solveInPlace(*qddot);
 }
@@ -84,9 +92,14 @@ void FastPlant::Stage(int i, const Eigen::VectorXd& f) {
 
 double FastPlant::AttemptStep(double h, const Eigen::VectorXd& f) {
   ++steps_attempted_;
-  qs_ = q_;
-  vs_ = v_;
-  Stage(0, f);
+  // The first stage depends on the start state and f alone: a rejected
+  // attempt's serves the next attempt from the same state.
+  if (!stage0_valid_) {
+    qs_ = q_;
+    vs_ = v_;
+    Stage(0, f);
+    stage0_valid_ = true;
+  }
   if (method_ == Method::kRk4) {
     // Classic RK4: k1 at t, k2 and k3 at t + h/2, k4 at t + h.
     qs_ = q_ + (h / 2) * kq_.col(0);
@@ -126,7 +139,16 @@ double FastPlant::AttemptStep(double h, const Eigen::VectorXd& f) {
   return std::max(WeightedRms(qs_, q_, q1_), WeightedRms(vs_, v_, v1_));
 }
 
-bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f) {
+namespace {
+
+bool SameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
+}
+
+}  // namespace
+
+bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f, const StateTerms* terms) {
   if (f.size() != q_.size())
     throw std::invalid_argument("FastPlant::AdvanceTo: f has " + std::to_string(f.size()) +
                                 " entries; the model has " + std::to_string(q_.size()) + " dofs");
@@ -137,6 +159,16 @@ bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f) {
   if (!f.allFinite()) {
     failure_ = "the generalized forces are not finite at t = " + std::to_string(t_) + " s";
     return false;
+  }
+  // A new interval may hold other forces: the first stage is computed anew,
+  // from the caller's M, g and c if they are this very state's.
+  stage0_valid_ = false;
+  if (terms && terms->q && terms->qdot && terms->M && terms->g && terms->c &&
+      SameBits(*terms->q, q_) && SameBits(*terms->qdot, v_) && t_end - t_ > tiny) {
+    kq_.col(0) = v_;
+    Solve(q_, v_, f, *terms->M, *terms->g, *terms->c, &acc_);
+    kv_.col(0) = acc_;
+    stage0_valid_ = true;
   }
   if (method_ == Method::kRk4) {
     const double span = t_end - t_;
@@ -152,6 +184,7 @@ bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f) {
       }
       q_.swap(q1_);
       v_.swap(v1_);
+      stage0_valid_ = false;
       ++steps_taken_;
       t_ = k + 1 == steps ? t_end : t_ + h;
     }
@@ -186,6 +219,7 @@ bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f) {
     if (finite && err <= accuracy_) {
       q_.swap(q1_);
       v_.swap(v1_);
+      stage0_valid_ = false;
       ++steps_taken_;
       t_ = last ? t_end : t_ + h;
       // A step cut short at the tick does not shrink the prediction.

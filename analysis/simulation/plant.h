@@ -40,11 +40,24 @@ class FastPlant {
   /// @throws std::invalid_argument if the sizes are not the model's.
   void Reset(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot);
 
+  /// M, g and c that the caller has computed already at a state (q, qdot),
+  /// by the same model functions the plant calls (the control tick's).
+  struct StateTerms {
+    const Eigen::VectorXd* q;
+    const Eigen::VectorXd* qdot;
+    const Eigen::MatrixXd* M;
+    const Eigen::VectorXd* g;
+    const Eigen::VectorXd* c;
+  };
+
   /// Integrates from time() to t_end with the generalized forces f held.
   /// Returns false, leaving the state at the last accepted step and the
   /// reason in failure(), if the step size underflows or the state stops
-  /// being finite.
-  bool AdvanceTo(double t_end, const Eigen::VectorXd& f);
+  /// being finite. If `terms` is given and its state is the plant's, bit for
+  /// bit, the first stage takes M, g and c from it instead of computing them
+  /// again (the result is the same to the bit). A step attempt that is
+  /// rejected leaves its first stage for the next attempt from the same state.
+  bool AdvanceTo(double t_end, const Eigen::VectorXd& f, const StateTerms* terms = nullptr);
 
   /// The plant's equation of motion, M(q) qddot + c(q, qdot) + g(q) = f - D qdot
   /// + f_stop(q, qdot) (D the diagonal joint damping, f_stop the end stops),
@@ -58,7 +71,8 @@ class FastPlant {
   const std::string& failure() const { return failure_; }
   long num_steps_taken() const { return steps_taken_; }
   long num_steps_attempted() const { return steps_attempted_; }
-  /// Evaluations of the equation of motion.
+  /// Evaluations of the equation of motion (solves for qddot; a first stage
+  /// kept from a rejected attempt is not evaluated again).
   long num_evaluations() const { return evaluations_; }
 
  private:
@@ -66,6 +80,10 @@ class FastPlant {
   // embedded method (0 for RK4).
   double AttemptStep(double h, const Eigen::VectorXd& f);
   void Stage(int i, const Eigen::VectorXd& f);
+  // qddot from M, g, c at (q, qdot): M qddot = f - c - g - D qdot + f_stop.
+  void Solve(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& f,
+             const Eigen::MatrixXd& M, const Eigen::VectorXd& g, const Eigen::VectorXd& c,
+             Eigen::VectorXd* qddot);
 
   const model::RobotModel& model_;
   std::unique_ptr<model::ModelData> data_;
@@ -77,6 +95,9 @@ class FastPlant {
   Eigen::VectorXd damping_, g_, c_, rhs_, acc_;
   Eigen::MatrixXd M_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
+  // Whether column 0 of kq_, kv_ holds the derivative at (q_, v_) under the
+  // forces of the current AdvanceTo.
+  bool stage0_valid_{false};
   std::string failure_;
   long steps_taken_{0}, steps_attempted_{0}, evaluations_{0};
 };

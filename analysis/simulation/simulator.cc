@@ -204,8 +204,11 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
       }
       const double t_next = std::min(scenario.duration, (k + 1) * tick_dt);
       if (fast) {
-        // The fast plant: steps end on the tick, the command is held over it.
-        if (!plant->AdvanceTo(t_next, loop.f_applied())) {
+        // The fast plant: steps end on the tick, the command is held over it;
+        // its first stage reuses the tick's M, g and c (the same state).
+        const FastPlant::StateTerms terms{&loop.data().q(), &loop.data().qdot(), &loop.M(),
+                                          &loop.g(), &loop.c()};
+        if (!plant->AdvanceTo(t_next, loop.f_applied(), &terms)) {
           r.failure = "integrator failed: " + plant->failure();
           break;
         }

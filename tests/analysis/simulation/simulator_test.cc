@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "analysis/simulation/plant.h"
 #include "analysis/simulation/simulator.h"
 #include "model/robot_model.h"
 
@@ -197,6 +198,77 @@ TEST(Simulator, ApPlusGuaranteeOverRandomSchedules) {
   std::printf("AP+ runs checked %d (saturated %d, not completed %d, %d in a stop), "
               "AP collisions %d of 50\n",
               ap_plus_checked, ap_plus_saturated, numerical, stopped, ap_collisions);
+}
+
+}  // namespace
+}  // namespace apverify::analysis
+
+namespace apverify::analysis {
+namespace {
+
+// The fast plant's first stage from the caller's M, g and c (the control
+// tick's), and a rejected attempt's first stage kept for the next attempt,
+// change no bit of the run: the same states as a plant that computes every
+// stage, with fewer evaluations. The turn is driven into its end stop (the
+// stiff stop makes Merson reject steps) and back.
+TEST(FastPlantReuse, FirstStageFromTheTickIsBitForBitTheSame) {
+  const Scenario s = BaseScenario();
+  const model::RobotModel& model = *s.model;
+  const int n = model.num_dofs();
+  FastPlant plain(model, FastPlant::Method::kRkMerson, 1e-6, 1e-3);
+  FastPlant reuse(model, FastPlant::Method::kRkMerson, 1e-6, 1e-3);
+  const Eigen::VectorXd q0 = (Eigen::VectorXd(5) << 2.9, 0.5, -0.2, 0.3, -0.6).finished();
+  plain.Reset(0, q0, Eigen::VectorXd::Zero(n));
+  reuse.Reset(0, q0, Eigen::VectorXd::Zero(n));
+  auto data = model.MakeData();
+  Eigen::MatrixXd M(n, n);
+  Eigen::VectorXd g(n), c(n), f(n);
+  for (int k = 1; k <= 1500; ++k) {
+    Eigen::VectorXd q = reuse.q(), qdot = reuse.qdot();
+    model.SetState(q, qdot, data.get());
+    model.CalcDynamicsTerms(*data, &M, &g, &c);
+    f = g;
+    f[0] += k < 800 ? 8e4 : -8e4;
+    const FastPlant::StateTerms terms{&q, &qdot, &M, &g, &c};
+    ASSERT_TRUE(plain.AdvanceTo(1e-3 * k, f)) << plain.failure();
+    ASSERT_TRUE(reuse.AdvanceTo(1e-3 * k, f, &terms)) << reuse.failure();
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(plain.q()[i], reuse.q()[i]) << "tick " << k;
+      ASSERT_EQ(plain.qdot()[i], reuse.qdot()[i]) << "tick " << k;
+    }
+  }
+  EXPECT_EQ(plain.num_steps_attempted(), reuse.num_steps_attempted());
+  EXPECT_GT(plain.num_steps_attempted(), plain.num_steps_taken()) << "no rejected step";
+  // 5 evaluations per attempt without reuse; one fewer per rejected attempt.
+  EXPECT_EQ(plain.num_evaluations(),
+            5 * plain.num_steps_attempted() - (plain.num_steps_attempted() - plain.num_steps_taken()));
+  // The solve of the first stage still counts; M, g and c are what is saved.
+  EXPECT_EQ(reuse.num_evaluations(), plain.num_evaluations());
+  {
+    // The terms are used: a deliberately wrong M at the right state shows.
+    FastPlant p(model, FastPlant::Method::kRkMerson, 1e-6, 1e-3);
+    p.Reset(0, q0, Eigen::VectorXd::Zero(n));
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+    model.SetState(q0, zero, data.get());
+    model.CalcDynamicsTerms(*data, &M, &g, &c);
+    const Eigen::MatrixXd M2 = 2 * M;
+    const FastPlant::StateTerms doubled{&q0, &zero, &M2, &g, &c};
+    FastPlant ref(model, FastPlant::Method::kRkMerson, 1e-6, 1e-3);
+    ref.Reset(0, q0, zero);
+    ASSERT_TRUE(ref.AdvanceTo(1e-3, f));
+    ASSERT_TRUE(p.AdvanceTo(1e-3, f, &doubled));
+    EXPECT_NE(ref.qdot(), p.qdot());
+  }
+  // Terms of another state are not used.
+  const Eigen::VectorXd other = reuse.q() + Eigen::VectorXd::Constant(n, 1e-3);
+  const FastPlant::StateTerms wrong{&other, &reuse.qdot(), &M, &g, &c};
+  FastPlant a(model, FastPlant::Method::kRkMerson, 1e-6, 1e-3), b(model, FastPlant::Method::kRkMerson, 1e-6, 1e-3);
+  a.Reset(0, q0, Eigen::VectorXd::Zero(n));
+  b.Reset(0, q0, Eigen::VectorXd::Zero(n));
+  ASSERT_TRUE(a.AdvanceTo(1e-3, f));
+  ASSERT_TRUE(b.AdvanceTo(1e-3, f, &wrong));
+  EXPECT_EQ(a.q(), b.q());
+  EXPECT_EQ(a.num_evaluations(), b.num_evaluations());
 }
 
 }  // namespace
