@@ -34,7 +34,11 @@ double RefineSegmentMinDistance(const model::RobotModel& model, model::ModelData
                                 Eigen::VectorXd* q_min) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q_a.size());
   model::Proximity prox = model.MakeProximity();
-  const double cutoff = std::numeric_limits<double>::infinity();
+  // The closest pair only: no pair is within a cutoff of -inf, so the broad
+  // phase skips every pair whose bound exceeds the best distance so far.
+  // d* is the same to the bit as with every pair's distance computed (a
+  // skipped pair's distance exceeds it), at a fraction of the narrow phases.
+  const double cutoff = -std::numeric_limits<double>::infinity();
   double best = d_a;
   double best_s = 0;
   if (d_b < best) best = d_b, best_s = 1;

@@ -354,3 +354,39 @@ TEST_F(ProximityTest, ClosestPointsRealiseTheDistance) {
 
 }  // namespace
 }  // namespace apverify::model
+
+namespace apverify::model {
+namespace {
+
+// Asking for the closest pair only (cutoff -inf: no pair within it) gives
+// the very d*, pair and witness points of a query that computes every pair
+// (cutoff +inf), bit for bit, with fewer narrow phases: the d* refinement of
+// the falsifier relies on it (analysis/falsification/robustness.cc).
+TEST(ClosestOnly, SameClosestPairAsEveryPair) {
+  const RobotModel model(LoadRobotDescription(BuiltinRobotPath()));
+  std::mt19937_64 rng(3);
+  auto data = model.MakeData();
+  Proximity all = model.MakeProximity(), closest = model.MakeProximity();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.num_dofs());
+  for (int s = 0; s < 3000; ++s) {
+    Eigen::VectorXd q(model.num_dofs());
+    for (int i = 0; i < q.size(); ++i) {
+      const Dof& d = model.dofs()[i];
+      q[i] = std::uniform_real_distribution<double>(d.lower, d.upper)(rng);
+    }
+    model.SetState(q, zero, data.get());
+    model.CalcProximity(data.get(), std::numeric_limits<double>::infinity(),
+                        geometry::Backend::kFast, &all);
+    model.CalcProximity(data.get(), -std::numeric_limits<double>::infinity(),
+                        geometry::Backend::kFast, &closest);
+    ASSERT_EQ(closest.num_within, 0);
+    ASSERT_EQ(all.closest.body_i, closest.closest.body_i) << "sample " << s;
+    ASSERT_EQ(all.closest.body_j, closest.closest.body_j) << "sample " << s;
+    ASSERT_EQ(all.closest.distance, closest.closest.distance) << "sample " << s;
+    ASSERT_EQ(all.closest.p_Wi, closest.closest.p_Wi) << "sample " << s;
+    ASSERT_EQ(all.closest.p_Wj, closest.closest.p_Wj) << "sample " << s;
+  }
+}
+
+}  // namespace
+}  // namespace apverify::model
