@@ -7,6 +7,7 @@
 
 #include "model/mass_properties.h"
 #include "model/robot_model.h"
+#include "model/file_hash.h"
 #include "model/robot_source.h"
 #include "model/yaml_reader.h"
 #include "tests/model/temp_dir.h"
@@ -86,6 +87,14 @@ bodies:
   EXPECT_EQ(d.bodies[0].collision_sources[0].file, mesh);
   EXPECT_NEAR(d.bodies[0].collision_sources[0].source_volume, 1.0 / 6, 1e-15);
   EXPECT_NEAR(d.bodies[0].collision[0].volume(), 1.0 / 6, 1e-15);
+  // The robot's identity (a counterexample's inputs.robot_hash) covers its
+  // meshes: an edited mesh changes it, the same bytes give it back.
+  const std::string before = HashFiles(d.input_files);
+  const std::string text = "v 0 0 0\nv 2 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  dir.Write("tet.obj", text);
+  EXPECT_NE(HashFiles(LoadRobot(s).input_files), before);
+  dir.Write("tet.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  EXPECT_EQ(HashFiles(LoadRobot(s).input_files), before);
 }
 
 // Two halves of a 2 x 1 x 1 box of 2 kg, the second given in a frame turned
