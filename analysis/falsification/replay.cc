@@ -80,11 +80,6 @@ std::vector<std::string> StaleFields(const Counterexample& c, const Scenario& s,
   return st;
 }
 
-// The margin that broke, by name, and its value.
-double MarginValue(const Robustness& r) {
-  return r.broken == Margin::kEnergy ? r.energy_margin : r.distance_margin;
-}
-
 // Agreement of one re-simulation with the record; a reason per field.
 void Agree(const std::string& run, const Evaluation& e, const Counterexample& c, double tol_rho,
            double tol_t, std::vector<std::string>* why) {
