@@ -18,6 +18,7 @@ add_library(apverify_model
   mesh_io.cc
   mesh_ply.cc
   package_path.cc
+  robot_block.cc
   pair_survey.cc
   pose_util.cc
   primitive_shapes.cc

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <utility>
 
 #include <tinyxml2.h>
 
@@ -37,10 +38,21 @@ std::string LastComponent(const std::string& dir) {
 
 }  // namespace
 
+static std::vector<std::string>& CommandLinePackagePaths() {
+  static std::vector<std::string> dirs;
+  return dirs;
+}
+
+void SetCommandLinePackagePaths(std::vector<std::string> dirs) {
+  CommandLinePackagePaths() = std::move(dirs);
+}
+
 std::vector<PackageDir> PackageSearchPath(const std::vector<std::string>& package_paths,
                                           bool use_ros_package_path) {
   std::vector<PackageDir> out;
   for (const auto& d : package_paths)
+    if (!d.empty()) out.push_back({d, "package_path"});
+  for (const auto& d : CommandLinePackagePaths())
     if (!d.empty()) out.push_back({d, "--package-path"});
   if (use_ros_package_path) {
     if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {

@@ -20,9 +20,16 @@ struct PackageDir {
   std::string origin;  ///< "--package-path" or "ROS_PACKAGE_PATH"
 };
 
-/// The folders to search, in order: `package_paths` as given, then (if
-/// `use_ros_package_path`) the colon-separated entries of the environment
-/// variable ROS_PACKAGE_PATH. Empty entries are skipped.
+/// Folders the command line gives for every robot the run loads (a
+/// scenario's, a config's): `--package-path DIR` on the scenario commands.
+/// Set once, before anything is loaded (not thread-safe against loads).
+void SetCommandLinePackagePaths(std::vector<std::string> dirs);
+
+/// The folders to search, in order: `package_paths` as given (a robot
+/// block's package_path, or --package-path of the model commands), then
+/// those of SetCommandLinePackagePaths, then (if `use_ros_package_path`) the
+/// colon-separated entries of the environment variable ROS_PACKAGE_PATH.
+/// Empty entries are skipped.
 std::vector<PackageDir> PackageSearchPath(const std::vector<std::string>& package_paths,
                                           bool use_ros_package_path);
 

@@ -58,7 +58,7 @@ RobotDescription LoadRobot(const RobotSource& source) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".urdf") return internal::ImportUrdf(source);
-  if (ext == ".yaml" || ext == ".yml") {
+  if (ext == ".yaml" || ext == ".yml" || ext.empty()) {  // no extension: the project's format
     RobotDescription d = LoadRobotDescription(source.path);
     ApplyOptions(source, &d);
     return d;

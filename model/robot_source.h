@@ -37,7 +37,8 @@ struct RobotSource {
 };
 
 /// Loads a robot description, dispatching on the extension of source.path:
-/// .yaml/.yml through LoadRobotDescription, .urdf through urdfdom. The
+/// .yaml/.yml (or none) through LoadRobotDescription, .urdf through urdfdom;
+/// any other extension is an error naming the formats read. The
 /// options (SRDF, frozen joints, overrides) apply to both (for a YAML file,
 /// SRDF link names are its body names).
 ///

@@ -30,9 +30,12 @@ HtmlCell VerdictCell(Verdict v, const std::string& title = "") {
 
 void Robot(const Evidence& e, HtmlPage* page) {
   page->Section("robot", "Robot");
-  page->Paragraph(EscapeXml(e.robot.file) + ": total mass " + Fixed(e.robot.total_mass, 0) +
-                  " kg, moving mass " + Fixed(e.robot.moving_mass, 0) + " kg, " +
-                  std::to_string(e.robot.collision_pairs) + " collision pairs.");
+  page->Paragraph(
+      EscapeXml(e.robot.name) + " from <code>" + EscapeXml(e.robot.file) + "</code>" +
+      (e.robot.srdf.empty() ? "" : " with <code>" + EscapeXml(e.robot.srdf) + "</code>") +
+      " (hash of its files " + EscapeXml(e.robot.hash) + "): total mass " +
+      Fixed(e.robot.total_mass, 1) + " kg, moving mass " + Fixed(e.robot.moving_mass, 1) +
+      " kg, " + std::to_string(e.robot.collision_pairs) + " collision pairs.");
   HtmlTable t;
   t.header = {"dof", "type", "lower", "upper", "effort"};
   for (const auto& d : e.robot.dofs)

@@ -48,6 +48,8 @@ json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
                     {"effort", d.effort}});
   j["robot"] = {{"name", e.robot.name},
                 {"file", e.robot.file},
+                {"srdf", e.robot.srdf},
+                {"hash", e.robot.hash},
                 {"total_mass", e.robot.total_mass},
                 {"moving_mass", e.robot.moving_mass},
                 {"collision_pairs", e.robot.collision_pairs},

@@ -19,6 +19,51 @@ std::string Verdict(const model::PairSurvey& s, size_t p, double d0) {
   return "";
 }
 
+// Each collision piece: what it stands for, and its convex hull's volume
+// beside the volume of what it stands for (a mesh's own, a primitive's).
+json PiecesJson(const model::BodyDescription& bd) {
+  json out = json::array();
+  for (size_t i = 0; i < bd.collision.size(); ++i) {
+    json p = {{"hull_volume", bd.collision[i].volume()},
+              {"hull_vertices", bd.collision[i].vertices().size()}};
+    if (i < bd.collision_sources.size()) {
+      const model::PieceSource& src = bd.collision_sources[i];
+      p["source"] = src.source;
+      p["file"] = src.file;
+      p["source_volume"] = src.source_volume;
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::string PiecesText(const model::RobotDescription& d) {
+  std::string t = Printf(
+      "\n  collision pieces: each counts as its convex hull\n  %-20s %-44s %12s %12s %8s\n",
+      "body", "piece", "source [m3]", "hull [m3]", "hull/src");
+  for (const auto& bd : d.bodies)
+    for (size_t i = 0; i < bd.collision.size(); ++i) {
+      const double hull = bd.collision[i].volume();
+      std::string what = "vertices";
+      double src = hull;
+      if (i < bd.collision_sources.size()) {
+        what = bd.collision_sources[i].source;
+        src = bd.collision_sources[i].source_volume;
+      }
+      if (what.size() > 44) what = "..." + what.substr(what.size() - 41);
+      const std::string ratio = src > 0 ? Printf("%8.3f", hull / src) : "       -";
+      t += Printf("  %-20s %-44s %12.5g %12.5g %s\n", bd.name.c_str(), what.c_str(), src, hull,
+                  ratio.c_str());
+    }
+  if (!d.disabled_collisions.empty()) {
+    t += Printf("\n  %zu disabled collision pairs\n", d.disabled_collisions.size());
+    for (const auto& off : d.disabled_collisions)
+      t += Printf("  %-20s %-20s %s\n", off.a.c_str(), off.b.c_str(), off.reason.c_str());
+  }
+  for (const auto& n : d.notes) t += "  note: " + n + "\n";
+  return t;
+}
+
 }  // namespace
 
 json ModelJson(const model::RobotModel& m) {
@@ -36,7 +81,8 @@ json ModelJson(const model::RobotModel& m) {
                            {"mass", bd.mass},
                            {"com", {bd.com.x(), bd.com.y(), bd.com.z()}},
                            {"fixed_base", m.is_base_body(b)},
-                           {"collision_pieces", bd.collision.size()}});
+                           {"collision_pieces", bd.collision.size()},
+                           {"pieces", PiecesJson(bd)}});
   }
   for (const auto& jd : d.joints) {
     json jj = {{"name", jd.name}, {"type", model::ToString(jd.type)},
@@ -55,6 +101,10 @@ json ModelJson(const model::RobotModel& m) {
     j["joints"].push_back(jj);
   }
   j["collision_pairs"] = m.collision_pairs().size();
+  for (const auto& off : d.disabled_collisions)
+    j["disabled_collisions"].push_back({{"a", off.a}, {"b", off.b}, {"reason", off.reason}});
+  j["input_files"] = d.input_files;
+  j["notes"] = d.notes;
   return j;
 }
 
@@ -69,7 +119,7 @@ std::string ModelText(const model::RobotModel& m) {
                 d.bodies[b].collision.size(), m.is_base_body(b) ? "fixed base" : "");
   // Limits, effort and damping as the description gives them (shortest
   // round-trip form: a damping of 0.5 prints as 0.5); the end stops resolved.
-  t += Printf("\n  %-24s %-9s %-16s %-16s %9s %9s %10s %9s %11s %6s\n", "joint", "type",
+  t += Printf("\n  %-24s %-9s %-16s %-16s %13s %13s %10s %9s %11s %6s\n", "joint", "type",
               "parent", "child", "lower", "upper", "effort", "damping", "stop k", "stop d");
   const auto num = [](double x) { return model::FormatNumber(x); };
   for (const auto& jd : d.joints) {
@@ -81,13 +131,13 @@ std::string ModelText(const model::RobotModel& m) {
     const model::Dof* k = &m.dofs().front();
     for (const model::Dof& x : m.dofs())
       if (x.joint >= 0 && d.joints[x.joint].name == jd.name) k = &x;
-    t += Printf("  %-24s %-9s %-16s %-16s %9s %9s %10s %9s %11s %6s\n", jd.name.c_str(),
+    t += Printf("  %-24s %-9s %-16s %-16s %13s %13s %10s %9s %11s %6s\n", jd.name.c_str(),
                 model::ToString(jd.type), jd.parent.c_str(), jd.child.c_str(),
                 num(jd.lower).c_str(), num(jd.upper).c_str(), num(jd.effort).c_str(),
                 num(jd.damping).c_str(), model::FormatSignificant(k->stop_stiffness, 4).c_str(),
                 num(k->stop_dissipation).c_str());
   }
-  return t;
+  return t + PiecesText(d);
 }
 
 json PairsJson(const model::RobotModel& m, const model::PairSurvey& s, uint64_t seed, double d0) {

@@ -17,19 +17,37 @@ namespace apverify::verifier {
 /// campaign): the search is inconclusive, never a pass.
 enum ExitCode { kOk = 0, kFailed = 1, kBadInput = 2, kIncomplete = 3 };
 
+/// A robot named on the command line (model and distance commands); the
+/// package folders of --package-path go to model::SetCommandLinePackagePaths.
+struct RobotFlags {
+  std::string robot;                ///< .yaml/.yml or .urdf; empty = the built-in M545
+  std::string srdf;                 ///< optional MoveIt SRDF
+  std::vector<std::string> freeze;  ///< JOINT=VALUE: joints held at a value
+  std::string group_state;          ///< an SRDF group_state freezing its joints
+};
+
 struct ModelShowOptions {
-  std::string robot;  ///< description file; empty = the built-in M545
+  RobotFlags robot;
   bool json{false};
 };
 int RunModelShow(const ModelShowOptions& o);
 
 struct ModelCheckOptions {
-  std::string file;
+  RobotFlags robot;  ///< robot.robot is the positional file
 };
 int RunModelCheck(const ModelCheckOptions& o);
 
+/// model export: the project's YAML description of a robot, or (--urdf) a
+/// URDF with its SRDF and meshes.
+struct ModelExportOptions {
+  RobotFlags robot;
+  std::string out;    ///< file to write (.yaml, or .urdf with --urdf)
+  bool urdf{false};
+};
+int RunModelExport(const ModelExportOptions& o);
+
 struct ModelPairsOptions {
-  std::string robot;
+  RobotFlags robot;
   int sample{0};          ///< random configurations to sample (0 = only list)
   uint64_t seed{1};
   double d0{0.8};         ///< range of the potential [m] for "never within d0"
@@ -38,7 +56,7 @@ struct ModelPairsOptions {
 int RunModelPairs(const ModelPairsOptions& o);
 
 struct DistanceOptions {
-  std::string robot;
+  RobotFlags robot;
   std::vector<double> q;
   std::string backend{"fast"};  ///< fast | exact
   double d0{0.8};

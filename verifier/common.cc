@@ -7,11 +7,28 @@
 
 #include <unistd.h>
 
+#include "model/yaml_reader.h"
+
 namespace apverify::verifier {
 
-std::unique_ptr<model::RobotModel> LoadModel(const std::string& path) {
-  return std::make_unique<model::RobotModel>(
-      model::LoadRobotDescription(path.empty() ? model::BuiltinRobotPath() : path));
+model::RobotSource SourceOf(const RobotFlags& flags) {
+  model::RobotSource s;
+  s.path = flags.robot.empty() ? model::BuiltinRobotPath() : flags.robot;
+  s.srdf = flags.srdf;
+  s.group_state = flags.group_state;
+  for (const std::string& f : flags.freeze) {
+    const size_t eq = f.find('=');
+    double v = 0;
+    if (eq == std::string::npos || eq == 0 || !model::ParseNumber(f.substr(eq + 1), &v) ||
+        !std::isfinite(v))
+      throw UsageError("--freeze = " + f + "; must be JOINT=VALUE with a finite number VALUE");
+    s.frozen_joints[f.substr(0, eq)] = v;
+  }
+  return s;
+}
+
+std::unique_ptr<model::RobotModel> LoadModel(const RobotFlags& flags) {
+  return std::make_unique<model::RobotModel>(model::LoadRobot(SourceOf(flags)));
 }
 
 void ApplySearchFlags(const SearchFlags& f, analysis::FalsifierOptions* o) {

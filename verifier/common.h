@@ -8,6 +8,7 @@
 
 #include "analysis/falsification/options.h"
 #include "model/robot_model.h"
+#include "model/robot_source.h"
 #include "verifier/commands.h"
 
 namespace apverify::verifier {
@@ -18,9 +19,12 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Loads a description (the built-in M545 when `path` is empty) and builds
-/// its model. @throws model::InputError listing every problem of the file.
-std::unique_ptr<model::RobotModel> LoadModel(const std::string& path);
+/// The robot of `flags` (the built-in M545 when flags.robot is empty).
+/// @throws UsageError for a --freeze that is not JOINT=NUMBER.
+model::RobotSource SourceOf(const RobotFlags& flags);
+/// Loads the robot of `flags` (model::LoadRobot) and builds its model.
+/// @throws model::InputError listing every problem of its files.
+std::unique_ptr<model::RobotModel> LoadModel(const RobotFlags& flags);
 
 /// The search flags' names parsed into `options`, then every rule of
 /// FalsifierOptions::Validate checked. @throws UsageError naming each flag

@@ -3,9 +3,11 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "model/package_path.h"
 #include "model/yaml_reader.h"
 #include "reports/provenance.h"
 #include "verifier/commands.h"
@@ -26,6 +28,36 @@ const CLI::Validator kPositive(
       return "must be a number > 0, not " + text;
     },
     "> 0");
+
+// --robot FILE --srdf FILE --freeze J=V --group-state NAME (model and
+// distance commands); `file_positional`: the file is the first argument.
+void AddRobotOptions(CLI::App* cmd, RobotFlags* f, bool file_positional = false) {
+  const char* what =
+      "Robot description: the project's YAML format (.yaml) or a URDF (.urdf); default: the "
+      "built-in M545";
+  if (file_positional)
+    cmd->add_option("file", f->robot, what)->required()->check(CLI::ExistingFile);
+  else
+    cmd->add_option("--robot", f->robot, what)->check(CLI::ExistingFile);
+  cmd->add_option("--srdf", f->srdf,
+                  "MoveIt SRDF: its disable_collisions pairs leave P_c, its group states can "
+                  "freeze joints")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--freeze", f->freeze,
+                  "JOINT=VALUE: hold a joint at a value [rad or m] (a fixed joint there); "
+                  "repeatable");
+  cmd->add_option("--group-state", f->group_state,
+                  "Freeze the joints of this SRDF group_state at its values");
+}
+
+// --package-path DIR (repeatable) on every command that loads a robot.
+void AddPackagePath(CLI::App* cmd, std::vector<std::string>* dirs) {
+  cmd->add_option("--package-path", *dirs,
+                  "Folder where package://NAME/... is looked up (DIR/NAME, or DIR itself if "
+                  "named NAME or its package.xml names it); repeatable; searched after a "
+                  "robot block's package_path and before ROS_PACKAGE_PATH")
+      ->check(CLI::ExistingDirectory);
+}
 
 // The search flags falsify and campaign share; their defaults are the
 // benchmark preset's.
@@ -162,21 +194,31 @@ int main(int argc, char** argv) {
   ModelShowOptions show;
   auto* show_cmd = model->add_subcommand(
       "show", "Print bodies, joints, degrees of freedom, masses and limits of a robot");
-  show_cmd->add_option("--robot", show.robot,
-                       "Robot description (YAML); default: the built-in M545");
+  AddRobotOptions(show_cmd, &show.robot);
   show_cmd->add_flag("--json", show.json, "Print JSON (keys dof, total_mass, moving_mass, joints)");
 
   ModelCheckOptions check;
   auto* check_cmd = model->add_subcommand(
       "check", "Validate a robot description: exit 0, or print every problem and exit 2");
-  check_cmd->add_option("file", check.file, "Robot description (YAML)")->required();
+  AddRobotOptions(check_cmd, &check.robot, true);
+
+  ModelExportOptions exp_model;
+  auto* export_cmd = model->add_subcommand(
+      "export",
+      "Write a robot in the other format: the project's YAML description (--out X.yaml) of a "
+      "URDF or YAML robot, or with --urdf a URDF (--out X.urdf, with X.srdf for its disabled "
+      "pairs and X_meshes/ with one OBJ per convex piece) of any robot, the M545 included");
+  AddRobotOptions(export_cmd, &exp_model.robot);
+  export_cmd->add_option("--out", exp_model.out, "File to write (.yaml, or .urdf with --urdf)")
+      ->required();
+  export_cmd->add_flag("--urdf", exp_model.urdf, "Write a URDF (with its SRDF and meshes)");
 
   ModelPairsOptions pairs;
   auto* pairs_cmd = model->add_subcommand(
       "pairs",
       "List the collision pairs P_c; with --sample, find pairs always in contact or never "
       "within d0 over random configurations (candidates for disable_collisions)");
-  pairs_cmd->add_option("--robot", pairs.robot, "Robot description; default: the built-in M545");
+  AddRobotOptions(pairs_cmd, &pairs.robot);
   pairs_cmd->add_option("--sample", pairs.sample, "Random configurations to sample")
       ->check(CLI::NonNegativeNumber);
   pairs_cmd->add_option("--seed", pairs.seed, "Seed of the sampling");
@@ -194,7 +236,7 @@ int main(int argc, char** argv) {
   dist_cmd->add_option("--q", dist.q, "Joint positions, comma separated (rad, m)")
       ->delimiter(',')
       ->required();
-  dist_cmd->add_option("--robot", dist.robot, "Robot description; default: the built-in M545");
+  AddRobotOptions(dist_cmd, &dist.robot);
   dist_cmd->add_option("--backend", dist.backend,
                        "fast (FCL, double precision) or exact (CGAL, exact arithmetic)")
       ->check(CLI::IsMember({"fast", "exact"}));
@@ -346,6 +388,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   chk_cmd->add_option("--junit", chk.junit, "JUnit XML file; default: OUT/junit.xml");
 
+  std::vector<std::string> package_paths;
+  for (CLI::App* cmd : {show_cmd, check_cmd, export_cmd, pairs_cmd, dist_cmd, sim_cmd, fal_cmd,
+                        rep_cmd, camp_cmd, tune_cmd, cert_cmd, chk_cmd})
+    AddPackagePath(cmd, &package_paths);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -357,9 +404,11 @@ int main(int argc, char** argv) {
   if (*fal_cmd) ResolvePreset(fal_cmd, &fal.search, &fal.flags);
   if (*camp_cmd) ResolvePreset(camp_cmd, &camp.campaign.search, &camp.flags);
 
+  apverify::model::SetCommandLinePackagePaths(package_paths);
   try {
     if (*show_cmd) return RunModelShow(show);
     if (*check_cmd) return RunModelCheck(check);
+    if (*export_cmd) return RunModelExport(exp_model);
     if (*pairs_cmd) return RunModelPairs(pairs);
     if (*dist_cmd) return RunDistance(dist);
     if (*sim_cmd) return RunSimulate(sim);

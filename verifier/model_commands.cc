@@ -1,10 +1,13 @@
-// apverify model show | check | pairs, and apverify distance.
+// apverify model show | check | export | pairs, and apverify distance.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
+#include "model/description_export.h"
 #include "model/pair_survey.h"
 #include "model/robot_model.h"
+#include "reports/atomic_file.h"
 #include "reports/model_outputs.h"
 #include "verifier/common.h"
 
@@ -20,10 +23,46 @@ int RunModelShow(const ModelShowOptions& o) {
 }
 
 int RunModelCheck(const ModelCheckOptions& o) {
-  const auto model = LoadModel(o.file);
-  std::printf("%s: ok (%d dof, %d bodies, %.1f kg, %zu collision pairs)\n", o.file.c_str(),
+  const auto model = LoadModel(o.robot);
+  std::printf("%s: ok (%d dof, %d bodies, %.1f kg, %zu collision pairs)\n",
+              o.robot.robot.c_str(),
               model->num_dofs(), model->num_bodies(), model->total_mass(),
               model->collision_pairs().size());
+  return kOk;
+}
+
+int RunModelExport(const ModelExportOptions& o) {
+  namespace fs = std::filesystem;
+  const std::string ext = fs::path(o.out).extension().string();
+  if (o.urdf && ext != ".urdf")
+    throw UsageError("--out = " + o.out + "; with --urdf it must name a .urdf file");
+  if (!o.urdf && ext != ".yaml" && ext != ".yml")
+    throw UsageError("--out = " + o.out + "; must name a .yaml file (or a .urdf with --urdf)");
+  const model::RobotDescription d = model::LoadRobot(SourceOf(o.robot));
+  model::RobotModel check(d);  // a description that does not build is not written
+  const fs::path out(o.out);
+  if (!out.parent_path().empty()) reports::MakeDirectories(out.parent_path().string());
+  if (!o.urdf) {
+    reports::WriteFileAtomically(o.out, model::DescriptionToYaml(d));
+    std::printf("wrote %s (%s, %d dof)\n", o.out.c_str(), d.name.c_str(), check.num_dofs());
+    return kOk;
+  }
+  // The meshes go to STEM_meshes/ next to the URDF, the SRDF to STEM.srdf.
+  const std::string stem = out.stem().string();
+  const model::UrdfExport x = model::DescriptionToUrdf(d, stem + "_meshes");
+  const fs::path dir = out.parent_path();
+  for (const auto& m : x.meshes) {
+    const fs::path p = dir / m.path;
+    reports::MakeDirectories(p.parent_path().string());
+    reports::WriteFileAtomically(p.string(), m.content);
+  }
+  const fs::path srdf = dir / (stem + ".srdf");
+  reports::WriteFileAtomically(srdf.string(), x.srdf);
+  reports::WriteFileAtomically(o.out, x.urdf);  // last: the URDF names the others
+  for (const auto& w : x.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  std::printf("wrote %s, %s and %zu meshes in %s (%s, %d dof)\n", o.out.c_str(),
+              srdf.string().c_str(), x.meshes.size(), (dir / (stem + "_meshes")).string().c_str(),
+              d.name.c_str(), check.num_dofs());
   return kOk;
 }
 

@@ -9,6 +9,7 @@
 #include "analysis/falsification/options_yaml.h"
 #include "analysis/simulation/method_block.h"
 #include "model/number_format.h"
+#include "model/robot_block.h"
 #include "model/yaml_reader.h"
 
 namespace apverify::analysis {
@@ -19,12 +20,6 @@ using model::Dot;
 using model::Index;
 using model::InputError;
 using model::YamlReader;
-
-std::string Canonical(const std::string& p) {
-  std::error_code ec;
-  const fs::path c = fs::weakly_canonical(fs::path(p), ec);
-  return ec ? p : c.string();
-}
 
 class ConfigParser {
  public:
@@ -74,23 +69,19 @@ class ConfigParser {
   }
 
   void Robot(const YAML::Node& root, CertifyConfig* c) {
-    std::string name = "builtin";
-    if (root["robot"].IsDefined()) name = r_.String(root, "", "robot");
-    if (name == "builtin") {
-      c->robot_path = model::BuiltinRobotPath();
-    } else {
-      fs::path p(name);
-      if (p.is_relative()) p = fs::path(r_.path()).parent_path() / p;
-      c->robot_path = p.string();
-    }
-    robot_mark_ = root["robot"].IsDefined() ? root["robot"].Mark() : root.Mark();
+    const YAML::Node node = root["robot"];
+    const std::string name = node.IsDefined() ? YamlReader::Render(node) : "builtin";
+    robot_mark_ = node.IsDefined() ? node.Mark() : root.Mark();
+    if (!model::ReadRobotBlock(r_, root, &c->robot_source)) return;  // reported
+    c->robot_path = c->robot_source.path;
     try {
-      c->robot = model::LoadRobotDescription(c->robot_path);
-      c->inputs.push_back(c->robot_path);
+      c->robot = model::LoadRobot(c->robot_source);
+      c->inputs.insert(c->inputs.end(), c->robot.input_files.begin(), c->robot.input_files.end());
     } catch (const InputError& e) {
       r_.ErrorAt(robot_mark_, "robot", name,
-                 "the robot description " + c->robot_path + " has " +
-                     std::to_string(e.messages().size()) + " error(s), listed below");
+                 "the robot description " + model::DescribeRobotSource(c->robot_source) +
+                     " has " + std::to_string(e.messages().size()) +
+                     " error(s), listed below");
       scenario_errors.insert(scenario_errors.end(), e.messages().begin(), e.messages().end());
     }
   }
@@ -121,10 +112,11 @@ class ConfigParser {
       try {
         Scenario s = LoadScenario(p.string());
         c.inputs.push_back(p.string());
-        if (!c.robot_path.empty() && Canonical(s.robot_path) != Canonical(c.robot_path)) {
+        if (!c.robot_path.empty() && !model::SameRobotSource(s.robot_source, c.robot_source)) {
           r_.Error(n[i], ki,
-                   "the scenario runs the robot " + s.robot_path + ", the config names " +
-                       c.robot_path + "; every scenario must run the config's robot");
+                   "the scenario runs the robot " + model::DescribeRobotSource(s.robot_source) +
+                       ", the config names " + model::DescribeRobotSource(c.robot_source) +
+                       "; every scenario must run the config's robot");
           continue;
         }
         s.method = c.method;

@@ -54,7 +54,8 @@ struct CertifyConfig {
   std::string source;           ///< the config file
   std::string name;
   uint64_t seed{1};             ///< master seed of every random choice
-  std::string robot_path;       ///< every scenario must use this robot
+  std::string robot_path;       ///< every scenario must use this robot (robot_source.path)
+  model::RobotSource robot_source;  ///< the config's robot: key
   model::RobotDescription robot;
   Method method{Method::kApPlus};
   SafetyParams params;          ///< Table 1 unless the config sets them

@@ -6,6 +6,7 @@
 #include "analysis/certification/run_watch.h"
 #include "model/file_hash.h"
 #include "model/number_format.h"
+#include "model/robot_block.h"
 #include "analysis/simulation/simulator.h"
 
 namespace apverify::analysis {
@@ -38,12 +39,14 @@ Certification::Certification(const CertifyConfig& c, CertificationOptions o,
   e_.params = c.params;
   e_.warnings = c.warnings;
   e_.tolerances = c.tolerances;
-  Stage("validating the robot " + c.robot_path + " and the " + std::string(ToString(c.method)) +
+  Stage("validating the robot " + model::DescribeRobotSource(c.robot_source) + " and the " + std::string(ToString(c.method)) +
         " parameters");
   model_ = std::make_shared<const model::RobotModel>(c.robot);
   const model::RobotModel& model = *model_;
   e_.robot.name = c.robot.name;
   e_.robot.file = c.robot_path;
+  e_.robot.srdf = c.robot_source.srdf;
+  e_.robot.hash = model::HashFiles(c.robot.input_files);
   e_.robot.total_mass = model.total_mass();
   e_.robot.moving_mass = model.moving_mass();
   e_.robot.collision_pairs = static_cast<int>(model.collision_pairs().size());

@@ -81,6 +81,10 @@ struct RateEvidence {
 /// A robot's summary for the report.
 struct RobotSummary {
   std::string name, file;
+  std::string srdf;    ///< "" without one
+  /// model::HashFiles of every file the robot was read from (the
+  /// description, its SRDF and meshes): the hash replay compares.
+  std::string hash;
   double total_mass{0}, moving_mass{0};
   int collision_pairs{0};
   struct Dof {

@@ -32,18 +32,6 @@ std::string Sanitize(std::string name) {
   return name;
 }
 
-// The rate sweep's search: torque schedules from the scenario's start only,
-// without the NLopt settings of the plan (the rates are compared on the same
-// uniform inputs).
-FalsifierOptions RateOptions(const FalsificationPlan& fp) {
-  FalsifierOptions fo;
-  fo.threads = fp.search.threads;
-  fo.max_wall_s = fp.search.max_wall_s;
-  fo.space.control_points = fp.search.space.control_points;
-  fo.space.effort_fraction = fp.search.space.effort_fraction;
-  return fo;
-}
-
 FalsificationEvidence EvidenceOf(const Scenario& s, Optimizer optimizer, int run,
                                  const FalsifierOptions& fo, const FalsifierResult& res) {
   FalsificationEvidence f;

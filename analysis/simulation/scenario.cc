@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "analysis/simulation/method_block.h"
+#include "model/robot_block.h"
 #include "model/robot_model.h"
 #include "model/yaml_reader.h"
 
@@ -64,24 +65,18 @@ class ScenarioParser {
  private:
   // ---- robot --------------------------------------------------------------
   void Robot(const YAML::Node& root, Scenario* s) {
-    const YAML::Node node = r_.Child(root, "", "robot", false);
-    std::string name = "builtin";
-    if (node.IsDefined()) name = r_.String(root, "", "robot");
-    if (name.empty()) return;  // reported
-    if (name == "builtin") {
-      s->robot_path = model::BuiltinRobotPath();
-    } else {
-      std::filesystem::path p(name);
-      if (p.is_relative()) p = std::filesystem::path(r_.path()).parent_path() / p;
-      s->robot_path = p.string();
-    }
+    const YAML::Node node = root["robot"];
+    const std::string name = node.IsDefined() ? YamlReader::Render(node) : "builtin";
+    if (!model::ReadRobotBlock(r_, root, &s->robot_source)) return;  // reported
+    s->robot_path = s->robot_source.path;
     const YAML::Mark mark = node.IsDefined() ? node.Mark() : root.Mark();
     try {
-      robot_ = model::LoadRobotDescription(s->robot_path);
+      robot_ = model::LoadRobot(s->robot_source);
     } catch (const InputError& e) {
       r_.ErrorAt(mark, "robot", name,
-                 "the robot description " + s->robot_path + " has " +
-                     std::to_string(e.messages().size()) + " error(s), listed below");
+                 "the robot description " + model::DescribeRobotSource(s->robot_source) +
+                     " has " + std::to_string(e.messages().size()) +
+                     " error(s), listed below");
       for (const auto& m : e.messages()) robot_errors_.push_back(m);
       return;
     }

@@ -9,6 +9,7 @@
 #include "analysis/safety/safety_params.h"
 #include "model/description.h"
 #include "model/robot_model.h"
+#include "model/robot_source.h"
 
 namespace apverify::analysis {
 
@@ -61,7 +62,8 @@ struct Scenario {
   /// (and every run and thread); the built-in M545 by default. Its effort
   /// limits include actuator_scale.
   std::shared_ptr<const model::RobotModel> model;
-  std::string robot_path;             ///< file of the robot description
+  std::string robot_path;             ///< file of the robot description (robot_source.path)
+  model::RobotSource robot_source;    ///< what the scenario's robot: key loads
   /// The robot's description (the model's).
   const model::RobotDescription& robot() const { return model->description(); }
   Eigen::VectorXd q0, qdot0;          ///< initial state, size N

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "model/number_format.h"
+#include "model/robot_block.h"
 #include "model/yaml_reader.h"
 
 namespace apverify::analysis {
@@ -61,14 +62,9 @@ std::string EffectiveScenarioYaml(const Scenario& s, const std::string& comment)
   } catch (const YAML::Exception& e) {
     throw model::InputError({s.source + ": cannot read the scenario: " + e.what()});
   }
-  YAML::Node robot = root["robot"];
-  if (robot.IsDefined() && robot.IsScalar() && robot.Scalar() != "builtin") {
-    std::filesystem::path p(robot.Scalar());
-    if (p.is_relative())
-      root["robot"] = std::filesystem::absolute(std::filesystem::path(s.source).parent_path() / p)
-                          .lexically_normal()
-                          .string();
-  }
+  if (root["robot"].IsDefined())
+    root["robot"] = model::AbsoluteRobotBlock(
+        root["robot"], std::filesystem::path(s.source).parent_path().string());
   root["method"] = MethodNode(s.method, s.params);
   root["duration"] = model::FormatNumber(s.duration);
   if (s.control_rate > 0) root["control_rate"] = model::FormatNumber(s.control_rate);

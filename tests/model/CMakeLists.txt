@@ -12,6 +12,7 @@ apverify_test(proximity_alloc_test SOURCES proximity_alloc_test.cc LIBS apverify
 # Robot import and export: mesh files, URDF and SRDF, the YAML and URDF writers.
 apverify_test(robot_import_test
   SOURCES mesh_io_test.cc urdf_import_test.cc urdf_errors_test.cc robot_source_test.cc
+    robot_block_test.cc
   LIBS apverify_model)
 apverify_test(robot_export_test SOURCES robot_export_test.cc LIBS apverify_model)
 # The UR5 of the public collection beside the repository (tests only; skipped

@@ -31,3 +31,18 @@ apverify_test(tune_report_test SOURCES tune_report_test.cc LIBS nlohmann_json::n
 target_include_directories(tune_report_test PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(tune_report_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>")
 add_dependencies(tune_report_test apverify)
+
+# A user's robot on the command line: URDF, SRDF and packages, model export,
+# a scenario's robot: block, bad robot inputs (the test arm of tests/data).
+apverify_test(robot_cli_test SOURCES robot_cli_test.cc LIBS nlohmann_json::nlohmann_json)
+target_include_directories(robot_cli_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(robot_cli_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>")
+add_dependencies(robot_cli_test apverify)
+
+# The UR5 of ../shared/robots end to end (skipped when it is not there).
+apverify_test(ur5_cli_test SOURCES ur5_cli_test.cc LIBS nlohmann_json::nlohmann_json)
+target_include_directories(ur5_cli_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(ur5_cli_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>"
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios"
+  APVERIFY_SHARED_ROBOTS_DIR="${CMAKE_SOURCE_DIR}/../shared/robots")
+add_dependencies(ur5_cli_test apverify)

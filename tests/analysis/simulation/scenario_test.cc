@@ -414,7 +414,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"RobotFileMissing", kTaskPd, "robot: builtin", "robot: no_such_robot.yaml",
                 "robot = no_such_robot.yaml", "cannot open the file"},
         BadCase{"RobotNotString", kTaskPd, "robot: builtin", "robot: [a, b]", "robot = [a, b]",
-                "non-empty string"}),
+                "must be builtin, a robot file (.yaml or .urdf) or a map"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
 
 // All problems are reported at once, each on its own line with its line number.
