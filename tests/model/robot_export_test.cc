@@ -2,6 +2,8 @@
 // meshes) or in the project's YAML format and read back, it is the same
 // model: dofs, masses, M(q), g(q), body poses, the fast tier's d* and the
 // collision pairs P_c, at 1000 seeded random configurations.
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <set>
 
@@ -114,6 +116,33 @@ TEST_F(M545Export, UrdfRoundTripIsTheSameModel) {
   EXPECT_EQ(copy.description().disabled_collisions.size(),
             original_->description().disabled_collisions.size());
   ExpectSameModel(*original_, copy, 21);
+}
+
+// The M545 exported once to tests/data/urdf/m545 (`apverify model export
+// --urdf`): the committed files load to the built-in model, and today's export
+// writes them again byte for byte (a change of either side shows here) but
+// for the comment naming where it was written from.
+TEST_F(M545Export, CommittedUrdfIsTheBuiltinModel) {
+  const std::string dir = APVERIFY_TEST_DATA_DIR "/urdf/m545";
+  RobotSource s;
+  s.path = dir + "/m545.urdf";
+  s.srdf = dir + "/m545.srdf";
+  s.use_ros_package_path = false;
+  const RobotModel copy(LoadRobot(s));
+  ExpectSameModel(*original_, copy, 24);
+  const UrdfExport now = DescriptionToUrdf(original_->description(), "m545_meshes");
+  const auto read = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const auto without_origin = [](std::string text) {
+    const size_t at = text.find("<!-- written by apverify from ");
+    if (at != std::string::npos) text.erase(at, text.find("-->", at) + 3 - at);
+    return text;
+  };
+  EXPECT_EQ(without_origin(read(s.path)), without_origin(now.urdf));
+  EXPECT_EQ(read(s.srdf), now.srdf);
+  for (const auto& m : now.meshes) EXPECT_EQ(read(dir + "/" + m.path), m.content) << m.path;
 }
 
 // The project's YAML format written and loaded back.
