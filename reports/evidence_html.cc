@@ -24,6 +24,7 @@ HtmlCell VerdictCell(Verdict v, const std::string& title = "") {
   switch (v) {
     case Verdict::kPass: return TextCell("pass", "pass", title);
     case Verdict::kFail: return TextCell("FAIL", "fail", title);
+    case Verdict::kNotExercised: return TextCell("not exercised", "na", title);
     default: return TextCell("n/a", "na", title);
   }
 }
@@ -196,6 +197,12 @@ std::string EvidenceToHtml(const Evidence& e, const Provenance& provenance,
   if (!e.reasons.empty()) {
     page.Section("", "Reasons");
     page.List(e.reasons, "reasons");
+  }
+  if (!e.not_exercised.empty() || !e.skipped.empty()) {
+    page.Section("", "What this evidence does not show");
+    std::vector<std::string> lines = e.not_exercised;
+    for (const auto& s : e.skipped) lines.push_back("not run by " + e.command + ": " + s);
+    page.List(lines, "not-shown");
   }
   page.Nav({{"robot", "robot"},
             {"parameters", "parameters"},

@@ -39,6 +39,8 @@ json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
   j["command"] = e.command;
   j["verdict"] = e.pass ? "pass" : "fail";
   j["reasons"] = e.reasons;
+  j["not_exercised"] = e.not_exercised;
+  j["not_run"] = e.skipped;
   j["config"] = {{"file", e.config_file}, {"name", e.config_name}, {"hash", e.config_hash}};
   j["seed"] = e.seed;
   j["provenance"] = ProvenanceToJson(provenance);

@@ -45,7 +45,7 @@ std::string EvidenceToJUnit(const Evidence& e) {
   auto count = [&](Verdict v) {
     ++tests;
     if (v == Verdict::kFail) ++failures;
-    if (v == Verdict::kNotApplicable) ++skipped;
+    if (v == Verdict::kNotApplicable || v == Verdict::kNotExercised) ++skipped;
   };
   auto suite = [&](const std::string& name, const std::string& cases, long n, long f, long s) {
     suites << "  <testsuite name=\"" << EscapeXml(name) << "\" tests=\"" << n << "\" failures=\""
@@ -74,7 +74,7 @@ std::string EvidenceToJUnit(const Evidence& e) {
       cases += XmlCase(cls, name, shown, m, r.wall_time_s);
       ++n;
       f += shown == Verdict::kFail;
-      s += shown == Verdict::kNotApplicable;
+      s += shown == Verdict::kNotApplicable || shown == Verdict::kNotExercised;
       count(shown);
     };
     for (const auto& i : r.invariants) add(i.id, i.verdict, i.detail);
@@ -119,6 +119,17 @@ std::string EvidenceToJUnit(const Evidence& e) {
       count(v);
     }
     suite("apverify.control_rate", cases, n, f, s);
+  }
+  if (!e.skipped.empty()) {  // what the command did not run: visible in CI, never a pass
+    std::string cases;
+    for (const std::string& s : e.skipped) {
+      const std::string name = s.substr(0, s.find(':'));
+      cases += XmlCase("apverify.not_run", name, Verdict::kNotExercised,
+                       "not run by " + e.command + ": " + s, 0);
+      count(Verdict::kNotExercised);
+    }
+    const long n = static_cast<long>(e.skipped.size());
+    suite("apverify.not_run", cases, n, 0, n);
   }
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<testsuites name=\"apverify " << EscapeXml(e.command) << " " << EscapeXml(e.config_name)

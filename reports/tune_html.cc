@@ -282,19 +282,28 @@ std::vector<std::string> InputFiles(const analysis::TuneConfig& c, const std::st
 std::string TuneReportHtml(const analysis::TuneConfig& c, const std::string& config_file,
                            const analysis::TuneRunResult& r, const TuneOutputs& w,
                            const std::string& out, const Provenance& provenance) {
-  const bool pass = r.held && r.fit.usable;
+  const bool pass = r.held && r.fit.usable && w.certify_verdict != "fail";
   HtmlPage page("apverify tune: " + c.name + " — " + (pass ? "HELD" : "FAIL"),
                 "apverify tune: " + c.name);
   std::string picked;
   for (const auto& f : c.problem.free)
     picked += std::string(picked.empty() ? "" : ", ") + analysis::ToString(f.param);
-  page.Verdict(pass, "Fitted parameters:", r.fit.usable ? (r.held ? "HELD" : "VIOLATED") : "NO USABLE FIT",
+  const char* label = !r.fit.usable ? "NO USABLE FIT"
+                      : !r.held      ? "VIOLATED"
+                      : w.certify_verdict == "fail" ? "HELD, NOT CERTIFIED"
+                                                    : "HELD";
+  page.Verdict(pass, "Fitted parameters:", label,
                EscapeXml(picked) + " fitted in " + std::to_string(r.fit.iterations) +
                    " iterations (" + EscapeXml(r.fit.termination.substr(0, r.fit.termination.find(':'))) +
                    "); the falsifier " +
                    (r.held ? "found no violation" : "found a violation") + " in " +
                    std::to_string(r.falsification.simulations) + " simulations (best rho " +
-                   Sig(r.falsification.best.robustness.rho) + ").");
+                   Sig(r.falsification.best.robustness.rho) + ")" +
+                   (w.certify_verdict.empty()
+                        ? std::string(".")
+                        : std::string("; certification of the chosen point: <a href=\"") +
+                              EscapeXml(w.certify_report) + "\">" +
+                              (w.certify_verdict == "pass" ? "PASS" : "FAIL") + "</a>."));
   HtmlRows nav = {{"parameters", "parameters"},   {"metrics", "metrics"},
                   {"reach", "reach"},             {"sensitivities", "sensitivities"},
                   {"ceres", "Ceres"},             {"tradeoff", "trade-off"},
@@ -320,14 +329,24 @@ std::string TuneReportHtml(const analysis::TuneConfig& c, const std::string& con
   page.List({out + "/tune.json", out + "/fitted_scenario.yaml (apverify simulate)",
              out + "/fitted_falsify.yaml (apverify falsify)",
              w.fitted_certify ? out + "/fitted_certify.yaml (apverify certify)"
-                              : std::string("no fitted_certify.yaml (not the built-in M545)"),
+                              : std::string("no fitted_certify.yaml (no certification config "
+                                            "of the tuned robot)"),
              out + "/ceres_summary.txt"});
-  if (w.fitted_certify)
-    page.Paragraph("Certify the chosen point: " +
+  if (!w.certify_verdict.empty()) {
+    const bool pass = w.certify_verdict == "pass";
+    page.Paragraph(std::string("<span id=\"certify-verdict\" data-certify-verdict=\"") +
+                   w.certify_verdict + "\">Certification of the chosen point: <strong>" +
+                   (pass ? "PASS" : "FAIL") + "</strong></span> (" +
+                   Code("apverify certify " + out + "/fitted_certify.yaml") + "): <a href=\"" +
+                   EscapeXml(w.certify_report) +
+                   "\">its report</a> has the runs, the invariants, the exact distance checks "
+                   "and the control-rate search.");
+  } else if (w.fitted_certify) {
+    page.Paragraph("Not certified here (tune --no-certify). Certify the chosen point: " +
                    Code("apverify certify " + out + "/fitted_certify.yaml --out " + out +
                         "/certify") +
-                   " (its report.html then has the verdict, the exact distance checks and the "
-                   "control-rate sweep).");
+                   ".");
+  }
 
   page.Section("provenance", "Provenance");
   const Provenance& p = provenance;

@@ -150,20 +150,11 @@ TuneOutputs WriteTuneOutputs(const analysis::TuneConfig& c, const std::string& c
   WriteFileAtomically(out + "/fitted_falsify.yaml",
                       analysis::ScenarioWithParamsYaml(c.falsify.scenario_path, fitted,
                                                        comment.str()));
-  // The shipped certification is of the built-in M545: only parameters
-  // fitted for that robot go into it.
-  std::error_code ec;
-  w.fitted_certify =
-      std::filesystem::equivalent(c.base.robot_path, model::BuiltinRobotPath(), ec);
+  w.fitted_certify = !certify_config.empty();
   if (w.fitted_certify)
     WriteFileAtomically(out + "/fitted_certify.yaml",
                         analysis::CertifyConfigWithParamsYaml(certify_config, fitted,
                                                               comment.str()));
-  else
-    std::fprintf(stderr,
-                 "note: no fitted_certify.yaml: the shipped certification config is of the "
-                 "built-in M545, the tuned robot is %s\n",
-                 c.base.robot_path.c_str());
   WriteFileAtomically(out + "/ceres_summary.txt", r.fit.full_report);
   return w;
 }
@@ -265,8 +256,14 @@ json TuneJson(const analysis::TuneConfig& c, const std::string& config_file,
   j["outputs"] = {{"report", out + "/report.html"},
                   {"fitted_scenario", out + "/fitted_scenario.yaml"},
                   {"fitted_falsify", out + "/fitted_falsify.yaml"},
-                  {"fitted_certify", out + "/fitted_certify.yaml"},
+                  {"fitted_certify",
+                   w.fitted_certify ? json(out + "/fitted_certify.yaml") : json(nullptr)},
                   {"ceres_summary", out + "/ceres_summary.txt"}};
+  if (!w.certify_verdict.empty())
+    j["certification"] = {{"verdict", w.certify_verdict},
+                          {"config", out + "/fitted_certify.yaml"},
+                          {"report", out + "/" + w.certify_report},
+                          {"evidence", out + "/certify/evidence.json"}};
   j["wall_time_s"] = {{"setup", r.setup_s}, {"fit", r.fit_s}, {"falsify", r.falsify_s},
                       {"tradeoff", r.tradeoff_s}, {"total", r.total_s}};
   j["provenance"] = ProvenanceToJson(provenance);
@@ -325,9 +322,14 @@ std::string TuneSummaryText(const analysis::TuneConfig& c, const analysis::TuneR
                       .c_str(),
                   p.chosen() ? "  (chosen)" : "");
   }
+  if (!w.certify_verdict.empty())
+    t += Printf("  certification of the chosen point: %s (%s/%s)\n",
+                w.certify_verdict == "pass" ? "PASS" : "FAIL", out.c_str(),
+                w.certify_report.c_str());
   t += Printf("  wrote %s/report.html, tune.json, fitted_scenario.yaml, fitted_falsify.yaml, "
-              "fitted_certify.yaml, ceres_summary.txt%s\n",
-              out.c_str(), w.sweep_figure.empty() ? "" : (", " + w.sweep_figure).c_str());
+              "%sceres_summary.txt%s\n",
+              out.c_str(), w.fitted_certify ? "fitted_certify.yaml, " : "",
+              w.sweep_figure.empty() ? "" : (", " + w.sweep_figure).c_str());
   return t;
 }
 

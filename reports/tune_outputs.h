@@ -22,13 +22,19 @@ struct TuneOutputs {
   /// Relative to OUT: figures/reach_map.png, figures/speed_budget.png,
   /// figures/tradeoff.png.
   std::string reach_figure, speed_figure, tradeoff_figure;
-  bool fitted_certify{false};   ///< OUT/fitted_certify.yaml (built-in M545 only)
+  bool fitted_certify{false};   ///< OUT/fitted_certify.yaml written
+  /// The certification of the chosen point (tune runs it on
+  /// fitted_certify.yaml into OUT/certify unless told not to): "pass",
+  /// "fail", or "" when it did not run.
+  std::string certify_verdict;
+  std::string certify_report;   ///< relative to OUT: certify/report.html
 };
 
 /// Writes every output into `out` but tune.json and report.html.
-/// `certify_config` is the default certification config the fitted one
-/// derives from; `plots` asks for the figures (gnuplot; skipped with a
-/// warning if it is missing).
+/// `certify_config` is the certification config the fitted one derives from
+/// (its method replaced by the fitted parameters; it must run the tuned
+/// robot), or "" for none; `plots` asks for the figures (gnuplot; skipped
+/// with a warning if it is missing).
 TuneOutputs WriteTuneOutputs(const analysis::TuneConfig& config, const std::string& config_file,
                              const analysis::TuneRunResult& result, const std::string& out,
                              const std::string& certify_config, bool plots);

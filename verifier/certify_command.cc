@@ -35,6 +35,8 @@ void PrintVerdict(const analysis::Evidence& e) {
               e.pass ? "PASS" : "FAIL", e.config_name.c_str(), e.runs.size(),
               e.falsification.size(), e.wall_time_s);
   for (const auto& r : e.reasons) std::printf("  - %s\n", r.c_str());
+  for (const auto& n : e.not_exercised) std::printf("  not shown: %s\n", n.c_str());
+  for (const auto& s : e.skipped) std::printf("  not run by %s: %s\n", e.command.c_str(), s.c_str());
   for (const auto& f : e.falsification)
     if (!f.counterexample_file.empty())
       std::printf("counterexample: %s\n  replay: %s\n", f.counterexample_file.c_str(),
@@ -141,6 +143,11 @@ int RunCertify(const CertifyOptions& o) {
   reports::WriteFileAtomically(junit, junit_text);
   reports::WriteFileAtomically(report, html);
   reports::WriteFileAtomically(evidence, json);
+  if (!o.print) {
+    Log(std::string("certify: verdict: ") + (e.pass ? "PASS" : "FAIL") + " (" + o.out +
+        "/report.html)");
+    return e.pass ? kOk : kFailed;
+  }
   if (o.json) std::cout << json;
   PrintVerdict(e);
   std::printf("wrote %s/report.html, %s/evidence.json and %s/junit.xml\n", o.out.c_str(),

@@ -125,9 +125,15 @@ struct TuneOptions {
   std::string out{"out/tune"};   ///< folder of every output
   bool plots{true};              ///< render the figures with gnuplot
   bool json{false};              ///< print tune.json
+  /// The certification config fitted_certify.yaml derives from (the fitted
+  /// parameters replace its method); empty = DefaultCertifyConfig() when
+  /// the tuned robot is the built-in M545, none otherwise.
+  std::string certify_config;
+  bool certify{true};            ///< certify the chosen point into OUT/certify
 };
-/// Exit 0: fitted and no violation found with the fitted parameters; 1: the
-/// falsifier found one (or Ceres gave no usable solution); 2: bad input.
+/// Exit 0: fitted, no violation found with the fitted parameters and, when
+/// certified, the certification passed; 1: the falsifier found one, Ceres
+/// gave no usable solution or the certification failed; 2: bad input.
 int RunTune(const TuneOptions& o);
 
 struct CertifyOptions {
@@ -135,6 +141,9 @@ struct CertifyOptions {
   std::string out{"out/certify"};   ///< folder of report.html, evidence.json, junit.xml
   bool plots{true};                 ///< figures (gnuplot) in the report
   bool json{false};                 ///< print evidence.json
+  /// Print the verdict and what was written on stdout (tune sets false: its
+  /// stdout is its own; the log on stderr still has the verdict).
+  bool print{true};
 };
 /// The shipped config: the built-in M545 with AP+ (Table 1).
 std::string DefaultCertifyConfig();

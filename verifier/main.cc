@@ -357,6 +357,14 @@ int main(int argc, char** argv) {
   tune_cmd->add_option("--out", tune.out, "Output folder")->capture_default_str();
   tune_cmd->add_flag("!--no-plots", tune.plots, "Skip the figures (no gnuplot needed)");
   tune_cmd->add_flag("--json", tune.json, "Print tune.json");
+  tune_cmd->add_option("--certify-config", tune.certify_config,
+                       "Certification config of the tuned robot that OUT/fitted_certify.yaml "
+                       "derives from (its method replaced by the fitted parameters); default: "
+                       "the shipped one for the built-in M545")
+      ->check(CLI::ExistingFile);
+  tune_cmd->add_flag("!--no-certify", tune.certify,
+                     "Do not certify the chosen point (by default tune runs certify on "
+                     "fitted_certify.yaml into OUT/certify and links its verdict)");
 
   // ---- certify / check --------------------------------------------------------
   CertifyOptions cert;

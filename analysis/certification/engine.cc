@@ -93,7 +93,14 @@ Evidence RunCertification(const CertifyConfig& config, const CertificationOption
   if (options.experiments) c.RunExperiments();
   c.RunFalsification();
   if (options.rate_sweep) c.RunRateSweep();
-  return c.Finish();
+  Evidence e = c.Finish();
+  if (!options.experiments && config.experiments)
+    e.skipped.push_back("experiments: the paper's three comparison experiments, AP against AP+ "
+                        "(only certify runs them)");
+  if (!options.rate_sweep && !config.rate_sweep.rates.empty())
+    e.skipped.push_back("control-rate search: the falsification plan's search at other control "
+                        "rates, the boundary and the required rate (only certify runs it)");
+  return e;
 }
 
 }  // namespace apverify::analysis

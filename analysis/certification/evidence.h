@@ -117,6 +117,13 @@ struct Evidence {
   std::string experiments_table;  ///< Markdown of the comparison, if run
   bool pass{false};
   std::vector<std::string> reasons;  ///< why not, one line each
+  /// Invariants no run deciding the verdict gave a tick to judge (say
+  /// "dissipation: ..."): the evidence shows nothing about them. Not a reason
+  /// to fail, but never to be read as a pass.
+  std::vector<std::string> not_exercised;
+  /// Stages the command did not run (check: the experiments and the
+  /// control-rate search), one line each naming what only certify does.
+  std::vector<std::string> skipped;
   double wall_time_s{0};
 };
 

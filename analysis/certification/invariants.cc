@@ -19,6 +19,7 @@ const char* ToString(Verdict v) {
     case Verdict::kPass: return "pass";
     case Verdict::kFail: return "fail";
     case Verdict::kNotApplicable: return "n/a";
+    case Verdict::kNotExercised: return "not exercised";
   }
   return "?";
 }
@@ -94,7 +95,7 @@ InvariantResult InvariantMonitor::AboveCeiling(const char* id, const char* rule,
   if (!energy_law_) {
     r.detail = std::string(no_law) + ToString(method_);
   } else if (ticks == 0) {
-    r.verdict = Verdict::kPass;
+    r.verdict = Verdict::kNotExercised;  // no tick to judge: neither a pass nor a fail
     r.detail = never;
   } else {
     r.worst = worst;

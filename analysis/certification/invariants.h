@@ -43,8 +43,11 @@ struct InvariantTolerances {
   double distance_agreement{1e-9};
 };
 
-enum class Verdict { kPass, kFail, kNotApplicable };
-/// "pass", "fail", "n/a".
+/// kNotApplicable: the rule does not apply to the method (dissipation for
+/// AP); kNotExercised: it applies, but the run never gave it a tick to judge
+/// (dissipation when E_A never exceeded E_A,max): nothing was shown either way.
+enum class Verdict { kPass, kFail, kNotApplicable, kNotExercised };
+/// "pass", "fail", "n/a", "not exercised".
 const char* ToString(Verdict v);
 
 /// The outcome of one invariant on one run.
@@ -75,7 +78,7 @@ class InvariantMonitor {
 
  private:
   // A rule that applies on the ticks above E_A,max: the worst value seen
-  // there against `limit` (pass if it never applied).
+  // there against `limit` (not exercised if it never applied).
   InvariantResult AboveCeiling(const char* id, const char* rule, const char* no_law,
                                const char* never, const char* worst_format,
                                const char* ticks_unit, double limit, long ticks, double worst,

@@ -64,6 +64,8 @@ void Certification::RunExperiments() {
       fs::weakly_canonical(c_.robot_path) == fs::weakly_canonical(model::BuiltinRobotPath());
   if (!builtin) {
     Stage("experiments skipped: they are defined on the built-in M545");
+    e_.skipped.push_back("experiments: defined on the built-in M545 only, not on " +
+                         c_.robot.name);
     return;
   }
   std::vector<ExperimentResult> results;

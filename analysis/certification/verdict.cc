@@ -8,6 +8,13 @@ namespace apverify::analysis {
 
 void DecideVerdict(Evidence* e) {
   e->reasons.clear();
+  e->not_exercised.clear();
+  // Only an energy law bounds E_A: AP and no module are baselines, whose
+  // runs are evidence of nothing but themselves.
+  if (e->method != Method::kApPlus && e->method != Method::kApPlusSwitch)
+    e->reasons.push_back(std::string("method ") + ToString(e->method) +
+                         " is a baseline without an energy bound: only ap+ and ap+switch can "
+                         "be certified (its runs are reported, never a pass)");
   for (const ParamWarning& w : e->warnings)
     if (w.kind == ParamWarning::Kind::kUnsafe) e->reasons.push_back("parameters: " + w.text);
   for (const RunEvidence& r : e->runs) {
@@ -42,6 +49,22 @@ void DecideVerdict(Evidence* e) {
                              ToString(r.classification) + " violation, rho = " +
                              model::FormatSignificant(r.best_rho) +
                              (r.replay_command.empty() ? "" : "; replay: " + r.replay_command));
+  // An invariant that applies but that no deciding run ever exercised.
+  for (const std::string& id : InvariantIds()) {
+    bool applies = false, exercised = false;
+    for (const RunEvidence& r : e->runs) {
+      if (!r.counts) continue;
+      for (const InvariantResult& i : r.invariants) {
+        if (i.id != id || i.verdict == Verdict::kNotApplicable) continue;
+        applies = true;
+        exercised = exercised || i.verdict != Verdict::kNotExercised;
+      }
+    }
+    if (applies && !exercised)
+      e->not_exercised.push_back(id + ": not exercised by any run that decides the verdict "
+                                      "(no tick where it applies): the evidence shows nothing "
+                                      "about it");
+  }
   e->pass = e->reasons.empty();
 }
 

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "model/number_format.h"
+#include "model/robot_block.h"
 #include "model/yaml_reader.h"
 
 namespace apverify::analysis {
@@ -47,6 +48,13 @@ void Absolute(YAML::Node node, const std::string& base_path) {
                .string();
 }
 
+// The robot: key (a file name or a block) naming the same files from anywhere.
+void AbsoluteRobot(YAML::Node root, const std::string& base_path) {
+  if (root["robot"].IsDefined())
+    root["robot"] = model::AbsoluteRobotBlock(
+        root["robot"], std::filesystem::path(base_path).parent_path().string());
+}
+
 std::string Emit(const YAML::Node& root, const std::string& comment) {
   YAML::Emitter out;
     out << root;
@@ -61,7 +69,7 @@ std::string Emit(const YAML::Node& root, const std::string& comment) {
 std::string ScenarioWithParamsYaml(const std::string& base_path, const ApPlusParams& p,
                                    const std::string& comment) {
   YAML::Node root = LoadYamlFile(base_path, "scenario");
-  Absolute(root["robot"], base_path);
+  AbsoluteRobot(root, base_path);
   if (root["name"].IsDefined() && root["name"].IsScalar())
     root["name"] = root["name"].Scalar() + "_tuned";
   root["method"] = MethodNode(p);
@@ -71,7 +79,7 @@ std::string ScenarioWithParamsYaml(const std::string& base_path, const ApPlusPar
 std::string CertifyConfigWithParamsYaml(const std::string& config_path, const ApPlusParams& p,
                                         const std::string& comment) {
   YAML::Node root = LoadYamlFile(config_path, "certification config");
-  Absolute(root["robot"], config_path);
+  AbsoluteRobot(root, config_path);
   for (YAML::Node list : {root["scenarios"], root["falsification"]["scenarios"]})
     if (list.IsDefined() && list.IsSequence())
       for (size_t i = 0; i < list.size(); ++i) Absolute(list[i], config_path);

@@ -188,7 +188,13 @@ TEST_F(CertifyTest, CheckGatesTheDefaultAndTheMutant) {
   EXPECT_THAT(g.out, HasSubstr("verdict: PASS"));
   const std::string junit = ReadFile((good / "junit.xml").string());
   EXPECT_THAT(junit, HasSubstr("failures=\"0\""));
+  // What the gate did not run is said, in its output, JUnit and evidence.
+  EXPECT_THAT(g.out, HasSubstr("not run by check: experiments"));
+  EXPECT_THAT(g.out, HasSubstr("not run by check: control-rate search"));
+  EXPECT_THAT(junit, HasSubstr("<testsuite name=\"apverify.not_run\" tests=\"2\" failures=\"0\" "
+                               "skipped=\"2\">"));
   const json e = Json(good / "evidence.json");
+  EXPECT_EQ(e["not_run"].size(), 2u);
   EXPECT_EQ(e["config"]["file"], kDefault);
   // The overspeed scenario starts above E_A,max: dissipation and limiting
   // were checked on real ticks, not vacuously.

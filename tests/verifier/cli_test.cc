@@ -515,9 +515,11 @@ TEST_F(CliTest, TuneSmallStaticProblem) {
                         << dir << "/mutants/ap_plus_control.yaml, budget: 2}\n";
   const fs::path out = dir_ / "tune";
   const CommandResult t =
-      Apverify("tune '" + config.string() + "' --no-plots --json --out '" + out.string() + "'");
+      Apverify("tune '" + config.string() + "' --no-plots --no-certify --json --out '" +
+               out.string() + "'");
   ASSERT_EQ(t.exit_code, 0) << t.err;
   const json j = ParseJson(t);
+  EXPECT_FALSE(j.contains("certification"));  // --no-certify
   const double fitted = j.at("tuned").at("E_A_trans").at("fitted").get<double>();
   EXPECT_GE(fitted, 3000.0);
   EXPECT_LE(fitted, 6600.0);  // E_A,max - gap

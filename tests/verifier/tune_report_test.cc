@@ -1,8 +1,9 @@
 // End to end: `apverify tune` on a small copy of the shipped M545 config
 // (tests/data/tune/quick.yaml) writes report.html next to tune.json; the
 // report renders in headless Chromium 1400 px wide with every figure
-// decoded and every table within the window, and the trade-off has five
-// margins, each with its fit, metrics and falsification.
+// decoded and every table within the window, the trade-off has five
+// margins, each with its fit, metrics and falsification, and the chosen
+// point's certification (a small config) is run and its verdict linked.
 #include <unistd.h>
 
 #include <cmath>
@@ -31,12 +32,22 @@ TEST(TuneReportTest, QuickConfigReportRendersWithTheTradeoff) {
   fs::create_directories(dir);
   const fs::path out = dir / "out";
   const std::string config = std::string(APVERIFY_TEST_DATA_DIR) + "/tune/quick.yaml";
+  const std::string certify = std::string(APVERIFY_TEST_DATA_DIR) + "/certify/quick.yaml";
   const auto r = test::RunCommand(std::string("'") + APVERIFY_BIN + "' tune '" + config +
-                                      "' --out '" + out.string() + "'",
+                                      "' --out '" + out.string() + "' --certify-config '" +
+                                      certify + "'",
                                   (dir / "stderr.txt").string());
-  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  // The fitted parameters hold the falsification; the chosen point's
+  // certification decides the rest of the exit status (on this small config
+  // its falsification saturates the actuators: FAIL, exit 1).
+  const json cert = json::parse(test::ReadFile((out / "certify/evidence.json").string()));
+  const std::string verdict = cert.at("verdict");
+  ASSERT_EQ(r.exit_code, verdict == "pass" ? 0 : 1) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("trade-off (5 fits"));
+  EXPECT_THAT(r.out, HasSubstr(std::string("certification of the chosen point: ") +
+                               (verdict == "pass" ? "PASS" : "FAIL")));
   const json j = json::parse(test::ReadFile((out / "tune.json").string()));
+  EXPECT_TRUE(j.at("falsification").at("held").get<bool>());
   const json& points = j.at("tradeoff").at("points");
   ASSERT_EQ(points.size(), 5u);
   double last_margin = INFINITY;
@@ -56,9 +67,16 @@ TEST(TuneReportTest, QuickConfigReportRendersWithTheTradeoff) {
   EXPECT_EQ(chosen, 1);
   EXPECT_EQ(j.at("sensitivities").at("jacobian_d_residual_d_fraction").size(), 5u);  // 2 + 3 priors
   EXPECT_EQ(j.at("outputs").at("report"), out.string() + "/report.html");
+  // The chosen point certified: its own evidence, whose verdict tune.json
+  // and the page repeat, and whose parameters are the fitted ones.
+  EXPECT_EQ(j.at("certification").at("verdict"), cert.at("verdict"));
+  EXPECT_EQ(cert.at("parameters").at("E_A_max"), j.at("fitted_parameters").at("E_A_max"));
+  EXPECT_TRUE(fs::exists(out / "certify/report.html"));
 
   const std::string html = test::ReadFile((out / "report.html").string());
-  EXPECT_THAT(html, HasSubstr("data-verdict=\"pass\""));
+  EXPECT_THAT(html, HasSubstr(std::string("data-verdict=\"") + (verdict == "pass" ? "pass" : "fail")));
+  EXPECT_THAT(html, HasSubstr("data-certify-verdict=\"" + cert.at("verdict").get<std::string>()));
+  EXPECT_THAT(html, HasSubstr("<a href=\"certify/report.html\">"));
   EXPECT_THAT(html, Not(HasSubstr("http://")));  // self-contained
   EXPECT_THAT(html, Not(HasSubstr("https://")));
   EXPECT_THAT(html, Not(HasSubstr("is missing")));

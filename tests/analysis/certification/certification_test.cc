@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "analysis/certification/certify_config.h"
+#include "analysis/certification/evidence.h"
 #include "analysis/certification/invariants.h"
 #include "analysis/simulation/scenario.h"
 #include "analysis/simulation/simulator.h"
@@ -142,10 +143,50 @@ TEST(InvariantMonitor, LimitingThresholdFollowsTheLaw) {
     InvariantMonitor m(method, SafetyParams{});
     m.Observe(Row(0.0, 6800, 0.5, 3.0));  // exactly E_A,max, f_o^L = 3
     const auto r = m.Finish(Completed());
+    // AP+ limits from E_A >= E_A,max (eq. 19: lambda_E = 0 there); the
+    // switching law (eq. 13) only above it: no tick to judge.
     EXPECT_EQ(Find(r, "limiting").verdict,
-              method == Method::kApPlus ? Verdict::kFail : Verdict::kPass)
+              method == Method::kApPlus ? Verdict::kFail : Verdict::kNotExercised)
         << ToString(method);
   }
+}
+
+// A run that never exceeds E_A,max shows nothing about dissipation and
+// limiting: "not exercised", never "pass"; the verdict lists them as not
+// shown, and a baseline method (AP) is never certified.
+TEST(InvariantMonitor, RulesWithoutATickAreNotExercised) {
+  InvariantMonitor m(Method::kApPlus, SafetyParams{});
+  m.Observe(Row(0.000, 100, 0.5));
+  m.Observe(Row(0.001, 200, 0.4, 50.0));  // f_o^L > 0 below E_A,max: allowed
+  const auto r = m.Finish(Completed());
+  EXPECT_EQ(Find(r, "dissipation").verdict, Verdict::kNotExercised);
+  EXPECT_EQ(Find(r, "dissipation").ticks_checked, 0);
+  EXPECT_EQ(Find(r, "limiting").verdict, Verdict::kNotExercised);
+  EXPECT_STREQ(ToString(Verdict::kNotExercised), "not exercised");
+  Evidence e;
+  e.method = Method::kApPlus;
+  RunEvidence run;
+  run.counts = true;
+  run.invariants = r;
+  e.runs = {run};
+  DecideVerdict(&e);
+  EXPECT_TRUE(e.pass);
+  ASSERT_EQ(e.not_exercised.size(), 2u);
+  EXPECT_THAT(e.not_exercised[0], HasSubstr("dissipation: not exercised"));
+  EXPECT_THAT(e.not_exercised[1], HasSubstr("limiting: not exercised"));
+  // One run that exercised them is enough.
+  InvariantMonitor hot(Method::kApPlus, SafetyParams{});
+  hot.Observe(Row(0.000, 7000, 0.5));
+  hot.Observe(Row(0.001, 6900, 0.5));
+  run.invariants = hot.Finish(Completed());
+  e.runs.push_back(run);
+  DecideVerdict(&e);
+  EXPECT_TRUE(e.not_exercised.empty());
+  e.method = Method::kAp;
+  DecideVerdict(&e);
+  EXPECT_FALSE(e.pass);
+  ASSERT_FALSE(e.reasons.empty());
+  EXPECT_THAT(e.reasons[0], HasSubstr("method ap is a baseline"));
 }
 
 Scenario Load(const std::string& file) { return LoadScenario(kScenarios + "/" + file); }
