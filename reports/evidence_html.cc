@@ -198,9 +198,9 @@ std::string EvidenceToHtml(const Evidence& e, const Provenance& provenance,
     page.Section("", "Reasons");
     page.List(e.reasons, "reasons");
   }
-  if (!e.not_exercised.empty() || !e.skipped.empty()) {
+  if (!e.not_shown.empty() || !e.skipped.empty()) {
     page.Section("", "What this evidence does not show");
-    std::vector<std::string> lines = e.not_exercised;
+    std::vector<std::string> lines = e.not_shown;
     for (const auto& s : e.skipped) lines.push_back("not run by " + e.command + ": " + s);
     page.List(lines, "not-shown");
   }

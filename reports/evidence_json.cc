@@ -39,7 +39,7 @@ json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
   j["command"] = e.command;
   j["verdict"] = e.pass ? "pass" : "fail";
   j["reasons"] = e.reasons;
-  j["not_exercised"] = e.not_exercised;
+  j["not_shown"] = e.not_shown;
   j["not_run"] = e.skipped;
   j["config"] = {{"file", e.config_file}, {"name", e.config_name}, {"hash", e.config_hash}};
   j["seed"] = e.seed;

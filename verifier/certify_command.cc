@@ -35,7 +35,7 @@ void PrintVerdict(const analysis::Evidence& e) {
               e.pass ? "PASS" : "FAIL", e.config_name.c_str(), e.runs.size(),
               e.falsification.size(), e.wall_time_s);
   for (const auto& r : e.reasons) std::printf("  - %s\n", r.c_str());
-  for (const auto& n : e.not_exercised) std::printf("  not shown: %s\n", n.c_str());
+  for (const auto& n : e.not_shown) std::printf("  not shown: %s\n", n.c_str());
   for (const auto& s : e.skipped) std::printf("  not run by %s: %s\n", e.command.c_str(), s.c_str());
   for (const auto& f : e.falsification)
     if (!f.counterexample_file.empty())

@@ -31,7 +31,8 @@ class ConfigParser {
     c.inputs.push_back(r_.path());
     const YAML::Node& root = r_.root();
     if (!r_.CheckMap(root, "", {"name", "seed", "robot", "method", "scenarios", "experiments",
-                                "falsification", "rate_sweep", "invariants", "scenario_duration"}))
+                                "falsification", "rate_sweep", "invariants", "scenario_duration",
+                                "evidence_floor"}))
       return c;
     c.name = r_.String(root, "", "name");
     Seed(root, &c);
@@ -48,6 +49,7 @@ class ConfigParser {
     Falsification(root, &c);
     RateSweep(root, &c);
     Invariants(root, &c);
+    Floor(root, &c);
     return c;
   }
 
@@ -255,10 +257,45 @@ class ConfigParser {
                             "distance_agreement_tolerance"}))
       return;
     InvariantTolerances& t = c->tolerances;
-    t.energy_rise = Positive(n, k, "energy_rise_tolerance", t.energy_rise, true);
-    t.limited_nominal = Positive(n, k, "limited_nominal_tolerance", t.limited_nominal, true);
-    t.distance_agreement =
-        Positive(n, k, "distance_agreement_tolerance", t.distance_agreement, true);
+    t.energy_rise = Capped(n, k, "energy_rise_tolerance", t.energy_rise, kMaxEnergyRiseTolerance);
+    t.limited_nominal =
+        Capped(n, k, "limited_nominal_tolerance", t.limited_nominal, kMaxLimitedNominalTolerance);
+    t.distance_agreement = Capped(n, k, "distance_agreement_tolerance", t.distance_agreement,
+                                  kMaxDistanceAgreementTolerance);
+  }
+
+  // A tolerance >= 0 and at most `cap`.
+  double Capped(const YAML::Node& n, const std::string& k, const char* name, double fallback,
+                double cap) {
+    const double v = Positive(n, k, name, fallback, true);
+    if (v > cap)
+      r_.Error(n[name], Dot(k, name),
+               "must be at most " + model::FormatNumber(cap) + " (a looser check certifies nothing)");
+    return v;
+  }
+
+  // evidence_floor: the least evidence a PASS needs (defaults: EvidenceFloor).
+  void Floor(const YAML::Node& root, CertifyConfig* c) {
+    const std::string k = "evidence_floor";
+    const YAML::Node n = root["evidence_floor"];
+    if (!n.IsDefined()) return;
+    if (!r_.CheckMap(n, k, {"falsification_simulations", "falsification_horizon",
+                            "control_points", "suite_time"}))
+      return;
+    const EvidenceFloor d;
+    EvidenceFloor& f = c->floor;
+    f.falsification_simulations =
+        r_.Integer(n, k, "falsification_simulations", static_cast<int>(d.falsification_simulations));
+    f.falsification_horizon = Positive(n, k, "falsification_horizon", d.falsification_horizon, true);
+    f.control_points = r_.Integer(n, k, "control_points", d.control_points);
+    f.suite_time = Positive(n, k, "suite_time", d.suite_time, true);
+    if (f.falsification_simulations < 1)
+      r_.Error(n["falsification_simulations"], Dot(k, "falsification_simulations"), "must be >= 1");
+    if (f.control_points < 1)
+      r_.Error(n["control_points"], Dot(k, "control_points"), "must be >= 1");
+    f.lowered = f.falsification_simulations < d.falsification_simulations ||
+                f.falsification_horizon < d.falsification_horizon ||
+                f.control_points < d.control_points || f.suite_time < d.suite_time;
   }
 
   YamlReader& r_;

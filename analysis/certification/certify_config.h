@@ -69,6 +69,7 @@ struct CertifyConfig {
   FalsificationPlan falsification;
   RateSweepPlan rate_sweep;
   InvariantTolerances tolerances;
+  EvidenceFloor floor;          ///< the least evidence a PASS needs
   /// Every file the result depends on (the config, its scenarios, the robot),
   /// for the config hash.
   std::vector<std::string> inputs;

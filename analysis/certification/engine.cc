@@ -39,6 +39,8 @@ Certification::Certification(const CertifyConfig& c, CertificationOptions o,
   e_.params = c.params;
   e_.warnings = c.warnings;
   e_.tolerances = c.tolerances;
+  e_.floor = c.floor;
+  e_.control_points = c.falsification.search.space.control_points;
   Stage("validating the robot " + model::DescribeRobotSource(c.robot_source) + " and the " + std::string(ToString(c.method)) +
         " parameters");
   model_ = std::make_shared<const model::RobotModel>(c.robot);

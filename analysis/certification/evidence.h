@@ -103,6 +103,8 @@ struct Evidence {
   SafetyParams params;
   std::vector<ParamWarning> warnings;  ///< the parameters' (kUnsafe: a precondition broken)
   InvariantTolerances tolerances;
+  EvidenceFloor floor;             ///< the least evidence a PASS needs (the config's)
+  int control_points{0};           ///< per dof of the falsification's schedules
   std::vector<RunEvidence> runs;
   std::vector<FalsificationEvidence> falsification;
   std::vector<RateEvidence> rate_sweep;
@@ -117,10 +119,11 @@ struct Evidence {
   std::string experiments_table;  ///< Markdown of the comparison, if run
   bool pass{false};
   std::vector<std::string> reasons;  ///< why not, one line each
-  /// Invariants no run deciding the verdict gave a tick to judge (say
-  /// "dissipation: ..."): the evidence shows nothing about them. Not a reason
-  /// to fail, but never to be read as a pass.
-  std::vector<std::string> not_exercised;
+  /// What the evidence does not show, one line each: invariants no run
+  /// deciding the verdict gave a tick to judge ("dissipation: ..."), an
+  /// evidence floor the config lowered. Not reasons to fail, but never to be
+  /// read as a pass.
+  std::vector<std::string> not_shown;
   /// Stages the command did not run (check: the experiments and the
   /// control-rate search), one line each naming what only certify does.
   std::vector<std::string> skipped;

@@ -31,6 +31,30 @@
 
 namespace apverify::analysis {
 
+/// The least evidence a PASS needs. Below it the verdict fails as
+/// "insufficient evidence", whatever the runs showed. A config may set its
+/// own floor (`evidence_floor:`, e.g. for a smoke test); the evidence then
+/// says that it was lowered. The defaults (docs/certification.md):
+struct EvidenceFloor {
+  /// Simulations of the falsification stage in all (the default config
+  /// makes 120; with fewer, one unlucky search decides the verdict).
+  long falsification_simulations{100};
+  /// [s] the horizon of every falsification scenario (a torque schedule
+  /// needs time to drive the machine through the potential's range).
+  double falsification_horizon{1.0};
+  /// Control points per dof of the searched schedules (1 is a constant
+  /// torque: it cannot reverse, which the worst inputs do).
+  int control_points{2};
+  /// [s] simulated by the scenario suite in all.
+  double suite_time{5.0};
+  bool lowered{false};  ///< the config set a floor below these defaults
+};
+
+/// Largest tolerances a config may set: looser checks certify nothing.
+constexpr double kMaxEnergyRiseTolerance = 1e-3;      ///< x V_c_hat per tick
+constexpr double kMaxLimitedNominalTolerance = 1e-6;  ///< [N, N m]
+constexpr double kMaxDistanceAgreementTolerance = 1e-6;  ///< [m]
+
 /// Tolerances of the checks (all >= 0).
 struct InvariantTolerances {
   /// Largest rise of E_A from one tick to the next while E_A > E_A,max,

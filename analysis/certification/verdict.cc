@@ -8,7 +8,7 @@ namespace apverify::analysis {
 
 void DecideVerdict(Evidence* e) {
   e->reasons.clear();
-  e->not_exercised.clear();
+  e->not_shown.clear();
   // Only an energy law bounds E_A: AP and no module are baselines, whose
   // runs are evidence of nothing but themselves.
   if (e->method != Method::kApPlus && e->method != Method::kApPlusSwitch)
@@ -49,6 +49,16 @@ void DecideVerdict(Evidence* e) {
                              ToString(r.classification) + " violation, rho = " +
                              model::FormatSignificant(r.best_rho) +
                              (r.replay_command.empty() ? "" : "; replay: " + r.replay_command));
+  if (e->floor.lowered) {
+    const EvidenceFloor& fl = e->floor;
+    e->not_shown.push_back(
+        "evidence floor: lowered by the config (falsification " +
+        std::to_string(fl.falsification_simulations) + " simulations, horizon " +
+        model::FormatNumber(fl.falsification_horizon) + " s, " + std::to_string(fl.control_points) +
+        " control point(s) per dof, suite " + model::FormatNumber(fl.suite_time) +
+        " s): below the defaults, a PASS is a smoke test, not a certification");
+  }
+
   // An invariant that applies but that no deciding run ever exercised.
   for (const std::string& id : InvariantIds()) {
     bool applies = false, exercised = false;
@@ -61,10 +71,40 @@ void DecideVerdict(Evidence* e) {
       }
     }
     if (applies && !exercised)
-      e->not_exercised.push_back(id + ": not exercised by any run that decides the verdict "
+      e->not_shown.push_back(id + ": not exercised by any run that decides the verdict "
                                       "(no tick where it applies): the evidence shows nothing "
                                       "about it");
   }
+  // The evidence floor: a PASS needs a minimum of evidence (a violation
+  // found is conclusive whatever the amount, so this is judged last, and
+  // only when nothing else failed).
+  const EvidenceFloor& fl = e->floor;
+  const bool failed = !e->reasons.empty();
+  auto insufficient = [&](const std::string& what) {
+    if (!failed)
+      e->reasons.push_back("insufficient evidence: " + what +
+                           (fl.lowered ? " (the config's evidence_floor)" : " (evidence_floor)"));
+  };
+  long simulations = 0;
+  for (const FalsificationEvidence& f : e->falsification) {
+    simulations += f.simulations;
+    if (f.duration < fl.falsification_horizon)
+      insufficient("falsification of " + f.scenario + " over " + model::FormatNumber(f.duration) +
+                   " s; the floor is " + model::FormatNumber(fl.falsification_horizon) + " s");
+  }
+  if (simulations < fl.falsification_simulations)
+    insufficient("the falsification made " + std::to_string(simulations) +
+                 " simulations; the floor is " + std::to_string(fl.falsification_simulations));
+  if (!e->falsification.empty() && e->control_points < fl.control_points)
+    insufficient("the searched schedules have " + std::to_string(e->control_points) +
+                 " control point(s) per dof; the floor is " + std::to_string(fl.control_points));
+  double suite = 0;
+  for (const RunEvidence& r : e->runs)
+    if (r.counts && r.group == "scenario") suite += r.duration;
+  if (suite < fl.suite_time)
+    insufficient("the scenario suite simulated " + model::FormatNumber(suite) +
+                 " s; the floor is " + model::FormatNumber(fl.suite_time) + " s");
+
   e->pass = e->reasons.empty();
 }
 

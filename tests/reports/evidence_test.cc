@@ -92,6 +92,7 @@ RunEvidence MakeRun(const std::string& name, bool counts, Verdict energy) {
 
 TEST(EvidenceToJUnit, OneCasePerInvariantAndComparisonFailuresSkipped) {
   Evidence e;
+  e.floor = analysis::EvidenceFloor{0, 0, 0, 0};  // a hand-made evidence: no floor
   e.command = "check";
   e.config_name = "cfg<1>";
   e.runs = {MakeRun("a", true, Verdict::kPass), MakeRun("ap", false, Verdict::kFail),
@@ -115,6 +116,7 @@ TEST(EvidenceToHtml, SelfContainedWithVerdictAndEmbeddedFigures) {
   std::filesystem::create_directories(dir / "figures");
   std::ofstream(dir / "figures" / "a.png", std::ios::binary) << "foobar";
   Evidence e;
+  e.floor = analysis::EvidenceFloor{0, 0, 0, 0};  // a hand-made evidence: no floor
   e.command = "certify";
   e.config_name = "m545 <test>";
   e.runs = {MakeRun("a", true, Verdict::kPass)};

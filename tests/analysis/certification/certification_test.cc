@@ -165,15 +165,17 @@ TEST(InvariantMonitor, RulesWithoutATickAreNotExercised) {
   EXPECT_STREQ(ToString(Verdict::kNotExercised), "not exercised");
   Evidence e;
   e.method = Method::kApPlus;
+  e.floor.falsification_simulations = 0;  // a floor of nothing: only the invariants speak
+  e.floor.suite_time = 0;
   RunEvidence run;
   run.counts = true;
   run.invariants = r;
   e.runs = {run};
   DecideVerdict(&e);
   EXPECT_TRUE(e.pass);
-  ASSERT_EQ(e.not_exercised.size(), 2u);
-  EXPECT_THAT(e.not_exercised[0], HasSubstr("dissipation: not exercised"));
-  EXPECT_THAT(e.not_exercised[1], HasSubstr("limiting: not exercised"));
+  ASSERT_EQ(e.not_shown.size(), 2u);
+  EXPECT_THAT(e.not_shown[0], HasSubstr("dissipation: not exercised"));
+  EXPECT_THAT(e.not_shown[1], HasSubstr("limiting: not exercised"));
   // One run that exercised them is enough.
   InvariantMonitor hot(Method::kApPlus, SafetyParams{});
   hot.Observe(Row(0.000, 7000, 0.5));
@@ -181,7 +183,7 @@ TEST(InvariantMonitor, RulesWithoutATickAreNotExercised) {
   run.invariants = hot.Finish(Completed());
   e.runs.push_back(run);
   DecideVerdict(&e);
-  EXPECT_TRUE(e.not_exercised.empty());
+  EXPECT_TRUE(e.not_shown.empty());
   e.method = Method::kAp;
   DecideVerdict(&e);
   EXPECT_FALSE(e.pass);

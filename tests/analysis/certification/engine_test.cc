@@ -110,6 +110,7 @@ TEST(Certification, RateSearchBisectsTheBoundaryAndGatesTheRequiredRate) {
   config.rate_sweep.max_probes = 2;
   config.rate_sweep.required_rate = 1000;
   config.falsification.search.duration = 2.5;
+  config.floor = EvidenceFloor{0, 0, 0, 0};  // the rate stage alone decides here
   Certification c(config, {}, {});
   c.RunRateSweep();
   Evidence e = c.evidence();

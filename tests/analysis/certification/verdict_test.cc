@@ -27,6 +27,7 @@ RunEvidence MakeRun(const std::string& name, bool counts, Verdict energy) {
 
 TEST(DecideVerdict, ComparisonRunsDoNotDecideButCountedRunsAndViolationsDo) {
   Evidence e;
+  e.floor = EvidenceFloor{0, 0, 0, 0};  // the invariants alone decide here
   e.runs = {MakeRun("a", true, Verdict::kPass), MakeRun("ap baseline", false, Verdict::kFail)};
   DecideVerdict(&e);
   EXPECT_TRUE(e.pass);
@@ -56,6 +57,7 @@ TEST(DecideVerdict, ComparisonRunsDoNotDecideButCountedRunsAndViolationsDo) {
 
 TEST(DecideVerdict, AblationNotesDoNotFailButIncompleteSimulationsDo) {
   Evidence e;
+  e.floor = EvidenceFloor{0, 0, 0, 0};
   e.runs = {MakeRun("a", true, Verdict::kPass)};
   e.warnings = {{ParamWarning::Kind::kAblation, "hold_omega_one",
                  "ABLATION: ApPlusParams.hold_omega_one = true"}};
@@ -71,6 +73,41 @@ TEST(DecideVerdict, AblationNotesDoNotFailButIncompleteSimulationsDo) {
   ASSERT_EQ(e.reasons.size(), 1u);
   EXPECT_THAT(e.reasons[0], HasSubstr("2 simulations did not complete"));
   EXPECT_THAT(e.reasons[0], HasSubstr("inconclusive"));
+}
+
+// A PASS needs a floor of evidence: 2 falsification simulations over 0.5 s,
+// one control point and a 1 s suite is below every default (100, 1 s, 2,
+// 5 s); a config may lower the floor, and the evidence then says so.
+TEST(DecideVerdict, BelowTheEvidenceFloorIsInsufficient) {
+  Evidence e;
+  RunEvidence run = MakeRun("a", true, Verdict::kPass);
+  run.duration = 1;
+  e.runs = {run};
+  FalsificationEvidence f;
+  f.scenario = "s";
+  f.simulations = 2;
+  f.duration = 0.5;
+  e.falsification = {f};
+  e.control_points = 1;
+  DecideVerdict(&e);
+  EXPECT_FALSE(e.pass);
+  ASSERT_EQ(e.reasons.size(), 4u);
+  EXPECT_THAT(e.reasons[0], HasSubstr("insufficient evidence: falsification of s over 0.5 s; "
+                                      "the floor is 1 s"));
+  EXPECT_THAT(e.reasons[1], HasSubstr("made 2 simulations; the floor is 100"));
+  EXPECT_THAT(e.reasons[2], HasSubstr("1 control point(s) per dof; the floor is 2"));
+  EXPECT_THAT(e.reasons[3], HasSubstr("suite simulated 1 s; the floor is 5 s"));
+  e.floor = EvidenceFloor{2, 0.5, 1, 1, true};
+  DecideVerdict(&e);
+  EXPECT_TRUE(e.pass);
+  ASSERT_EQ(e.not_shown.size(), 1u);
+  EXPECT_THAT(e.not_shown[0], HasSubstr("a PASS is a smoke test, not a certification"));
+  // A violation is conclusive whatever the amount: the floor adds nothing.
+  e.floor = EvidenceFloor{};
+  e.falsification[0].falsified = true;
+  DecideVerdict(&e);
+  ASSERT_EQ(e.reasons.size(), 1u);
+  EXPECT_THAT(e.reasons[0], HasSubstr("violation"));
 }
 
 }  // namespace
