@@ -75,6 +75,7 @@ void Certification::RunSuite() {
     SimulationOptions so;
     so.record_trace = false;
     so.on_tick = [&](const TraceRow& row) { watch.Observe(row); };
+    so.probe_nominal = true;
     const SimulationResult r = Simulate(s, so);
     e_.runs.push_back(
         internal::MakeRun("scenario", s.name, s, r, watch, *model_, c_.tolerances, true));

@@ -72,7 +72,10 @@ void InvariantMonitor::Observe(const TraceRow& row) {
   const bool cut = method_ == Method::kApPlusSwitch ? d.E_A > p_.E_A_max : d.E_A >= p_.E_A_max;
   if (cut) {
     ++fol_ticks_;
-    const double fol = std::isfinite(d.f_o_L_norm) ? d.f_o_L_norm : INFINITY;
+    // The module's own |f_o^L|, and the command it sent against the one it
+    // sends with no nominal command at all (where the run probed it).
+    double fol = std::isfinite(d.f_o_L_norm) ? d.f_o_L_norm : INFINITY;
+    if (!std::isnan(row.nominal_influence)) fol = std::max(fol, row.nominal_influence);
     if (fol > max_fol_) {
       max_fol_ = fol;
       t_fol_ = row.t;
@@ -156,7 +159,9 @@ std::vector<InvariantResult> InvariantMonitor::Finish(const SimulationResult& re
       "no energy regulation for method ", "E_A never exceeded E_A,max: nothing to dissipate",
       "largest rise %.3g J (allowed %.3g J, t = %.3f s)", " ticks above E_A,max",
       tol_.energy_rise * vc, rise_ticks_, max_rise_, t_rise_));
-  out.push_back(AboveCeiling("limiting", "|f_o^L| = 0 whenever E_A >= E_A,max (eqs. 18, 19)",
+  out.push_back(AboveCeiling("limiting",
+                             "|f_o^L| = 0 whenever E_A >= E_A,max (eqs. 18, 19), and the command "
+                             "sent equals the one for no nominal command (f_o := g)",
                              "no nominal limiting for method ", "E_A never reached E_A,max",
                              "largest |f_o^L| %.3g (allowed %.3g, t = %.3f s)", " ticks",
                              tol_.limited_nominal, fol_ticks_, max_fol_, t_fol_));

@@ -164,6 +164,7 @@ void Certification::RunFalsification() {
         // It completed inside the falsifier: a busy machine must not stop it here.
         so.max_wall_s = 5 * fp.search.max_wall_s;
         so.on_tick = [&](const TraceRow& row) { watch.Observe(row); };
+        so.probe_nominal = true;
         const SimulationResult sr = Simulate(s, so);
         e_.runs.push_back(
             internal::MakeRun("falsification", name, s, sr, watch, *model_, c_.tolerances, true));

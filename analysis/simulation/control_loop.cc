@@ -26,6 +26,7 @@ ControlLoop::ControlLoop(const Scenario& scenario, const NominalController& cont
   f_o_.resize(n);
   f_.resize(n);
   f_applied_.resize(n);
+  f_probe_.resize(n);
   // AP needs every pair within d0; AP+ only the closest, and for the method
   // none the monitor needs no more either.
   cutoff_ = module_->ProximityCutoff();
@@ -40,6 +41,17 @@ void ControlLoop::Tick(double t, const Eigen::VectorXd& q, const Eigen::VectorXd
   controller_->Compute(context(t), &f_o_);
   const SafetyInput in{q, qdot, f_o_, M_, g_, prox_};
   module_->Compute(in, &f_, &diag_);
+  nominal_influence_ = NAN;
+  if (probe_nominal_ && (scenario_.method == Method::kApPlus ||
+                         scenario_.method == Method::kApPlusSwitch)) {
+    const double E_max = scenario_.params.ap_plus.E_A_max;
+    const bool cut = scenario_.method == Method::kApPlus ? diag_.E_A >= E_max : diag_.E_A > E_max;
+    if (cut) {
+      const SafetyInput no_nominal{q, qdot, g_, M_, g_, prox_};  // f_o := g
+      module_->Compute(no_nominal, &f_probe_, &diag_probe_);
+      nominal_influence_ = (f_ - f_probe_).norm();
+    }
+  }
   if (scenario_.method == Method::kNone) {
     // No module: monitored with AP+'s potential (eq. 14) and E_A = T + V_A.
     const ApPlusParams& p = scenario_.params.ap_plus;

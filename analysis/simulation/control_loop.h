@@ -1,4 +1,5 @@
 #pragma once
+#include <cmath>
 #include <memory>
 
 #include <Eigen/Core>
@@ -45,6 +46,14 @@ class ControlLoop : public model::ForceCallback {
   const NominalController& controller() const { return *controller_; }
   /// A context for the controller at the last tick's state.
   ControlContext context(double t) const;
+  /// With `on`, every tick where an energy law cuts the nominal command (AP+:
+  /// E_A >= E_A,max, eq. 19; the switching law: E_A > E_A,max, eq. 13) also
+  /// evaluates the module with f_o := g (no nominal command): the command sent
+  /// must be the same. nominal_influence() is |f - f(f_o := g)| there, NaN
+  /// elsewhere; the certification's limiting invariant checks it. Allocates
+  /// nothing.
+  void ProbeNominal(bool on) { probe_nominal_ = on; }
+  double nominal_influence() const { return nominal_influence_; }
   bool tick_saturated() const { return tick_saturated_; }
   bool ever_saturated() const { return ever_saturated_; }
   double max_saturation_ratio() const { return max_saturation_ratio_; }
@@ -56,6 +65,10 @@ class ControlLoop : public model::ForceCallback {
   model::Proximity prox_;
   std::unique_ptr<SafetyModule> module_;
   std::unique_ptr<NominalController> controller_;
+  bool probe_nominal_{false};
+  double nominal_influence_{NAN};
+  Eigen::VectorXd f_probe_;
+  SafetyDiagnostics diag_probe_;
   Eigen::VectorXd effort_;
   Eigen::MatrixXd M_;
   Eigen::VectorXd g_, c_, f_o_, f_, f_applied_;

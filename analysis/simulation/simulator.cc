@@ -47,6 +47,7 @@ void FillRow(const ControlLoop& loop, double t, TraceRow* row) {
   row->f = loop.f();
   row->f_applied = loop.f_applied();
   row->diag = loop.diag();
+  row->nominal_influence = loop.nominal_influence();
   row->tracking_error = NAN;
   row->range_excursion = loop.model().CalcRangeExcursion(row->q);
   if (loop.controller().TrackedPoint(loop.context(t), &row->p_tracked, &row->p_ref))
@@ -107,6 +108,7 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
     controller = own.get();
   }
   ControlLoop loop(scenario, *controller);
+  loop.ProbeNominal(options.probe_nominal);
   const Eigen::VectorXd& q0 = options.q0 ? *options.q0 : scenario.q0;
   const Eigen::VectorXd& qdot0 = options.qdot0 ? *options.qdot0 : scenario.qdot0;
   const model::RobotModel& model = loop.model();

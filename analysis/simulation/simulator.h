@@ -25,6 +25,9 @@ struct TraceRow {
   Eigen::Vector3d p_ref{Eigen::Vector3d::Constant(NAN)};
   /// How far q lies beyond the joint ranges (an end stop engaged) [rad or m].
   double range_excursion{0};
+  /// |f - f(f_o := g)| where the energy law cuts the nominal command, with
+  /// SimulationOptions::probe_nominal (ControlLoop::ProbeNominal); NaN else.
+  double nominal_influence{NAN};
 };
 
 /// What a closed-loop simulation showed.
@@ -85,6 +88,10 @@ struct SimulationOptions {
   /// crawl where the continuous law slides along one of its switching
   /// surfaces (d* = d0, a change of the closest pair).
   double max_wall_s{0};
+  /// Re-evaluate the module without the nominal command where the energy law
+  /// cuts it (TraceRow::nominal_influence): the certification's check of the
+  /// command sent.
+  bool probe_nominal{false};
 };
 
 /// Runs the scenario's closed loop: the nominal controller and the safety

@@ -210,6 +210,40 @@ TEST(InvariantMonitor, OverspeedStartOnTheM545HoldsEveryInvariant) {
   EXPECT_GT(res.max_energy, s.params.ap_plus.E_A_max);
 }
 
+// The limiting check on the command sent: above E_A,max, AP+ sends exactly
+// what it sends with no nominal command (f_o := g); with limiting ablated the
+// nominal command (here f_o = 0, so f_o - g = -g) leaks into the command and
+// the limiting invariant fails on what was sent.
+TEST(InvariantMonitor, LimitingIsCheckedOnTheCommandSent) {
+  for (bool ablated : {false, true}) {
+    Scenario s = Load("m545_overspeed.yaml");
+    s.duration = 0.05;
+    s.params.ap_plus.enable_limiting = !ablated;
+    InvariantMonitor m(s.method, s.params);
+    long probed = 0;
+    double worst = 0;
+    SimulationOptions so;
+    so.record_trace = false;
+    so.probe_nominal = true;
+    so.on_tick = [&](const TraceRow& row) {
+      m.Observe(row);
+      if (std::isnan(row.nominal_influence)) return;
+      ++probed;
+      worst = std::max(worst, row.nominal_influence);
+      EXPECT_GE(row.diag.E_A, s.params.ap_plus.E_A_max);  // probed only where the law cuts
+    };
+    const auto r = m.Finish(Simulate(s, so));
+    EXPECT_GT(probed, 5) << ablated;
+    if (ablated) {
+      EXPECT_GT(worst, 1.0) << "|g| of the M545 is kN m";
+      EXPECT_EQ(Find(r, "limiting").verdict, Verdict::kFail);
+    } else {
+      EXPECT_EQ(worst, 0.0);
+      EXPECT_EQ(Find(r, "limiting").verdict, Verdict::kPass);
+    }
+  }
+}
+
 // The same start with E_A,max above V_c_hat and no damping: the energy that
 // the overspeed brings is no longer dissipated before contact.
 TEST(InvariantMonitor, OverspeedWithoutRegulationBreaksTheBound) {
