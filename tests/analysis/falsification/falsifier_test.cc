@@ -21,32 +21,15 @@
 #include "analysis/simulation/simulator.h"
 #include "model/robot_model.h"
 #include "model/yaml_reader.h"
+#include "tests/analysis/falsification/falsify_fixtures.h"
 #include "tests/support/sanitizers.h"
 
 namespace apverify::analysis {
 namespace {
 
-const model::RobotDescription& M545() {
-  static const model::RobotDescription d = model::LoadRobotDescription(model::BuiltinRobotPath());
-  return d;
-}
-
-// AP+ on the M545, a short horizon at 1 kHz sampled control.
-Scenario ShortScenario(double duration) {
-  Scenario s;
-  s.name = "falsifier_test";
-  s.model = std::make_shared<const model::RobotModel>(M545());
-  s.q0 = (Eigen::VectorXd(5) << 0.0, 0.5, -0.2, 0.3, -0.6).finished();
-  s.qdot0 = Eigen::VectorXd::Zero(5);
-  s.controller.type = ControllerSpec::Type::kTorqueSchedule;
-  s.controller.torque_schedule =
-      Trajectory({0.0}, {Eigen::VectorXd::Zero(5)}, Interpolation::kConstant);
-  s.method = Method::kApPlus;
-  s.duration = duration;
-  s.control_rate = 1000;
-  s.trace_rate = 100;
-  return s;
-}
+using test_fixtures::M545;
+using test_fixtures::MutantPath;
+using test_fixtures::ShortScenario;
 
 // Clopper-Pearson bounds against values computed independently.
 TEST(ClopperPearson, KnownValues) {
@@ -67,54 +50,6 @@ TEST(SplitMix64, ReferenceValueAndDerivedSeeds) {
   for (uint64_t master = 0; master < 16; ++master)
     for (uint64_t i = 0; i < 64; ++i)
       EXPECT_TRUE(seen.insert(DeriveSeed(master, i)).second) << "master " << master << " i " << i;
-}
-
-// Any decision vector in [0,1]^(K*N) maps to control points inside the bounds,
-// the corners to the bounds, and the bounds inside the actuator limits.
-TEST(InputMapping, WithinBounds) {
-  const Scenario s = ShortScenario(2.0);
-  const model::RobotModel& model = *s.model;
-  for (Interpolation interp :
-       {Interpolation::kConstant, Interpolation::kLinear, Interpolation::kPchip}) {
-    SearchSpace space;
-    space.control_points = 5;
-    space.interpolation = interp;
-    space.effort_fraction = 0.3;
-    const InputMapping m(s, model, space);
-    ASSERT_EQ(m.dim(), 25);
-    const Eigen::VectorXd effort = model.effort_limits();
-    for (int i = 0; i < 5; ++i) {
-      EXPECT_GE(m.lower()[i], -effort[i]);
-      EXPECT_LE(m.upper()[i], effort[i]);
-      EXPECT_LE(m.upper()[i] - m.lower()[i], 2 * 0.3 * effort[i] + 1e-9);
-    }
-    const uint64_t seed = 42;
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(0, 1);
-    for (int trial = 0; trial < 50; ++trial) {
-      Eigen::VectorXd x(25);
-      for (int j = 0; j < 25; ++j) x[j] = u(rng);
-      EXPECT_TRUE(m.WithinBounds(m.ControlPoints(x))) << "seed " << seed << " trial " << trial;
-      const Trajectory traj = m.Schedule(x);
-      Eigen::VectorXd f(5);
-      for (double t = 0; t <= 2.0; t += 0.05) {
-        traj.Evaluate(t, &f);
-        for (int i = 0; i < 5; ++i) {
-          EXPECT_GE(f[i], m.lower()[i] - 1e-6) << "seed " << seed << " t " << t;
-          EXPECT_LE(f[i], m.upper()[i] + 1e-6) << "seed " << seed << " t " << t;
-        }
-      }
-    }
-    const auto lo = m.ControlPoints(Eigen::VectorXd::Zero(25));
-    const auto hi = m.ControlPoints(Eigen::VectorXd::Ones(25));
-    EXPECT_TRUE(lo[2].isApprox(m.lower()));
-    EXPECT_TRUE(hi[4].isApprox(m.upper()));
-    EXPECT_EQ(m.times().front(), 0.0);
-    EXPECT_EQ(m.times().back(), 2.0);
-  }
-  SearchSpace bad;
-  bad.control_points = 0;
-  EXPECT_THROW(InputMapping(s, model, bad), std::invalid_argument);
 }
 
 // Two tick states on either side of a configuration with a smaller distance:
@@ -206,10 +141,6 @@ TEST(Falsify, NloptRespectsBudget) {
   EXPECT_THROW(Falsify(s, o), std::invalid_argument);
 }
 
-std::string MutantPath(const std::string& file) {
-  return std::string(APVERIFY_SCENARIO_DIR) + "/mutants/" + file;
-}
-
 FalsifierOptions MutantOptions() {
   FalsifierOptions o;
   o.optimizer = Optimizer::kRandom;
@@ -276,192 +207,6 @@ TEST(Falsify, FirstViolationIndependentOfThreads) {
     EXPECT_EQ(r1.simulations, r1.best_index + 1) << "seed " << o.seed;
     EXPECT_TRUE(std::isnan(r1.violation_probability_upper));
   }
-}
-
-// A robustness of rho whose violation (if rho <= 0) broke `m` at time t.
-Robustness Rho(double rho, double t = 0.5, Margin m = Margin::kDistance) {
-  Robustness r;
-  r.rho = rho;
-  if (rho <= 0) r.broken = m, r.violation_time = t;
-  return r;
-}
-
-// A run that leaves a joint's range by more than kJointRangeTolerance is
-// one the machine could not make: classified invalid whatever its rho, and
-// never a violation. Here the turn joint has a stop 1000x softer than the
-// default, and the full effort drives it about 1 rad (effort / k) past its
-// upper limit.
-TEST(Classify, RunOutsideAJointRangeIsInvalid) {
-  model::RobotDescription d = M545();
-  model::JointDescription* turn = nullptr;
-  for (auto& j : d.joints)
-    if (j.type != model::JointType::kFixed && !turn) turn = &j;
-  ASSERT_NE(turn, nullptr);
-  turn->stop_stiffness = turn->effort / 1.0;  // 1 rad under the full effort
-  Scenario s = ShortScenario(2.0);
-  s.method = Method::kNone;  // the nominal command alone, unlimited
-  s.model = std::make_shared<const model::RobotModel>(d);
-  s.q0[0] = turn->upper - 0.05;
-  s.controller.torque_schedule = Trajectory(
-      {0.0}, {(Eigen::VectorXd(5) << turn->effort, 0, 0, 0, 0).finished()}, Interpolation::kConstant);
-  const SimulationResult r = Simulate(s);
-  ASSERT_TRUE(r.completed) << r.failure;
-  EXPECT_TRUE(r.left_joint_range);
-  EXPECT_EQ(r.range_excursion_dof, 0);
-  EXPECT_GT(r.max_range_excursion, 0.5);
-  EXPECT_LT(r.max_range_excursion, 1.5);
-  EXPECT_EQ(Classify(Rho(-1.0), r, s), Violation::kInvalid);
-  EXPECT_EQ(Classify(Rho(+1.0), r, s), Violation::kInvalid);
-  Evaluation e;
-  e.robustness.rho = -1.0;
-  e.classification = Violation::kInvalid;
-  EXPECT_FALSE(e.violates());
-  // The same run within its range classifies by rho, the method and the
-  // preconditions.
-  SimulationResult inside = r;
-  inside.left_joint_range = false;
-  EXPECT_EQ(Classify(Rho(-1.0), inside, s), Violation::kBaseline);
-  Scenario plus = s;
-  plus.method = Method::kApPlus;
-  inside.saturated = false;
-  EXPECT_EQ(Classify(Rho(+1.0), inside, plus), Violation::kNone);
-  EXPECT_EQ(Classify(Rho(-1.0), inside, plus), Violation::kGuarantee);
-  inside.saturated = true;
-  inside.first_saturation_time = 0.1;  // before Rho's violation at 0.5 s
-  EXPECT_EQ(Classify(Rho(-1.0), inside, plus), Violation::kAssumption);
-}
-
-// A start speed whose kinetic energy overflows (E_A = inf) makes the module
-// command its safe command and flag a fault: the loop stops the run there,
-// marks it, and the run is invalid (evidence of nothing), not a violation
-// nor "numerical".
-TEST(Classify, ModuleFaultMakesTheRunInvalid) {
-  Scenario s = ShortScenario(0.5);
-  s.qdot0[1] = 1e200;
-  const SimulationResult r = Simulate(s);
-  EXPECT_TRUE(r.module_fault);
-  EXPECT_FALSE(r.completed);
-  EXPECT_THAT(r.failure, ::testing::HasSubstr("safety module fault at t = 0"));
-  EXPECT_EQ(Classify(Rho(-1.0), r, s), Violation::kInvalid);
-  EXPECT_EQ(Classify(Rho(+1.0), r, s), Violation::kInvalid);
-}
-
-// The class is the cause at the violation: saturation after the violation
-// did not cause it (guarantee), saturation at or before it did (assumption);
-// a non-finite E_A or d* is numerical, never skipped; a start outside the
-// safe set is the precondition's.
-TEST(Classify, ByCauseAtTheViolation) {
-  const Scenario s = ShortScenario(1.0);
-  SimulationResult r;
-  r.completed = true;
-  r.saturated = true;
-  r.first_saturation_time = 0.8;
-  EXPECT_EQ(Classify(Rho(-0.1, 0.3), r, s), Violation::kGuarantee) << "saturated after";
-  EXPECT_EQ(Classify(Rho(-0.1, 0.8), r, s), Violation::kAssumption) << "saturated at";
-  EXPECT_EQ(Classify(Rho(-0.1, 0.9), r, s), Violation::kAssumption) << "saturated before";
-  EXPECT_EQ(Classify(Rho(-0.1, 0.3), r, s, false), Violation::kPrecondition) << "start";
-  Robustness nf = Rho(0.2);
-  nf.non_finite_ticks = 1;
-  EXPECT_EQ(Classify(nf, r, s), Violation::kNumerical) << "a non-finite tick";
-}
-
-// Runs on the M545 that break each margin, from the mutants' first uniform
-// samples: the low-rate AP+ breaks the energy bound first (E_A >= V_c_hat,
-// with d* > 0 then). With the bounded potential E_A reaches V_c_hat before
-// d* reaches 0 whenever the robot moves, so the distance is named only
-// where one tick finds both broken: no module and ticks 0.5 s apart (2 Hz).
-TEST(Classify, EachMarginIsLabelled) {
-  struct Case {
-    const char* file;
-    Method method;
-    double rate;
-    Margin expect;
-  };
-  for (const Case& c : {Case{"ap_plus_low_rate.yaml", Method::kApPlus, 0, Margin::kEnergy},
-                        Case{"ap_baseline.yaml", Method::kNone, 2, Margin::kDistance}}) {
-    Scenario s = LoadScenario(MutantPath(c.file));
-    s.method = c.method;
-    if (c.rate > 0) s.control_rate = c.rate;
-    SearchSpace sp;
-    sp.control_points = 3;
-    sp.effort_fraction = 0.5;
-    const InputMapping m(s, *s.model, sp);
-    bool seen = false;
-    for (int k = 0; k < 30 && !seen; ++k) {
-      const Evaluation e =
-          EvaluateInput(s, m, internal::UniformSample(m.dim(), DeriveSeed(1, k)));
-      if (!e.violates()) continue;
-      const Robustness& b = e.robustness;
-      ASSERT_NE(b.broken, Margin::kNone) << c.file << " sample " << k;
-      ASSERT_TRUE(std::isfinite(b.violation_time)) << c.file << " sample " << k;
-      EXPECT_GE(b.violation_time, 0);
-      EXPECT_LE(b.violation_time, s.duration);
-      std::printf("%s sample %d: %s margin broke at %.4f s, rho %.4f, distance margin %.4f\n",
-                  c.file, k, ToString(b.broken), b.violation_time, b.rho, b.distance_margin);
-      if (b.broken != c.expect) continue;
-      seen = true;
-      if (c.expect == Margin::kEnergy) {
-        EXPECT_LE(b.energy_margin, 0) << c.file;
-        EXPECT_GE(b.max_energy, b.energy_bound) << c.file;
-      } else {
-        EXPECT_LE(b.distance_margin, 0) << c.file;
-        EXPECT_LE(b.min_distance, 0) << c.file;
-      }
-    }
-    EXPECT_TRUE(seen) << c.file << ": no sample of 30 broke the " << ToString(c.expect)
-                      << " margin first";
-  }
-}
-
-// A fixed start outside the safe start set (here E_A(0) far above V_c_hat:
-// the turn joint at 2 rad/s) is no test of the guarantee: its violation is
-// the precondition's, found through EvaluateInput's own check of the start.
-TEST(Classify, FixedStartOutsideTheSafeSetIsPrecondition) {
-  Scenario s = ShortScenario(0.2);
-  s.qdot0[0] = 2.0;
-  std::string why;
-  ASSERT_FALSE(StartInSafeSet(s, s.q0, s.qdot0, &why));
-  EXPECT_THAT(why, ::testing::HasSubstr("E_A = "));
-  SearchSpace space;
-  space.control_points = 1;
-  const InputMapping m(s, *s.model, space);
-  const Evaluation e = EvaluateInput(s, m, Eigen::VectorXd::Constant(m.dim(), 0.5));
-  EXPECT_FALSE(e.start_in_safe_set);
-  ASSERT_LE(e.robustness.rho, 0) << "E_A(0) above V_c_hat";
-  EXPECT_EQ(e.robustness.violation_time, 0.0);
-  EXPECT_EQ(e.classification, Violation::kPrecondition);
-  // The default start (at rest, clear of contact) is inside.
-  EXPECT_TRUE(StartInSafeSet(ShortScenario(0.2), s.q0, Eigen::VectorXd::Zero(5)));
-}
-
-// A run that comes within d0 has its local minima of d* refined between
-// ticks; rho is the smaller of the two margins.
-TEST(EvaluateInput, RefinesAndCombinesMargins) {
-  const Scenario s = LoadScenario(MutantPath("ap_plus_energy_ceiling_above_bound.yaml"));
-  const model::RobotModel& model = *s.model;
-  SearchSpace space;
-  space.control_points = 3;
-  const InputMapping m(s, model, space);
-  // The first of the random search's samples (seed 1) that comes within d0.
-  Eigen::VectorXd x(m.dim());
-  Evaluation e;
-  for (int k = 0; k < 20; ++k) {
-    std::mt19937_64 rng(DeriveSeed(1, k));
-    std::uniform_real_distribution<double> u(0, 1);
-    for (int i = 0; i < m.dim(); ++i) x[i] = u(rng);
-    e = EvaluateInput(s, m, x);
-    if (e.robustness.min_distance_ticks < s.params.ap_plus.d0) break;
-  }
-  const Robustness& r = e.robustness;
-  ASSERT_LT(r.min_distance_ticks, s.params.ap_plus.d0) << "no sample of 20 came within d0";
-  EXPECT_EQ(r.rho, std::min(r.energy_margin, r.distance_margin));
-  EXPECT_GT(r.refinements, 0);
-  EXPECT_LE(r.min_distance, r.min_distance_ticks);
-  EXPECT_NEAR(r.distance_margin, r.min_distance / s.params.ap_plus.d0, 1e-12);
-  EXPECT_EQ(r.q_at_min_distance.size(), 5);
-  const Evaluation no_refine = EvaluateInput(s, m, x, 0, 0);
-  EXPECT_EQ(no_refine.robustness.refinements, 0);
-  EXPECT_EQ(no_refine.robustness.min_distance, r.min_distance_ticks);
 }
 
 // Correct AP+ on the same start is not falsified within a small budget.
@@ -643,85 +388,6 @@ TEST(Falsify, NloptInitSamplesAreRandomSearchSamples) {
   EXPECT_FALSE(std::isnan(nm.violation_probability_upper));
 }
 
-// The start dims (search_start) cover the safe start set: every start x maps
-// to has q within the joint limits, d* > d_end, V_A < E_A,max and E_A = T +
-// V_A <= E_A,max (E_A = T + V_A of sec. 2.1, V_A of eq. 14); a kinetic-energy share of 0 starts at rest
-// and of 1 on E_A = E_A,max exactly; a posture too close to the wheel is
-// rejected, naming the rule.
-TEST(InputMapping, StartStateCoversTheSafeStartSet) {
-  const Scenario s = ShortScenario(1.0);
-  const model::RobotModel& model = *s.model;
-  SearchSpace space;
-  space.control_points = 2;
-  space.search_start = true;
-  const InputMapping m(s, model, space);
-  ASSERT_EQ(m.input_dim(), 10);
-  ASSERT_EQ(m.start_dim(), 11);
-  ASSERT_EQ(m.dim(), 21);
-  const ApPlusParams& p = s.params.ap_plus;
-  auto data = model.MakeData();
-  model::Proximity prox = model.MakeProximity();
-  Eigen::MatrixXd M;
-  Eigen::VectorXd q0, qdot0;
-  const uint64_t seed = 7;
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  int feasible = 0, rejected = 0;
-  for (int trial = 0; trial < 300; ++trial) {
-    Eigen::VectorXd x(21);
-    for (int j = 0; j < 21; ++j) x[j] = u(rng);
-    std::string why;
-    const double outside = m.StartState(x, model, data.get(), &q0, &qdot0, &why);
-    model.SetState(q0, qdot0, data.get());
-    model.CalcProximity(data.get(), 0.0, geometry::Backend::kFast, &prox);
-    const double d = prox.closest.distance;
-    for (int i = 0; i < 5; ++i) {
-      EXPECT_GE(q0[i], model.lower_limits()[i]);
-      EXPECT_LE(q0[i], model.upper_limits()[i]);
-    }
-    if (outside > 0) {
-      ++rejected;
-      EXPECT_TRUE(d <= p.d_end || p.alpha * (p.d0 - d) >= p.E_A_max) << "trial " << trial;
-      EXPECT_THAT(why, testing::AnyOf(testing::HasSubstr("<= d_end"),
-                                      testing::HasSubstr(">= E_A_max")));
-      continue;
-    }
-    ++feasible;
-    model.CalcMassMatrix(*data, &M);
-    const double T = 0.5 * qdot0.dot(M * qdot0);
-    const double V_A = std::max(0.0, p.alpha * (p.d0 - d));  // eq. (14) by hand
-    EXPECT_GT(d, p.d_end) << "seed " << seed << " trial " << trial;
-    EXPECT_LT(V_A, p.E_A_max) << "trial " << trial;
-    EXPECT_LE(T + V_A, p.E_A_max) << "trial " << trial;
-    // The share s = x[20] of the room E_A,max - V_A.
-    EXPECT_NEAR(T, x[20] * (p.E_A_max - V_A), 1e-6 * p.E_A_max) << "trial " << trial;
-  }
-  EXPECT_GT(feasible, 100);
-  EXPECT_GT(rejected, 0);  // the joint box reaches postures at the wheel
-  // Rest and the ceiling, at the scenario's own posture mapped back into x.
-  Eigen::VectorXd x = Eigen::VectorXd::Constant(21, 0.5);
-  for (int i = 0; i < 5; ++i)
-    x[10 + i] = (s.q0[i] - model.lower_limits()[i]) /
-                (model.upper_limits()[i] - model.lower_limits()[i]);
-  x[15] = 1.0;  // direction u = (1, 0, 0, 0, 0)
-  for (int i = 16; i < 20; ++i) x[i] = 0.5;
-  x[20] = 0.0;
-  ASSERT_EQ(m.StartState(x, model, data.get(), &q0, &qdot0), 0.0);
-  EXPECT_TRUE(q0.isApprox(s.q0, 1e-12));
-  EXPECT_EQ(qdot0.norm(), 0.0);
-  x[20] = 1.0;
-  ASSERT_EQ(m.StartState(x, model, data.get(), &q0, &qdot0), 0.0);
-  model.SetState(q0, qdot0, data.get());
-  model.CalcMassMatrix(*data, &M);
-  model.CalcProximity(data.get(), 0.0, geometry::Backend::kFast, &prox);
-  const double V_A = std::max(0.0, p.alpha * (p.d0 - prox.closest.distance));
-  EXPECT_NEAR(0.5 * qdot0.dot(M * qdot0) + V_A, p.E_A_max, 1e-6);
-  EXPECT_GT(qdot0[0], 0.0);  // only the cabin turns
-  EXPECT_EQ(qdot0.tail(4).norm(), 0.0);
-  EXPECT_THROW(m.StartState(Eigen::VectorXd::Zero(3), model, data.get(), &q0, &qdot0),
-               std::invalid_argument);
-}
-
 // The guarantee from any safe start: correct AP+ (the control mutant, at 1
 // kHz) is not violated by seeded random torques from seeded random starts
 // of the safe start set, and the search gives the same result with 1 and 2
@@ -768,52 +434,6 @@ TEST(Falsify, SearchedStartsKeepTheGuaranteeOnCorrectApPlus) {
   EXPECT_EQ(nm.simulations, 12);
   EXPECT_EQ(simulated, 12);  // rejected proposals are not simulated
   EXPECT_FALSE(nm.falsified);
-}
-
-// The reference dims (search_reference) drive the scenario's own task-space
-// PD controller: the box spans the waypoints widened by the radius, and the
-// x that maps to the scenario's waypoints reproduces the scenario's own
-// closed loop exactly. A torque-schedule scenario has no reference to search.
-TEST(InputMapping, ReferenceSearchDrivesTheClosedLoopController) {
-  Scenario s = LoadScenario(std::string(APVERIFY_SCENARIO_DIR) + "/m545_task_pd.yaml");
-  s.duration = 1.5;
-  s.integrator.type = IntegratorType::kEigenRkMerson;
-  const model::RobotModel& model = *s.model;
-  SearchSpace space;
-  space.search_reference = true;
-  space.reference_radius = 0.3;
-  const InputMapping m(s, model, space);
-  const auto& wp = s.controller.task_pd.reference.values();
-  ASSERT_EQ(m.control_points(), 4);
-  ASSERT_EQ(m.dim(), 12);
-  // x (4.0 .. 4.9, -0.28, 0 .. 0.5) +- 0.3
-  EXPECT_NEAR(m.lower()[0], 3.7, 1e-12);
-  EXPECT_NEAR(m.upper()[0], 5.2, 1e-12);
-  EXPECT_NEAR(m.lower()[1], -0.58, 1e-12);
-  EXPECT_NEAR(m.upper()[2], 0.8, 1e-12);
-  Eigen::VectorXd x(12);
-  for (int k = 0; k < 4; ++k)
-    for (int i = 0; i < 3; ++i)
-      x[3 * k + i] = (wp[k][i] - m.lower()[i]) / (m.upper()[i] - m.lower()[i]);
-  const auto points = m.ControlPoints(x);
-  for (int k = 0; k < 4; ++k) EXPECT_TRUE(points[k].isApprox(wp[k], 1e-12)) << k;
-  EXPECT_EQ(m.times(), s.controller.task_pd.reference.times());
-  const Evaluation e = EvaluateInput(s, m, x, 0, 0);
-  double own_min_d = INFINITY;
-  SimulationOptions so;
-  so.record_trace = false;
-  so.on_tick = [&](const TraceRow& row) { own_min_d = std::min(own_min_d, row.diag.d_star); };
-  const SimulationResult r = Simulate(s, so);
-  ASSERT_TRUE(r.completed);
-  EXPECT_EQ(e.robustness.min_distance_ticks, own_min_d);
-  // Another reference moves the shovel elsewhere.
-  const Evaluation e2 = EvaluateInput(s, m, Eigen::VectorXd::Constant(12, 0.9), 0, 0);
-  EXPECT_TRUE(e2.completed);
-  EXPECT_NE(e2.robustness.min_distance_ticks, own_min_d);
-  SearchSpace bad = space;
-  EXPECT_THROW(InputMapping(ShortScenario(1.0), model, bad), std::invalid_argument);
-  bad.reference_radius = 0;
-  EXPECT_THROW(InputMapping(s, model, bad), std::invalid_argument);
 }
 
 // The graded mutants are each falsified within a small budget by the
