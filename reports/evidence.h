@@ -20,6 +20,11 @@ nlohmann::json EvidenceToJson(const analysis::Evidence& e, const Provenance& pro
 /// found at R Hz ..." or "no violation found at R Hz in N simulations (95 %
 /// bound ...)", never "safe".
 std::string RateClaim(const analysis::RateEvidence& r);
+/// The same within its evidence: a rate where no violation was found, below
+/// one where a violation was (`fastest_falsified_rate`), says that its own
+/// search found none but that it is no better than the faster rate: one
+/// story per report, never "safe" below a violation.
+std::string RateClaim(const analysis::RateEvidence& r, double fastest_falsified_rate);
 /// What the rate search showed about the boundary, as an interval of rates.
 std::string RateBoundaryClaim(const analysis::Evidence& e);
 /// JUnit XML: a testsuite per run (a test case per invariant and the exact

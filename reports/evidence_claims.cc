@@ -26,6 +26,14 @@ std::string RateClaim(const analysis::RateEvidence& r) {
   return t;
 }
 
+std::string RateClaim(const analysis::RateEvidence& r, double fastest_falsified_rate) {
+  std::string t = RateClaim(r);
+  if (!r.falsified && std::isfinite(fastest_falsified_rate) && r.rate < fastest_falsified_rate)
+    t += "; but a violation was found at " + FormatNumber(fastest_falsified_rate) +
+         " Hz, a faster rate: this slower rate counts as violated";
+  return t;
+}
+
 std::string RateBoundaryClaim(const analysis::Evidence& e) {
   if (e.rate_sweep.empty()) return "no control-rate search was run";
   const double fastest = e.rate_sweep.back().rate;

@@ -171,7 +171,7 @@ void RateSweep(const Evidence& e, HtmlPage* page) {
                       Num(std::to_string(r.simulations)), Num(Sci(r.best_rho)),
                       TextCell(r.falsified ? analysis::ToString(r.classification) : "none found",
                                r.falsified ? "fail" : "pass"),
-                      TextCell(RateClaim(r))});
+                      TextCell(RateClaim(r, e.fastest_falsified_rate))});
   page->Table(t);
   std::string required;
   if (std::isfinite(e.required_rate))

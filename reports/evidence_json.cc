@@ -123,7 +123,7 @@ json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
                      {"violation_probability_upper_95", Number(r.violation_probability_upper)},
                      {"counterexample", r.counterexample_file},
                      {"replay_command", r.replay_command},
-                     {"claim", RateClaim(r)}});
+                     {"claim", RateClaim(r, e.fastest_falsified_rate)}});
   j["rate_sweep"] = {{"rates", sweep},
                      {"fastest_falsified_rate", Number(e.fastest_falsified_rate)},
                      {"slowest_unfalsified_rate", Number(e.slowest_unfalsified_rate)},

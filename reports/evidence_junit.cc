@@ -107,11 +107,13 @@ std::string EvidenceToJUnit(const Evidence& e) {
     for (const analysis::RateEvidence& r : e.rate_sweep) {
       if (r.from_falsification) continue;  // the falsification suite holds it
       const bool decides = std::isfinite(e.required_rate) && r.rate >= e.required_rate;
-      const Verdict v = !r.falsified ? Verdict::kPass
-                                     : (decides ? Verdict::kFail : Verdict::kNotApplicable);
+      // A rate below one with a violation counts as violated (one story).
+      const bool violated = r.falsified || r.rate < e.fastest_falsified_rate;
+      const Verdict v = !violated ? Verdict::kPass
+                                  : (decides ? Verdict::kFail : Verdict::kNotApplicable);
       cases += XmlCase("apverify.control_rate", "rate_" + model::FormatNumber(r.rate) + "Hz", v,
-                       RateClaim(r) + (r.replay_command.empty() ? "" : "; replay: " +
-                                                                      r.replay_command),
+                       RateClaim(r, e.fastest_falsified_rate) +
+                           (r.replay_command.empty() ? "" : "; replay: " + r.replay_command),
                        0);
       ++n;
       f += v == Verdict::kFail;

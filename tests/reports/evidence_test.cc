@@ -56,6 +56,15 @@ TEST(RateClaims, WordingMatchesTheEvidence) {
   e.slowest_unfalsified_rate = NAN;
   EXPECT_THAT(RateBoundaryClaim(e),
               HasSubstr("a violation was found at the fastest rate searched (1000 Hz)"));
+  // Below a rate with a violation, a rate whose search found none is no
+  // better: one story per report.
+  auto slow = none;
+  slow.rate = 50;
+  EXPECT_THAT(RateClaim(slow, 100), HasSubstr("no violation found at 50 Hz"));
+  EXPECT_THAT(RateClaim(slow, 100),
+              HasSubstr("but a violation was found at 100 Hz, a faster rate: this slower rate "
+                        "counts as violated"));
+  EXPECT_EQ(RateClaim(none, 100), RateClaim(none));  // faster than the violation: as it is
   for (const std::string& t : {RateClaim(hit), RateClaim(none), RateBoundaryClaim(e)})
     EXPECT_THAT(t, Not(HasSubstr("safe rate"))) << t;
 }
