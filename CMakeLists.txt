@@ -33,6 +33,10 @@ find_package(urdfdom REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
+# Distributed campaigns (mpirun apverify campaign): the C API of OpenMPI
+# (libopenmpi-dev), not its deprecated C++ bindings.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI REQUIRED COMPONENTS CXX)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 

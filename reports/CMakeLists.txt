@@ -14,6 +14,7 @@ endif()
 # experiments, tuning, falsification).
 add_library(apverify_reports
   atomic_file.cc
+  campaign_journal.cc
   campaign_outputs.cc
   counterexample_io.cc
   evidence_html.cc
@@ -24,6 +25,7 @@ add_library(apverify_reports
   falsify_outputs.cc
   figures.cc
   html.cc
+  history.cc
   html_page.cc
   json_report.cc
   model_outputs.cc

@@ -80,7 +80,9 @@ json CampaignSummaryJson(const std::vector<analysis::Scenario>& scenarios,
         {"file", sc.source},
         {"method", analysis::ToString(sc.method)},
         {"parameters", ParamsToJson(sc.method, sc.params)},
-        {"falsification_rate", static_cast<double>(x.falsified_runs) / o.runs},
+        // Over the runs done (all of them unless the campaign was interrupted).
+        {"falsification_rate", x.runs > 0 ? Number(static_cast<double>(x.falsified_runs) / x.runs)
+                                          : Number(NAN)},
         {"falsified_runs", x.falsified_runs},
         {"mean_simulations", Number(x.mean_simulations)},
         {"median_simulations", Number(x.median_simulations)},
@@ -100,6 +102,7 @@ json CampaignSummaryJson(const std::vector<analysis::Scenario>& scenarios,
         {"incomplete_simulations", x.numerical_failures},
         {"clopper_pearson_upper_95", Number(x.clopper_pearson_upper_95)},
         {"wall_time_s", x.wall_time_s}};
+    if (x.runs != o.runs) summary["scenarios"][sc.name]["runs_done"] = x.runs;
   }
   return summary;
 }

@@ -87,7 +87,9 @@ std::string Digest(nlohmann::json j) {
 
 }  // namespace
 
-void WriteCounterexample(const std::string& path, const analysis::Counterexample& c) {
+std::vector<std::pair<std::string, std::string>> CounterexampleFiles(
+    const std::string& path, const analysis::Counterexample& c, const nlohmann::json& corpus) {
+  std::vector<std::pair<std::string, std::string>> files;
   analysis::Counterexample out = c;
   if (!c.effective_scenario_yaml.empty()) {
     // The run's own scenario file, beside the counterexample.
@@ -95,13 +97,24 @@ void WriteCounterexample(const std::string& path, const analysis::Counterexample
     if (stem.size() > 5 && stem.compare(stem.size() - 5, 5, ".json") == 0)
       stem.resize(stem.size() - 5);
     const std::string scenario = stem + ".scenario.yaml";
-    WriteFileAtomically(scenario, c.effective_scenario_yaml);
+    files.emplace_back(scenario, c.effective_scenario_yaml);
     out.scenario_path = std::filesystem::absolute(scenario).lexically_normal().string();
-    out.scenario_hash = model::HashFiles({out.scenario_path});
+    // model::HashFiles of the file as it will be written.
+    uint64_t h = model::Fnv1a64(c.effective_scenario_yaml);
+    h = model::Fnv1a64(std::string(1, '\xff'), h);
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+    out.scenario_hash = hex;
   }
   nlohmann::json j = CounterexampleToJson(out);
+  if (!corpus.is_null()) j["corpus"] = corpus;
   j["digest"] = Digest(j);
-  WriteJson(path, j);
+  files.emplace_back(path, j.dump(2) + "\n");  // as WriteJson writes it
+  return files;
+}
+
+void WriteCounterexample(const std::string& path, const analysis::Counterexample& c) {
+  for (const auto& [file, text] : CounterexampleFiles(path, c)) WriteFileAtomically(file, text);
 }
 
 namespace {

@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox fonts-dejavu-core
   chromium  # the report's render test (headless)
   liburdfdom-dev libtinyxml2-dev libassimp-dev  # URDF, SRDF and COLLADA import
+  libopenmpi-dev openmpi-bin  # distributed campaigns (mpirun apverify campaign)
 )
 missing=()
 for p in "${packages[@]}"; do

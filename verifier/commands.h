@@ -98,9 +98,26 @@ struct CampaignOptions {
   analysis::CampaignOptions campaign;
   SearchFlags flags;
   std::string out{"out/campaign"};
+  bool out_given{false};              ///< --out on the command line
+  /// Resume the campaign of this output folder from its journal (the runs it
+  /// holds are not run again); empty: a new campaign (the journal restarts).
+  std::string resume;
+  std::string corpus;                 ///< counterexample corpus folder; empty: none
+  std::string history;                ///< JSON-lines file the night's summary is appended to
 };
-/// Exit 0 always when the campaign ran (its findings are in the summary).
+/// Exit 0 when the campaign ran (its findings are in the summary); 3 when
+/// simulations did not complete or it was interrupted (SIGINT, SIGTERM).
+/// Under mpirun/srun its runs are spread over the ranks, rank 0 writing.
 int RunCampaign(CampaignOptions o);
+
+struct HistoryOptions {
+  std::string file;                   ///< the --history file of the nights
+  std::string out{"out/history"};
+  bool plots{true};
+};
+/// Draws best rho and the margins per scenario over the nights: OUT/history.png,
+/// OUT/history.html. Exit 0; 2 for bad input.
+int RunHistory(HistoryOptions o);
 
 struct TuneOptions {
   std::string config;            ///< tune config (YAML)

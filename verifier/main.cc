@@ -281,12 +281,50 @@ int main(int argc, char** argv) {
       "campaign",
       "Falsification benchmark over a suite (a folder of scenarios or a list file): each "
       "scenario falsified --runs times with a budget of --budget simulations; writes "
-      "OUT/campaign.csv and OUT/summary.json (falsification rate, mean and median simulations)");
+      "OUT/campaign.csv and OUT/summary.json (falsification rate, mean and median simulations). "
+      "Under mpirun (or srun) the (scenario, run) tasks are spread over the ranks as they free "
+      "up, rank 0 writing the outputs, identical to one process's apart from the times. "
+      "Exit 0; 3 if simulations did not complete or it was interrupted (SIGINT/SIGTERM: the "
+      "runs done are written; --resume OUT continues); 2 bad input");
   camp_cmd->add_option("suite", camp.suite, "Folder of scenario files, or a file listing them")
       ->required();
   camp_cmd->add_option("--runs", camp.campaign.runs, "Runs per scenario")->capture_default_str();
   AddSearchOptions(camp_cmd, &camp.campaign.search, &camp.flags);
-  camp_cmd->add_option("--out", camp.out, "Output folder")->capture_default_str();
+  camp_cmd->add_option("--out", camp.out,
+                       "Output folder: campaign.csv, summary.json, journal.jsonl (the "
+                       "checkpoint: one fsynced record per finished run) and "
+                       "SCENARIO/runN_counterexample.json")
+      ->capture_default_str();
+  camp_cmd->add_option("--resume", camp.resume,
+                       "Resume the campaign of this output folder (killed, or stopped by "
+                       "SIGINT/SIGTERM): the runs its journal holds are not run again, the "
+                       "others are, and the outputs come out as an uninterrupted campaign's. "
+                       "Refused (exit 2, naming the option or the input) if the options or the "
+                       "inputs' hashes differ from the journal's. Writes into DIR");
+  camp_cmd->add_option("--corpus", camp.corpus,
+                       "Counterexample corpus folder (created): first replays its entries of "
+                       "the suite's scenarios, each 'still violating', 'fixed' (no longer "
+                       "violates) or 'stale' (the robot, the scenario without its controller, "
+                       "the horizon or the search space changed), then keeps every new "
+                       "counterexample as SCENARIO-HASH.json (HASH: its input; no duplicates). "
+                       "summary.json's 'corpus' key");
+  camp_cmd->add_option("--history", camp.history,
+                       "Append the night's summary (date, commit, seed, per scenario: "
+                       "falsification rate, median simulations, best rho, both margins, "
+                       "classes) as one JSON line to this file; draw it with 'apverify "
+                       "history'");
+
+  HistoryOptions hist;
+  auto* hist_cmd = app.add_subcommand(
+      "history",
+      "Draw the nights of a campaign --history file: best rho, energy margin and distance "
+      "margin per scenario over the nights (OUT/history.png, gnuplot), marking the nights a "
+      "scenario was newly falsified (rate > 0 after a night at 0) or fixed (rate 0 after a "
+      "night above 0); OUT/history.html (self-contained) and OUT/history.json. Exit 0; 2 bad "
+      "input");
+  hist_cmd->add_option("file", hist.file, "The --history file (JSON lines)")->required();
+  hist_cmd->add_option("--out", hist.out, "Output folder")->capture_default_str();
+  hist_cmd->add_flag("!--no-plots", hist.plots, "Skip the figure (no gnuplot needed)");
 
   // ---- tune -----------------------------------------------------------------
   TuneOptions tune;
@@ -356,6 +394,7 @@ int main(int argc, char** argv) {
 
   if (*fal_cmd) ResolvePreset(fal_cmd, &fal.search, &fal.flags);
   if (*camp_cmd) ResolvePreset(camp_cmd, &camp.campaign.search, &camp.flags);
+  if (*camp_cmd) camp.out_given = camp_cmd->count("--out") > 0;
 
   try {
     if (*show_cmd) return RunModelShow(show);
@@ -364,6 +403,7 @@ int main(int argc, char** argv) {
     if (*dist_cmd) return RunDistance(dist);
     if (*sim_cmd) return RunSimulate(sim);
     if (*camp_cmd) return RunCampaign(camp);
+    if (*hist_cmd) return RunHistory(hist);
     if (*exp_cmd) return RunExperimentCommand(exp);
     if (*fal_cmd) return RunFalsify(fal);
     if (*rep_cmd) return RunReplay(rep);

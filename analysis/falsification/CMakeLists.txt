@@ -3,6 +3,7 @@
 # stays private.
 add_library(apverify_falsification
   campaign.cc
+  corpus.cc
   counterexample.cc
   input_mapping.cc
   nlopt_search.cc
@@ -16,4 +17,4 @@ add_library(apverify_falsification
 )
 target_include_directories(apverify_falsification PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_falsification PUBLIC apverify_simulation
-  PRIVATE NLopt::nlopt Threads::Threads)
+  PRIVATE NLopt::nlopt Threads::Threads yaml-cpp)

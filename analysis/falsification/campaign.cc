@@ -96,37 +96,46 @@ std::vector<Scenario> LoadSuite(const std::vector<std::string>& files,
   return scenarios;
 }
 
-CampaignResult RunCampaign(const std::vector<Scenario>& scenarios, const CampaignOptions& o,
-                           const CampaignHooks& hooks) {
+void CheckCampaignOptions(const CampaignOptions& o) {
   if (o.runs < 1)
     throw std::invalid_argument("runs = " + std::to_string(o.runs) + "; must be >= 1");
   const std::vector<OptionViolation> bad = o.search.Validate();
   if (!bad.empty())
     throw std::invalid_argument(bad.front().field + " = " + bad.front().value + "; " +
                                 bad.front().rule);
+}
+
+CampaignRun RunCampaignTask(const Scenario& sc, int index, int r, const CampaignOptions& o,
+                            const std::function<void(long, double)>& on_progress) {
+  CampaignRun run;
+  run.scenario = index;
+  run.run = r;
+  run.seed = DeriveSeed(o.search.seed, static_cast<uint64_t>(r));
+  run.options = o.search;
+  run.options.seed = run.seed;
+  run.options.on_progress = on_progress;
+  const auto start = std::chrono::steady_clock::now();
+  run.result = Falsify(sc, run.options);
+  run.wall_time_s = Seconds(start);
+  run.options.on_progress = nullptr;
+  return run;
+}
+
+CampaignResult SummarizeCampaign(size_t num_scenarios, const CampaignOptions& o,
+                                 std::vector<CampaignRun> runs) {
+  std::stable_sort(runs.begin(), runs.end(), [](const CampaignRun& a, const CampaignRun& b) {
+    return a.scenario != b.scenario ? a.scenario < b.scenario : a.run < b.run;
+  });
   CampaignResult out;
-  for (size_t s = 0; s < scenarios.size(); ++s) {
-    const Scenario& sc = scenarios[s];
-    CampaignSummary summary;
+  out.runs = std::move(runs);
+  out.summaries.resize(num_scenarios);
+  size_t next = 0;
+  for (size_t s = 0; s < num_scenarios; ++s) {
+    CampaignSummary& summary = out.summaries[s];
     std::vector<double> sims;
-    for (int r = 0; r < o.runs; ++r) {
-      CampaignRun run;
-      run.scenario = static_cast<int>(s);
-      run.run = r;
-      run.seed = DeriveSeed(o.search.seed, static_cast<uint64_t>(r));
-      run.options = o.search;
-      run.options.seed = run.seed;
-      if (hooks.on_progress)
-        run.options.on_progress = [&](long done, double best) {
-          hooks.on_progress(sc, r, done, best);
-        };
-      const auto start = std::chrono::steady_clock::now();
-      run.result = Falsify(sc, run.options);
-      run.wall_time_s = Seconds(start);
-      run.options.on_progress = nullptr;
-      Add(run, &summary, &sims);
-      if (hooks.on_run) hooks.on_run(sc, run);
-      out.runs.push_back(std::move(run));
+    for (; next < out.runs.size() && out.runs[next].scenario == static_cast<int>(s); ++next) {
+      ++summary.runs;
+      Add(out.runs[next], &summary, &sims);
     }
     if (!sims.empty()) {
       summary.mean_simulations = 0;
@@ -138,9 +147,26 @@ CampaignResult RunCampaign(const std::vector<Scenario>& scenarios, const Campaig
     if (summary.uniform_samples > 0 && (o.search.keep_going || summary.uniform_violations == 0))
       summary.clopper_pearson_upper_95 = ClopperPearsonUpper(
           summary.uniform_samples, summary.uniform_violations + summary.uniform_incomplete);
-    out.summaries.push_back(summary);
   }
   return out;
+}
+
+CampaignResult RunCampaign(const std::vector<Scenario>& scenarios, const CampaignOptions& o,
+                           const CampaignHooks& hooks) {
+  CheckCampaignOptions(o);
+  std::vector<CampaignRun> runs;
+  for (size_t s = 0; s < scenarios.size(); ++s) {
+    const Scenario& sc = scenarios[s];
+    for (int r = 0; r < o.runs; ++r) {
+      std::function<void(long, double)> progress;
+      if (hooks.on_progress)
+        progress = [&](long done, double best) { hooks.on_progress(sc, r, done, best); };
+      CampaignRun run = RunCampaignTask(sc, static_cast<int>(s), r, o, progress);
+      if (hooks.on_run) hooks.on_run(sc, run);
+      runs.push_back(std::move(run));
+    }
+  }
+  return SummarizeCampaign(scenarios.size(), o, std::move(runs));
 }
 
 }  // namespace apverify::analysis

@@ -52,6 +52,7 @@ struct CampaignRun {
 
 /// One scenario's figures over its runs.
 struct CampaignSummary {
+  long runs{0};                ///< runs done (CampaignOptions::runs unless interrupted)
   long falsified_runs{0};
   double mean_simulations{NAN}, median_simulations{NAN};  ///< to falsify, of the falsified runs
   double best_rho{INFINITY};
@@ -86,5 +87,24 @@ struct CampaignHooks {
 /// that break FalsifierOptions::Validate.
 CampaignResult RunCampaign(const std::vector<Scenario>& scenarios, const CampaignOptions& options,
                            const CampaignHooks& hooks = {});
+
+/// The campaign's pieces, for a caller that runs the (scenario, run) tasks
+/// elsewhere (other processes, a resumed journal): RunCampaign is
+/// CheckCampaignOptions, RunCampaignTask over every task in order, then
+/// SummarizeCampaign. @throws std::invalid_argument as RunCampaign does.
+void CheckCampaignOptions(const CampaignOptions& options);
+
+/// Run `run` of scenario `index` (its seed DeriveSeed(master, run)): a
+/// function of the scenario, the options and the run's identity alone.
+/// `on_progress` (may be empty) is called after every simulation.
+CampaignRun RunCampaignTask(const Scenario& scenario, int index, int run,
+                            const CampaignOptions& options,
+                            const std::function<void(long, double)>& on_progress = {});
+
+/// The result of the runs done, in any order: sorted scenario major, run
+/// minor, and folded into one summary per scenario (of `num_scenarios`).
+/// A scenario's summary covers the runs it has (CampaignSummary::runs).
+CampaignResult SummarizeCampaign(size_t num_scenarios, const CampaignOptions& options,
+                                 std::vector<CampaignRun> runs);
 
 }  // namespace apverify::analysis

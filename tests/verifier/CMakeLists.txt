@@ -31,3 +31,11 @@ apverify_test(tune_report_test SOURCES tune_report_test.cc LIBS nlohmann_json::n
 target_include_directories(tune_report_test PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(tune_report_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>")
 add_dependencies(tune_report_test apverify)
+
+# Nightly campaigns: mpirun -np 3 against one process, SIGKILL/SIGTERM and
+# --resume, the corpus on a mutant, the history page in headless Chromium.
+apverify_test(nightly_test SOURCES nightly_test.cc LIBS nlohmann_json::nlohmann_json)
+target_include_directories(nightly_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(nightly_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>"
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+add_dependencies(nightly_test apverify)

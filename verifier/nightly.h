@@ -1,0 +1,45 @@
+#pragma once
+// The nightly options of campaign: the counterexample corpus (--corpus) and
+// the nights' history (--history). Rank 0 only.
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/falsification/campaign.h"
+#include "analysis/falsification/counterexample.h"
+#include "verifier/commands.h"
+
+namespace apverify::verifier {
+
+struct NightlyState {
+  nlohmann::json corpus_replays = nlohmann::json::array();  ///< one object per entry replayed
+  std::map<std::string, std::string> corpus_names;  ///< entries there: file name -> scenario
+  long corpus_added{0};
+};
+
+/// Checks the corpus folder and the history file before any run. @throws
+/// model::InputError naming the option, the path and the reason.
+NightlyState PrepareNightly(const CampaignOptions& o,
+                            const std::vector<analysis::Scenario>& scenarios);
+
+/// Replays the corpus entries of the suite's scenarios (still violating,
+/// fixed, stale), one line each on stderr; into state->corpus_replays.
+void ReplayCorpus(const CampaignOptions& o, const std::vector<analysis::Scenario>& scenarios,
+                  NightlyState* state);
+
+/// The corpus entry of a counterexample: {"name": file name, "files": [[path,
+/// text], ...]}, named SCENARIO-CONTENTHASH.json (on the rank that found it).
+nlohmann::json CorpusEntry(const std::string& dir, const analysis::Scenario& scenario,
+                           const analysis::Counterexample& c);
+/// Writes an entry unless the corpus holds it already (rank 0).
+void AddToCorpus(const nlohmann::json& entry, NightlyState* state);
+
+/// The corpus summary into summary.json; the night's line appended to the
+/// --history file.
+void FinishNightly(const CampaignOptions& o, const std::vector<analysis::Scenario>& scenarios,
+                   const analysis::CampaignResult& result, NightlyState* state,
+                   nlohmann::json* summary);
+
+}  // namespace apverify::verifier
