@@ -159,9 +159,11 @@ bool Collective(TaskPool& pool, bool all, F step) {
 int RunCampaign(CampaignOptions o) {
   TaskPool pool;
   const bool root = pool.rank() == 0;
-  // From the start on rank 0: a signal before the runs stops before them.
-  std::unique_ptr<StopSignals> signals;
-  if (root) signals = std::make_unique<StopSignals>();
+  // From the start, on every rank: a signal before the runs stops before them;
+  // under mpirun every rank gets mpirun's SIGTERM, and a rank that died of it
+  // would make mpirun kill rank 0 before it wrote what is done (rank 0 ends
+  // the job with MPI_Abort once written).
+  const StopSignals signals;
   std::vector<analysis::Scenario> scenarios;
   const bool loaded = Collective(pool, true, [&] {
     if (o.campaign.runs < 1)
@@ -179,8 +181,8 @@ int RunCampaign(CampaignOptions o) {
   Setup setup;
   NightlyState nightly;
   if (!Collective(pool, false, [&] {
+        nightly = PrepareNightly(o, scenarios);  // checks only: a bad one leaves OUT alone
         setup = Prepare(o, scenarios);
-        nightly = PrepareNightly(o, scenarios);
       }))
     return kBadInput;
 
@@ -282,7 +284,7 @@ int RunCampaign(CampaignOptions o) {
     summary["interrupted"] = {{"signal", g_signal == SIGINT ? "SIGINT" : "SIGTERM"},
                               {"runs_done", r.runs.size()},
                               {"runs_total", total}};
-  FinishNightly(o, scenarios, r, &nightly, &summary);
+  FinishNightly(o, scenarios, r, complete, &nightly, &summary);
   reports::WriteFileAtomically(o.out + "/campaign.csv", csv.str());
   reports::WriteJson(o.out + "/summary.json", summary);
   std::printf("wrote %s/campaign.csv and %s/summary.json\n", o.out.c_str(), o.out.c_str());

@@ -300,19 +300,22 @@ int main(int argc, char** argv) {
                        "SIGINT/SIGTERM): the runs its journal holds are not run again, the "
                        "others are, and the outputs come out as an uninterrupted campaign's. "
                        "Refused (exit 2, naming the option or the input) if the options or the "
-                       "inputs' hashes differ from the journal's. Writes into DIR");
+                       "inputs' hashes differ from the journal's. Writes into DIR")
+      ->type_name("DIR");
   camp_cmd->add_option("--corpus", camp.corpus,
                        "Counterexample corpus folder (created): first replays its entries of "
                        "the suite's scenarios, each 'still violating', 'fixed' (no longer "
                        "violates) or 'stale' (the robot, the scenario without its controller, "
                        "the horizon or the search space changed), then keeps every new "
                        "counterexample as SCENARIO-HASH.json (HASH: its input; no duplicates). "
-                       "summary.json's 'corpus' key");
+                       "summary.json's 'corpus' key")
+      ->type_name("DIR");
   camp_cmd->add_option("--history", camp.history,
                        "Append the night's summary (date, commit, seed, per scenario: "
                        "falsification rate, median simulations, best rho, both margins, "
                        "classes) as one JSON line to this file; draw it with 'apverify "
-                       "history'");
+                       "history'")
+      ->type_name("FILE");
 
   HistoryOptions hist;
   auto* hist_cmd = app.add_subcommand(

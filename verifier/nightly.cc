@@ -128,7 +128,8 @@ void AddToCorpus(const json& entry, NightlyState* st) {
 }
 
 void FinishNightly(const CampaignOptions& o, const std::vector<analysis::Scenario>& scenarios,
-                   const analysis::CampaignResult& result, NightlyState* st, json* summary) {
+                   const analysis::CampaignResult& result, bool complete, NightlyState* st,
+                   json* summary) {
   json corpus;
   if (!o.corpus.empty()) {
     std::map<std::string, long> counts = {
@@ -150,7 +151,10 @@ void FinishNightly(const CampaignOptions& o, const std::vector<analysis::Scenari
                         counts["stale"], st->corpus_added, st->corpus_names.size(),
                         o.corpus.c_str()));
   }
-  if (!o.history.empty()) {
+  if (!o.history.empty() && !complete) {
+    Log("history: the night not appended to " + o.history +
+        " (interrupted; the resumed campaign appends it)");
+  } else if (!o.history.empty()) {
     json c = corpus;
     if (!c.is_null()) c.erase("replays");
     reports::AppendHistoryLine(o.history,

@@ -37,9 +37,10 @@ nlohmann::json CorpusEntry(const std::string& dir, const analysis::Scenario& sce
 void AddToCorpus(const nlohmann::json& entry, NightlyState* state);
 
 /// The corpus summary into summary.json; the night's line appended to the
-/// --history file.
+/// --history file if the campaign is `complete` (an interrupted one's
+/// resume appends it).
 void FinishNightly(const CampaignOptions& o, const std::vector<analysis::Scenario>& scenarios,
-                   const analysis::CampaignResult& result, NightlyState* state,
+                   const analysis::CampaignResult& result, bool complete, NightlyState* state,
                    nlohmann::json* summary);
 
 }  // namespace apverify::verifier
