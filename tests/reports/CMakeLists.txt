@@ -7,3 +7,6 @@ target_compile_definitions(tune_html_test PRIVATE
 
 # The counterexample reader against hostile files (issue 15).
 apverify_test(counterexample_io_test SOURCES counterexample_io_test.cc LIBS apverify_reports)
+
+# The campaign journal: exact records, a torn last line, located errors.
+apverify_test(campaign_journal_test SOURCES campaign_journal_test.cc LIBS apverify_reports)
