@@ -5,6 +5,9 @@
 # against one process; every campaign.csv is checked identical to the
 # single process's apart from the wall-time column.
 # Usage: scripts/nightly_scaling.sh BUILD_DIR OUT_DIR [MAX_RANKS] [campaign flags...]
+# Environment: MPIRUN_FLAGS (default "--bind-to none": on a machine shared with
+# other work a rank bound to a busy core runs at half speed; OpenMPI binds
+# each rank to a core by default for up to 2 ranks).
 set -euo pipefail
 build=${1:?build dir}; out=${2:?out dir}; max=${3:-2}; shift $(( $# >= 3 ? 3 : $# ))
 flags=("$@")
@@ -30,7 +33,8 @@ run() {  # name, command...
 echo "load before: $(cut -d' ' -f1-3 /proc/loadavg); $(nproc) cores"
 results=("$(run single "$bin")")
 for n in $(seq 1 "$max"); do
-  results+=("$(run "np$n" mpirun -np "$n" --oversubscribe $root "$bin")")
+  # shellcheck disable=SC2086
+  results+=("$(run "np$n" mpirun -np "$n" --oversubscribe $root ${MPIRUN_FLAGS---bind-to none} "$bin")")
 done
 base=$(echo "${results[0]}" | cut -d' ' -f2)
 printf "%-8s %10s %12s %8s %11s %s\n" config wall_s simulations sims/s efficiency table

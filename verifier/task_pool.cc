@@ -69,14 +69,12 @@ struct LocalWorker {
   std::deque<int>* queue{nullptr};
   std::deque<TaskPool::Result> results;
   std::thread thread;
-  bool busy{false};
 
   bool Take(int* task) {
     std::lock_guard<std::mutex> lock(mutex);
     if (queue->empty()) return false;
     *task = queue->front();
     queue->pop_front();
-    busy = true;
     return true;
   }
 };
@@ -139,7 +137,6 @@ bool TaskPool::Run(const std::vector<int>& tasks, const Work& work,
       Result r = RunOne(work, task, rank_);
       std::lock_guard<std::mutex> lock(lw->mutex);
       lw->results.push_back(std::move(r));
-      lw->busy = false;
     }
   });
   try {
@@ -177,18 +174,18 @@ bool TaskPool::Coordinate(size_t total, std::deque<int>* queue_ptr, void* worker
     return t;
   };
   while (finished < total || retired < size_ - 1) {
-    if (stop()) return false;
     bool idle = true;
     std::deque<Result> mine;
     {
       std::lock_guard<std::mutex> lock(lw->mutex);
       mine.swap(lw->results);
     }
-    for (Result& r : mine) {
+    for (Result& r : mine) {  // a finished run is kept, even when stopping
       idle = false;
       ++finished;
       on_result(r);
     }
+    if (stop()) return false;
     if (mpi_) {
       int flag = 0;
       MPI_Status st;
