@@ -14,6 +14,7 @@
 #include "analysis/falsification/counterexample.h"
 #include "model/yaml_reader.h"
 #include "reports/json_report.h"
+#include "reports/provenance.h"
 
 namespace apverify::reports {
 
@@ -193,7 +194,7 @@ json JournalHeader(const std::vector<analysis::Scenario>& scenarios,
                       {"params_hash", h.params}});
   }
   return {{"journal", "apverify campaign"}, {"format", 1}, {"options", options},
-          {"inputs", inputs}};
+          {"inputs", inputs}, {"version", VersionString()}};
 }
 
 std::vector<std::string> JournalMismatches(const json& was, const json& now) {

@@ -31,7 +31,8 @@ analysis::CampaignRun CampaignRunFromJson(const nlohmann::json& j, const std::st
 
 /// The journal's header: the options the results depend on (the search
 /// options and runs; threads excepted) and each scenario's name, file and
-/// input hashes (scenario file, robot, parameters).
+/// input hashes (scenario file, robot, parameters); the tool's version
+/// (not compared: JournalMismatches).
 nlohmann::json JournalHeader(const std::vector<analysis::Scenario>& scenarios,
                              const analysis::CampaignOptions& options);
 

@@ -116,6 +116,10 @@ Setup Prepare(const CampaignOptions& o, const std::vector<analysis::Scenario>& s
           "; a campaign resumes only with the options and inputs it started with";
     throw model::InputError(diff);
   }
+  const std::string version = j.header.value("version", "(not recorded)");
+  if (version != reports::VersionString())
+    Log("campaign: warning: " + path + " was written by " + version + ", this is " +
+        reports::VersionString() + "; its runs are kept as they are");
   int line = 2;
   for (const json& rec : j.records) {
     analysis::CampaignRun run =
