@@ -194,7 +194,22 @@ int RunCampaign(CampaignOptions o) {
   std::vector<int> tasks;  // id = scenario * runs + run, scenario major
   for (int id = 0; id < total; ++id)
     if (!setup.done.count({id / o.campaign.runs, id % o.campaign.runs})) tasks.push_back(id);
-  if (root && !o.corpus.empty()) ReplayCorpus(o, scenarios, &nightly);
+  // The corpus first, its entries spread over the ranks like the runs.
+  bool complete = true;
+  if (!o.corpus.empty()) {
+    std::vector<std::string> files;
+    if (root) files = CorpusReplayFiles(o.corpus);
+    files = pool.Broadcast(files);
+    std::vector<int> entries(files.size());
+    for (size_t k = 0; k < files.size(); ++k) entries[k] = static_cast<int>(k);
+    complete = pool.Run(
+        entries, [&](int k) { return ReplayCorpusFile(files[k], o, scenarios).dump(); },
+        [&](const TaskPool::Result& res) {
+          if (res.failed) throw std::runtime_error("corpus " + files[res.task] + ": " + res.payload);
+          RecordCorpusReplay(json::parse(res.payload), &nightly);
+        },
+        [] { return g_signal != 0; });
+  }
 
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const auto start = std::chrono::steady_clock::now();
@@ -270,8 +285,7 @@ int RunCampaign(CampaignOptions o) {
                             : ""));
     runs.push_back(std::move(run));
   };
-  bool complete = true;
-  complete = pool.Run(tasks, work, on_result, [] { return g_signal != 0; });
+  if (complete) complete = pool.Run(tasks, work, on_result, [] { return g_signal != 0; });
   if (!root) return kOk;
 
   const analysis::CampaignResult r =

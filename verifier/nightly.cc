@@ -52,59 +52,74 @@ NightlyState PrepareNightly(const CampaignOptions& o,
   return st;
 }
 
-void ReplayCorpus(const CampaignOptions& o, const std::vector<analysis::Scenario>& scenarios,
-                  NightlyState* st) {
-  std::map<std::string, const analysis::Scenario*> by_name;
-  for (const analysis::Scenario& sc : scenarios) by_name[sc.name] = &sc;
-  for (const fs::path& f : CorpusFiles(o.corpus)) {
-    const std::string file = f.string();
-    json entry = {{"file", f.filename().string()}};
-    analysis::Counterexample c;
-    std::string setting;
-    try {
-      c = reports::ReadCounterexample(file);
-      const json doc = json::parse(model::ReadBoundedFile(file), nullptr, false);
-      if (doc.is_object() && doc.contains("corpus") && doc["corpus"].is_object())
-        setting = doc["corpus"].value("setting_hash", "");
-    } catch (const model::InputError& e) {
-      entry["status"] = "unreadable";
-      entry["reasons"] = e.messages();
-      Log("corpus: " + file + ": unreadable: " + e.messages().front());
-      st->corpus_replays.push_back(entry);
-      continue;
-    }
-    const auto it = by_name.find(c.scenario_name);
-    if (it == by_name.end()) continue;  // another suite's scenario
-    analysis::CorpusReplay r;
-    try {
-      r = analysis::ReplayCorpusEntry(c, setting, *it->second, o.campaign.search);
-    } catch (const std::exception& e) {  // an input the scenario cannot take
-      entry["status"] = "unreadable";
-      entry["reasons"] = {e.what()};
-      Log("corpus: " + file + ": cannot be replayed: " + e.what());
-      st->corpus_replays.push_back(entry);
-      continue;
-    }
-    entry["scenario"] = c.scenario_name;
-    entry["status"] = analysis::ToString(r.status);
-    entry["recorded_robustness"] = reports::Number(c.expected_rho);
-    entry["robustness"] = reports::Number(r.rho);
-    if (r.status != analysis::CorpusStatus::kStale)
-      entry["classification"] = analysis::ToString(r.classification);
-    entry["stale"] = r.stale;
-    entry["controller_changes"] = r.changes;
-    std::string line = "corpus: " + f.filename().string() + ": ";
-    if (r.status == analysis::CorpusStatus::kStale)
-      line += "stale (" + r.stale.front() + ")";
-    else
-      line += reports::Printf("%s (rho %.4g, recorded %.4g)",
-                              r.status == analysis::CorpusStatus::kFixed ? "fixed"
-                                                                        : "still violating",
-                              r.rho, c.expected_rho);
-    for (const std::string& ch : r.changes) line += "; " + ch;
-    Log(line);
-    st->corpus_replays.push_back(entry);
+std::vector<std::string> CorpusReplayFiles(const std::string& dir) {
+  std::vector<std::string> files;
+  for (const fs::path& f : CorpusFiles(dir)) files.push_back(f.string());
+  return files;
+}
+
+json ReplayCorpusFile(const std::string& file, const CampaignOptions& o,
+                      const std::vector<analysis::Scenario>& scenarios) {
+  json entry = {{"file", fs::path(file).filename().string()}};
+  const auto unreadable = [&](const std::vector<std::string>& why, const std::string& what) {
+    entry["status"] = "unreadable";
+    entry["reasons"] = why;
+    entry["line"] = "corpus: " + file + ": " + what + ": " + why.front();
+    return entry;
+  };
+  analysis::Counterexample c;
+  std::string setting;
+  try {
+    c = reports::ReadCounterexample(file);
+    const json doc = json::parse(model::ReadBoundedFile(file), nullptr, false);
+    if (doc.is_object() && doc.contains("corpus") && doc["corpus"].is_object())
+      setting = doc["corpus"].value("setting_hash", "");
+  } catch (const model::InputError& e) {
+    return unreadable(e.messages(), "unreadable");
+  } catch (const model::FileError& e) {
+    return unreadable({e.what()}, "unreadable");
   }
+  const analysis::Scenario* sc = nullptr;
+  for (const analysis::Scenario& s : scenarios)
+    if (s.name == c.scenario_name) sc = &s;
+  if (sc == nullptr) return nullptr;  // another suite's scenario
+  analysis::CorpusReplay r;
+  try {
+    r = analysis::ReplayCorpusEntry(c, setting, *sc, o.campaign.search);
+  } catch (const std::exception& e) {  // an input the scenario cannot take
+    return unreadable({e.what()}, "cannot be replayed");
+  }
+  entry["scenario"] = c.scenario_name;
+  entry["status"] = analysis::ToString(r.status);
+  entry["recorded_robustness"] = reports::Number(c.expected_rho);
+  entry["robustness"] = reports::Number(r.rho);
+  if (r.status != analysis::CorpusStatus::kStale)
+    entry["classification"] = analysis::ToString(r.classification);
+  entry["stale"] = r.stale;
+  entry["controller_changes"] = r.changes;
+  std::string line = "corpus: " + fs::path(file).filename().string() + ": ";
+  if (r.status == analysis::CorpusStatus::kStale)
+    line += "stale (" + r.stale.front() + ")";
+  else
+    line += reports::Printf("%s (rho %.4g, recorded %.4g)",
+                            r.status == analysis::CorpusStatus::kFixed ? "fixed"
+                                                                      : "still violating",
+                            r.rho, c.expected_rho);
+  for (const std::string& ch : r.changes) line += "; " + ch;
+  entry["line"] = line;
+  return entry;
+}
+
+void RecordCorpusReplay(json entry, NightlyState* st) {
+  if (entry.is_null()) return;
+  Log(entry["line"].get<std::string>());
+  entry.erase("line");
+  // In file order whatever order the ranks finished in.
+  auto& list = st->corpus_replays;
+  auto at = std::find_if(list.begin(), list.end(), [&](const json& e) {
+    return e["file"].get<std::string>() > entry["file"].get<std::string>();
+  });
+  list.insert(at, entry);
 }
 
 json CorpusEntry(const std::string& dir, const analysis::Scenario& sc,

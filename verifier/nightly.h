@@ -24,10 +24,15 @@ struct NightlyState {
 NightlyState PrepareNightly(const CampaignOptions& o,
                             const std::vector<analysis::Scenario>& scenarios);
 
-/// Replays the corpus entries of the suite's scenarios (still violating,
-/// fixed, stale), one line each on stderr; into state->corpus_replays.
-void ReplayCorpus(const CampaignOptions& o, const std::vector<analysis::Scenario>& scenarios,
-                  NightlyState* state);
+/// The corpus's entry files (rank 0 lists them, every rank replays some).
+std::vector<std::string> CorpusReplayFiles(const std::string& dir);
+/// Replays one entry on the suite's scenario of its name (on any rank): its
+/// status (still_violating, fixed, stale, unreadable) and the line to print;
+/// null for another suite's scenario.
+nlohmann::json ReplayCorpusFile(const std::string& file, const CampaignOptions& o,
+                                const std::vector<analysis::Scenario>& scenarios);
+/// Prints the entry's line and keeps it, in file order (rank 0).
+void RecordCorpusReplay(nlohmann::json entry, NightlyState* state);
 
 /// The corpus entry of a counterexample: {"name": file name, "files": [[path,
 /// text], ...]}, named SCENARIO-CONTENTHASH.json (on the rank that found it).

@@ -17,9 +17,12 @@
 namespace apverify::verifier {
 namespace {
 
-constexpr int kTagReady = 1;   // worker -> 0: give me a task (no payload)
-constexpr int kTagTask = 2;    // 0 -> worker: an int task id, -1 = stop
-constexpr int kTagResult = 3;  // worker -> 0: "ID F\n" + payload (F: 0 ok, 1 failed)
+// The tags of one Run: a worker that finished one Run starts the next while
+// rank 0 may still be in the first, so each Run has tags of its own
+// (base = 10 + 3 x its number; MPI guarantees tags up to 32767).
+constexpr int kTagReady = 0;   // worker -> 0: give me a task (no payload)
+constexpr int kTagTask = 1;    // 0 -> worker: an int task id, -1 = stop
+constexpr int kTagResult = 2;  // worker -> 0: "ID F\n" + payload (F: 0 ok, 1 failed)
 
 bool Launched() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"})
@@ -59,8 +62,8 @@ TaskPool::Result RunOne(const TaskPool::Work& work, int task, int rank) {
   return r;
 }
 
-void SendInt(int value, int dest) {
-  MPI_Send(&value, 1, MPI_INT, dest, kTagTask, MPI_COMM_WORLD);
+void SendInt(int value, int dest, int tag) {
+  MPI_Send(&value, 1, MPI_INT, dest, tag, MPI_COMM_WORLD);
 }
 
 // Rank 0's own worker: a thread taking tasks from the shared queue.
@@ -104,6 +107,23 @@ bool TaskPool::AllOk(bool ok) {
   return out == 1;
 }
 
+std::vector<std::string> TaskPool::Broadcast(const std::vector<std::string>& strings) {
+  if (!mpi_) return strings;
+  std::string joined;  // each string and a NUL
+  for (const std::string& s : strings) joined += s + '\0';
+  long size = static_cast<long>(joined.size());
+  MPI_Bcast(&size, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+  joined.resize(static_cast<size_t>(size));
+  MPI_Bcast(joined.data(), static_cast<int>(size), MPI_CHAR, 0, MPI_COMM_WORLD);
+  std::vector<std::string> out;
+  for (size_t at = 0; at < joined.size();) {
+    const size_t end = joined.find('\0', at);
+    out.push_back(joined.substr(at, end - at));
+    at = end + 1;
+  }
+  return out;
+}
+
 void TaskPool::Abandon(int code) {
   std::fflush(stdout);
   std::fflush(stderr);
@@ -114,16 +134,17 @@ void TaskPool::Abandon(int code) {
 bool TaskPool::Run(const std::vector<int>& tasks, const Work& work,
                    const std::function<void(const Result&)>& on_result,
                    const std::function<bool()>& stop) {
+  tag_base_ = 10 + 3 * (runs_++ % 10000);
   if (rank_ != 0) {  // a worker rank: ask, run, answer, until told to stop
-    MPI_Send(nullptr, 0, MPI_CHAR, 0, kTagReady, MPI_COMM_WORLD);
+    MPI_Send(nullptr, 0, MPI_CHAR, 0, tag_base_ + kTagReady, MPI_COMM_WORLD);
     for (;;) {
       int task = -1, done = 0;
       MPI_Request req;
-      MPI_Irecv(&task, 1, MPI_INT, 0, kTagTask, MPI_COMM_WORLD, &req);
+      MPI_Irecv(&task, 1, MPI_INT, 0, tag_base_ + kTagTask, MPI_COMM_WORLD, &req);
       while (MPI_Test(&req, &done, MPI_STATUS_IGNORE), !done) Nap();
       if (task < 0) return true;
       const std::string msg = Encode(RunOne(work, task, rank_));
-      MPI_Send(msg.data(), static_cast<int>(msg.size()), MPI_CHAR, 0, kTagResult,
+      MPI_Send(msg.data(), static_cast<int>(msg.size()), MPI_CHAR, 0, tag_base_ + kTagResult,
                MPI_COMM_WORLD);
     }
   }
@@ -187,9 +208,11 @@ bool TaskPool::Coordinate(size_t total, std::deque<int>* queue_ptr, void* worker
     }
     if (stop()) return false;
     if (mpi_) {
+      // This Run's messages only (a worker may already be in the next).
       int flag = 0;
       MPI_Status st;
-      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+      MPI_Iprobe(MPI_ANY_SOURCE, tag_base_ + kTagResult, MPI_COMM_WORLD, &flag, &st);
+      if (!flag) MPI_Iprobe(MPI_ANY_SOURCE, tag_base_ + kTagReady, MPI_COMM_WORLD, &flag, &st);
       if (flag) {
         idle = false;
         int count = 0;
@@ -197,13 +220,13 @@ bool TaskPool::Coordinate(size_t total, std::deque<int>* queue_ptr, void* worker
         std::string msg(static_cast<size_t>(count), '\0');
         MPI_Recv(msg.data(), count, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD,
                  MPI_STATUS_IGNORE);
-        if (st.MPI_TAG == kTagResult) {
+        if (st.MPI_TAG == tag_base_ + kTagResult) {
           ++finished;
           on_result(Decode(msg, st.MPI_SOURCE));
         }
         const int t = next_task();
         if (t < 0) ++retired;
-        SendInt(t, st.MPI_SOURCE);
+        SendInt(t, st.MPI_SOURCE, tag_base_ + kTagTask);
       }
     }
     if (idle) Nap();

@@ -30,6 +30,9 @@ class TaskPool {
   /// Collective: whether `ok` holds on every rank.
   bool AllOk(bool ok);
 
+  /// Collective: rank 0's `strings` on every rank.
+  std::vector<std::string> Broadcast(const std::vector<std::string>& strings);
+
   /// A task's result: its payload, or (failed) the error it threw.
   struct Result {
     int task{0};
@@ -61,6 +64,7 @@ class TaskPool {
                   const std::function<bool()>& stop);
   bool mpi_{false};
   int rank_{0}, size_{1};
+  int runs_{0}, tag_base_{0};  ///< Runs so far; this Run's first tag
 };
 
 }  // namespace apverify::verifier

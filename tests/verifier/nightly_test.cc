@@ -137,7 +137,8 @@ class NightlyTest : public ::testing::Test {
 };
 
 // The acceptance test of distribution: 3 ranks (oversubscribed on a small
-// machine) give one process's table, summary and counterexamples.
+// machine) give one process's table, summary and counterexamples, after a
+// first phase replaying a corpus.
 TEST_F(NightlyTest, MpiRanksGiveTheSingleProcessOutputs) {
   if (std::system("command -v mpirun >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "mpirun (Debian package openmpi-bin) is missing";
@@ -146,12 +147,18 @@ TEST_F(NightlyTest, MpiRanksGiveTheSingleProcessOutputs) {
                       << kMutants << "ap_plus_control.yaml\n";
   const std::string args = "campaign '" + list.string() +
                            "' --runs 3 --budget 5 --duration 2.5 --seed 11 --out ";
-  const auto one = Apverify(args + "'" + (dir_ / "one").string() + "'");
+  // One process starts a corpus; the ranks replay a copy of it first (a
+  // second collective phase) and add nothing.
+  const auto one = Apverify(args + "'" + (dir_ / "one").string() + "' --corpus '" +
+                            (dir_ / "corpus1").string() + "'");
   ASSERT_EQ(one.exit_code, 0) << one.err;
-  const std::string mpirun = std::string("mpirun -np 3 --oversubscribe ") +
+  fs::copy(dir_ / "corpus1", dir_ / "corpus3");
+  // A protocol hang fails here in minutes, not at CI's timeout.
+  const std::string mpirun = std::string("timeout 180 mpirun -np 3 --oversubscribe ") +
                              (::geteuid() == 0 ? "--allow-run-as-root " : "");
   const auto three = test::RunCommand(mpirun + Bin() + " " + args + "'" +
-                                          (dir_ / "three").string() + "'",
+                                          (dir_ / "three").string() + "' --corpus '" +
+                                          (dir_ / "corpus3").string() + "'",
                                       (dir_ / "mpi_stderr.txt").string());
   ASSERT_EQ(three.exit_code, 0) << three.err;
   // Rank 0 alone prints the summary and the progress, naming the ranks.
@@ -162,9 +169,16 @@ TEST_F(NightlyTest, MpiRanksGiveTheSingleProcessOutputs) {
   const auto a = TableWithoutTimes(dir_ / "one" / "campaign.csv");
   EXPECT_EQ(a.size(), 7u);  // header + 2 scenarios x 3 runs
   EXPECT_EQ(a, TableWithoutTimes(dir_ / "three" / "campaign.csv"));
-  const json s1 = ReadJson(dir_ / "one" / "summary.json");
-  const json s3 = ReadJson(dir_ / "three" / "summary.json");
+  json s1 = ReadJson(dir_ / "one" / "summary.json");
+  json s3 = ReadJson(dir_ / "three" / "summary.json");
   EXPECT_EQ(s3["ranks"], 3);
+  const long found = s1["corpus"]["added"].get<long>();
+  EXPECT_EQ(found, s1["scenarios"]["ap_plus_low_rate"]["falsified_runs"].get<long>());
+  EXPECT_EQ(s3["corpus"]["replayed"].get<long>(), found);
+  EXPECT_EQ(s3["corpus"]["still_violating"].get<long>(), found);
+  EXPECT_EQ(s3["corpus"]["added"], 0);
+  s1.erase("corpus");
+  s3.erase("corpus");
   EXPECT_EQ(WithoutTimes(s1), WithoutTimes(s3));
   // The low-rate mutant falsifies: its counterexamples, byte for byte.
   int files = 0;
