@@ -24,15 +24,19 @@ HtmlCell VerdictCell(Verdict v, const std::string& title = "") {
   switch (v) {
     case Verdict::kPass: return TextCell("pass", "pass", title);
     case Verdict::kFail: return TextCell("FAIL", "fail", title);
+    case Verdict::kNotExercised: return TextCell("not exercised", "na", title);
     default: return TextCell("n/a", "na", title);
   }
 }
 
 void Robot(const Evidence& e, HtmlPage* page) {
   page->Section("robot", "Robot");
-  page->Paragraph(EscapeXml(e.robot.file) + ": total mass " + Fixed(e.robot.total_mass, 0) +
-                  " kg, moving mass " + Fixed(e.robot.moving_mass, 0) + " kg, " +
-                  std::to_string(e.robot.collision_pairs) + " collision pairs.");
+  page->Paragraph(
+      EscapeXml(e.robot.name) + " from <code>" + EscapeXml(e.robot.file) + "</code>" +
+      (e.robot.srdf.empty() ? "" : " with <code>" + EscapeXml(e.robot.srdf) + "</code>") +
+      " (hash of its files " + EscapeXml(e.robot.hash) + "): total mass " +
+      Fixed(e.robot.total_mass, 1) + " kg, moving mass " + Fixed(e.robot.moving_mass, 1) +
+      " kg, " + std::to_string(e.robot.collision_pairs) + " collision pairs.");
   HtmlTable t;
   t.header = {"dof", "type", "lower", "upper", "effort"};
   for (const auto& d : e.robot.dofs)
@@ -167,7 +171,7 @@ void RateSweep(const Evidence& e, HtmlPage* page) {
                       Num(std::to_string(r.simulations)), Num(Sci(r.best_rho)),
                       TextCell(r.falsified ? analysis::ToString(r.classification) : "none found",
                                r.falsified ? "fail" : "pass"),
-                      TextCell(RateClaim(r))});
+                      TextCell(RateClaim(r, e.fastest_falsified_rate))});
   page->Table(t);
   std::string required;
   if (std::isfinite(e.required_rate))
@@ -193,6 +197,12 @@ std::string EvidenceToHtml(const Evidence& e, const Provenance& provenance,
   if (!e.reasons.empty()) {
     page.Section("", "Reasons");
     page.List(e.reasons, "reasons");
+  }
+  if (!e.not_shown.empty() || !e.skipped.empty()) {
+    page.Section("", "What this evidence does not show");
+    std::vector<std::string> lines = e.not_shown;
+    for (const auto& s : e.skipped) lines.push_back("not run by " + e.command + ": " + s);
+    page.List(lines, "not-shown");
   }
   page.Nav({{"robot", "robot"},
             {"parameters", "parameters"},

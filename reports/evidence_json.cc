@@ -39,6 +39,8 @@ json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
   j["command"] = e.command;
   j["verdict"] = e.pass ? "pass" : "fail";
   j["reasons"] = e.reasons;
+  j["not_shown"] = e.not_shown;
+  j["not_run"] = e.skipped;
   j["config"] = {{"file", e.config_file}, {"name", e.config_name}, {"hash", e.config_hash}};
   j["seed"] = e.seed;
   j["provenance"] = ProvenanceToJson(provenance);
@@ -48,6 +50,8 @@ json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
                     {"effort", d.effort}});
   j["robot"] = {{"name", e.robot.name},
                 {"file", e.robot.file},
+                {"srdf", e.robot.srdf},
+                {"hash", e.robot.hash},
                 {"total_mass", e.robot.total_mass},
                 {"moving_mass", e.robot.moving_mass},
                 {"collision_pairs", e.robot.collision_pairs},
@@ -119,7 +123,7 @@ json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
                      {"violation_probability_upper_95", Number(r.violation_probability_upper)},
                      {"counterexample", r.counterexample_file},
                      {"replay_command", r.replay_command},
-                     {"claim", RateClaim(r)}});
+                     {"claim", RateClaim(r, e.fastest_falsified_rate)}});
   j["rate_sweep"] = {{"rates", sweep},
                      {"fastest_falsified_rate", Number(e.fastest_falsified_rate)},
                      {"slowest_unfalsified_rate", Number(e.slowest_unfalsified_rate)},

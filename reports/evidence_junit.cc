@@ -45,7 +45,7 @@ std::string EvidenceToJUnit(const Evidence& e) {
   auto count = [&](Verdict v) {
     ++tests;
     if (v == Verdict::kFail) ++failures;
-    if (v == Verdict::kNotApplicable) ++skipped;
+    if (v == Verdict::kNotApplicable || v == Verdict::kNotExercised) ++skipped;
   };
   auto suite = [&](const std::string& name, const std::string& cases, long n, long f, long s) {
     suites << "  <testsuite name=\"" << EscapeXml(name) << "\" tests=\"" << n << "\" failures=\""
@@ -74,7 +74,7 @@ std::string EvidenceToJUnit(const Evidence& e) {
       cases += XmlCase(cls, name, shown, m, r.wall_time_s);
       ++n;
       f += shown == Verdict::kFail;
-      s += shown == Verdict::kNotApplicable;
+      s += shown == Verdict::kNotApplicable || shown == Verdict::kNotExercised;
       count(shown);
     };
     for (const auto& i : r.invariants) add(i.id, i.verdict, i.detail);
@@ -107,11 +107,13 @@ std::string EvidenceToJUnit(const Evidence& e) {
     for (const analysis::RateEvidence& r : e.rate_sweep) {
       if (r.from_falsification) continue;  // the falsification suite holds it
       const bool decides = std::isfinite(e.required_rate) && r.rate >= e.required_rate;
-      const Verdict v = !r.falsified ? Verdict::kPass
-                                     : (decides ? Verdict::kFail : Verdict::kNotApplicable);
+      // A rate below one with a violation counts as violated (one story).
+      const bool violated = r.falsified || r.rate < e.fastest_falsified_rate;
+      const Verdict v = !violated ? Verdict::kPass
+                                  : (decides ? Verdict::kFail : Verdict::kNotApplicable);
       cases += XmlCase("apverify.control_rate", "rate_" + model::FormatNumber(r.rate) + "Hz", v,
-                       RateClaim(r) + (r.replay_command.empty() ? "" : "; replay: " +
-                                                                      r.replay_command),
+                       RateClaim(r, e.fastest_falsified_rate) +
+                           (r.replay_command.empty() ? "" : "; replay: " + r.replay_command),
                        0);
       ++n;
       f += v == Verdict::kFail;
@@ -119,6 +121,17 @@ std::string EvidenceToJUnit(const Evidence& e) {
       count(v);
     }
     suite("apverify.control_rate", cases, n, f, s);
+  }
+  if (!e.skipped.empty()) {  // what the command did not run: visible in CI, never a pass
+    std::string cases;
+    for (const std::string& s : e.skipped) {
+      const std::string name = s.substr(0, s.find(':'));
+      cases += XmlCase("apverify.not_run", name, Verdict::kNotExercised,
+                       "not run by " + e.command + ": " + s, 0);
+      count(Verdict::kNotExercised);
+    }
+    const long n = static_cast<long>(e.skipped.size());
+    suite("apverify.not_run", cases, n, 0, n);
   }
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<testsuites name=\"apverify " << EscapeXml(e.command) << " " << EscapeXml(e.config_name)

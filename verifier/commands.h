@@ -17,19 +17,37 @@ namespace apverify::verifier {
 /// campaign): the search is inconclusive, never a pass.
 enum ExitCode { kOk = 0, kFailed = 1, kBadInput = 2, kIncomplete = 3 };
 
+/// A robot named on the command line (model and distance commands); the
+/// package folders of --package-path go to model::SetCommandLinePackagePaths.
+struct RobotFlags {
+  std::string robot;                ///< .yaml/.yml or .urdf; empty = the built-in M545
+  std::string srdf;                 ///< optional MoveIt SRDF
+  std::vector<std::string> freeze;  ///< JOINT=VALUE: joints held at a value
+  std::string group_state;          ///< an SRDF group_state freezing its joints
+};
+
 struct ModelShowOptions {
-  std::string robot;  ///< description file; empty = the built-in M545
+  RobotFlags robot;
   bool json{false};
 };
 int RunModelShow(const ModelShowOptions& o);
 
 struct ModelCheckOptions {
-  std::string file;
+  RobotFlags robot;  ///< robot.robot is the positional file
 };
 int RunModelCheck(const ModelCheckOptions& o);
 
+/// model export: the project's YAML description of a robot, or (--urdf) a
+/// URDF with its SRDF and meshes.
+struct ModelExportOptions {
+  RobotFlags robot;
+  std::string out;    ///< file to write (.yaml, or .urdf with --urdf)
+  bool urdf{false};
+};
+int RunModelExport(const ModelExportOptions& o);
+
 struct ModelPairsOptions {
-  std::string robot;
+  RobotFlags robot;
   int sample{0};          ///< random configurations to sample (0 = only list)
   uint64_t seed{1};
   double d0{0.8};         ///< range of the potential [m] for "never within d0"
@@ -38,7 +56,7 @@ struct ModelPairsOptions {
 int RunModelPairs(const ModelPairsOptions& o);
 
 struct DistanceOptions {
-  std::string robot;
+  RobotFlags robot;
   std::vector<double> q;
   std::string backend{"fast"};  ///< fast | exact
   double d0{0.8};
@@ -124,9 +142,15 @@ struct TuneOptions {
   std::string out{"out/tune"};   ///< folder of every output
   bool plots{true};              ///< render the figures with gnuplot
   bool json{false};              ///< print tune.json
+  /// The certification config fitted_certify.yaml derives from (the fitted
+  /// parameters replace its method); empty = DefaultCertifyConfig() when
+  /// the tuned robot is the built-in M545, none otherwise.
+  std::string certify_config;
+  bool certify{true};            ///< certify the chosen point into OUT/certify
 };
-/// Exit 0: fitted and no violation found with the fitted parameters; 1: the
-/// falsifier found one (or Ceres gave no usable solution); 2: bad input.
+/// Exit 0: fitted, no violation found with the fitted parameters and, when
+/// certified, the certification passed; 1: the falsifier found one, Ceres
+/// gave no usable solution or the certification failed; 2: bad input.
 int RunTune(const TuneOptions& o);
 
 struct CertifyOptions {
@@ -134,6 +158,9 @@ struct CertifyOptions {
   std::string out{"out/certify"};   ///< folder of report.html, evidence.json, junit.xml
   bool plots{true};                 ///< figures (gnuplot) in the report
   bool json{false};                 ///< print evidence.json
+  /// Print the verdict and what was written on stdout (tune sets false: its
+  /// stdout is its own; the log on stderr still has the verdict).
+  bool print{true};
 };
 /// The shipped config: the built-in M545 with AP+ (Table 1).
 std::string DefaultCertifyConfig();

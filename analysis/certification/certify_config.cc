@@ -9,6 +9,7 @@
 #include "analysis/falsification/options_yaml.h"
 #include "analysis/simulation/method_block.h"
 #include "model/number_format.h"
+#include "model/robot_block.h"
 #include "model/yaml_reader.h"
 
 namespace apverify::analysis {
@@ -20,12 +21,6 @@ using model::Index;
 using model::InputError;
 using model::YamlReader;
 
-std::string Canonical(const std::string& p) {
-  std::error_code ec;
-  const fs::path c = fs::weakly_canonical(fs::path(p), ec);
-  return ec ? p : c.string();
-}
-
 class ConfigParser {
  public:
   explicit ConfigParser(YamlReader* r) : r_(*r) {}
@@ -36,7 +31,8 @@ class ConfigParser {
     c.inputs.push_back(r_.path());
     const YAML::Node& root = r_.root();
     if (!r_.CheckMap(root, "", {"name", "seed", "robot", "method", "scenarios", "experiments",
-                                "falsification", "rate_sweep", "invariants", "scenario_duration"}))
+                                "falsification", "rate_sweep", "invariants", "scenario_duration",
+                                "evidence_floor"}))
       return c;
     c.name = r_.String(root, "", "name");
     Seed(root, &c);
@@ -53,6 +49,7 @@ class ConfigParser {
     Falsification(root, &c);
     RateSweep(root, &c);
     Invariants(root, &c);
+    Floor(root, &c);
     return c;
   }
 
@@ -74,23 +71,19 @@ class ConfigParser {
   }
 
   void Robot(const YAML::Node& root, CertifyConfig* c) {
-    std::string name = "builtin";
-    if (root["robot"].IsDefined()) name = r_.String(root, "", "robot");
-    if (name == "builtin") {
-      c->robot_path = model::BuiltinRobotPath();
-    } else {
-      fs::path p(name);
-      if (p.is_relative()) p = fs::path(r_.path()).parent_path() / p;
-      c->robot_path = p.string();
-    }
-    robot_mark_ = root["robot"].IsDefined() ? root["robot"].Mark() : root.Mark();
+    const YAML::Node node = root["robot"];
+    const std::string name = node.IsDefined() ? YamlReader::Render(node) : "builtin";
+    robot_mark_ = node.IsDefined() ? node.Mark() : root.Mark();
+    if (!model::ReadRobotBlock(r_, root, &c->robot_source)) return;  // reported
+    c->robot_path = c->robot_source.path;
     try {
-      c->robot = model::LoadRobotDescription(c->robot_path);
-      c->inputs.push_back(c->robot_path);
+      c->robot = model::LoadRobot(c->robot_source);
+      c->inputs.insert(c->inputs.end(), c->robot.input_files.begin(), c->robot.input_files.end());
     } catch (const InputError& e) {
       r_.ErrorAt(robot_mark_, "robot", name,
-                 "the robot description " + c->robot_path + " has " +
-                     std::to_string(e.messages().size()) + " error(s), listed below");
+                 "the robot description " + model::DescribeRobotSource(c->robot_source) +
+                     " has " + std::to_string(e.messages().size()) +
+                     " error(s), listed below");
       scenario_errors.insert(scenario_errors.end(), e.messages().begin(), e.messages().end());
     }
   }
@@ -121,10 +114,11 @@ class ConfigParser {
       try {
         Scenario s = LoadScenario(p.string());
         c.inputs.push_back(p.string());
-        if (!c.robot_path.empty() && Canonical(s.robot_path) != Canonical(c.robot_path)) {
+        if (!c.robot_path.empty() && !model::SameRobotSource(s.robot_source, c.robot_source)) {
           r_.Error(n[i], ki,
-                   "the scenario runs the robot " + s.robot_path + ", the config names " +
-                       c.robot_path + "; every scenario must run the config's robot");
+                   "the scenario runs the robot " + model::DescribeRobotSource(s.robot_source) +
+                       ", the config names " + model::DescribeRobotSource(c.robot_source) +
+                       "; every scenario must run the config's robot");
           continue;
         }
         s.method = c.method;
@@ -263,10 +257,45 @@ class ConfigParser {
                             "distance_agreement_tolerance"}))
       return;
     InvariantTolerances& t = c->tolerances;
-    t.energy_rise = Positive(n, k, "energy_rise_tolerance", t.energy_rise, true);
-    t.limited_nominal = Positive(n, k, "limited_nominal_tolerance", t.limited_nominal, true);
-    t.distance_agreement =
-        Positive(n, k, "distance_agreement_tolerance", t.distance_agreement, true);
+    t.energy_rise = Capped(n, k, "energy_rise_tolerance", t.energy_rise, kMaxEnergyRiseTolerance);
+    t.limited_nominal =
+        Capped(n, k, "limited_nominal_tolerance", t.limited_nominal, kMaxLimitedNominalTolerance);
+    t.distance_agreement = Capped(n, k, "distance_agreement_tolerance", t.distance_agreement,
+                                  kMaxDistanceAgreementTolerance);
+  }
+
+  // A tolerance >= 0 and at most `cap`.
+  double Capped(const YAML::Node& n, const std::string& k, const char* name, double fallback,
+                double cap) {
+    const double v = Positive(n, k, name, fallback, true);
+    if (v > cap)
+      r_.Error(n[name], Dot(k, name),
+               "must be at most " + model::FormatNumber(cap) + " (a looser check certifies nothing)");
+    return v;
+  }
+
+  // evidence_floor: the least evidence a PASS needs (defaults: EvidenceFloor).
+  void Floor(const YAML::Node& root, CertifyConfig* c) {
+    const std::string k = "evidence_floor";
+    const YAML::Node n = root["evidence_floor"];
+    if (!n.IsDefined()) return;
+    if (!r_.CheckMap(n, k, {"falsification_simulations", "falsification_horizon",
+                            "control_points", "suite_time"}))
+      return;
+    const EvidenceFloor d;
+    EvidenceFloor& f = c->floor;
+    f.falsification_simulations =
+        r_.Integer(n, k, "falsification_simulations", static_cast<int>(d.falsification_simulations));
+    f.falsification_horizon = Positive(n, k, "falsification_horizon", d.falsification_horizon, true);
+    f.control_points = r_.Integer(n, k, "control_points", d.control_points);
+    f.suite_time = Positive(n, k, "suite_time", d.suite_time, true);
+    if (f.falsification_simulations < 1)
+      r_.Error(n["falsification_simulations"], Dot(k, "falsification_simulations"), "must be >= 1");
+    if (f.control_points < 1)
+      r_.Error(n["control_points"], Dot(k, "control_points"), "must be >= 1");
+    f.lowered = f.falsification_simulations < d.falsification_simulations ||
+                f.falsification_horizon < d.falsification_horizon ||
+                f.control_points < d.control_points || f.suite_time < d.suite_time;
   }
 
   YamlReader& r_;

@@ -6,6 +6,7 @@
 #include "analysis/certification/run_watch.h"
 #include "model/file_hash.h"
 #include "model/number_format.h"
+#include "model/robot_block.h"
 #include "analysis/simulation/simulator.h"
 
 namespace apverify::analysis {
@@ -38,12 +39,16 @@ Certification::Certification(const CertifyConfig& c, CertificationOptions o,
   e_.params = c.params;
   e_.warnings = c.warnings;
   e_.tolerances = c.tolerances;
-  Stage("validating the robot " + c.robot_path + " and the " + std::string(ToString(c.method)) +
+  e_.floor = c.floor;
+  e_.control_points = c.falsification.search.space.control_points;
+  Stage("validating the robot " + model::DescribeRobotSource(c.robot_source) + " and the " + std::string(ToString(c.method)) +
         " parameters");
   model_ = std::make_shared<const model::RobotModel>(c.robot);
   const model::RobotModel& model = *model_;
   e_.robot.name = c.robot.name;
   e_.robot.file = c.robot_path;
+  e_.robot.srdf = c.robot_source.srdf;
+  e_.robot.hash = model::HashFiles(c.robot.input_files);
   e_.robot.total_mass = model.total_mass();
   e_.robot.moving_mass = model.moving_mass();
   e_.robot.collision_pairs = static_cast<int>(model.collision_pairs().size());
@@ -70,6 +75,7 @@ void Certification::RunSuite() {
     SimulationOptions so;
     so.record_trace = false;
     so.on_tick = [&](const TraceRow& row) { watch.Observe(row); };
+    so.probe_nominal = true;
     const SimulationResult r = Simulate(s, so);
     e_.runs.push_back(
         internal::MakeRun("scenario", s.name, s, r, watch, *model_, c_.tolerances, true));
@@ -90,7 +96,14 @@ Evidence RunCertification(const CertifyConfig& config, const CertificationOption
   if (options.experiments) c.RunExperiments();
   c.RunFalsification();
   if (options.rate_sweep) c.RunRateSweep();
-  return c.Finish();
+  Evidence e = c.Finish();
+  if (!options.experiments && config.experiments)
+    e.skipped.push_back("experiments: the paper's three comparison experiments, AP against AP+ "
+                        "(only certify runs them)");
+  if (!options.rate_sweep && !config.rate_sweep.rates.empty())
+    e.skipped.push_back("control-rate search: the falsification plan's search at other control "
+                        "rates, the boundary and the required rate (only certify runs it)");
+  return e;
 }
 
 }  // namespace apverify::analysis

@@ -32,18 +32,6 @@ std::string Sanitize(std::string name) {
   return name;
 }
 
-// The rate sweep's search: torque schedules from the scenario's start only,
-// without the NLopt settings of the plan (the rates are compared on the same
-// uniform inputs).
-FalsifierOptions RateOptions(const FalsificationPlan& fp) {
-  FalsifierOptions fo;
-  fo.threads = fp.search.threads;
-  fo.max_wall_s = fp.search.max_wall_s;
-  fo.space.control_points = fp.search.space.control_points;
-  fo.space.effort_fraction = fp.search.space.effort_fraction;
-  return fo;
-}
-
 FalsificationEvidence EvidenceOf(const Scenario& s, Optimizer optimizer, int run,
                                  const FalsifierOptions& fo, const FalsifierResult& res) {
   FalsificationEvidence f;
@@ -76,6 +64,8 @@ void Certification::RunExperiments() {
       fs::weakly_canonical(c_.robot_path) == fs::weakly_canonical(model::BuiltinRobotPath());
   if (!builtin) {
     Stage("experiments skipped: they are defined on the built-in M545");
+    e_.skipped.push_back("experiments: defined on the built-in M545 only, not on " +
+                         c_.robot.name);
     return;
   }
   std::vector<ExperimentResult> results;
@@ -174,6 +164,7 @@ void Certification::RunFalsification() {
         // It completed inside the falsifier: a busy machine must not stop it here.
         so.max_wall_s = 5 * fp.search.max_wall_s;
         so.on_tick = [&](const TraceRow& row) { watch.Observe(row); };
+        so.probe_nominal = true;
         const SimulationResult sr = Simulate(s, so);
         e_.runs.push_back(
             internal::MakeRun("falsification", name, s, sr, watch, *model_, c_.tolerances, true));

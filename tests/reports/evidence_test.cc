@@ -56,6 +56,15 @@ TEST(RateClaims, WordingMatchesTheEvidence) {
   e.slowest_unfalsified_rate = NAN;
   EXPECT_THAT(RateBoundaryClaim(e),
               HasSubstr("a violation was found at the fastest rate searched (1000 Hz)"));
+  // Below a rate with a violation, a rate whose search found none is no
+  // better: one story per report.
+  auto slow = none;
+  slow.rate = 50;
+  EXPECT_THAT(RateClaim(slow, 100), HasSubstr("no violation found at 50 Hz"));
+  EXPECT_THAT(RateClaim(slow, 100),
+              HasSubstr("but a violation was found at 100 Hz, a faster rate: this slower rate "
+                        "counts as violated"));
+  EXPECT_EQ(RateClaim(none, 100), RateClaim(none));  // faster than the violation: as it is
   for (const std::string& t : {RateClaim(hit), RateClaim(none), RateBoundaryClaim(e)})
     EXPECT_THAT(t, Not(HasSubstr("safe rate"))) << t;
 }
@@ -92,6 +101,7 @@ RunEvidence MakeRun(const std::string& name, bool counts, Verdict energy) {
 
 TEST(EvidenceToJUnit, OneCasePerInvariantAndComparisonFailuresSkipped) {
   Evidence e;
+  e.floor = analysis::EvidenceFloor{0, 0, 0, 0};  // a hand-made evidence: no floor
   e.command = "check";
   e.config_name = "cfg<1>";
   e.runs = {MakeRun("a", true, Verdict::kPass), MakeRun("ap", false, Verdict::kFail),
@@ -115,6 +125,7 @@ TEST(EvidenceToHtml, SelfContainedWithVerdictAndEmbeddedFigures) {
   std::filesystem::create_directories(dir / "figures");
   std::ofstream(dir / "figures" / "a.png", std::ios::binary) << "foobar";
   Evidence e;
+  e.floor = analysis::EvidenceFloor{0, 0, 0, 0};  // a hand-made evidence: no floor
   e.command = "certify";
   e.config_name = "m545 <test>";
   e.runs = {MakeRun("a", true, Verdict::kPass)};

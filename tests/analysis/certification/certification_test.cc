@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "analysis/certification/certify_config.h"
+#include "analysis/certification/evidence.h"
 #include "analysis/certification/invariants.h"
 #include "analysis/simulation/scenario.h"
 #include "analysis/simulation/simulator.h"
@@ -142,10 +143,52 @@ TEST(InvariantMonitor, LimitingThresholdFollowsTheLaw) {
     InvariantMonitor m(method, SafetyParams{});
     m.Observe(Row(0.0, 6800, 0.5, 3.0));  // exactly E_A,max, f_o^L = 3
     const auto r = m.Finish(Completed());
+    // AP+ limits from E_A >= E_A,max (eq. 19: lambda_E = 0 there); the
+    // switching law (eq. 13) only above it: no tick to judge.
     EXPECT_EQ(Find(r, "limiting").verdict,
-              method == Method::kApPlus ? Verdict::kFail : Verdict::kPass)
+              method == Method::kApPlus ? Verdict::kFail : Verdict::kNotExercised)
         << ToString(method);
   }
+}
+
+// A run that never exceeds E_A,max shows nothing about dissipation and
+// limiting: "not exercised", never "pass"; the verdict lists them as not
+// shown, and a baseline method (AP) is never certified.
+TEST(InvariantMonitor, RulesWithoutATickAreNotExercised) {
+  InvariantMonitor m(Method::kApPlus, SafetyParams{});
+  m.Observe(Row(0.000, 100, 0.5));
+  m.Observe(Row(0.001, 200, 0.4, 50.0));  // f_o^L > 0 below E_A,max: allowed
+  const auto r = m.Finish(Completed());
+  EXPECT_EQ(Find(r, "dissipation").verdict, Verdict::kNotExercised);
+  EXPECT_EQ(Find(r, "dissipation").ticks_checked, 0);
+  EXPECT_EQ(Find(r, "limiting").verdict, Verdict::kNotExercised);
+  EXPECT_STREQ(ToString(Verdict::kNotExercised), "not exercised");
+  Evidence e;
+  e.method = Method::kApPlus;
+  e.floor.falsification_simulations = 0;  // a floor of nothing: only the invariants speak
+  e.floor.suite_time = 0;
+  RunEvidence run;
+  run.counts = true;
+  run.invariants = r;
+  e.runs = {run};
+  DecideVerdict(&e);
+  EXPECT_TRUE(e.pass);
+  ASSERT_EQ(e.not_shown.size(), 2u);
+  EXPECT_THAT(e.not_shown[0], HasSubstr("dissipation: not exercised"));
+  EXPECT_THAT(e.not_shown[1], HasSubstr("limiting: not exercised"));
+  // One run that exercised them is enough.
+  InvariantMonitor hot(Method::kApPlus, SafetyParams{});
+  hot.Observe(Row(0.000, 7000, 0.5));
+  hot.Observe(Row(0.001, 6900, 0.5));
+  run.invariants = hot.Finish(Completed());
+  e.runs.push_back(run);
+  DecideVerdict(&e);
+  EXPECT_TRUE(e.not_shown.empty());
+  e.method = Method::kAp;
+  DecideVerdict(&e);
+  EXPECT_FALSE(e.pass);
+  ASSERT_FALSE(e.reasons.empty());
+  EXPECT_THAT(e.reasons[0], HasSubstr("method ap is a baseline"));
 }
 
 Scenario Load(const std::string& file) { return LoadScenario(kScenarios + "/" + file); }
@@ -165,6 +208,40 @@ TEST(InvariantMonitor, OverspeedStartOnTheM545HoldsEveryInvariant) {
   EXPECT_GT(Find(r, "dissipation").ticks_checked, 10);  // 17 ticks (17 ms) above E_A,max
   EXPECT_GT(Find(r, "limiting").ticks_checked, 10);
   EXPECT_GT(res.max_energy, s.params.ap_plus.E_A_max);
+}
+
+// The limiting check on the command sent: above E_A,max, AP+ sends exactly
+// what it sends with no nominal command (f_o := g); with limiting ablated the
+// nominal command (here f_o = 0, so f_o - g = -g) leaks into the command and
+// the limiting invariant fails on what was sent.
+TEST(InvariantMonitor, LimitingIsCheckedOnTheCommandSent) {
+  for (bool ablated : {false, true}) {
+    Scenario s = Load("m545_overspeed.yaml");
+    s.duration = 0.05;
+    s.params.ap_plus.enable_limiting = !ablated;
+    InvariantMonitor m(s.method, s.params);
+    long probed = 0;
+    double worst = 0;
+    SimulationOptions so;
+    so.record_trace = false;
+    so.probe_nominal = true;
+    so.on_tick = [&](const TraceRow& row) {
+      m.Observe(row);
+      if (std::isnan(row.nominal_influence)) return;
+      ++probed;
+      worst = std::max(worst, row.nominal_influence);
+      EXPECT_GE(row.diag.E_A, s.params.ap_plus.E_A_max);  // probed only where the law cuts
+    };
+    const auto r = m.Finish(Simulate(s, so));
+    EXPECT_GT(probed, 5) << ablated;
+    if (ablated) {
+      EXPECT_GT(worst, 1.0) << "|g| of the M545 is kN m";
+      EXPECT_EQ(Find(r, "limiting").verdict, Verdict::kFail);
+    } else {
+      EXPECT_EQ(worst, 0.0);
+      EXPECT_EQ(Find(r, "limiting").verdict, Verdict::kPass);
+    }
+  }
 }
 
 // The same start with E_A,max above V_c_hat and no damping: the energy that
