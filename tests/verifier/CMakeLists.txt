@@ -46,3 +46,11 @@ target_compile_definitions(ur5_cli_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apve
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios"
   APVERIFY_SHARED_ROBOTS_DIR="${CMAKE_SOURCE_DIR}/../shared/robots")
 add_dependencies(ur5_cli_test apverify)
+
+# Nightly campaigns: mpirun -np 3 against one process, SIGKILL/SIGTERM and
+# --resume, the corpus on a mutant, the history page in headless Chromium.
+apverify_test(nightly_test SOURCES nightly_test.cc LIBS nlohmann_json::nlohmann_json)
+target_include_directories(nightly_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(nightly_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>"
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+add_dependencies(nightly_test apverify)
