@@ -124,7 +124,11 @@ std::vector<Night> ReadHistory(const std::string& path) {
                        "; must be an object of scenario names");
       continue;
     }
-    for (const auto& [name, v] : j["scenarios"].items()) {
+    for (const auto& item : j["scenarios"].items()) {
+      // Named, not structured bindings: a lambda may not capture those
+      // before C++20 (clang refuses).
+      const std::string name = item.key();
+      const nlohmann::json& v = item.value();
       NightScenario s;
       const auto num = [&](const char* key, double* out) {
         const std::string k = "scenarios." + name + "." + key;
