@@ -375,7 +375,7 @@ class TuneParser {
     const auto list = [&](const char* name, bool required, bool descending) {
       std::vector<double> v = r_.Numbers(n, k, name, -1, required);
       const std::string key = Dot(k, name);
-      if (required && n[name].IsSequence() && v.empty())
+      if (required && n[name].IsDefined() && n[name].IsSequence() && v.empty())
         r_.Error(n[name], key, "must list at least one margin [J]");
       for (size_t i = 0; i < v.size(); ++i) {
         const YAML::Node& at = n[name][i];
@@ -389,7 +389,7 @@ class TuneParser {
       return v;
     };
     t.margins = list("margins", true, true);
-    margin_nodes_ = n["margins"];
+    if (n["margins"].IsDefined()) margin_nodes_ = n["margins"];  // a missing key is a zombie
     t.falsify_budget = r_.Integer(n, k, "falsify_budget", static_cast<int>(t.falsify_budget));
     if (t.falsify_budget < 1) r_.Error(n["falsify_budget"], Dot(k, "falsify_budget"), "must be >= 1");
     if (n["rates"].IsDefined()) t.rates = list("rates", false, false);

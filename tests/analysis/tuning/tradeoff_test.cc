@@ -82,6 +82,15 @@ TEST(TradeoffConfigTest, ErrorsNameFileLineKeyValueAndRule) {
   } catch (const model::InputError& e) {
     EXPECT_THAT(AllMessages(e), HasSubstr("tradeoff.margins = []; must list at least one margin"));
   }
+  // No margins at all: named, not a crash (a fuzz finding: the parser asked
+  // a missing key whether it was a list, and yaml-cpp threw).
+  try {
+    ParseTuneConfig("bad.yaml", Config(kControl, "tradeoff: {falsify_budget: 2}\n"));
+    FAIL() << "no error";
+  } catch (const model::InputError& e) {
+    EXPECT_THAT(AllMessages(e), HasSubstr("tradeoff.margins"));
+    EXPECT_THAT(AllMessages(e), HasSubstr("missing"));
+  }
   // A margin no parameters within the boxes meet: E_A_max <= 8000 - 3500 <
   // its lower bound 5000.
   try {
