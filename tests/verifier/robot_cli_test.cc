@@ -8,7 +8,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -17,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/run_command.h"
+#include "tests/support/urdf_mass.h"
 
 namespace apverify::verifier {
 namespace {
@@ -30,15 +30,7 @@ namespace fs = std::filesystem;
 
 const std::string kData = std::string(APVERIFY_TEST_DATA_DIR) + "/urdf";
 
-// The sum of the <mass value="..."/> of a URDF, read with a regex (not with
-// the importer under test).
-double UrdfMassSum(const std::string& urdf_text) {
-  const std::regex mass(R"re(<mass\s+value\s*=\s*["']([-+0-9.eE]+)["'])re");
-  double sum = 0;
-  for (std::sregex_iterator it(urdf_text.begin(), urdf_text.end(), mass), end; it != end; ++it)
-    sum += std::stod((*it)[1].str());
-  return sum;
-}
+using test::UrdfMassSum;
 
 class RobotCliTest : public ::testing::Test {
  protected:

@@ -7,7 +7,6 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <regex>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -15,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/run_command.h"
+#include "tests/support/urdf_mass.h"
 
 namespace apverify::verifier {
 namespace {
@@ -65,12 +65,8 @@ TEST_F(Ur5CliTest, ModelShowGivesTheUrdfsRobot) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json m = json::parse(r.out);
   EXPECT_EQ(m["dof"], 6);
-  const std::string urdf = ReadFile(kUr + "/urdf/ur5_robot.urdf");
-  const std::regex mass(R"re(<mass\s+value\s*=\s*"([-+0-9.eE]+)")re");
-  double sum = 0;
-  for (std::sregex_iterator it(urdf.begin(), urdf.end(), mass), end; it != end; ++it)
-    sum += std::stod((*it)[1].str());
-  EXPECT_NEAR(m["total_mass"].get<double>(), sum, 1e-9);
+  EXPECT_NEAR(m["total_mass"].get<double>(),
+              test::UrdfMassSum(ReadFile(kUr + "/urdf/ur5_robot.urdf")), 1e-9);
   EXPECT_EQ(m["disabled_collisions"].size(), 10u);
   EXPECT_EQ(m["collision_pairs"], 11);
   const json no_srdf = json::parse(Apverify("model show " + Robot(false) + " --json").out);
