@@ -15,6 +15,7 @@ endif()
 add_library(apverify_reports
   atomic_file.cc
   campaign_journal.cc
+  certify_journal.cc
   campaign_outputs.cc
   counterexample_io.cc
   evidence_html.cc

@@ -13,6 +13,7 @@
 
 #include "analysis/falsification/counterexample.h"
 #include "model/yaml_reader.h"
+#include "reports/json_fields.h"
 #include "reports/json_report.h"
 #include "reports/provenance.h"
 
@@ -21,64 +22,6 @@ namespace apverify::reports {
 using nlohmann::json;
 
 namespace {
-
-json Exact(double x) {
-  if (std::isfinite(x)) return x;
-  if (std::isnan(x)) return "nan";
-  return x > 0 ? "inf" : "-inf";
-}
-
-// Reads one record's fields, collecting "WHERE: key K = V; RULE".
-struct Reader {
-  const json& j;
-  std::string where;
-  std::vector<std::string> errors;
-
-  const json* Get(const json& obj, const std::string& key, const std::string& path) {
-    if (!obj.is_object() || !obj.contains(key)) {
-      errors.push_back(where + ": key " + path + " missing");
-      return nullptr;
-    }
-    return &obj.at(key);
-  }
-  void Bad(const std::string& path, const json& v, const std::string& rule) {
-    std::string s = v.dump();
-    if (s.size() > 60) s = s.substr(0, 57) + "...";
-    errors.push_back(where + ": key " + path + " = " + s + "; " + rule);
-  }
-  double Double(const json& obj, const std::string& key, const std::string& path) {
-    const json* v = Get(obj, key, path);
-    if (v == nullptr) return NAN;
-    if (v->is_number()) return v->get<double>();
-    if (v->is_string()) {
-      const std::string s = v->get<std::string>();
-      if (s == "nan") return NAN;
-      if (s == "inf") return INFINITY;
-      if (s == "-inf") return -INFINITY;
-    }
-    Bad(path, *v, "must be a number, \"inf\", \"-inf\" or \"nan\"");
-    return NAN;
-  }
-  long Long(const json& obj, const std::string& key, const std::string& path, long min) {
-    const json* v = Get(obj, key, path);
-    if (v == nullptr) return 0;
-    if (v->is_number_integer() && v->get<long long>() >= min) return v->get<long>();
-    Bad(path, *v, "must be an integer >= " + std::to_string(min));
-    return 0;
-  }
-  bool Bool(const json& obj, const std::string& key, const std::string& path) {
-    const json* v = Get(obj, key, path);
-    if (v != nullptr && v->is_boolean()) return v->get<bool>();
-    if (v != nullptr) Bad(path, *v, "must be true or false");
-    return false;
-  }
-  std::string String(const json& obj, const std::string& key, const std::string& path) {
-    const json* v = Get(obj, key, path);
-    if (v != nullptr && v->is_string()) return v->get<std::string>();
-    if (v != nullptr) Bad(path, *v, "must be a string");
-    return "";
-  }
-};
 
 // The flag of a protocol key (its command-line spelling).
 std::string Flag(const std::string& key) {
@@ -126,7 +69,7 @@ json CampaignRunToJson(const std::string& name, const analysis::CampaignRun& run
 
 analysis::CampaignRun CampaignRunFromJson(const json& j, const std::string& where,
                                           const analysis::CampaignOptions& o) {
-  Reader rd{j, where, {}};
+  JsonFieldReader rd{where, {}};
   analysis::CampaignRun run;
   if (!j.is_object()) throw model::InputError({where + ": not a JSON object"});
   run.scenario = static_cast<int>(rd.Long(j, "index", "index", 0));
@@ -231,14 +174,12 @@ std::vector<std::string> JournalMismatches(const json& was, const json& now) {
   return out;
 }
 
-Journal ReadJournal(const std::string& path) {
+Journal ReadJournalLines(const std::string& path, const std::string& kind) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw model::InputError({path + ": cannot be read (" + std::strerror(errno) + ")"});
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   Journal j;
   size_t pos = 0;
-  std::vector<std::string> errors;
-  size_t scenarios = 0;
   for (int line = 1; pos < text.size(); ++line) {
     const size_t end = text.find('\n', pos);
     const bool last = end == std::string::npos || end + 1 == text.size();
@@ -253,35 +194,48 @@ Journal ReadJournal(const std::string& path) {
         j.torn_tail = true;
         break;
       }
-      errors.push_back(where + ": not a JSON line (only the last line may be cut short)");
-      break;
+      throw model::InputError(
+          {where + ": not a JSON line (only the last line may be cut short)"});
     }
     if (line == 1) {
-      if (!doc.is_object() || doc.value("journal", "") != "apverify campaign")
-        throw model::InputError({where + ": key journal: not an apverify campaign journal"});
+      if (!doc.is_object() || doc.value("journal", "") != kind)
+        throw model::InputError({where + ": key journal: not an " + kind + " journal"});
       j.header = doc;
-      scenarios = doc.contains("inputs") && doc["inputs"].is_array() ? doc["inputs"].size() : 0;
     } else {
-      const int index = doc.is_object() && doc.contains("index") && doc["index"].is_number_integer()
-                            ? doc["index"].get<int>()
-                            : -1;
-      if (index < 0 || static_cast<size_t>(index) >= scenarios) {
-        errors.push_back(where + ": key index = " +
-                         (doc.is_object() && doc.contains("index") ? doc["index"].dump()
-                                                                   : std::string("(absent)")) +
-                         "; must name a scenario of the header (0 to " +
-                         std::to_string(static_cast<long>(scenarios) - 1) + ")");
-      } else if (doc.value("scenario", "") != j.header["inputs"][index].value("scenario", "")) {
-        errors.push_back(where + ": key scenario = " + doc.value("scenario", "") +
-                         "; must be scenario " + std::to_string(index) + " of the header");
-      }
+      if (!doc.is_object())
+        throw model::InputError({where + ": a record must be a JSON object"});
       j.records.push_back(doc);
+      j.record_lines.push_back(line);
     }
     pos = end + 1;
     j.valid_bytes = static_cast<long>(pos);
   }
-  if (j.header.is_null() && errors.empty())
-    errors.push_back(path + ":1: no header line (an empty journal)");
+  if (j.header.is_null()) throw model::InputError({path + ":1: no header line (an empty journal)"});
+  return j;
+}
+
+Journal ReadJournal(const std::string& path) {
+  Journal j = ReadJournalLines(path, "apverify campaign");
+  std::vector<std::string> errors;
+  const json& header = j.header;
+  const size_t scenarios =
+      header.contains("inputs") && header["inputs"].is_array() ? header["inputs"].size() : 0;
+  for (size_t k = 0; k < j.records.size(); ++k) {
+    const json& doc = j.records[k];
+    const std::string where = path + ":" + std::to_string(j.record_lines[k]);
+    const int index = doc.contains("index") && doc["index"].is_number_integer()
+                          ? doc["index"].get<int>()
+                          : -1;
+    if (index < 0 || static_cast<size_t>(index) >= scenarios) {
+      errors.push_back(where + ": key index = " +
+                       (doc.contains("index") ? doc["index"].dump() : std::string("(absent)")) +
+                       "; must name a scenario of the header (0 to " +
+                       std::to_string(static_cast<long>(scenarios) - 1) + ")");
+    } else if (doc.value("scenario", "") != header["inputs"][index].value("scenario", "")) {
+      errors.push_back(where + ": key scenario = " + doc.value("scenario", "") +
+                       "; must be scenario " + std::to_string(index) + " of the header");
+    }
+  }
   if (!errors.empty()) throw model::InputError(errors);
   return j;
 }

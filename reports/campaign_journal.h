@@ -47,11 +47,19 @@ struct Journal {
   /// The records in file order (validated: index and run in range, scenario
   /// names matching the header).
   std::vector<nlohmann::json> records;
+  std::vector<int> record_lines;  ///< each record's line in the file
   long valid_bytes{0};     ///< the length of the intact prefix (header + records)
   bool torn_tail{false};   ///< a last line cut short (a kill mid-write) was dropped
 };
 
-/// Reads a journal. A last line that is incomplete (no newline) or not
+/// Reads any journal of the tool: a header line whose key `journal` is
+/// `kind` ("apverify campaign", "apverify certify"), then one JSON object
+/// per line. A last line that is incomplete (no newline) or not JSON is
+/// dropped (torn_tail); any other bad line is an error. @throws
+/// model::InputError naming the file, the line and the rule.
+Journal ReadJournalLines(const std::string& path, const std::string& kind);
+
+/// Reads a campaign's journal. A last line that is incomplete (no newline) or not
 /// JSON is dropped (torn_tail); any other bad line is an error. @throws
 /// model::InputError naming the file, the line, the key and the rule.
 Journal ReadJournal(const std::string& path);

@@ -3,6 +3,7 @@
 add_library(apverify_verifier
   campaign_command.cc
   certify_command.cc
+  certify_session.cc
   common.cc
   experiment_command.cc
   falsify_command.cc

@@ -138,26 +138,6 @@ Setup Prepare(const CampaignOptions& o, const std::vector<analysis::Scenario>& s
   return s;
 }
 
-// Runs the collective steps of every rank: `step` on rank 0 (or every rank
-// when `all`), then agreement; rank 0 rethrows its error, the other ranks
-// return false quietly.
-template <class F>
-bool Collective(TaskPool& pool, bool all, F step) {
-  std::exception_ptr error;
-  if (all || pool.rank() == 0) {
-    try {
-      step();
-    } catch (...) {
-      error = std::current_exception();
-    }
-  }
-  if (pool.AllOk(!error)) return true;
-  if (pool.rank() != 0) return false;
-  if (error) std::rethrow_exception(error);
-  throw model::InputError({"another rank of the MPI job could not load the suite (are its "
-                           "files the same on every machine?)"});
-}
-
 }  // namespace
 
 int RunCampaign(CampaignOptions o) {
@@ -169,7 +149,7 @@ int RunCampaign(CampaignOptions o) {
   // the job with MPI_Abort once written).
   const StopSignals signals;
   std::vector<analysis::Scenario> scenarios;
-  const bool loaded = Collective(pool, true, [&] {
+  const bool loaded = Collective(pool, true, "the suite", [&] {
     if (o.campaign.runs < 1)
       throw UsageError("--runs = " + std::to_string(o.campaign.runs) + "; must be >= 1");
     if (!o.resume.empty()) {
@@ -184,7 +164,7 @@ int RunCampaign(CampaignOptions o) {
   if (!loaded) return kBadInput;
   Setup setup;
   NightlyState nightly;
-  if (!Collective(pool, false, [&] {
+  if (!Collective(pool, false, "the suite", [&] {
         nightly = PrepareNightly(o, scenarios);  // checks only: a bad one leaves OUT alone
         setup = Prepare(o, scenarios);
       }))

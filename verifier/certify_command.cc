@@ -7,6 +7,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "analysis/certification/certify_config.h"
@@ -17,7 +18,9 @@
 #include "reports/experiment_outputs.h"
 #include "reports/figures.h"
 #include "reports/plots.h"
+#include "verifier/certify_session.h"
 #include "verifier/common.h"
+#include "verifier/task_pool.h"
 
 #ifndef APVERIFY_SCENARIO_DIR
 #define APVERIFY_SCENARIO_DIR "analysis/scenarios"
@@ -41,18 +44,6 @@ void PrintVerdict(const analysis::Evidence& e) {
     if (!f.counterexample_file.empty())
       std::printf("counterexample: %s\n  replay: %s\n", f.counterexample_file.c_str(),
                   f.replay_command.c_str());
-}
-
-// Removes what an earlier certify or check left in OUT (both write into the
-// same kind of folder), so that a run that fails midway, or a check after a
-// certify, cannot leave an old verdict, report or counterexample behind.
-void ClearOutputs(const std::string& out, const std::string& junit) {
-  std::error_code ec;
-  for (const char* f : {"evidence.json", "junit.xml", "report.html"})
-    std::filesystem::remove(out + "/" + f, ec);
-  std::filesystem::remove(junit, ec);
-  for (const char* d : {"counterexamples", "figures", "experiments"})
-    std::filesystem::remove_all(out + "/" + d, ec);
 }
 
 // The engine's hooks: the log and progress on stderr, counterexamples and
@@ -114,22 +105,28 @@ int RunCertify(const CertifyOptions& o) {
     throw UsageError(
         "gnuplot not found on the PATH: the report's figures need it (Debian: apt-get install "
         "gnuplot-nox), or pass --no-plots");
-  reports::CheckOutputFolder(o.out);  // before anything is computed; created once loaded
-  const analysis::CertifyConfig config = analysis::LoadCertifyConfig(ConfigPath(o.config));
-  reports::PrepareOutputFolder(o.out);
-  const std::string evidence = o.out + "/evidence.json", junit = o.out + "/junit.xml",
-                    report = o.out + "/report.html";
-  ClearOutputs(o.out, junit);
-  if (o.plots) reports::MakeDirectories(o.out + "/figures");
+  TaskPool pool;
+  CertifySession s;
+  s.command = "certify";
+  s.config = ConfigPath(o.config);
+  s.out = o.out;
+  s.out_given = o.out_given;
+  s.resume = o.resume;
+  s.plots = o.plots;
   const reports::Provenance provenance = reports::CurrentProvenance();
-  analysis::CertificationOptions co;
-  co.command = "certify";
-  co.out = o.out;
-  analysis::Evidence e =
-      analysis::RunCertification(config, co, Hooks("certify", o.out, o.plots, provenance));
+  std::string out;
+  std::optional<analysis::Evidence> run =
+      RunCertifySession(pool, s, &out, [&](const std::string& folder) {
+        if (o.plots) reports::MakeDirectories(folder + "/figures");
+        return Hooks("certify", folder, o.plots, provenance);
+      });
+  if (!run) return pool.rank() == 0 ? kBadInput : kOk;
+  analysis::Evidence& e = *run;
+  const std::string evidence = out + "/evidence.json", junit = out + "/junit.xml",
+                    report = out + "/report.html";
   if (o.plots && (e.method == analysis::Method::kApPlus ||
                   e.method == analysis::Method::kApPlusSwitch)) {
-    reports::PlotCertifiedZones(e, provenance, o.out + "/figures");
+    reports::PlotCertifiedZones(e, provenance, out + "/figures");
     e.figures.insert(e.figures.begin(),
                      {"figures/fig2_zones.png",
                       "Fig. 2 zones for the certified parameters, with the path of every run "
@@ -138,49 +135,59 @@ int RunCertify(const CertifyOptions& o) {
   // Rendered first, then written, each atomically, evidence.json last: a run
   // killed before the end leaves no evidence.json.
   const std::string junit_text = reports::EvidenceToJUnit(e);
-  const std::string html = reports::EvidenceToHtml(e, provenance, o.out);
+  const std::string html = reports::EvidenceToHtml(e, provenance, out);
   const std::string json = reports::EvidenceToJson(e, provenance).dump(2) + "\n";
   reports::WriteFileAtomically(junit, junit_text);
   reports::WriteFileAtomically(report, html);
   reports::WriteFileAtomically(evidence, json);
+  FinishCertifySession(out);
   if (!o.print) {
-    Log(std::string("certify: verdict: ") + (e.pass ? "PASS" : "FAIL") + " (" + o.out +
+    Log(std::string("certify: verdict: ") + (e.pass ? "PASS" : "FAIL") + " (" + out +
         "/report.html)");
     return e.pass ? kOk : kFailed;
   }
   if (o.json) std::cout << json;
   PrintVerdict(e);
-  std::printf("wrote %s/report.html, %s/evidence.json and %s/junit.xml\n", o.out.c_str(),
-              o.out.c_str(), o.out.c_str());
+  std::printf("wrote %s/report.html, %s/evidence.json and %s/junit.xml\n", out.c_str(),
+              out.c_str(), out.c_str());
   return e.pass ? kOk : kFailed;
 }
 
 int RunCheck(const CheckOptions& o) {
-  reports::CheckOutputFolder(o.out);  // before anything is computed; created once loaded
-  const std::string junit = o.junit.empty() ? o.out + "/junit.xml" : o.junit;
+  const std::string folder = o.resume.empty() ? o.out : o.resume;
+  const std::string junit = o.junit.empty() ? folder + "/junit.xml" : o.junit;
   const std::filesystem::path junit_dir = std::filesystem::path(junit).parent_path();
   if (!o.junit.empty()) {
     reports::CheckOutputFolder(junit_dir.empty() ? "." : junit_dir.string(), "--junit's folder");
     if (std::filesystem::is_directory(o.junit))
       throw UsageError("--junit = " + o.junit + ": is a folder; it must name a file");
   }
-  const analysis::CertifyConfig config = analysis::LoadCertifyConfig(ConfigPath(o.config));
-  reports::PrepareOutputFolder(o.out);
-  if (!o.junit.empty() && !junit_dir.empty()) reports::MakeDirectories(junit_dir.string());
-  const std::string evidence = o.out + "/evidence.json";
-  ClearOutputs(o.out, junit);
+  TaskPool pool;
+  CertifySession s;
+  s.command = "check";
+  s.config = ConfigPath(o.config);
+  s.out = o.out;
+  s.out_given = o.out_given;
+  s.resume = o.resume;
+  s.junit = junit;
+  s.plots = false;
+  s.experiments = false;
+  s.rate_sweep = false;
   const reports::Provenance provenance = reports::CurrentProvenance();
-  analysis::CertificationOptions co;
-  co.command = "check";
-  co.out = o.out;
-  co.experiments = false;
-  co.rate_sweep = false;
-  const analysis::Evidence e =
-      analysis::RunCertification(config, co, Hooks("check", o.out, false, provenance));
+  std::string out;
+  const std::optional<analysis::Evidence> run =
+      RunCertifySession(pool, s, &out, [&](const std::string& f) {
+        if (!o.junit.empty() && !junit_dir.empty()) reports::MakeDirectories(junit_dir.string());
+        return Hooks("check", f, false, provenance);
+      });
+  if (!run) return pool.rank() == 0 ? kBadInput : kOk;
+  const analysis::Evidence& e = *run;
   reports::WriteFileAtomically(junit, reports::EvidenceToJUnit(e));
-  reports::WriteFileAtomically(evidence, reports::EvidenceToJson(e, provenance).dump(2) + "\n");
+  reports::WriteFileAtomically(out + "/evidence.json",
+                               reports::EvidenceToJson(e, provenance).dump(2) + "\n");
+  FinishCertifySession(out);
   PrintVerdict(e);
-  std::printf("wrote %s and %s/evidence.json\n", junit.c_str(), o.out.c_str());
+  std::printf("wrote %s and %s/evidence.json\n", junit.c_str(), out.c_str());
   return e.pass ? kOk : kFailed;
 }
 

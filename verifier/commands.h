@@ -161,6 +161,10 @@ struct CertifyOptions {
   /// Print the verdict and what was written on stdout (tune sets false: its
   /// stdout is its own; the log on stderr still has the verdict).
   bool print{true};
+  bool out_given{false};            ///< --out on the command line
+  /// --resume DIR: finish the killed certify of DIR (its journal's units
+  /// are not run again); "" for a new one.
+  std::string resume;
 };
 /// The shipped config: the built-in M545 with AP+ (Table 1).
 std::string DefaultCertifyConfig();
@@ -171,6 +175,8 @@ struct CheckOptions {
   std::string config;               ///< as for certify
   std::string out{"out/check"};     ///< folder of evidence.json and counterexamples
   std::string junit;                ///< JUnit file; empty = OUT/junit.xml
+  bool out_given{false};            ///< --out on the command line
+  std::string resume;               ///< as for certify
 };
 /// The CI gate. Exit 0: the invariants hold; 1: violated; 2: bad input.
 int RunCheck(const CheckOptions& o);

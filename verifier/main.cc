@@ -416,13 +416,21 @@ int main(int argc, char** argv) {
       "the scenario suite and the comparison experiments monitoring every invariant, a "
       "falsification campaign, the exact (CGAL) check of every run's closest approach and a "
       "sweep of control rates; writes OUT/report.html (self-contained), OUT/evidence.json and "
-      "OUT/junit.xml. Exit 0 if the verdict is pass, 1 if not, 2 for bad input");
+      "OUT/junit.xml. Every finished unit is journaled (--resume finishes a killed run); under "
+      "mpirun the falsification runs are spread over the ranks, the evidence identical to one "
+      "process's apart from the times. Exit 0 if the verdict is pass, 1 if not, 2 for bad input");
   cert_cmd->add_option("config", cert.config,
                        "Certification config (YAML); default: the built-in M545 with AP+ (" +
                            DefaultCertifyConfig() + ")");
   cert_cmd->add_option("--out", cert.out, "Output folder")->capture_default_str();
   cert_cmd->add_flag("!--no-plots", cert.plots, "Skip the figures (no gnuplot needed)");
   cert_cmd->add_flag("--json", cert.json, "Print evidence.json");
+  const char* resume_help =
+      "Finish the killed run of this output folder: the units its journal "
+      "(certify_journal.jsonl) holds are not run again, and the evidence comes out as an "
+      "uninterrupted run's. Refused (exit 2, naming the key) if the config, its inputs, the "
+      "options or the tool's version differ from the journal's. Writes into DIR";
+  cert_cmd->add_option("--resume", cert.resume, resume_help);
 
   CheckOptions chk;
   auto* chk_cmd = app.add_subcommand(
@@ -436,6 +444,7 @@ int main(int argc, char** argv) {
   chk_cmd->add_option("--out", chk.out, "Output folder (evidence.json, counterexamples/)")
       ->capture_default_str();
   chk_cmd->add_option("--junit", chk.junit, "JUnit XML file; default: OUT/junit.xml");
+  chk_cmd->add_option("--resume", chk.resume, resume_help);
 
   std::vector<std::string> package_paths;
   for (CLI::App* cmd : {show_cmd, check_cmd, export_cmd, pairs_cmd, dist_cmd, sim_cmd, fal_cmd,
@@ -453,6 +462,8 @@ int main(int argc, char** argv) {
   if (*fal_cmd) ResolvePreset(fal_cmd, &fal.search, &fal.flags);
   if (*camp_cmd) ResolvePreset(camp_cmd, &camp.campaign.search, &camp.flags);
   if (*camp_cmd) camp.out_given = camp_cmd->count("--out") > 0;
+  cert.out_given = cert_cmd->count("--out") > 0;
+  chk.out_given = chk_cmd->count("--out") > 0;
 
   apverify::model::SetCommandLinePackagePaths(package_paths);
   try {

@@ -7,9 +7,12 @@
 /// back to rank 0's calling thread. Only task_pool.cc sees MPI.
 
 #include <deque>
+#include <exception>
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "model/yaml_reader.h"
 
 namespace apverify::verifier {
 
@@ -66,5 +69,26 @@ class TaskPool {
   int rank_{0}, size_{1};
   int runs_{0}, tag_base_{0};  ///< Runs so far; this Run's first tag
 };
+
+/// Runs a collective step of every rank: `step` on rank 0 (or on every rank
+/// when `all`), then agreement. Rank 0 rethrows its error (or, if only
+/// another rank failed, an error saying so: `what` names what it loads);
+/// the other ranks return false quietly.
+template <class F>
+bool Collective(TaskPool& pool, bool all, const char* what, F step) {
+  std::exception_ptr error;
+  if (all || pool.rank() == 0) {
+    try {
+      step();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  }
+  if (pool.AllOk(!error)) return true;
+  if (pool.rank() != 0) return false;
+  if (error) std::rethrow_exception(error);
+  throw model::InputError({std::string("another rank of the MPI job could not load ") + what +
+                           " (are its files the same on every machine?)"});
+}
 
 }  // namespace apverify::verifier

@@ -65,9 +65,46 @@ void Certification::Stage(const std::string& line) const {
   if (hooks_.on_stage) hooks_.on_stage(line);
 }
 
+bool Certification::Recall(const std::string& key, EvidencePart* part) const {
+  return hooks_.recall && hooks_.recall(key, part);
+}
+
+void Certification::Commit(const std::string& key, EvidencePart* part) const {
+  for (const auto& [file, cx] : part->counterexamples) {
+    const bool written = hooks_.on_counterexample && hooks_.on_counterexample(cx, file);
+    if (written) continue;
+    // Not written: nothing may name it.
+    for (auto& f : part->falsification)
+      if (f.counterexample_file == file) f.counterexample_file.clear(), f.replay_command.clear();
+    for (auto& r : part->rates)
+      if (r.counterexample_file == file) r.counterexample_file.clear(), r.replay_command.clear();
+  }
+  part->counterexamples.clear();
+  if (hooks_.record) hooks_.record(key, *part);
+}
+
+void Certification::Add(EvidencePart part, bool log) {
+  if (log)
+    for (const std::string& line : part.log) Stage(line);
+  for (auto& r : part.runs) e_.runs.push_back(std::move(r));
+  for (auto& f : part.falsification) e_.falsification.push_back(std::move(f));
+  for (auto& r : part.rates) e_.rate_sweep.push_back(std::move(r));
+  for (auto& f : part.figures) e_.figures.push_back(std::move(f));
+  if (!part.experiments_table.empty()) e_.experiments_table = part.experiments_table;
+  for (auto& s : part.skipped) e_.skipped.push_back(std::move(s));
+}
+
 void Certification::RunSuite() {
   for (size_t i = 0; i < c_.scenarios.size(); ++i) {
     const Scenario& s = c_.scenarios[i];
+    const std::string key = "suite/" + std::to_string(i) + "/" + s.name;
+    EvidencePart part;
+    if (Recall(key, &part)) {
+      Stage("scenario " + std::to_string(i + 1) + "/" + std::to_string(c_.scenarios.size()) +
+            ": " + s.name + ": from the journal");
+      Add(std::move(part), true);
+      continue;
+    }
     Stage("scenario " + std::to_string(i + 1) + "/" + std::to_string(c_.scenarios.size()) + ": " +
           s.name + " (" + std::to_string(s.duration) + " s)");
     internal::RunWatch watch(s.method, s.params, c_.tolerances, s.name, s.duration, *model_,
@@ -77,9 +114,12 @@ void Certification::RunSuite() {
     so.on_tick = [&](const TraceRow& row) { watch.Observe(row); };
     so.probe_nominal = true;
     const SimulationResult r = Simulate(s, so);
-    e_.runs.push_back(
+    part.runs.push_back(
         internal::MakeRun("scenario", s.name, s, r, watch, *model_, c_.tolerances, true));
-    Stage(internal::RunLine(e_.runs.back()));
+    part.log.push_back(internal::RunLine(part.runs.back()));
+    Stage(part.log.back());
+    Commit(key, &part);
+    Add(std::move(part), false);
   }
 }
 

@@ -30,6 +30,24 @@ struct CertificationOptions {
   bool rate_sweep{true};           ///< run the config's control-rate sweep
 };
 
+/// What one unit of a certification adds to the evidence. The units are
+/// each suite scenario, the experiments stage, each falsification run and
+/// each control rate searched; a unit's part is what a resumed certification
+/// takes from its journal instead of computing the unit again, and what a
+/// rank of an MPI job sends rank 0 for a falsification run.
+struct EvidencePart {
+  std::vector<RunEvidence> runs;
+  std::vector<FalsificationEvidence> falsification;
+  std::vector<RateEvidence> rates;
+  std::vector<std::pair<std::string, std::string>> figures;  ///< (file, caption)
+  std::string experiments_table;
+  std::vector<std::string> skipped;
+  std::vector<std::string> log;  ///< the unit's stage lines, in order
+  /// Found by the unit and not yet written (in memory only, never journaled):
+  /// the file, relative to the output folder, and the counterexample.
+  std::vector<std::pair<std::string, Counterexample>> counterexamples;
+};
+
 /// What the engine tells its caller while it runs; every hook may be empty.
 struct CertificationHooks {
   /// A line of the log (a stage begins, a run's result).
@@ -49,6 +67,18 @@ struct CertificationHooks {
   /// returns the figures to list in the evidence (file, caption).
   std::function<std::vector<std::pair<std::string, std::string>>(const ExperimentResult&)>
       on_experiment;
+  /// Resume: the part a journal holds for the unit `key` (false: run it).
+  std::function<bool(const std::string& key, EvidencePart* part)> recall;
+  /// A unit done and its counterexamples written: the journal's record.
+  std::function<void(const std::string& key, const EvidencePart& part)> record;
+  /// Runs the falsification runs `units` (ids, in order) wherever the caller
+  /// likes (the ranks of an MPI job) and calls `done` on the calling thread
+  /// as each finishes, in any order. `run` computes one unit and may run on
+  /// another thread; another process computes it with its own
+  /// Certification's RunFalsificationUnit. Empty: one after another here.
+  std::function<void(const std::vector<int>& units, const std::function<EvidencePart(int)>& run,
+                     const std::function<void(int unit, EvidencePart part)>& done)>
+      distribute;
 };
 
 /// One certification, stage by stage (RunCertification runs them all in
@@ -68,16 +98,35 @@ class Certification {
   /// Stage 4: every falsification run, its worst input re-simulated under
   /// the monitor and its closest approach checked by the exact tier.
   void RunFalsification();
+  /// The falsification stage's runs: (scenario, optimizer, run), scenario major.
+  int falsification_units() const;
+  /// The journal's key of falsification run `unit`.
+  std::string FalsificationKey(int unit) const;
+  /// Computes falsification run `unit` and touches nothing else: safe on
+  /// another thread, and the same in any process holding the same config.
+  /// `live`: its stage lines and search progress go to the hooks as it runs
+  /// (else only into the part's log).
+  EvidencePart RunFalsificationUnit(int unit, bool live) const;
   /// Stage 5: the falsification scenario at every rate of the sweep.
   void RunRateSweep();
-  /// Every optimizer's full search of `base` at `rate` [Hz].
-  RateEvidence SearchRate(const Scenario& base, double rate, bool probe);
+  /// Every optimizer's full search of `base` at `rate` [Hz] (one unit: its
+  /// part holds the rate's evidence and its counterexample).
+  EvidencePart SearchRate(const Scenario& base, double rate, bool probe) const;
   /// The evidence with its verdict decided.
   Evidence Finish();
   const Evidence& evidence() const { return e_; }
 
  private:
   void Stage(const std::string& line) const;
+  // The unit's journaled part if resuming, else nullopt-like false.
+  bool Recall(const std::string& key, EvidencePart* part) const;
+  // A freshly computed unit: its counterexamples written, its record journaled.
+  void Commit(const std::string& key, EvidencePart* part) const;
+  // The part joins the evidence (`replayed`: from the journal or another
+  // rank, its lines are logged now).
+  void Add(EvidencePart part, bool log);
+  // SearchRate as a unit: recalled, or computed and committed; added.
+  void SearchRateUnit(const Scenario& base, double rate, bool probe);
   const CertifyConfig& c_;
   CertificationOptions o_;
   CertificationHooks hooks_;

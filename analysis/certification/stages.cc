@@ -2,9 +2,11 @@
 // falsification and the control-rate sweep.
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 
 #include "analysis/certification/engine.h"
 #include "analysis/certification/run_watch.h"
@@ -68,6 +70,17 @@ void Certification::RunExperiments() {
                          c_.robot.name);
     return;
   }
+  const std::string key = "experiments";
+  EvidencePart part;
+  if (Recall(key, &part)) {
+    Stage("experiments: from the journal (their traces and figures are in the folder)");
+    Add(std::move(part), true);
+    return;
+  }
+  const auto say = [&](const std::string& line) {
+    part.log.push_back(line);
+    Stage(line);
+  };
   std::vector<ExperimentResult> results;
   for (const ExperimentSpec& spec : ExperimentSpecs()) {
     Stage("experiment " + spec.key + ": " + spec.title + " (AP and AP+)");
@@ -85,110 +98,176 @@ void Certification::RunExperiments() {
     const ExperimentResult& x = results.back();
     // The experiments run AP and AP+ (eqs. 6-28): a run is evidence for the
     // config only if it runs the config's method.
-    e_.runs.push_back(internal::MakeRun("experiment", spec.key + " ap", x.ap.scenario, x.ap.result,
-                                        ap_watch, *model_, c_.tolerances, c_.method == Method::kAp));
-    e_.runs.push_back(internal::MakeRun("experiment", spec.key + " ap+", x.ap_plus.scenario,
-                                        x.ap_plus.result, plus_watch, *model_, c_.tolerances,
-                                        c_.method == Method::kApPlus));
-    Stage(internal::RunLine(e_.runs[e_.runs.size() - 2]));
-    Stage(internal::RunLine(e_.runs.back()));
+    part.runs.push_back(internal::MakeRun("experiment", spec.key + " ap", x.ap.scenario,
+                                          x.ap.result, ap_watch, *model_, c_.tolerances,
+                                          c_.method == Method::kAp));
+    part.runs.push_back(internal::MakeRun("experiment", spec.key + " ap+", x.ap_plus.scenario,
+                                          x.ap_plus.result, plus_watch, *model_, c_.tolerances,
+                                          c_.method == Method::kApPlus));
+    say(internal::RunLine(part.runs[part.runs.size() - 2]));
+    say(internal::RunLine(part.runs.back()));
     if (hooks_.on_experiment)
-      for (auto& figure : hooks_.on_experiment(x)) e_.figures.push_back(std::move(figure));
+      for (auto& figure : hooks_.on_experiment(x)) part.figures.push_back(std::move(figure));
   }
-  e_.experiments_table = ExperimentTableMarkdown(results);
+  part.experiments_table = ExperimentTableMarkdown(results);
+  Commit(key, &part);
+  Add(std::move(part), false);
+}
+
+int Certification::falsification_units() const {
+  const FalsificationPlan& fp = c_.falsification;
+  return static_cast<int>(fp.scenarios.size() * fp.optimizers.size()) * fp.runs;
+}
+
+namespace {
+
+struct UnitId {
+  size_t scenario;  ///< index in the plan
+  Optimizer optimizer;
+  int run;
+};
+
+UnitId Decode(const FalsificationPlan& fp, int unit) {
+  const int per_scenario = static_cast<int>(fp.optimizers.size()) * fp.runs;
+  return {static_cast<size_t>(unit / per_scenario),
+          fp.optimizers[static_cast<size_t>((unit % per_scenario) / fp.runs)],
+          unit % fp.runs};
+}
+
+}  // namespace
+
+std::string Certification::FalsificationKey(int unit) const {
+  const UnitId u = Decode(c_.falsification, unit);
+  return "falsification/" + std::to_string(u.scenario) + "/" +
+         c_.falsification.scenarios[u.scenario].name + "/" + ToString(u.optimizer) + "/" +
+         std::to_string(u.run);
+}
+
+EvidencePart Certification::RunFalsificationUnit(int unit, bool live) const {
+  const FalsificationPlan& fp = c_.falsification;
+  const UnitId u = Decode(fp, unit);
+  const Scenario s = SearchScenario(fp.scenarios[u.scenario], fp.search);
+  const Optimizer optimizer = u.optimizer;
+  const int r = u.run;
+  EvidencePart part;
+  const auto say = [&](const std::string& line) {
+    part.log.push_back(line);
+    if (live) Stage(line);
+  };
+  FalsifierOptions fo = fp.search;
+  fo.optimizer = optimizer;
+  // Seeded by what the run is, not by its position: adding a scenario or
+  // an optimizer to the config leaves the other runs' seeds alone.
+  fo.seed = DeriveSeed(c_.seed, model::Fnv1a64(s.name + "/" + ToString(optimizer)) +
+                                    static_cast<uint64_t>(r));
+  const std::string label = "falsify " + s.name + " " + ToString(optimizer);
+  say("falsification " + std::to_string(unit + 1) + "/" + std::to_string(falsification_units()) +
+      ": " + s.name + " with " + ToString(optimizer) + ", budget " + std::to_string(fo.budget) +
+      " simulations, seed " + std::to_string(fo.seed));
+  const double t0 =
+      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  if (live && hooks_.on_search_progress)
+    fo.on_progress = [&](long done, double best) {
+      hooks_.on_search_progress(label, done, fo.budget, best);
+    };
+  const FalsifierResult res = Falsify(s, fo);
+  FalsificationEvidence f = EvidenceOf(s, optimizer, r, fo, res);
+  f.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count() -
+      t0;
+  if (res.falsified) {
+    Counterexample cx = MakeCounterexample(s, fo, res);
+    cx.scenario_path = fs::absolute(s.source).string();
+    f.counterexample_file = "counterexamples/" + std::to_string(u.scenario + 1) + "_" +
+                            Sanitize(s.name) + "_" + ToString(optimizer) + "_run" +
+                            std::to_string(r) + ".json";
+    f.replay_command = "apverify replay " + ShellQuote(o_.out + "/" + f.counterexample_file);
+    part.counterexamples.emplace_back(f.counterexample_file, std::move(cx));
+  }
+  char line[200];
+  std::snprintf(line, sizeof line, "  %s after %ld simulations, best rho %.4f (%s)",
+                res.falsified ? "VIOLATION" : "no violation", res.simulations, f.best_rho,
+                ToString(res.classification));
+  say(line);
+  if (!f.replay_command.empty()) say("  counterexample: " + f.replay_command);
+  part.falsification.push_back(f);
+  if (res.best.x.size() == 0) return part;
+
+  // The adversarial input itself, re-simulated under the invariant monitor
+  // (dissipation and limiting are not part of rho).
+  const InputMapping mapping(s, *s.model, fo.space);
+  auto controller = mapping.MakeController(res.best.x);
+  const std::string name =
+      s.name + " worst input (" + ToString(optimizer) + " run " + std::to_string(r) + ")";
+  internal::RunWatch watch(s.method, s.params, c_.tolerances, name, s.duration, *model_,
+                           live ? hooks_.on_run_progress : nullptr);
+  SimulationOptions so;
+  so.record_trace = false;
+  so.controller = controller.get();
+  if (res.best.q0.size() > 0) so.q0 = &res.best.q0, so.qdot0 = &res.best.qdot0;
+  // It completed inside the falsifier: a busy machine must not stop it here.
+  so.max_wall_s = 5 * fp.search.max_wall_s;
+  so.on_tick = [&](const TraceRow& row) { watch.Observe(row); };
+  so.probe_nominal = true;
+  const SimulationResult sr = Simulate(s, so);
+  part.runs.push_back(
+      internal::MakeRun("falsification", name, s, sr, watch, *model_, c_.tolerances, true));
+  // Certify the lower of the two dense-time minima (the falsifier's and
+  // the re-run's; they differ only by the integrator's round-off).
+  const Robustness& rb = res.best.robustness;
+  RunEvidence& last = part.runs.back();
+  if (rb.q_at_min_distance.size() == model_->num_dofs() && rb.min_distance < last.min_distance) {
+    last.min_distance = rb.min_distance;
+    last.refined = true;
+    last.exact = CertifyDistance(*model_, rb.q_at_min_distance, c_.tolerances);
+  }
+  say(internal::RunLine(last));
+  return part;
 }
 
 void Certification::RunFalsification() {
-  const FalsificationPlan& fp = c_.falsification;
-  size_t scenario_index = 0;
-  const long total_runs = static_cast<long>(fp.scenarios.size() * fp.optimizers.size()) * fp.runs;
-  long run_no = 0;
-  for (const Scenario& base : fp.scenarios) {
-    ++scenario_index;
-    const Scenario s = SearchScenario(base, fp.search);
-    for (const Optimizer optimizer : fp.optimizers) {
-      for (int r = 0; r < fp.runs; ++r) {
-        ++run_no;
-        FalsifierOptions fo = fp.search;
-        fo.optimizer = optimizer;
-        // Seeded by what the run is, not by its position: adding a scenario or
-        // an optimizer to the config leaves the other runs' seeds alone.
-        fo.seed = DeriveSeed(c_.seed, model::Fnv1a64(s.name + "/" + ToString(optimizer)) +
-                                          static_cast<uint64_t>(r));
-        const std::string label = "falsify " + s.name + " " + ToString(optimizer);
-        Stage("falsification " + std::to_string(run_no) + "/" + std::to_string(total_runs) +
-              ": " + s.name + " with " + ToString(optimizer) + ", budget " +
-              std::to_string(fo.budget) + " simulations, seed " + std::to_string(fo.seed));
-        const double t0 = std::chrono::duration<double>(
-                              std::chrono::steady_clock::now().time_since_epoch()).count();
-        if (hooks_.on_search_progress)
-          fo.on_progress = [&](long done, double best) {
-            hooks_.on_search_progress(label, done, fo.budget, best);
-          };
-        const FalsifierResult res = Falsify(s, fo);
-        FalsificationEvidence f = EvidenceOf(s, optimizer, r, fo, res);
-        f.wall_time_s = std::chrono::duration<double>(
-                            std::chrono::steady_clock::now().time_since_epoch()).count() - t0;
-        if (res.falsified && hooks_.on_counterexample) {
-          Counterexample cx = MakeCounterexample(s, fo, res);
-          cx.scenario_path = fs::absolute(s.source).string();
-          const std::string file = "counterexamples/" + std::to_string(scenario_index) + "_" +
-                                   Sanitize(s.name) + "_" + ToString(optimizer) + "_run" +
-                                   std::to_string(r) + ".json";
-          if (hooks_.on_counterexample(cx, file)) {
-            f.counterexample_file = file;
-            f.replay_command = "apverify replay " + ShellQuote(o_.out + "/" + file);
-          }
-        }
-        char line[200];
-        std::snprintf(line, sizeof line, "  %s after %ld simulations, best rho %.4f (%s)",
-                      res.falsified ? "VIOLATION" : "no violation", res.simulations, f.best_rho,
-                      ToString(res.classification));
-        Stage(line);
-        if (!f.replay_command.empty()) Stage("  counterexample: " + f.replay_command);
-        e_.falsification.push_back(f);
-        if (res.best.x.size() == 0) continue;
-
-        // The adversarial input itself, re-simulated under the invariant monitor
-        // (dissipation and limiting are not part of rho).
-        const InputMapping mapping(s, *s.model, fo.space);
-        auto controller = mapping.MakeController(res.best.x);
-        const std::string name =
-            s.name + " worst input (" + ToString(optimizer) + " run " + std::to_string(r) + ")";
-        internal::RunWatch watch(s.method, s.params, c_.tolerances, name, s.duration, *model_,
-                                 hooks_.on_run_progress);
-        SimulationOptions so;
-        so.record_trace = false;
-        so.controller = controller.get();
-        if (res.best.q0.size() > 0) so.q0 = &res.best.q0, so.qdot0 = &res.best.qdot0;
-        // It completed inside the falsifier: a busy machine must not stop it here.
-        so.max_wall_s = 5 * fp.search.max_wall_s;
-        so.on_tick = [&](const TraceRow& row) { watch.Observe(row); };
-        so.probe_nominal = true;
-        const SimulationResult sr = Simulate(s, so);
-        e_.runs.push_back(
-            internal::MakeRun("falsification", name, s, sr, watch, *model_, c_.tolerances, true));
-        // Certify the lower of the two dense-time minima (the falsifier's and
-        // the re-run's; they differ only by the integrator's round-off).
-        const Robustness& rb = res.best.robustness;
-        RunEvidence& last = e_.runs.back();
-        if (rb.q_at_min_distance.size() == model_->num_dofs() &&
-            rb.min_distance < last.min_distance) {
-          last.min_distance = rb.min_distance;
-          last.refined = true;
-          last.exact = CertifyDistance(*model_, rb.q_at_min_distance, c_.tolerances);
-        }
-        Stage(internal::RunLine(e_.runs.back()));
-      }
-    }
+  const int n = falsification_units();
+  std::vector<EvidencePart> parts(static_cast<size_t>(n));
+  std::vector<char> have(static_cast<size_t>(n), 0);
+  std::vector<int> todo;
+  for (int u = 0; u < n; ++u) {
+    if (Recall(FalsificationKey(u), &parts[u]))
+      have[u] = 1;
+    else
+      todo.push_back(u);
+  }
+  if (todo.size() < static_cast<size_t>(n))
+    Stage("falsification: " + std::to_string(n - static_cast<int>(todo.size())) + " of " +
+          std::to_string(n) + " runs from the journal");
+  const auto done = [&](int u, EvidencePart part) {
+    Commit(FalsificationKey(u), &part);
+    parts[u] = std::move(part);
+    have[u] = 2;
+  };
+  if (hooks_.distribute) {
+    // Collective in an MPI job: called even with nothing left to do.
+    hooks_.distribute(todo, [this](int u) { return RunFalsificationUnit(u, false); }, done);
+  } else {
+    for (int u : todo) done(u, RunFalsificationUnit(u, true));
+  }
+  // In the units' order, whatever order they finished in.
+  for (int u = 0; u < n; ++u) {
+    if (!have[u])
+      throw std::runtime_error("falsification run " + FalsificationKey(u) + " did not finish");
+    Add(std::move(parts[u]), have[u] == 1);
   }
 }
 
-RateEvidence Certification::SearchRate(const Scenario& base, double rate, bool probe) {
+EvidencePart Certification::SearchRate(const Scenario& base, double rate, bool probe) const {
   const FalsificationPlan& fp = c_.falsification;
   const RateSweepPlan& rp = c_.rate_sweep;
   Scenario s = base;
   s.control_rate = rate;
+  EvidencePart part;
+  const auto say = [&](const std::string& line) {
+    part.log.push_back(line);
+    Stage(line);
+  };
   RateEvidence re;
   re.rate = rate;
   re.probe = probe;
@@ -219,15 +298,10 @@ RateEvidence Certification::SearchRate(const Scenario& base, double rate, bool p
     if (res.falsified && !re.falsified) {
       re.falsified = true;
       re.classification = res.classification;
-      if (hooks_.on_counterexample) {
-        Counterexample cx = MakeCounterexample(s, fo, res);
-        const std::string file = "counterexamples/rate_" + model::FormatNumber(rate) + "Hz_" +
-                                 ToString(optimizer) + ".json";
-        if (hooks_.on_counterexample(cx, file)) {
-          re.counterexample_file = file;
-          re.replay_command = "apverify replay " + ShellQuote(o_.out + "/" + file);
-        }
-      }
+      re.counterexample_file = "counterexamples/rate_" + model::FormatNumber(rate) + "Hz_" +
+                               ToString(optimizer) + ".json";
+      re.replay_command = "apverify replay " + ShellQuote(o_.out + "/" + re.counterexample_file);
+      part.counterexamples.emplace_back(re.counterexample_file, MakeCounterexample(s, fo, res));
     }
     char line[200];
     std::snprintf(line, sizeof line, "  %s after %ld simulations, best rho %.4f",
@@ -235,10 +309,25 @@ RateEvidence Certification::SearchRate(const Scenario& base, double rate, bool p
                       ? ("VIOLATION (" + std::string(ToString(res.classification)) + ")").c_str()
                       : "no violation found",
                   res.simulations, res.best.robustness.rho);
-    Stage(line);
+    say(line);
     if (res.falsified) break;  // one violation decides the rate
   }
-  return re;
+  part.rates.push_back(re);
+  return part;
+}
+
+void Certification::SearchRateUnit(const Scenario& base, double rate, bool probe) {
+  const std::string key =
+      "rate/" + model::FormatNumber(rate) + (probe ? "/bisection" : "/sweep");
+  EvidencePart part;
+  if (Recall(key, &part)) {
+    Stage("control-rate search: " + model::FormatNumber(rate) + " Hz from the journal");
+    Add(std::move(part), true);
+    return;
+  }
+  part = SearchRate(base, rate, probe);
+  Commit(key, &part);
+  Add(std::move(part), false);
 }
 
 void Certification::RunRateSweep() {
@@ -251,7 +340,7 @@ void Certification::RunRateSweep() {
   FalsifierOptions fast = fp.search;
   fast.plant = PlantChoice::kFast;
   const Scenario base = SearchScenario(fp.scenarios.front(), fast);
-  for (double rate : rp.rates) e_.rate_sweep.push_back(SearchRate(base, rate, false));
+  for (double rate : rp.rates) SearchRateUnit(base, rate, false);
   // The falsification stage searched the same scenario at its own rate: its
   // violation there is a violation of that rate (one story per report).
   for (const FalsificationEvidence& f : e_.falsification)
@@ -284,7 +373,7 @@ void Certification::RunRateSweep() {
     if (!std::isfinite(slow) || slow / fast <= 1 + rp.resolution) break;
     const double mid = std::round(std::sqrt(fast * slow));
     if (mid <= fast || mid >= slow) break;
-    e_.rate_sweep.push_back(SearchRate(base, mid, true));
+    SearchRateUnit(base, mid, true);
     std::stable_sort(e_.rate_sweep.begin(), e_.rate_sweep.end(), by_rate);
   }
   for (const RateEvidence& r : e_.rate_sweep)

@@ -10,3 +10,6 @@ apverify_test(counterexample_io_test SOURCES counterexample_io_test.cc LIBS apve
 
 # The campaign journal: exact records, a torn last line, located errors.
 apverify_test(campaign_journal_test SOURCES campaign_journal_test.cc LIBS apverify_reports)
+
+# The certification journal: exact parts, located errors, the header compared.
+apverify_test(certify_journal_test SOURCES certify_journal_test.cc LIBS apverify_reports)

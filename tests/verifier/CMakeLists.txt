@@ -54,3 +54,11 @@ target_include_directories(nightly_test PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(nightly_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>"
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
 add_dependencies(nightly_test apverify)
+
+# certify killed in each stage and resumed, resumes refused, certify under
+# mpirun -np 3 against one process.
+apverify_test(certify_resume_test SOURCES certify_resume_test.cc LIBS nlohmann_json::nlohmann_json)
+target_include_directories(certify_resume_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(certify_resume_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>"
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+add_dependencies(certify_resume_test apverify)

@@ -23,6 +23,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/background.h"
 #include "tests/support/chromium.h"
 #include "tests/support/run_command.h"
 
@@ -108,31 +109,14 @@ class NightlyTest : public ::testing::Test {
   }
   // `args` started in the background (stdout, stderr into files): its pid.
   pid_t Start(const std::string& args, const std::string& log) const {
-    const std::string cmd = "exec " + Bin() + " " + args + " >'" + (dir_ / log).string() +
-                            ".out' 2>'" + (dir_ / log).string() + ".err'";
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-    return pid;
+    return test::StartInBackground(Bin() + " " + args, (dir_ / log).string());
   }
   // Waits until `journal` holds at least `lines` lines (header included).
   static bool WaitForLines(const fs::path& journal, long lines, double timeout_s) {
-    const auto start = std::chrono::steady_clock::now();
-    while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() <
-           timeout_s) {
-      if (fs::exists(journal) && Lines(journal) >= lines) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return false;
+    return test::WaitFor([&] { return fs::exists(journal) && Lines(journal) >= lines; },
+                         timeout_s);
   }
-  static int Wait(pid_t pid, int* signal = nullptr) {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    if (signal) *signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
+  static int Wait(pid_t pid, int* signal = nullptr) { return test::WaitForExit(pid, signal); }
   fs::path dir_;
 };
 
