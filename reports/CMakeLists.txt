@@ -16,6 +16,7 @@ add_library(apverify_reports
   atomic_file.cc
   campaign_journal.cc
   certify_journal.cc
+  tune_journal.cc
   campaign_outputs.cc
   counterexample_io.cc
   evidence_html.cc

@@ -105,20 +105,6 @@ json RateToJson(const RateEvidence& r) {
 
 // Reads the fields of one part, every error collected.
 struct PartReader : JsonFieldReader {
-  static bool Has(const json& o, const std::string& key) {
-    return o.is_object() && o.contains(key);
-  }
-  template <class E>
-  void Enum(const json& o, const std::string& key, const std::string& path, E* out,
-            std::initializer_list<E> values) {
-    const std::string s = String(o, key, path);
-    for (E v : values)
-      if (s == analysis::ToString(v)) {
-        *out = v;
-        return;
-      }
-    if (Has(o, key)) Bad(path, o[key], "must name one of its kind's values");
-  }
   void Method(const json& o, const std::string& key, const std::string& path,
               analysis::Method* m) {
     const std::string s = String(o, key, path);
@@ -139,51 +125,6 @@ struct PartReader : JsonFieldReader {
     using analysis::Verdict;
     Enum(o, key, path, v,
          {Verdict::kPass, Verdict::kFail, Verdict::kNotApplicable, Verdict::kNotExercised});
-  }
-  std::vector<double> Doubles(const json& o, const std::string& key, const std::string& path) {
-    std::vector<double> v;
-    const json* a = Get(o, key, path);
-    if (a == nullptr) return v;
-    if (!a->is_array()) {
-      Bad(path, *a, "must be a list of numbers");
-      return v;
-    }
-    json holder = json::object();
-    for (size_t i = 0; i < a->size(); ++i) {
-      holder["x"] = (*a)[i];
-      v.push_back(Double(holder, "x", path + "[" + std::to_string(i) + "]"));
-    }
-    return v;
-  }
-  std::vector<std::string> Strings(const json& o, const std::string& key,
-                                   const std::string& path) {
-    std::vector<std::string> v;
-    const json* a = Get(o, key, path);
-    if (a == nullptr) return v;
-    if (!a->is_array()) {
-      Bad(path, *a, "must be a list of strings");
-      return v;
-    }
-    for (size_t i = 0; i < a->size(); ++i) {
-      if ((*a)[i].is_string()) v.push_back((*a)[i].get<std::string>());
-      else Bad(path + "[" + std::to_string(i) + "]", (*a)[i], "must be a string");
-    }
-    return v;
-  }
-  const json& Array(const json& o, const std::string& key, const std::string& path) {
-    static const json kEmpty = json::array();
-    const json* a = Get(o, key, path);
-    if (a != nullptr && a->is_array()) return *a;
-    if (a != nullptr) Bad(path, *a, "must be a list");
-    return kEmpty;
-  }
-  uint64_t Seed(const json& o, const std::string& key, const std::string& path) {
-    const json* s = Get(o, key, path);
-    if (s == nullptr) return 0;
-    if (s->is_number_unsigned() || (s->is_number_integer() && s->get<long long>() >= 0))
-      return s->get<uint64_t>();
-    Bad(path, *s, "must be an integer >= 0");
-    return 0;
   }
 };
 

@@ -6,6 +6,8 @@
 /// bad field collected as "WHERE: key K = V; RULE".
 
 #include <cmath>
+#include <cstdint>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -70,6 +72,68 @@ struct JsonFieldReader {
     if (v != nullptr && v->is_string()) return v->get<std::string>();
     if (v != nullptr) Bad(path, *v, "must be a string");
     return "";
+  }
+  static bool Has(const json& o, const std::string& key) {
+    return o.is_object() && o.contains(key);
+  }
+  /// An enum by its ToString spelling (found by argument-dependent lookup).
+  template <class E>
+  void Enum(const json& o, const std::string& key, const std::string& path, E* out,
+            std::initializer_list<E> values) {
+    const std::string s = String(o, key, path);
+    for (E v : values)
+      if (s == ToString(v)) {
+        *out = v;
+        return;
+      }
+    if (Has(o, key)) Bad(path, o[key], "must name one of its kind's values");
+  }
+  std::vector<double> Doubles(const json& o, const std::string& key, const std::string& path) {
+    std::vector<double> v;
+    const json* a = Get(o, key, path);
+    if (a == nullptr) return v;
+    if (!a->is_array()) {
+      Bad(path, *a, "must be a list of numbers");
+      return v;
+    }
+    json holder = json::object();
+    for (size_t i = 0; i < a->size(); ++i) {
+      holder["x"] = (*a)[i];
+      v.push_back(Double(holder, "x", path + "[" + std::to_string(i) + "]"));
+    }
+    return v;
+  }
+  std::vector<std::string> Strings(const json& o, const std::string& key,
+                                   const std::string& path) {
+    std::vector<std::string> v;
+    const json* a = Get(o, key, path);
+    if (a == nullptr) return v;
+    if (!a->is_array()) {
+      Bad(path, *a, "must be a list of strings");
+      return v;
+    }
+    for (size_t i = 0; i < a->size(); ++i) {
+      if ((*a)[i].is_string())
+        v.push_back((*a)[i].get<std::string>());
+      else
+        Bad(path + "[" + std::to_string(i) + "]", (*a)[i], "must be a string");
+    }
+    return v;
+  }
+  const json& Array(const json& o, const std::string& key, const std::string& path) {
+    static const json kEmpty = json::array();
+    const json* a = Get(o, key, path);
+    if (a != nullptr && a->is_array()) return *a;
+    if (a != nullptr) Bad(path, *a, "must be a list");
+    return kEmpty;
+  }
+  uint64_t Seed(const json& o, const std::string& key, const std::string& path) {
+    const json* s = Get(o, key, path);
+    if (s == nullptr) return 0;
+    if (s->is_number_unsigned() || (s->is_number_integer() && s->get<long long>() >= 0))
+      return s->get<uint64_t>();
+    Bad(path, *s, "must be an integer >= 0");
+    return 0;
   }
 };
 

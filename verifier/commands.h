@@ -147,6 +147,10 @@ struct TuneOptions {
   /// the tuned robot is the built-in M545, none otherwise.
   std::string certify_config;
   bool certify{true};            ///< certify the chosen point into OUT/certify
+  bool out_given{false};         ///< --out on the command line
+  /// --resume DIR: finish the killed tune of DIR (its journal's stages and
+  /// the certification's units are not run again); "" for a new one.
+  std::string resume;
 };
 /// Exit 0: fitted, no violation found with the fitted parameters and, when
 /// certified, the certification passed; 1: the falsifier found one, Ceres

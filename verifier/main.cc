@@ -403,6 +403,12 @@ int main(int argc, char** argv) {
                        "derives from (its method replaced by the fitted parameters); default: "
                        "the shipped one for the built-in M545")
       ->check(CLI::ExistingFile);
+  tune_cmd->add_option("--resume", tune.resume,
+                       "Finish the killed tune of this output folder: the stages its journal "
+                       "(tune_journal.jsonl) holds (the fit, each trade-off point) and the "
+                       "certification's units are not run again; the outputs come out as an "
+                       "uninterrupted run's. Refused (exit 2, naming the key) if the config, its "
+                       "inputs, the options or the tool's version differ. Writes into DIR");
   tune_cmd->add_flag("!--no-certify", tune.certify,
                      "Do not certify the chosen point (by default tune runs certify on "
                      "fitted_certify.yaml into OUT/certify and links its verdict)");
@@ -463,6 +469,7 @@ int main(int argc, char** argv) {
   if (*camp_cmd) ResolvePreset(camp_cmd, &camp.campaign.search, &camp.flags);
   if (*camp_cmd) camp.out_given = camp_cmd->count("--out") > 0;
   cert.out_given = cert_cmd->count("--out") > 0;
+  tune.out_given = tune_cmd->count("--out") > 0;
   chk.out_given = chk_cmd->count("--out") > 0;
 
   apverify::model::SetCommandLinePackagePaths(package_paths);

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "analysis/falsification/statistics.h"
@@ -125,8 +126,16 @@ TradeoffResult RunTradeoff(const TuneConfig& c, const ReachabilitySetup& setup,
     for (;;) {
       const size_t i = next.fetch_add(1);
       if (i >= margins.size()) return;
+      bool recalled = false;
       try {
-        out.points[i] = RunPoint(c, setup, margins[i], out.falsify_seed);
+        {
+          std::lock_guard<std::mutex> g(lock);
+          recalled = hooks.recall && hooks.recall(i, &out.points[i]);
+        }
+        if (recalled && out.points[i].margin.margin != margins[i].margin)
+          throw std::runtime_error("the journal's trade-off point " + std::to_string(i) +
+                                   " has another margin than the config's");
+        if (!recalled) out.points[i] = RunPoint(c, setup, margins[i], out.falsify_seed);
       } catch (...) {
         std::lock_guard<std::mutex> g(lock);
         if (!error) error = std::current_exception();
@@ -134,7 +143,10 @@ TradeoffResult RunTradeoff(const TuneConfig& c, const ReachabilitySetup& setup,
       }
       std::lock_guard<std::mutex> g(lock);
       ++done;
-      if (hooks.on_point) hooks.on_point(PointLine(out.points[i], done, margins.size()));
+      if (!recalled && hooks.record) hooks.record(i, out.points[i]);
+      if (hooks.on_point)
+        hooks.on_point(PointLine(out.points[i], done, margins.size()) +
+                       (recalled ? " [from the journal]" : ""));
     }
   };
   if (out.threads == 1) {

@@ -79,6 +79,11 @@ struct TradeoffHooks {
   /// A line when a point is done (called under a lock, from the worker
   /// threads, in completion order); may be empty.
   std::function<void(const std::string& line)> on_point;
+  /// Resume: point `index` as a journal holds it (false: compute it).
+  /// Called from the worker threads, under the same lock as on_point.
+  std::function<bool(size_t index, TradeoffPoint* point)> recall;
+  /// Point `index` computed (under the lock): the journal's record.
+  std::function<void(size_t index, const TradeoffPoint& point)> record;
 };
 
 /// Runs the trade-off of `config` (its tradeoff block) on the reachability

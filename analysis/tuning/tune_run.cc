@@ -52,6 +52,56 @@ std::vector<SweepPoint> Sweep(const TuneConfig& c, const ApPlusParams& fitted, M
   return out;
 }
 
+// The falsification scenario with the fitted parameters.
+Scenario FittedFalsifyScenario(const TuneConfig& c, const ApPlusParams& fitted) {
+  Scenario s = SearchScenario(c.falsify.scenario, c.falsify.options);
+  s.method = Method::kApPlus;
+  s.params.ap_plus = fitted;
+  return s;
+}
+
+// The metrics before, the fit, the metrics after, the sweep and the
+// falsification of the fitted parameters, with their counts and times.
+void RunMainStage(const TuneConfig& c, ReachabilityEvaluator* evaluator,
+                  const std::function<void(const std::string&)>& stage, TuneRunResult* out) {
+  const TuningProblem& problem = c.problem;
+  const MetricBatchFunction metric = [&](const std::vector<MetricPoint>& pts) {
+    std::vector<MetricRequest> requests;
+    requests.reserve(pts.size());
+    for (const auto& q : pts) requests.push_back({q.params, {q.metric}});
+    const std::vector<ReachabilityMetrics> m = evaluator->Evaluate(requests);
+    std::vector<double> values;
+    values.reserve(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) values.push_back(m[i].Smooth(pts[i].metric));
+    return values;
+  };
+  stage("  metrics with the start parameters...");
+  out->before = evaluator->Evaluate(problem.initial);
+  stage("  fitting with Ceres (up to " + std::to_string(problem.max_iterations) +
+        " iterations)...");
+  const auto fit_start = std::chrono::steady_clock::now();
+  const long sims_before_fit = evaluator->simulations_run();
+  const long hits_before_fit = evaluator->cache_hits();
+  out->fit = Tune(problem, metric);
+  out->fit_s = Seconds(fit_start);
+  out->fit_simulations = evaluator->simulations_run() - sims_before_fit;
+  out->fit_cache_hits = evaluator->cache_hits() - hits_before_fit;
+  out->after = evaluator->Evaluate(out->fit.fitted);
+  stage(std::string("  sweeping ") + ToString(c.plot_param) + " over " +
+        std::to_string(c.plot_points) + " points...");
+  out->sweep = Sweep(c, out->fit.fitted, out->main_metric, evaluator);
+
+  stage("  falsifying " + c.falsify.scenario_path + " with the fitted parameters (budget " +
+        std::to_string(c.falsify.options.budget) + ")...");
+  const Scenario falsify_scenario = FittedFalsifyScenario(c, out->fit.fitted);
+  const auto fal_start = std::chrono::steady_clock::now();
+  out->falsification = Falsify(falsify_scenario, c.falsify.options);
+  out->falsify_s = Seconds(fal_start);
+  out->simulations = evaluator->simulations_run();
+  out->cache_hits = evaluator->cache_hits();
+  out->simulation_cpu_s = evaluator->simulation_cpu_s();
+}
+
 }  // namespace
 
 TuneRunResult RunTuning(const TuneConfig& c, const TuneRunHooks& hooks) {
@@ -71,40 +121,15 @@ TuneRunResult RunTuning(const TuneConfig& c, const TuneRunHooks& hooks) {
         (!c.plant ? std::string("each scenario's own integrator")
                   : PlantName(c.plant) + " (the fast plant)") +
         ", " + std::to_string(c.threads) + " thread(s)");
-  const MetricBatchFunction metric = [&](const std::vector<MetricPoint>& pts) {
-    std::vector<MetricRequest> requests;
-    requests.reserve(pts.size());
-    for (const auto& q : pts) requests.push_back({q.params, {q.metric}});
-    const std::vector<ReachabilityMetrics> m = evaluator.Evaluate(requests);
-    std::vector<double> values;
-    values.reserve(pts.size());
-    for (size_t i = 0; i < pts.size(); ++i) values.push_back(m[i].Smooth(pts[i].metric));
-    return values;
-  };
-  stage("  metrics with the start parameters...");
-  out.before = evaluator.Evaluate(problem.initial);
-  stage("  fitting with Ceres (up to " + std::to_string(problem.max_iterations) +
-        " iterations)...");
-  const auto fit_start = std::chrono::steady_clock::now();
-  const long sims_before_fit = evaluator.simulations_run();
-  const long hits_before_fit = evaluator.cache_hits();
-  out.fit = Tune(problem, metric);
-  out.fit_s = Seconds(fit_start);
-  out.fit_simulations = evaluator.simulations_run() - sims_before_fit;
-  out.fit_cache_hits = evaluator.cache_hits() - hits_before_fit;
-  out.after = evaluator.Evaluate(out.fit.fitted);
-  stage(std::string("  sweeping ") + ToString(c.plot_param) + " over " +
-        std::to_string(c.plot_points) + " points...");
-  out.sweep = Sweep(c, out.fit.fitted, out.main_metric, &evaluator);
 
-  stage("  falsifying " + c.falsify.scenario_path + " with the fitted parameters (budget " +
-        std::to_string(c.falsify.options.budget) + ")...");
-  out.falsify_scenario = SearchScenario(c.falsify.scenario, c.falsify.options);
-  out.falsify_scenario.method = Method::kApPlus;
-  out.falsify_scenario.params.ap_plus = out.fit.fitted;
-  const auto fal_start = std::chrono::steady_clock::now();
-  out.falsification = Falsify(out.falsify_scenario, c.falsify.options);
-  out.falsify_s = Seconds(fal_start);
+  if (hooks.recall_main && hooks.recall_main(&out)) {
+    stage("  the metrics, the fit, the sweep and the falsification of the fitted parameters: "
+          "from the journal");
+  } else {
+    RunMainStage(c, &evaluator, stage, &out);
+    if (hooks.record_main) hooks.record_main(out);
+  }
+  out.falsify_scenario = FittedFalsifyScenario(c, out.fit.fitted);
   out.held = !out.falsification.falsified;
   if (!c.tradeoff.margins.empty()) {
     const std::vector<double>& rates = c.tradeoff.rates;
@@ -118,14 +143,13 @@ TuneRunResult RunTuning(const TuneConfig& c, const TuneRunHooks& hooks) {
     const auto t0 = std::chrono::steady_clock::now();
     TradeoffHooks th;
     th.on_point = hooks.on_stage;
+    th.recall = hooks.recall_point;
+    th.record = hooks.record_point;
     out.tradeoff = RunTradeoff(c, evaluator.setup(), th);
     out.tradeoff_s = Seconds(t0);
   }
   out.statics = evaluator.setup().statics;
   out.paths = evaluator.setup().paths;
-  out.simulations = evaluator.simulations_run();
-  out.cache_hits = evaluator.cache_hits();
-  out.simulation_cpu_s = evaluator.simulation_cpu_s();
   out.total_s = Seconds(start);
   return out;
 }

@@ -47,6 +47,15 @@ struct TuneRunResult {
 
 struct TuneRunHooks {
   std::function<void(const std::string& line)> on_stage;  ///< may be empty
+  /// Resume: fills the main stage's fields (before, fit, fit_s, its counts,
+  /// after, sweep, falsification, falsify_s, simulations, cache_hits,
+  /// simulation_cpu_s) from a journal; false: compute them.
+  std::function<bool(TuneRunResult* result)> recall_main;
+  /// The main stage done (those fields set): the journal's record.
+  std::function<void(const TuneRunResult& result)> record_main;
+  /// The trade-off's points (TradeoffHooks::recall and record).
+  std::function<bool(size_t index, TradeoffPoint* point)> recall_point;
+  std::function<void(size_t index, const TradeoffPoint& point)> record_point;
 };
 
 TuneRunResult RunTuning(const TuneConfig& config, const TuneRunHooks& hooks = {});

@@ -62,3 +62,10 @@ target_include_directories(certify_resume_test PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(certify_resume_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>"
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
 add_dependencies(certify_resume_test apverify)
+
+# tune killed in the trade-off and in the certification, resumed; a resume
+# with another option refused.
+apverify_test(tune_resume_test SOURCES tune_resume_test.cc LIBS nlohmann_json::nlohmann_json)
+target_include_directories(tune_resume_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(tune_resume_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>")
+add_dependencies(tune_resume_test apverify)
