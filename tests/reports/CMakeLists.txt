@@ -13,3 +13,6 @@ apverify_test(campaign_journal_test SOURCES campaign_journal_test.cc LIBS apveri
 
 # The certification journal: exact parts, located errors, the header compared.
 apverify_test(certify_journal_test SOURCES certify_journal_test.cc LIBS apverify_reports)
+
+# The tuning journal: exact stages (the falsifier's result, a trade-off point).
+apverify_test(tune_journal_test SOURCES tune_journal_test.cc LIBS apverify_reports)
