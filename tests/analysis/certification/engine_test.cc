@@ -118,7 +118,9 @@ TEST(Certification, RateSearchBisectsTheBoundaryAndGatesTheRequiredRate) {
   ASSERT_LE(e.rate_sweep.size(), 4u);
   long probes = 0;
   for (size_t i = 0; i < e.rate_sweep.size(); ++i) {
-    if (i > 0) EXPECT_LT(e.rate_sweep[i - 1].rate, e.rate_sweep[i].rate) << "ascending";
+    if (i > 0) {
+      EXPECT_LT(e.rate_sweep[i - 1].rate, e.rate_sweep[i].rate) << "ascending";
+    }
     probes += e.rate_sweep[i].probe;
     EXPECT_GT(e.rate_sweep[i].simulations, 0);
   }
@@ -132,13 +134,17 @@ TEST(Certification, RateSearchBisectsTheBoundaryAndGatesTheRequiredRate) {
   bool has_100 = false;
   for (const RateEvidence& r : e.rate_sweep) {
     has_100 = has_100 || r.rate == 100;
-    if (r.probe) EXPECT_TRUE(r.rate == 100 || r.rate == 32 || r.rate == 316) << r.rate;
+    if (r.probe) {
+      EXPECT_TRUE(r.rate == 100 || r.rate == 32 || r.rate == 316) << r.rate;
+    }
   }
   EXPECT_TRUE(has_100);
   ASSERT_TRUE(std::isfinite(e.fastest_falsified_rate));
   EXPECT_LT(e.fastest_falsified_rate, e.slowest_unfalsified_rate);
   for (const RateEvidence& r : e.rate_sweep)
-    if (r.rate > e.fastest_falsified_rate) EXPECT_FALSE(r.falsified) << r.rate;
+    if (r.rate > e.fastest_falsified_rate) {
+      EXPECT_FALSE(r.falsified) << r.rate;
+    }
   DecideVerdict(&e);
   EXPECT_TRUE(e.pass) << "no violation at 1000 Hz: " << (e.reasons.empty() ? "" : e.reasons[0]);
   e.required_rate = 10;
