@@ -29,6 +29,7 @@ add_library(apverify_model
   simbody_system.cc
   srdf.cc
   urdf_collision.cc
+  urdf_inertial.cc
   urdf_import.cc
   urdf_xml_check.cc
   yaml_reader.cc

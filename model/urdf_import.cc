@@ -23,6 +23,7 @@
 #include "model/pose_util.h"
 #include "model/srdf.h"
 #include "model/urdf_collision.h"
+#include "model/urdf_inertial.h"
 #include "model/urdf_xml_check.h"
 #include "model/yaml_reader.h"  // InputError
 
@@ -106,6 +107,11 @@ class UrdfImporter {
     ApplyJointOptions(source_, freeze, file_, extra_, &joints_, &log_.errors, &log_.notes);
     ReadLinks();
     Fold();
+    for (const LinkInfo& l : links_)
+      if (l.body < 0)
+        log_.errors.push_back(At("link", l.name) + "is not connected to the root link '" +
+                              links_[root_].name + "' by the joints urdfdom read");
+    Throw();
     RobotDescription d = Assemble();
     if (has_srdf_) MapSrdf(&d);
     for (const std::string& m : PhysicalBoundViolations(d)) log_.errors.push_back(file_ + ": " + m);
@@ -163,8 +169,14 @@ class UrdfImporter {
     }
     for (const std::string& name : xml_.joint_order) {
       const urdf::JointConstSharedPtr uj = model_->getJoint(name);
-      if (!uj) continue;
       const std::string at = At("joint", name);
+      if (!uj) {
+        // tinyxml2 and urdfdom's parser read the name differently (an
+        // unescaped '&', say): never looked up blindly, never skipped.
+        log_.errors.push_back(at + "urdfdom reads this joint under another name; write the name "
+                              "attribute with XML escapes (&amp; &lt; &gt; &quot; &apos;)");
+        continue;
+      }
       JointDescription j;
       JointExtra x;
       j.name = name;
@@ -255,37 +267,18 @@ class UrdfImporter {
       child_link_.push_back(child);
     }
     root_ = link_index(model_->getRoot()->name);
+    if (model_->joints_.size() != joints_.size())
+      log_.errors.push_back(file_ + ": urdfdom read " + std::to_string(model_->joints_.size()) +
+                            " joints, the file as tinyxml2 reads it has " +
+                            std::to_string(joints_.size()) + "; check the joints' names");
+    Throw();
   }
 
   void ReadInertial(const urdf::Inertial& in, LinkInfo* l) {
-    const std::string at = At("link", l->name);
-    if (!std::isfinite(in.mass) || in.mass < 0) {
-      log_.errors.push_back(at + "inertial mass = " + Num(in.mass) + "; must be >= 0");
-      return;
-    }
-    if (in.mass == 0) return;  // a frame
     Eigen::Matrix3d I;
     I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-    const Eigen::Isometry3d X_LI = ToIsometry(in.origin);
-    // URDF gives the inertia about the inertial frame's origin (the centre of
-    // mass) in the inertial frame's axes: rotate it into the link's axes.
-    Eigen::Matrix3d I_L = X_LI.linear() * I * X_LI.linear().transpose();
-    I_L = 0.5 * (I_L + I_L.transpose()).eval();
-    if (!I.allFinite()) {
-      log_.errors.push_back(at + "inertia has a non-finite entry; every entry must be finite");
-      return;
-    }
-    const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I_L).eigenvalues();
-    if (m[0] <= 0 || m[0] + m[1] < m[2] * (1 - 1e-9)) {
-      log_.errors.push_back(at + "inertia principal moments " + Num(m[0]) + ", " + Num(m[1]) +
-                            ", " + Num(m[2]) +
-                            "; must be > 0 and satisfy the triangle inequality I1 + I2 >= I3");
-      return;
-    }
-    l->massive = true;
-    l->mass = in.mass;
-    l->com = X_LI.translation();
-    l->inertia = I_L;
+    l->massive = LinkInertia(in.mass, I, ToIsometry(in.origin), At("link", l->name),
+                             &log_.errors, &l->mass, &l->com, &l->inertia);
   }
 
   // Which body carries each link: see robot_source.h for the rule.

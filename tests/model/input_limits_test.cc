@@ -302,6 +302,38 @@ TEST(FuzzFindings, UrdfLinkOrJointWithoutANameIsRefused) {
               HasSubstr("r.urdf:1: <joint> has no name attribute"));
 }
 
+// Found by the URDF fuzzer: a joint named "&1" (an unescaped '&') is read
+// under one name by tinyxml2 and under another by urdfdom's parser; the joint
+// was skipped, its child link was left without a body, and the assembly
+// indexed the bodies with -1 (UBSan: pointer overflow; std::bad_alloc in a
+// Release build). Refused, naming the joint and the line.
+TEST(FuzzFindings, UrdfJointUrdfdomReadsUnderAnotherNameIsRefused) {
+  const std::string inertial =
+      "<inertial><mass value='1'/><inertia ixx='1' iyy='1' izz='1' ixy='0' ixz='0' "
+      "iyz='0'/></inertial>";
+  testing::TempDir dir;
+  RobotSource source;
+  const std::string robot =
+      "<robot name='r'>\n<link name='a'>" + inertial + "</link>\n<link name='b'>" + inertial +
+      "</link>\n<link name='c'/>\n<joint name='NAME' type='revolute'><parent link='a'/><child "
+      "link='b'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' effort='1' velocity='1'/>"
+      "</joint>\n<joint name='f' type='fixed'><parent link='b'/><child link='c'/></joint>\n"
+      "</robot>\n";
+  std::string bad = robot;
+  bad.replace(bad.find("NAME"), 4, "&1");
+  source.path = dir.Write("r.urdf", bad);
+  EXPECT_THAT(InputErrorOf([&] { LoadRobot(source); }),
+              AllOf(HasSubstr("r.urdf:5: joint '&1': urdfdom reads this joint under another name"),
+                    HasSubstr("XML escapes")));
+  // Escaped, the same name is a joint like any other.
+  std::string good = robot;
+  good.replace(good.find("NAME"), 4, "&amp;1");
+  source.path = dir.Write("r.urdf", good);
+  const RobotDescription d = LoadRobot(source);
+  ASSERT_EQ(d.joints.size(), 1u);  // the fixed joint folds c into b
+  EXPECT_EQ(d.joints[0].name, "&1");
+}
+
 // Found by the mesh fuzzer: a COLLADA index list holding a word (<p>0 2 n
 // 1</p>) made assimp loop with memory growing (over 2 minutes, unbounded);
 // index, count and number lists are checked before assimp reads the file.
