@@ -17,7 +17,7 @@ RunWatch::RunWatch(Method method, const SafetyParams& params, const InvariantTol
 void RunWatch::Observe(const TraceRow& row) {
   monitor.Observe(row);
   const double d = row.diag.d_star;
-  if (std::isfinite(d)) distance.Observe(row.t, row.q, d);
+  if (std::isfinite(d)) distance.Observe(row.t, row.q, row.qdot, row.f_applied, d);
   if (ticks_++ % 10 == 0 && std::isfinite(row.diag.d_star) && std::isfinite(row.diag.E_A)) {
     path_d.push_back(row.diag.d_star);
     path_E.push_back(row.diag.E_A);

@@ -15,13 +15,6 @@ double MethodD0(const Scenario& s) {
 
 namespace {
 
-double DistanceAt(const model::RobotModel& model, model::ModelData* data, model::Proximity* prox,
-                  const Eigen::VectorXd& q, const Eigen::VectorXd& zero, double cutoff) {
-  model.SetState(q, zero, data);
-  model.CalcProximity(data, cutoff, geometry::Backend::kFast, prox);
-  return prox->closest.distance;
-}
-
 constexpr std::pair<Violation, const char*> kViolationNames[] = {
     {Violation::kNone, "none"},           {Violation::kGuarantee, "guarantee"},
     {Violation::kAssumption, "assumption"}, {Violation::kPrecondition, "precondition"},
@@ -46,46 +39,32 @@ bool ParseMargin(const std::string& name, Margin* m) {
   return false;
 }
 
-double RefineSegmentMinDistance(const model::RobotModel& model, model::ModelData* data,
-                                const Eigen::VectorXd& q_a, double d_a,
-                                const Eigen::VectorXd& q_b, double d_b, int steps,
-                                Eigen::VectorXd* q_min) {
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(q_a.size());
-  model::Proximity prox = model.MakeProximity();
-  // The closest pair only: no pair is within a cutoff of -inf, so the broad
-  // phase skips every pair whose bound exceeds the best distance so far.
-  // d* is the same to the bit as with every pair's distance computed (a
-  // skipped pair's distance exceeds it), at a fraction of the narrow phases.
-  const double cutoff = -std::numeric_limits<double>::infinity();
+double RefineSegmentAlongTrajectory(TrajectoryResampler* resampler, const TickState& a, double d_a,
+                                    const TickState& b, double d_b, bool held, int steps,
+                                    Eigen::VectorXd* q_min, double* t_min) {
   double best = d_a;
-  double best_s = 0;
-  if (d_b < best) best = d_b, best_s = 1;
-  auto f = [&](double s) {
-    const double d = DistanceAt(model, data, &prox, q_a + s * (q_b - q_a), zero, cutoff);
-    if (d < best) best = d, best_s = s;
-    return d;
-  };
-  const double r = (std::sqrt(5.0) - 1) / 2;  // 0.618
-  double lo = 0, hi = 1;
-  double s1 = hi - r * (hi - lo), s2 = lo + r * (hi - lo);
-  double f1 = steps >= 1 ? f(s1) : INFINITY, f2 = steps >= 2 ? f(s2) : INFINITY;
-  for (int i = 2; i < steps; ++i) {
-    if (f1 <= f2) {
-      hi = s2, s2 = s1, f2 = f1;
-      s1 = hi - r * (hi - lo);
-      f1 = f(s1);
-    } else {
-      lo = s1, s1 = s2, f1 = f2;
-      s2 = lo + r * (hi - lo);
-      f2 = f(s2);
+  int best_i = -2;  // -2: a, -1: b, else the sample
+  if (d_b < best) best = d_b, best_i = -1;
+  // steps interior samples: n = steps + 1 sub-intervals, the last sample is b.
+  if (steps > 0 && resampler->Resample(a, b, held, steps + 1)) {
+    for (int i = 0; i < steps; ++i) {
+      const double d = resampler->DistanceAt(resampler->q().col(i));
+      if (d < best) best = d, best_i = i;
     }
   }
-  if (q_min) *q_min = q_a + best_s * (q_b - q_a);
+  if (q_min) *q_min = best_i == -2 ? a.q : best_i == -1 ? b.q : Eigen::VectorXd(resampler->q().col(best_i));
+  if (t_min) *t_min = best_i == -2 ? a.t : best_i == -1 ? b.t : resampler->time(best_i);
   return best;
 }
 
-RefinedDistance::RefinedDistance(const model::RobotModel* model, double d0, int steps)
-    : model_(model), data_(model ? model->MakeData() : nullptr), d0_(d0), steps_(steps) {}
+RefinedDistance::RefinedDistance(const model::RobotModel* model, double d0, int steps, bool held)
+    : model_(model),
+      resampler_(model ? std::make_unique<TrajectoryResampler>(*model) : nullptr),
+      d0_(d0),
+      steps_(steps),
+      held_(held) {}
+
+RefinedDistance::~RefinedDistance() = default;
 
 void RefinedDistance::Note(double d, const Eigen::VectorXd& q, double t) {
   if (d < min_) {
@@ -95,26 +74,31 @@ void RefinedDistance::Note(double d, const Eigen::VectorXd& q, double t) {
   }
 }
 
-void RefinedDistance::Observe(double t, const Eigen::VectorXd& q, double d) {
+void RefinedDistance::Observe(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                              const Eigen::VectorXd& f_applied, double d) {
   min_ticks_ = std::min(min_ticks_, d);
   Note(d, q, t);
+  cur_.t = t;
+  cur_.q = q;
+  cur_.qdot = qdot;
+  cur_.f_applied = f_applied;
   // A local minimum of the ticks' d* at the previous tick, below d0: both of
-  // its segments are refined.
+  // its intervals are refined along the trajectory.
   if (model_ && steps_ > 0 && seen_ >= 2 && d_prev1_ < d0_ && d_prev1_ <= d_prev2_ &&
       d_prev1_ <= d) {
     ++refinements_;
-    const double da = RefineSegmentMinDistance(*model_, data_.get(), q_prev2_, d_prev2_,
-                                               q_prev1_, d_prev1_, steps_, &q_ref_);
-    Note(da, q_ref_, t_prev1_);
-    const double db =
-        RefineSegmentMinDistance(*model_, data_.get(), q_prev1_, d_prev1_, q, d, steps_, &q_ref_);
-    Note(db, q_ref_, t_prev1_);
+    double t_ref = 0;
+    const double da = RefineSegmentAlongTrajectory(resampler_.get(), prev2_, d_prev2_, prev1_,
+                                                   d_prev1_, held_, steps_, &q_ref_, &t_ref);
+    Note(da, q_ref_, t_ref);
+    const double db = RefineSegmentAlongTrajectory(resampler_.get(), prev1_, d_prev1_, cur_, d,
+                                                   held_, steps_, &q_ref_, &t_ref);
+    Note(db, q_ref_, t_ref);
   }
-  std::swap(q_prev2_, q_prev1_);
-  q_prev1_ = q;
+  std::swap(prev2_, prev1_);
+  std::swap(prev1_, cur_);
   d_prev2_ = d_prev1_;
   d_prev1_ = d;
-  t_prev1_ = t;
   ++seen_;
 }
 
@@ -209,7 +193,8 @@ Evaluation EvaluateInput(const Scenario& scenario, const InputMapping& mapping,
       throw std::invalid_argument("EvaluateInput: the start lies outside the safe start set: " +
                                   why);
   }
-  RefinedDistance distance(refine_steps > 0 ? &model : nullptr, d0, refine_steps);
+  RefinedDistance distance(refine_steps > 0 ? &model : nullptr, d0, refine_steps,
+                           scenario.control_rate > 0);
   SimulationOptions options;
   options.record_trace = false;
   options.controller = controller.get();
@@ -239,7 +224,7 @@ Evaluation EvaluateInput(const Scenario& scenario, const InputMapping& mapping,
       rb.energy_bound = vc;
       if (E_A >= vc) note_violation(Margin::kEnergy, row.t);
     }
-    distance.Observe(row.t, row.q, d);
+    distance.Observe(row.t, row.q, row.qdot, row.f_applied, d);
   };
   const SimulationResult r = Simulate(scenario, options);
   rb.min_distance = distance.min_distance();

@@ -7,54 +7,65 @@
 /// violation.
 
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
 
 #include "analysis/falsification/input_mapping.h"
+#include "analysis/falsification/trajectory_resampler.h"
 #include "analysis/simulation/scenario.h"
 #include "analysis/simulation/simulator.h"
 #include "model/robot_model.h"
 
 namespace apverify::analysis {
 
-/// The smallest d* [m] on the straight segment q_a -> q_b in configuration
-/// space, by golden-section search over the segment parameter (d* there
-/// assumed unimodal), `steps` fast-tier distance queries; never larger than
-/// min(d_a, d_b), the known values at the ends. *q_min (optional) receives
-/// the configuration of the result.
-double RefineSegmentMinDistance(const model::RobotModel& model, model::ModelData* data,
-                                const Eigen::VectorXd& q_a, double d_a,
-                                const Eigen::VectorXd& q_b, double d_b, int steps,
-                                Eigen::VectorXd* q_min = nullptr);
+/// The smallest d* [m] along the simulated trajectory between two ticks a
+/// and b: the interval resampled (TrajectoryResampler: a's state and held
+/// command re-integrated, or the Hermite interpolant of a continuous-control
+/// run) at `steps` interior times, each a fast-tier distance query; never
+/// larger than min(d_a, d_b), the known values at the ends. *q_min and
+/// *t_min (optional) receive the configuration and time of the result; the
+/// re-integration failing leaves the ends' values.
+double RefineSegmentAlongTrajectory(TrajectoryResampler* resampler, const TickState& a, double d_a,
+                                    const TickState& b, double d_b, bool held, int steps,
+                                    Eigen::VectorXd* q_min = nullptr, double* t_min = nullptr);
 
 /// The smallest d* of a run, dense in time: fed the ticks in order, it keeps
 /// the smallest tick value and, at every local minimum of the ticks' d*
-/// below d0, refines both segments around it (RefineSegmentMinDistance, in
-/// time order). One instance per run; allocates only while a refinement runs.
+/// below d0, refines both intervals around it along the trajectory
+/// (RefineSegmentAlongTrajectory, in time order). One instance per run;
+/// allocates only while a refinement runs.
 class RefinedDistance {
  public:
-  /// `model` null: the ticks only. `d0` [m] > 0: refine below it.
-  RefinedDistance(const model::RobotModel* model, double d0, int steps = 12);
-  void Observe(double t, const Eigen::VectorXd& q, double d_star);
+  /// `model` null: the ticks only. `d0` [m] > 0: refine below it. `held`:
+  /// the command is held between the ticks (sampled control); false for a
+  /// continuous-control run.
+  RefinedDistance(const model::RobotModel* model, double d0, int steps = 12, bool held = true);
+  ~RefinedDistance();
+  /// One tick: its state, the command applied from it on, and its d*.
+  void Observe(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+               const Eigen::VectorXd& f_applied, double d_star);
 
   double min_distance() const { return min_; }              ///< [m], refined
   double min_distance_ticks() const { return min_ticks_; }  ///< [m], ticks only
-  double time_of_min() const { return t_min_; }  ///< [s] of the tick nearest the minimum
+  double time_of_min() const { return t_min_; }  ///< [s] of the smallest d* (a tick or a sample)
   const Eigen::VectorXd& q_at_min() const { return q_min_; }  ///< empty before any tick
   int refinements() const { return refinements_; }
 
  private:
   void Note(double d, const Eigen::VectorXd& q, double t);
   const model::RobotModel* model_;
-  std::unique_ptr<model::ModelData> data_;
+  std::unique_ptr<TrajectoryResampler> resampler_;
   double d0_;
   int steps_;
+  bool held_;
   double min_{INFINITY}, min_ticks_{INFINITY}, t_min_{0};
   Eigen::VectorXd q_min_;
   // The last two ticks before the current one.
-  Eigen::VectorXd q_prev2_, q_prev1_, q_ref_;
-  double d_prev2_{INFINITY}, d_prev1_{INFINITY}, t_prev1_{0};
+  TickState prev2_, prev1_, cur_;
+  Eigen::VectorXd q_ref_;
+  double d_prev2_{INFINITY}, d_prev1_{INFINITY};
   long seen_{0};
   int refinements_{0};
 };
@@ -74,14 +85,14 @@ struct Robustness {
   double distance_margin{INFINITY}; ///< min of d*/d0 over ticks and refined segments
   double min_distance{INFINITY};    ///< [m], refined
   double min_distance_ticks{INFINITY};  ///< [m], at the ticks only
-  double time_of_min{0};            ///< [s] of the tick nearest the smallest d*
+  double time_of_min{0};            ///< [s] of the smallest d* (a tick or a refined sample)
   Eigen::VectorXd q_at_min_distance;  ///< the critical configuration (refined)
   double max_energy{-INFINITY};     ///< [J]
   double energy_bound{NAN};         ///< V_c_hat [J]
   int refinements{0};               ///< local minima refined between ticks
   /// The violation, if rho <= 0: which margin broke first and when [s] (the
   /// first tick with E_A >= V_c_hat or d* <= 0; a d* <= 0 found only between
-  /// ticks by the refinement counts at its nearest tick).
+  /// ticks by the refinement counts at its sample's time).
   Margin broken{Margin::kNone};
   double violation_time{NAN};
   /// Ticks whose E_A (under an energy law) or d* was NaN, or d* = -inf: a

@@ -14,6 +14,8 @@
 #include "analysis/falsification/counterexample.h"
 #include "analysis/falsification/input_mapping.h"
 #include "analysis/falsification/robustness.h"
+#include "analysis/falsification/trajectory_resampler.h"
+#include "tests/support/trajectory_dip.h"
 #include "analysis/falsification/search.h"
 #include "analysis/falsification/search_internal.h"
 #include "analysis/falsification/statistics.h"
@@ -52,54 +54,32 @@ TEST(SplitMix64, ReferenceValueAndDerivedSeeds) {
       EXPECT_TRUE(seen.insert(DeriveSeed(master, i)).second) << "master " << master << " i " << i;
 }
 
-// Two tick states on either side of a configuration with a smaller distance:
-// the refinement finds the dip that the ticks' own values miss.
-TEST(Refinement, CatchesDipBetweenTicks) {
+// Two ticks of a run, 0.1 s apart (10 Hz), on either side of a dip of d*
+// along the simulated trajectory: the refinement re-integrates the interval
+// from the first tick's state under its held command and finds the dip that
+// the ticks' own values miss, at the dense resampling's minimum (an RK4
+// integration at a fixed 0.1 ms step, tests/support/trajectory_dip.h).
+TEST(Refinement, FollowsTheTrajectoryToTheDipBetweenTicks) {
   const model::RobotModel model(M545());
+  const uint64_t seed = 7;
+  const test_support::DipRun run = test_support::FindDip(model, seed, 0.1, 6, 400);
+  ASSERT_TRUE(run.found) << "no dip between ticks found, seed " << seed;
+  const analysis::TickState& a = run.ticks[run.k];
+  const analysis::TickState& b = run.ticks[run.k + 1];
+  const double da = run.tick_d[run.k], db = run.tick_d[run.k + 1];
+  TrajectoryResampler resampler(model);
+  Eigen::VectorXd q_min;
+  double t_min = NAN;
+  const double refined =
+      RefineSegmentAlongTrajectory(&resampler, a, da, b, db, true, 32, &q_min, &t_min);
+  EXPECT_LT(refined, std::min(da, db) - 0.004) << "seed " << seed << " attempt " << run.attempts;
+  EXPECT_NEAR(refined, run.true_min, 1e-3) << "seed " << seed << " attempt " << run.attempts;
+  EXPECT_GE(refined, run.true_min - 1e-6) << "seed " << seed;  // the dense samples' minimum
+  EXPECT_GT(t_min, a.t);
+  EXPECT_LT(t_min, b.t);
   auto data = model.MakeData();
   model::Proximity prox = model.MakeProximity();
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(5);
-  auto d_at = [&](const Eigen::VectorXd& q) {
-    model.SetState(q, zero, data.get());
-    model.CalcProximity(data.get(), INFINITY, geometry::Backend::kFast, &prox);
-    return prox.closest.distance;
-  };
-  const uint64_t seed = 7;
-  std::mt19937_64 rng(seed);
-  const Eigen::VectorXd lo = model.lower_limits(), hi = model.upper_limits();
-  bool found = false;
-  for (int attempt = 0; attempt < 400 && !found; ++attempt) {
-    // A sweep of one joint over its range, the others at random.
-    Eigen::VectorXd q(5);
-    for (int i = 0; i < 5; ++i)
-      q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
-    const int joint = 1 + static_cast<int>(rng() % 4);
-    Eigen::VectorXd a = q, b = q;
-    a[joint] = lo[joint];
-    b[joint] = hi[joint];
-    const int n = 60;
-    std::vector<double> d(n + 1);
-    for (int k = 0; k <= n; ++k) d[k] = d_at(a + (b - a) * k / double(n));
-    for (int m = 2; m < n - 1 && !found; ++m) {
-      if (!(d[m] > 0.02 && d[m] < 0.8 && d[m] < d[m - 1] && d[m] < d[m + 1])) continue;
-      // Ticks one grid step before and after the dip, well above it.
-      const Eigen::VectorXd qa = a + (b - a) * (m - 1) / double(n);
-      const Eigen::VectorXd qb = a + (b - a) * (m + 1) / double(n);
-      const double da = d[m - 1], db = d[m + 1];
-      if (std::min(da, db) < d[m] + 0.005) continue;
-      found = true;
-      // The true minimum of the segment, densely.
-      double dense = INFINITY;
-      for (int k = 0; k <= 400; ++k) dense = std::min(dense, d_at(qa + (qb - qa) * k / 400.0));
-      Eigen::VectorXd q_min;
-      const double refined =
-          RefineSegmentMinDistance(model, data.get(), qa, da, qb, db, 16, &q_min);
-      EXPECT_LT(refined, std::min(da, db) - 0.004) << "seed " << seed << " attempt " << attempt;
-      EXPECT_NEAR(refined, dense, 1e-3) << "seed " << seed << " attempt " << attempt;
-      EXPECT_NEAR(d_at(q_min), refined, 1e-9);
-    }
-  }
-  ASSERT_TRUE(found) << "no dip between ticks found, seed " << seed;
+  EXPECT_NEAR(test_support::FastDistance(model, data.get(), &prox, q_min), refined, 1e-9);
 }
 
 // Random search gives identical results with 1 and 2 threads for one seed.
