@@ -2,6 +2,7 @@
 # and the verdict.
 add_library(apverify_certification
   certify_config.cc
+  distance_bound.cc
   engine.cc
   invariants.cc
   run_watch.cc

@@ -32,7 +32,7 @@ class ConfigParser {
     const YAML::Node& root = r_.root();
     if (!r_.CheckMap(root, "", {"name", "seed", "robot", "method", "scenarios", "experiments",
                                 "falsification", "rate_sweep", "invariants", "scenario_duration",
-                                "evidence_floor"}))
+                                "evidence_floor", "distance_bound"}))
       return c;
     c.name = r_.String(root, "", "name");
     Seed(root, &c);
@@ -49,6 +49,7 @@ class ConfigParser {
     Falsification(root, &c);
     RateSweep(root, &c);
     Invariants(root, &c);
+    DistanceBound(root, &c);
     Floor(root, &c);
     return c;
   }
@@ -262,6 +263,31 @@ class ConfigParser {
         Capped(n, k, "limited_nominal_tolerance", t.limited_nominal, kMaxLimitedNominalTolerance);
     t.distance_agreement = Capped(n, k, "distance_agreement_tolerance", t.distance_agreement,
                                   kMaxDistanceAgreementTolerance);
+  }
+
+  // distance_bound: the continuous-time bound of d* between the ticks and
+  // its refinement (defaults: DistanceBoundOptions).
+  void DistanceBound(const YAML::Node& root, CertifyConfig* c) {
+    const std::string k = "distance_bound";
+    const YAML::Node n = root["distance_bound"];
+    if (!n.IsDefined()) return;
+    if (!r_.CheckMap(n, k, {"refine_budget", "acceleration_margin"})) return;
+    DistanceBoundOptions& o = c->tolerances.distance_bound;
+    const double budget = r_.Number(n, k, "refine_budget", static_cast<double>(o.refine_budget));
+    if (std::isfinite(budget) && !(budget >= 0 && budget <= kMaxRefineBudget &&
+                                   budget == std::floor(budget)))
+      r_.Error(n["refine_budget"], Dot(k, "refine_budget"),
+               "must be an integer in [0, " + std::to_string(kMaxRefineBudget) +
+                   "] (d* samples per run; 0: no refinement)");
+    else if (std::isfinite(budget))
+      o.refine_budget = static_cast<long>(budget);
+    const double kappa = r_.Number(n, k, "acceleration_margin", o.acceleration_margin);
+    if (std::isfinite(kappa) && !(kappa >= 1 && kappa <= kMaxAccelerationMargin))
+      r_.Error(n["acceleration_margin"], Dot(k, "acceleration_margin"),
+               "must be >= 1 and at most " + model::FormatNumber(kMaxAccelerationMargin) +
+                   " (assumption A3 of docs/distance_bound.md)");
+    else if (std::isfinite(kappa))
+      o.acceleration_margin = kappa;
   }
 
   // A tolerance >= 0 and at most `cap`.

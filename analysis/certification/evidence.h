@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "analysis/certification/distance_bound.h"
 #include "analysis/certification/invariants.h"
 #include "analysis/falsification/options.h"
 #include "analysis/falsification/robustness.h"
@@ -40,6 +41,22 @@ struct RunEvidence {
   std::vector<InvariantResult> invariants;
   ExactDistanceCheck exact;      ///< d* at the run's closest approach
   std::vector<double> path_d, path_E;  ///< (d*, E_A) samples for the zone diagram
+  // The continuous-time bound of d* (distance_bound.h, docs/distance_bound.md).
+  /// What it shows: "positive" (d* >= distance_bound over [0, T]),
+  /// "inconclusive", "violation" (a sample with d* <= 0) or "not computed".
+  DistanceBoundStatus distance_bound_status{DistanceBoundStatus::kNotComputed};
+  double distance_bound{NAN};        ///< [m] d* >= it over [0, T] (after the refinement)
+  double distance_bound_ticks{NAN};  ///< [m] the same from the ticks alone
+  double distance_bound_time{NAN};   ///< [s] start of the interval that sets it
+  double sampled_min_distance{NAN};  ///< [m] smallest d* at the ticks and refined samples
+  long bound_intervals{0};           ///< inter-tick intervals bounded
+  long bound_refined_intervals{0};   ///< whose tick bound was <= 0, refined
+  long bound_inconclusive_intervals{0};  ///< still <= 0 after the refinement's budget
+  long bound_refine_samples{0};      ///< d* samples the refinement spent
+  long bound_refine_budget{0};       ///< the config's distance_bound.refine_budget
+  double bound_inconclusive_from{NAN}, bound_inconclusive_to{NAN};  ///< [s] the first such interval
+  double bound_reintegration_gap{0};  ///< [m] largest landing gap of a re-integrated interval
+  double bound_violation_time{NAN};   ///< [s] of the first sample with d* <= 0, NaN if none
 };
 
 /// One falsification run.

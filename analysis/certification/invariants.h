@@ -55,6 +55,21 @@ constexpr double kMaxEnergyRiseTolerance = 1e-3;      ///< x V_c_hat per tick
 constexpr double kMaxLimitedNominalTolerance = 1e-6;  ///< [N, N m]
 constexpr double kMaxDistanceAgreementTolerance = 1e-6;  ///< [m]
 
+/// The continuous-time bound of d* between the ticks (distance_bound.h,
+/// docs/distance_bound.md), the config's `distance_bound:` block.
+struct DistanceBoundOptions {
+  /// New d* samples (fast-tier queries along the re-integrated trajectory)
+  /// the refinement may spend per run where the bound falls to <= 0 while the
+  /// samples are positive; 0: no refinement.
+  long refine_budget{20000};
+  /// kappa >= 1 of assumption A3: |qddot_j| within an interval stays below
+  /// kappa times the largest of its values at the interval's ends.
+  double acceleration_margin{2.0};
+};
+/// Largest refine_budget and acceleration_margin a config may set.
+constexpr long kMaxRefineBudget = 100000000;
+constexpr double kMaxAccelerationMargin = 1e3;
+
 /// Tolerances of the checks (all >= 0).
 struct InvariantTolerances {
   /// Largest rise of E_A from one tick to the next while E_A > E_A,max,
@@ -65,6 +80,9 @@ struct InvariantTolerances {
   double limited_nominal{1e-9};
   /// Largest |d*_fast - d*_exact| [m] at the critical configuration.
   double distance_agreement{1e-9};
+  /// The continuous-time distance bound's settings: they travel with the
+  /// tolerances to every watched run.
+  DistanceBoundOptions distance_bound;
 };
 
 /// kNotApplicable: the rule does not apply to the method (dissipation for

@@ -1,5 +1,6 @@
 #include "analysis/certification/run_watch.h"
 
+#include <cmath>
 #include <cstdio>
 #include <utility>
 
@@ -10,6 +11,7 @@ RunWatch::RunWatch(Method method, const SafetyParams& params, const InvariantTol
                    Progress progress)
     : monitor(method, params, tol),
       distance(&model, method == Method::kAp ? params.ap.d0 : params.ap_plus.d0),
+      bound(model, tol.distance_bound),
       label_(std::move(label)),
       duration_(duration),
       progress_(std::move(progress)) {}
@@ -18,6 +20,7 @@ void RunWatch::Observe(const TraceRow& row) {
   monitor.Observe(row);
   const double d = row.diag.d_star;
   if (std::isfinite(d)) distance.Observe(row.t, row.q, row.qdot, row.f_applied, d);
+  bound.Observe(row);
   if (ticks_++ % 10 == 0 && std::isfinite(row.diag.d_star) && std::isfinite(row.diag.E_A)) {
     path_d.push_back(row.diag.d_star);
     path_E.push_back(row.diag.E_A);
@@ -41,7 +44,14 @@ RunEvidence MakeRun(const std::string& group, const std::string& name, const Sce
   e.duration = s.duration;
   e.control_rate = s.control_rate;
   e.integrator = s.integrator.type;
-  const double refined = watch.distance.min_distance();
+  // A continuous-control run holds no command between its observations: it
+  // is neither refined nor bounded between them (both re-integrate under
+  // the held command).
+  const bool held = s.control_rate > 0;
+  const DistanceBoundResult b = watch.bound.Finish();
+  double refined = held ? watch.distance.min_distance() : INFINITY;
+  const Eigen::VectorXd* q_refined = &watch.distance.q_at_min();
+  if (held && b.sampled_min < refined) refined = b.sampled_min, q_refined = &b.q_at_sampled_min;
   e.min_distance = std::min(r.min_distance, refined);
   e.refined = refined < r.min_distance;
   e.max_energy = r.max_energy;
@@ -52,18 +62,51 @@ RunEvidence MakeRun(const std::string& group, const std::string& name, const Sce
   e.failure = r.failure;
   e.wall_time_s = r.wall_time_s;
   e.invariants = watch.monitor.Finish(r);
-  e.exact = CertifyDistance(model, e.refined ? watch.distance.q_at_min() : r.q_at_min_distance, tol);
+  e.exact = CertifyDistance(model, e.refined ? *q_refined : r.q_at_min_distance, tol);
   e.path_d = std::move(watch.path_d);
   e.path_E = std::move(watch.path_E);
+  if (held) {
+    e.distance_bound_status = b.status;
+    e.distance_bound = b.bound;
+    e.distance_bound_ticks = b.bound_ticks;
+    e.distance_bound_time = b.time_of_bound;
+    e.sampled_min_distance = b.sampled_min;
+    e.bound_intervals = b.intervals;
+    e.bound_refined_intervals = b.refined_intervals;
+    e.bound_inconclusive_intervals = b.inconclusive_intervals;
+    e.bound_refine_samples = b.samples;
+    e.bound_inconclusive_from = b.inconclusive_from;
+    e.bound_inconclusive_to = b.inconclusive_to;
+    e.bound_reintegration_gap = b.max_reintegration_gap;
+    e.bound_violation_time = b.violation_time;
+  }
+  e.bound_refine_budget = tol.distance_bound.refine_budget;
   return e;
+}
+
+std::string BoundText(const RunEvidence& r) {
+  char buf[96];
+  switch (r.distance_bound_status) {
+    case DistanceBoundStatus::kPositive:
+      std::snprintf(buf, sizeof buf, "%.4f m", r.distance_bound);
+      return buf;
+    case DistanceBoundStatus::kInconclusive:
+      return "inconclusive";
+    case DistanceBoundStatus::kViolation:
+      return "violation";
+    case DistanceBoundStatus::kNotComputed:
+      break;
+  }
+  return "not computed";
 }
 
 std::string RunLine(const RunEvidence& r) {
   int failed = 0;
   for (const auto& i : r.invariants) failed += i.verdict == Verdict::kFail;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "  %-34s min d* %.4f m (exact %.6f)  max E_A %.0f J  %s",
-                r.name.c_str(), r.min_distance, r.exact.exact, r.max_energy,
+  std::snprintf(buf, sizeof buf,
+                "  %-34s min d* %.4f m (exact %.6f, continuous-time bound %s)  max E_A %.0f J  %s",
+                r.name.c_str(), r.min_distance, r.exact.exact, BoundText(r).c_str(), r.max_energy,
                 failed == 0 ? "invariants hold"
                             : (std::to_string(failed) + " invariant(s) violated").c_str());
   return buf;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/certification/distance_bound.h"
 #include "analysis/certification/evidence.h"
 #include "analysis/certification/invariants.h"
 #include "analysis/falsification/robustness.h"
@@ -15,7 +16,8 @@ namespace apverify::analysis::internal {
 
 /// Watches a run: the invariants, d* refined between the ticks around each
 /// of its local minima below d0 (RefinedDistance, as the falsifier's
-/// robustness), a thinned (d*, E_A) path, progress.
+/// robustness), the continuous-time bound of d* (ContinuousDistanceBound),
+/// a thinned (d*, E_A) path, progress.
 class RunWatch {
  public:
   using Progress = std::function<void(const std::string& label, double t, double duration,
@@ -27,6 +29,7 @@ class RunWatch {
 
   InvariantMonitor monitor;
   RefinedDistance distance;
+  ContinuousDistanceBound bound;  ///< d* bounded between the ticks
   std::vector<double> path_d, path_E;
 
  private:
@@ -41,6 +44,8 @@ RunEvidence MakeRun(const std::string& group, const std::string& name, const Sce
                     const SimulationResult& r, RunWatch& watch, const model::RobotModel& model,
                     const InvariantTolerances& tol, bool counts);
 
+/// The continuous-time bound of a run in a few words ("0.1234 m", "inconclusive", ...).
+std::string BoundText(const RunEvidence& r);
 /// One line of the log for a run.
 std::string RunLine(const RunEvidence& r);
 

@@ -25,6 +25,24 @@ void DecideVerdict(Evidence* e) {
     if (r.exact.verdict == Verdict::kFail)
       e->reasons.push_back(r.group + " " + r.name + ": exact distance check failed: " +
                            r.exact.detail);
+    // The continuous-time bound of d* (docs/distance_bound.md): a sample with
+    // d* <= 0 is a violation; a bound that stays <= 0 is not shown.
+    if (r.distance_bound_status == DistanceBoundStatus::kViolation)
+      e->reasons.push_back(r.group + " " + r.name + ": d* = " +
+                           model::FormatSignificant(r.sampled_min_distance) + " m <= 0 at t = " +
+                           model::FormatSignificant(r.bound_violation_time) +
+                           " s (a tick or a sample of the refinement between ticks)");
+    if (r.distance_bound_status == DistanceBoundStatus::kInconclusive)
+      e->not_shown.push_back(
+          r.group + " " + r.name + ": d* between the ticks: sampled only, the continuous-time "
+          "bound stays inconclusive" +
+          (r.bound_inconclusive_intervals > 0
+               ? " in " + std::to_string(r.bound_inconclusive_intervals) + " interval(s), first [" +
+                     model::FormatSignificant(r.bound_inconclusive_from) + ", " +
+                     model::FormatSignificant(r.bound_inconclusive_to) + "] s, after " +
+                     std::to_string(r.bound_refine_samples) + " of " +
+                     std::to_string(r.bound_refine_budget) + " refinement samples"
+               : std::string(" (a tick that was not finite)")));
   }
   for (const FalsificationEvidence& f : e->falsification) {
     const std::string run = "falsification of " + f.scenario + " (" + ToString(f.optimizer) +

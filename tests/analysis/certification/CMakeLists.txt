@@ -10,3 +10,8 @@ apverify_test(verdict_test SOURCES verdict_test.cc LIBS apverify_certification)
 apverify_test(engine_test SOURCES engine_test.cc LIBS apverify_certification)
 target_compile_definitions(engine_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+
+# The continuous-time bound of d* between the ticks and its refinement.
+apverify_test(distance_bound_test SOURCES distance_bound_test.cc LIBS apverify_certification)
+target_compile_definitions(distance_bound_test PRIVATE
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")

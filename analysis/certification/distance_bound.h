@@ -1,0 +1,127 @@
+#pragma once
+/// @file
+/// A certified lower bound of d* (eq. 5) over a run's whole horizon [0, T],
+/// not only at its control ticks (docs/distance_bound.md: the derivation and
+/// its assumptions A1-A6). Over each interval between two ticks, d* can fall
+/// no faster than the largest speed at which a point of one collision body
+/// of a pair can move relative to the other: the joint speeds over the
+/// interval (bounded from the integrator's states at both ends and the
+/// accelerations) times each body's reach from each joint axis (from its
+/// pieces' bounding spheres). Where the bound falls to <= 0 while the
+/// samples are positive, the interval is refined along the re-integrated
+/// trajectory (TrajectoryResampler), with more and more samples, until the
+/// bound is positive, a sample with d* <= 0 is found (a violation) or the
+/// config's budget is spent (inconclusive, said so).
+
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "analysis/certification/invariants.h"
+#include "analysis/falsification/trajectory_resampler.h"
+#include "analysis/simulation/simulator.h"
+#include "model/robot_model.h"
+
+namespace apverify::analysis {
+
+/// What the bound shows of a run.
+enum class DistanceBoundStatus {
+  kNotComputed,   ///< no interval (one tick) or continuous control not bounded
+  kPositive,      ///< d* >= bound > 0 over [0, T]
+  kInconclusive,  ///< every sample positive, the bound <= 0 somewhere after the budget
+  kViolation,     ///< a sample (a tick or a refined one) with d* <= 0
+};
+/// "not computed", "positive", "inconclusive", "violation".
+const char* ToString(DistanceBoundStatus s);
+
+/// The bound of one run.
+struct DistanceBoundResult {
+  DistanceBoundStatus status{DistanceBoundStatus::kNotComputed};
+  double bound{NAN};         ///< [m] d* >= bound over [0, T], after the refinement
+  double bound_ticks{NAN};   ///< [m] the same from the ticks alone (before it)
+  double time_of_bound{NAN};  ///< [s] start of the interval that sets `bound`
+  double sampled_min{INFINITY};  ///< [m] smallest d* sampled (ticks and refined samples)
+  double time_of_sampled_min{NAN};
+  Eigen::VectorXd q_at_sampled_min;
+  long intervals{0};               ///< between consecutive ticks
+  long refined_intervals{0};       ///< whose tick bound was <= 0 and were refined
+  long inconclusive_intervals{0};  ///< bound still <= 0, samples positive
+  long samples{0};                 ///< new d* samples the refinement spent
+  double inconclusive_from{NAN}, inconclusive_to{NAN};  ///< [s] the first inconclusive interval
+  double violation_time{NAN};      ///< [s] of the first sample with d* <= 0
+  /// [m] the largest gap between the re-integrated and the recorded state at
+  /// the end of a refined interval, as a displacement of a collision point
+  /// (taken off that interval's refined bound, A5).
+  double max_reintegration_gap{0};
+  long non_finite_ticks{0};        ///< ticks whose d* or state was not finite: no bound there
+};
+
+/// Fed a run's ticks in order (RunWatch, tests), it bounds d* between them.
+/// Allocates only while a refinement runs.
+class ContinuousDistanceBound {
+ public:
+  /// `held`: the command is held between the ticks (sampled control); a
+  /// continuous-control run is not bounded (status kNotComputed).
+  ContinuousDistanceBound(const model::RobotModel& model, const DistanceBoundOptions& options,
+                          bool held = true);
+  ~ContinuousDistanceBound();
+  /// One tick: t, q, qdot, f_applied and diag.d_star of the row.
+  void Observe(const TraceRow& row);
+  void Observe(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+               const Eigen::VectorXd& f_applied, double d_star);
+  DistanceBoundResult Finish() const;
+
+  /// The reach [m] of body `body`'s collision pieces from dof `dof`'s axis
+  /// at q (revolute: the largest distance of a bounding sphere's point from
+  /// the axis; prismatic: 1, the speed per unit of qdot); 0 if the dof does
+  /// not move the body. For tests: |column dof of a point's Jacobian| <= it.
+  double CalcReach(const Eigen::VectorXd& q, int body, int dof);
+
+ private:
+  struct Sample;
+  void Kinematics(Sample* s);
+  double IntervalBound(const Sample& a, const Sample& b);
+  // The interval's bound after refining it; *violation: a sample with d* <= 0.
+  double Refine(const Sample& a, const Sample& b, double tick_bound, bool* violation);
+  void NoteSample(double d, const Eigen::VectorXd& q, double t);
+
+  const model::RobotModel& model_;
+  DistanceBoundOptions options_;
+  bool held_;
+  std::unique_ptr<model::ModelData> data_;
+  TrajectoryResampler resampler_;
+  int n_;
+  // Per body: the dofs from the root down (chain_), its pieces' bounding
+  // spheres in the body frame; per collision pair: the dofs that move one
+  // body and not the other (the shared ones move both rigidly: no change of
+  // their distance).
+  std::vector<std::vector<int>> chain_;
+  std::vector<int> chain_offset_;  // into Sample::reach, per body
+  std::vector<std::vector<std::pair<Eigen::Vector3d, double>>> spheres_;
+  std::vector<int> sphere_offset_;  // into Sample::centers, per body
+  struct Pair {
+    int a{-1}, b{-1};
+    std::vector<int> only_a, only_b;  // chain positions (indices into chain_[a], chain_[b])
+  };
+  std::vector<Pair> pairs_;
+  std::vector<Eigen::Vector3d> axis_child_;  // per dof, in its child body's frame
+  std::vector<Eigen::Vector3d> axis_W_, origin_W_;  // per dof at the sample in hand
+  std::function<std::unique_ptr<Sample>()> make_sample_;
+  std::unique_ptr<Sample> prev_, cur_;
+  std::vector<std::unique_ptr<Sample>> pool_;  // the refinement's samples
+  Eigen::VectorXd W_, A_, zero_, tmp_;
+  std::vector<double> rmax_;  // per body and chain position, one interval
+  Eigen::MatrixXd M_, M_inv_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  long seen_{0};
+  bool have_prev_{false};
+  DistanceBoundResult r_;
+  double bound_{INFINITY}, bound_ticks_{INFINITY};
+};
+
+}  // namespace apverify::analysis
