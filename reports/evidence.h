@@ -27,6 +27,13 @@ std::string RateClaim(const analysis::RateEvidence& r);
 std::string RateClaim(const analysis::RateEvidence& r, double fastest_falsified_rate);
 /// What the rate search showed about the boundary, as an interval of rates.
 std::string RateBoundaryClaim(const analysis::Evidence& e);
+/// What a run shows of d* over its horizon, in the words every output uses:
+/// "d* >= m over [0, T] (continuous-time bound) ..." where the bound is
+/// positive; "sampled only: ..." where it is not (inconclusive, with where,
+/// or not computed); "violation: ..." where a sample has d* <= 0.
+std::string DistanceClaim(const analysis::RunEvidence& r);
+/// Whether the claim is the continuous-time one (the bound is positive).
+bool DistanceBounded(const analysis::RunEvidence& r);
 /// JUnit XML: a testsuite per run (a test case per invariant and the exact
 /// distance check), one for the parameters' preconditions and one for the
 /// falsification (a test case per run).

@@ -53,4 +53,47 @@ std::string RateBoundaryClaim(const analysis::Evidence& e) {
          FormatNumber(e.slowest_unfalsified_rate) + "] Hz (not a proof of safety above it)";
 }
 
+bool DistanceBounded(const analysis::RunEvidence& r) {
+  return r.distance_bound_status == analysis::DistanceBoundStatus::kPositive &&
+         r.distance_bound > 0;
+}
+
+std::string DistanceClaim(const analysis::RunEvidence& r) {
+  using analysis::DistanceBoundStatus;
+  const std::string m = [](double x) { return FormatSignificant(x) + " m"; }(r.distance_bound);
+  const std::string sampled =
+      FormatSignificant(std::isfinite(r.sampled_min_distance) ? r.sampled_min_distance
+                                                              : r.min_distance) + " m";
+  const std::string refined =
+      std::to_string(r.bound_refined_intervals) + " of " + std::to_string(r.bound_intervals) +
+      " intervals refined along the re-integrated trajectory with " +
+      std::to_string(r.bound_refine_samples) + " d* samples";
+  switch (r.distance_bound_status) {
+    case DistanceBoundStatus::kPositive:
+      return "d* >= " + m + " over [0, " + FormatNumber(r.duration) +
+             "] s (continuous-time bound; sampled minimum " + sampled + "; " + refined + ")";
+    case DistanceBoundStatus::kViolation:
+      return "violation: d* = " + sampled + " <= 0 at t = " +
+             FormatSignificant(r.bound_violation_time) + " s (a sample" +
+             (r.bound_refine_samples > 0 ? ", ticks or refined" : "") + ")";
+    case DistanceBoundStatus::kInconclusive: {
+      std::string t = "sampled only: d* >= " + sampled +
+                      " at the samples; the continuous-time bound stays inconclusive";
+      if (r.bound_inconclusive_intervals > 0)
+        t += " in " + std::to_string(r.bound_inconclusive_intervals) + " interval(s), first [" +
+             FormatSignificant(r.bound_inconclusive_from) + ", " +
+             FormatSignificant(r.bound_inconclusive_to) + "] s, after " +
+             std::to_string(r.bound_refine_samples) + " of " +
+             std::to_string(r.bound_refine_budget) + " refinement samples";
+      else
+        t += " (a tick whose state or d* was not finite)";
+      return t;
+    }
+    case DistanceBoundStatus::kNotComputed: break;
+  }
+  return "sampled only: d* >= " + sampled +
+         " at the samples (no continuous-time bound: " +
+         (r.control_rate > 0 ? "too few ticks" : "continuous control holds no command") + ")";
+}
+
 }  // namespace apverify::reports

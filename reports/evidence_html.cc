@@ -72,6 +72,11 @@ void Invariants(const Evidence& e, HtmlPage* page) {
                     TextCell("d* at each run's closest approach recomputed with the exact tier "
                              "(CGAL, exact rational arithmetic): exact d* > 0 and |fast − exact| ≤ " +
                              Sci(e.tolerances.distance_agreement) + " m")});
+  t.rows.push_back({TextCell("continuous_distance_bound"),
+                    TextCell("a lower bound of d* over each run's whole horizon, between the "
+                             "ticks too (docs/distance_bound.md): positive, or refined along the "
+                             "re-integrated trajectory until positive, a violation, or its "
+                             "budget spent (then \"sampled only\")")});
   t.rows.push_back({TextCell("falsification"),
                     TextCell("rho = min over t of min((V_c_hat − E_A)/V_c_hat, d*/d0), d* refined "
                              "between samples; a run with rho ≤ 0 is a violation, classified as "
@@ -85,6 +90,39 @@ void Invariants(const Evidence& e, HtmlPage* page) {
       "evaluated at every control tick. Tolerances: energy rise " +
       Sci(e.tolerances.energy_rise) + " × V_c_hat per tick, |f_o^L| ≤ " +
       Sci(e.tolerances.limited_nominal) + ".");
+}
+
+// d* between the ticks: the continuous-time bound per run, beside the
+// sampled minimum (docs/distance_bound.md).
+void DistanceBounds(const Evidence& e, HtmlPage* page) {
+  page->Subsection("d* between the control ticks");
+  HtmlTable t;
+  t.compact = true;
+  t.header = {"run", "sampled min d* [m]", "bound, ticks only [m]", "bound [m]",
+              "intervals refined", "samples", "what it shows"};
+  for (const RunEvidence& r : e.runs) {
+    const bool bounded = DistanceBounded(r);
+    const bool violation = r.distance_bound_status == analysis::DistanceBoundStatus::kViolation;
+    t.rows.push_back(
+        {{EscapeXml(r.name) + (r.counts ? "" : " <em>(comparison)</em>"), "", ""},
+         Num(Fixed(r.sampled_min_distance, 4)), Num(Fixed(r.distance_bound_ticks, 4)),
+         Num(Fixed(r.distance_bound, 4)),
+         Num(std::to_string(r.bound_refined_intervals) + "/" + std::to_string(r.bound_intervals)),
+         Num(std::to_string(r.bound_refine_samples)),
+         TextCell(DistanceClaim(r), violation ? "fail" : bounded ? "pass" : "na")});
+  }
+  page->Table(t);
+  page->Paragraph(
+      "Between two ticks d* falls no faster than the largest relative speed of the closest "
+      "bodies' points (joint speeds bounded from the integrator's states at both ends and the "
+      "accelerations, times each body's reach from each joint axis); where that bound falls to "
+      "≤ 0 while the samples are positive, the interval is re-integrated from the integrator's "
+      "state under the held command and sampled more densely, within a budget of " +
+      std::to_string(e.tolerances.distance_bound.refine_budget) +
+      " samples per run (acceleration margin κ = " +
+      Sci(e.tolerances.distance_bound.acceleration_margin) +
+      "). The derivation and its assumptions: docs/distance_bound.md. \"Sampled only\" is all "
+      "a run shows where the bound is not positive.");
 }
 
 void Results(const Evidence& e, HtmlPage* page) {
@@ -123,6 +161,7 @@ void Results(const Evidence& e, HtmlPage* page) {
   page->Table(t);
   page->Paragraph("Comparison runs (the AP baseline of the experiments) are shown but do not "
                   "decide the verdict. Hover a cell for its worst value.");
+  DistanceBounds(e, page);
 }
 
 void Falsification(const Evidence& e, HtmlPage* page) {

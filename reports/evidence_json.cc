@@ -32,6 +32,25 @@ json ExactJson(const analysis::ExactDistanceCheck& c) {
           {"detail", c.detail}};
 }
 
+// The continuous-time bound of d* (docs/distance_bound.md).
+json DistanceBoundJson(const RunEvidence& r) {
+  return {{"status", analysis::ToString(r.distance_bound_status)},
+          {"bound", Number(r.distance_bound)},
+          {"bound_ticks_only", Number(r.distance_bound_ticks)},
+          {"time", Number(r.distance_bound_time)},
+          {"sampled_min_distance", Number(r.sampled_min_distance)},
+          {"intervals", r.bound_intervals},
+          {"refined_intervals", r.bound_refined_intervals},
+          {"inconclusive_intervals", r.bound_inconclusive_intervals},
+          {"refine_samples", r.bound_refine_samples},
+          {"refine_budget", r.bound_refine_budget},
+          {"inconclusive_from", Number(r.bound_inconclusive_from)},
+          {"inconclusive_to", Number(r.bound_inconclusive_to)},
+          {"reintegration_gap", Number(r.bound_reintegration_gap)},
+          {"violation_time", Number(r.bound_violation_time)},
+          {"claim", DistanceClaim(r)}};
+}
+
 }  // namespace
 
 json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
@@ -61,6 +80,10 @@ json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
   j["tolerances"] = {{"energy_rise", e.tolerances.energy_rise},
                      {"limited_nominal", e.tolerances.limited_nominal},
                      {"distance_agreement", e.tolerances.distance_agreement}};
+  j["distance_bound"] = {
+      {"refine_budget", e.tolerances.distance_bound.refine_budget},
+      {"acceleration_margin", e.tolerances.distance_bound.acceleration_margin},
+      {"derivation", "docs/distance_bound.md"}};
   json runs = json::array();
   for (const RunEvidence& r : e.runs) {
     json inv = json::array();
@@ -83,7 +106,8 @@ json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
                     {"failure", r.failure},
                     {"wall_time_s", r.wall_time_s},
                     {"invariants", inv},
-                    {"exact_distance", ExactJson(r.exact)}});
+                    {"exact_distance", ExactJson(r.exact)},
+                    {"distance_bound", DistanceBoundJson(r)}});
   }
   j["runs"] = runs;
   json fal = json::array();

@@ -20,12 +20,15 @@ std::string Seconds(double t) {
   return buf;
 }
 
+// A passing case says what it showed in its system-out, if `message` is set.
 std::string XmlCase(const std::string& classname, const std::string& name, Verdict v,
-                    const std::string& message, double time) {
+                    const std::string& message, double time, bool pass_message = false) {
   std::ostringstream x;
   x << "    <testcase classname=\"" << EscapeXml(classname) << "\" name=\"" << EscapeXml(name)
     << "\" time=\"" << Seconds(time) << "\"";
-  if (v == Verdict::kPass) {
+  if (v == Verdict::kPass && pass_message && !message.empty()) {
+    x << ">\n      <system-out>" << EscapeXml(message) << "</system-out>\n    </testcase>\n";
+  } else if (v == Verdict::kPass) {
     x << "/>\n";
   } else if (v == Verdict::kFail) {
     x << ">\n      <failure message=\"" << EscapeXml(message) << "\">" << EscapeXml(message)
@@ -65,13 +68,14 @@ std::string EvidenceToJUnit(const Evidence& e) {
     const std::string cls = "apverify." + r.group + "." + r.name;
     std::string cases;
     long n = 0, f = 0, s = 0;
-    auto add = [&](const std::string& name, Verdict v, const std::string& msg) {
+    auto add = [&](const std::string& name, Verdict v, const std::string& msg,
+                   bool pass_message = false) {
       // Comparison runs are reported, never failed.
       const Verdict shown = (!r.counts && v == Verdict::kFail) ? Verdict::kNotApplicable : v;
       const std::string m = (!r.counts && v == Verdict::kFail)
                                 ? "comparison run (does not decide the verdict): " + msg
                                 : msg;
-      cases += XmlCase(cls, name, shown, m, r.wall_time_s);
+      cases += XmlCase(cls, name, shown, m, r.wall_time_s, pass_message);
       ++n;
       f += shown == Verdict::kFail;
       s += shown == Verdict::kNotApplicable || shown == Verdict::kNotExercised;
@@ -79,6 +83,14 @@ std::string EvidenceToJUnit(const Evidence& e) {
     };
     for (const auto& i : r.invariants) add(i.id, i.verdict, i.detail);
     add("exact_distance", r.exact.verdict, r.exact.detail);
+    // The continuous-time bound: a pass only where it is positive; "sampled
+    // only" (skipped) where it is inconclusive or not computed.
+    const analysis::DistanceBoundStatus bs = r.distance_bound_status;
+    add("continuous_distance_bound",
+        bs == analysis::DistanceBoundStatus::kViolation ? Verdict::kFail
+        : DistanceBounded(r)                            ? Verdict::kPass
+                                                        : Verdict::kNotExercised,
+        DistanceClaim(r), true);
     suite(cls, cases, n, f, s);
   }
   if (!e.falsification.empty()) {
