@@ -60,10 +60,10 @@ bool DistanceBounded(const analysis::RunEvidence& r) {
 
 std::string DistanceClaim(const analysis::RunEvidence& r) {
   using analysis::DistanceBoundStatus;
-  const std::string m = [](double x) { return FormatSignificant(x) + " m"; }(r.distance_bound);
+  const std::string m = FormatSignificant(r.distance_bound, 6) + " m";
   const std::string sampled =
       FormatSignificant(std::isfinite(r.sampled_min_distance) ? r.sampled_min_distance
-                                                              : r.min_distance) + " m";
+                                                              : r.min_distance, 6) + " m";
   const std::string refined =
       std::to_string(r.bound_refined_intervals) + " of " + std::to_string(r.bound_intervals) +
       " intervals refined along the re-integrated trajectory with " +
@@ -74,15 +74,15 @@ std::string DistanceClaim(const analysis::RunEvidence& r) {
              "] s (continuous-time bound; sampled minimum " + sampled + "; " + refined + ")";
     case DistanceBoundStatus::kViolation:
       return "violation: d* = " + sampled + " <= 0 at t = " +
-             FormatSignificant(r.bound_violation_time) + " s (a sample" +
+             FormatSignificant(r.bound_violation_time, 6) + " s (a sample" +
              (r.bound_refine_samples > 0 ? ", ticks or refined" : "") + ")";
     case DistanceBoundStatus::kInconclusive: {
       std::string t = "sampled only: d* >= " + sampled +
                       " at the samples; the continuous-time bound stays inconclusive";
       if (r.bound_inconclusive_intervals > 0)
         t += " in " + std::to_string(r.bound_inconclusive_intervals) + " interval(s), first [" +
-             FormatSignificant(r.bound_inconclusive_from) + ", " +
-             FormatSignificant(r.bound_inconclusive_to) + "] s, after " +
+             FormatSignificant(r.bound_inconclusive_from, 6) + ", " +
+             FormatSignificant(r.bound_inconclusive_to, 6) + "] s, after " +
              std::to_string(r.bound_refine_samples) + " of " +
              std::to_string(r.bound_refine_budget) + " refinement samples";
       else

@@ -29,8 +29,8 @@ void DecideVerdict(Evidence* e) {
     // d* <= 0 is a violation; a bound that stays <= 0 is not shown.
     if (r.distance_bound_status == DistanceBoundStatus::kViolation)
       e->reasons.push_back(r.group + " " + r.name + ": d* = " +
-                           model::FormatSignificant(r.sampled_min_distance) + " m <= 0 at t = " +
-                           model::FormatSignificant(r.bound_violation_time) +
+                           model::FormatSignificant(r.sampled_min_distance, 6) + " m <= 0 at t = " +
+                           model::FormatSignificant(r.bound_violation_time, 6) +
                            " s (a tick or a sample of the refinement between ticks)");
     if (r.distance_bound_status == DistanceBoundStatus::kInconclusive)
       e->not_shown.push_back(
@@ -38,8 +38,8 @@ void DecideVerdict(Evidence* e) {
           "bound stays inconclusive" +
           (r.bound_inconclusive_intervals > 0
                ? " in " + std::to_string(r.bound_inconclusive_intervals) + " interval(s), first [" +
-                     model::FormatSignificant(r.bound_inconclusive_from) + ", " +
-                     model::FormatSignificant(r.bound_inconclusive_to) + "] s, after " +
+                     model::FormatSignificant(r.bound_inconclusive_from, 6) + ", " +
+                     model::FormatSignificant(r.bound_inconclusive_to, 6) + "] s, after " +
                      std::to_string(r.bound_refine_samples) + " of " +
                      std::to_string(r.bound_refine_budget) + " refinement samples"
                : std::string(" (a tick that was not finite)")));

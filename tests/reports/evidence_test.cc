@@ -112,12 +112,84 @@ TEST(EvidenceToJUnit, OneCasePerInvariantAndComparisonFailuresSkipped) {
   e.falsification = {f};
   DecideVerdict(&e);
   const std::string x = EvidenceToJUnit(e);
-  // 1 precondition + 3 runs x (1 invariant + exact) + 1 falsification run.
-  EXPECT_THAT(x, HasSubstr("<testsuites name=\"apverify check cfg&lt;1&gt;\" tests=\"8\" "
-                           "failures=\"1\" skipped=\"1\""));
+  // 1 precondition + 3 runs x (1 invariant + exact + the distance bound, not
+  // computed here: skipped) + 1 falsification run.
+  EXPECT_THAT(x, HasSubstr("<testsuites name=\"apverify check cfg&lt;1&gt;\" tests=\"11\" "
+                           "failures=\"1\" skipped=\"4\""));
   EXPECT_THAT(x, HasSubstr("classname=\"apverify.scenario.b\" name=\"energy_bound\""));
   EXPECT_THAT(x, HasSubstr("<skipped message=\"comparison run"));
   EXPECT_THAT(x, HasSubstr("<failure message=\"max E_A = 9000 J\">"));
+}
+
+// The distance claim says what the bound showed and nothing more: the
+// continuous-time words only where the bound is positive, "sampled only"
+// where it is inconclusive (with where) or not computed, a violation where a
+// sample has d* <= 0; the JUnit case, the verdict and not_shown agree.
+TEST(DistanceClaim, WordingMatchesTheBoundsEvidence) {
+  using analysis::DistanceBoundStatus;
+  RunEvidence r = MakeRun("a", true, Verdict::kPass);
+  r.duration = 2;
+  r.control_rate = 1000;
+  r.min_distance = r.sampled_min_distance = 0.25;
+  r.bound_intervals = 2000;
+  r.bound_refine_budget = 50;
+
+  r.distance_bound_status = DistanceBoundStatus::kPositive;
+  r.distance_bound = 0.125;
+  EXPECT_TRUE(DistanceBounded(r));
+  EXPECT_THAT(DistanceClaim(r), HasSubstr("d* >= 0.125 m over [0, 2] s (continuous-time bound"));
+  EXPECT_THAT(DistanceClaim(r), HasSubstr("sampled minimum 0.25 m"));
+  Evidence e;
+  e.floor = analysis::EvidenceFloor{0, 0, 0, 0};
+  e.runs = {r};
+  DecideVerdict(&e);
+  EXPECT_TRUE(e.pass);
+  EXPECT_TRUE(e.not_shown.empty());
+  std::string x = EvidenceToJUnit(e);
+  EXPECT_THAT(x, HasSubstr("name=\"continuous_distance_bound\" time=\"0.000\">\n      "
+                           "<system-out>d* &gt;= 0.125 m over [0, 2] s (continuous-time bound"));
+
+  r.distance_bound_status = DistanceBoundStatus::kInconclusive;
+  r.distance_bound = -0.01;
+  r.bound_inconclusive_intervals = 1;
+  r.bound_inconclusive_from = 1;
+  r.bound_inconclusive_to = 1.001;
+  r.bound_refine_samples = 50;
+  EXPECT_FALSE(DistanceBounded(r));
+  EXPECT_THAT(DistanceClaim(r), HasSubstr("sampled only: d* >= 0.25 m at the samples"));
+  EXPECT_THAT(DistanceClaim(r), HasSubstr("inconclusive in 1 interval(s), first [1, 1.001] s, "
+                                          "after 50 of 50 refinement samples"));
+  EXPECT_THAT(DistanceClaim(r), Not(HasSubstr("continuous-time bound;")));
+  e.runs = {r};
+  DecideVerdict(&e);
+  EXPECT_TRUE(e.pass);  // not shown, not a failure
+  ASSERT_EQ(e.not_shown.size(), 1u);
+  EXPECT_THAT(e.not_shown[0], HasSubstr("sampled only"));
+  EXPECT_THAT(e.not_shown[0], HasSubstr("first [1, 1.001] s"));
+  x = EvidenceToJUnit(e);
+  EXPECT_THAT(x, HasSubstr("name=\"continuous_distance_bound\" time=\"0.000\">\n      "
+                           "<skipped message=\"sampled only"));
+
+  r.distance_bound_status = DistanceBoundStatus::kNotComputed;
+  r.distance_bound = NAN;
+  r.control_rate = 0;
+  EXPECT_THAT(DistanceClaim(r), HasSubstr("sampled only: d* >= 0.25 m at the samples (no "
+                                          "continuous-time bound: continuous control"));
+
+  r.distance_bound_status = DistanceBoundStatus::kViolation;
+  r.sampled_min_distance = -0.002;
+  r.bound_violation_time = 1.0005;
+  EXPECT_THAT(DistanceClaim(r), HasSubstr("violation: d* = -0.002 m <= 0 at t = 1.0005 s"));
+  e.runs = {r};
+  DecideVerdict(&e);
+  EXPECT_FALSE(e.pass);
+  ASSERT_EQ(e.reasons.size(), 1u);
+  EXPECT_THAT(e.reasons[0], HasSubstr("d* = -0.002 m <= 0 at t = 1.0005 s"));
+  x = EvidenceToJUnit(e);
+  EXPECT_THAT(x, HasSubstr("<failure message=\"violation: d* = -0.002 m"));
+  const nlohmann::json j = EvidenceToJson(e, CurrentProvenance());
+  EXPECT_EQ(j["runs"][0]["distance_bound"]["status"], "violation");
+  EXPECT_EQ(j["runs"][0]["distance_bound"]["claim"], DistanceClaim(r));
 }
 
 TEST(EvidenceToHtml, SelfContainedWithVerdictAndEmbeddedFigures) {

@@ -88,9 +88,20 @@ TEST_F(CertifyTest, QuickConfigPassesWithCompleteEvidence) {
   EXPECT_THAT(junit, HasSubstr("failures=\"0\""));
   EXPECT_THAT(junit, HasSubstr("name=\"energy_bound\""));
   EXPECT_THAT(junit, HasSubstr("name=\"dissipation\""));
-  // 1 precondition + 8 runs x 8 cases (7 invariants, the exact distance) + 1
-  // falsification run + 2 control rates.
-  EXPECT_THAT(junit, HasSubstr("tests=\"68\""));
+  // 1 precondition + 8 runs x 9 cases (7 invariants, the exact distance, the
+  // continuous-time distance bound) + 1 falsification run + 2 control rates.
+  EXPECT_THAT(junit, HasSubstr("tests=\"76\""));
+  // The bound of every run: positive, and said so in its words, in both files.
+  for (const json& run : e["runs"]) {
+    const json& b = run["distance_bound"];
+    EXPECT_EQ(b["status"], "positive") << run["name"];
+    EXPECT_GT(b["bound"].get<double>(), 0) << run["name"];
+    EXPECT_LE(b["bound"].get<double>(), b["sampled_min_distance"].get<double>()) << run["name"];
+    EXPECT_THAT(b["claim"].get<std::string>(), HasSubstr("(continuous-time bound")) << run["name"];
+  }
+  EXPECT_THAT(junit, HasSubstr("name=\"continuous_distance_bound\""));
+  EXPECT_THAT(junit, HasSubstr("<system-out>d* &gt;= "));
+  EXPECT_THAT(junit, HasSubstr("(continuous-time bound; sampled minimum"));
   EXPECT_THAT(junit, HasSubstr("name=\"rate_50Hz\""));
   // What the rate search showed, in its own words, in every output.
   for (const json& r : e["rate_sweep"]["rates"])

@@ -356,5 +356,43 @@ TEST(CertifyConfig, SearchSettingsAreValidated) {
   fs::remove_all(dir);
 }
 
+// The continuous-time bound's block is read and validated like every key:
+// good values reach every run's tolerances; a negative or fractional budget,
+// a margin below 1 and an unknown key are named at their line.
+TEST(CertifyConfig, DistanceBoundBlockIsReadAndValidated) {
+  const fs::path dir = fs::temp_directory_path() / "apverify_certify_bound_test";
+  fs::create_directories(dir);
+  fs::copy_file(kScenarios + "/m545_overspeed.yaml", dir / "scenario.yaml",
+                fs::copy_options::overwrite_existing);
+  std::ofstream(dir / "good.yaml")
+      << "name: x\nmethod: {name: ap+}\nscenarios: [scenario.yaml]\n"
+         "falsification: {scenarios: [scenario.yaml]}\n"
+         "distance_bound: {refine_budget: 500, acceleration_margin: 3}\n";
+  const CertifyConfig c = LoadCertifyConfig((dir / "good.yaml").string());
+  EXPECT_EQ(c.tolerances.distance_bound.refine_budget, 500);
+  EXPECT_EQ(c.tolerances.distance_bound.acceleration_margin, 3.0);
+  const CertifyConfig d = LoadCertifyConfig(kScenarios + "/certify/m545_ap_plus.yaml");
+  EXPECT_EQ(d.tolerances.distance_bound.refine_budget, DistanceBoundOptions{}.refine_budget);
+  for (const char* bad : {"refine_budget: -1", "refine_budget: 2.5", "acceleration_margin: 0.5",
+                          "acceleration_margin: .nan", "acceleration_margin: 1e9",
+                          "refine_budgt: 10"}) {
+    std::ofstream(dir / "config.yaml") << "name: x\nmethod: {name: ap+}\n"
+                                          "scenarios: [scenario.yaml]\n"
+                                          "falsification: {scenarios: [scenario.yaml]}\n"
+                                          "distance_bound:\n  "
+                                       << bad << "\n";
+    try {
+      LoadCertifyConfig((dir / "config.yaml").string());
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const model::InputError& e) {
+      const std::string all = e.what();
+      const std::string key = std::string(bad).substr(0, std::string(bad).find(':'));
+      EXPECT_THAT(all, HasSubstr("config.yaml:6:")) << bad;
+      EXPECT_THAT(all, HasSubstr("distance_bound." + key)) << bad;
+    }
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace apverify::analysis

@@ -1,5 +1,6 @@
 # The falsifier: search space, robustness, refinement, optimizers, mutants.
-apverify_test(falsifier_test SOURCES falsifier_test.cc classify_test.cc input_mapping_test.cc LIBS apverify_falsification)
+apverify_test(falsifier_test SOURCES falsifier_test.cc classify_test.cc input_mapping_test.cc
+  refinement_test.cc LIBS apverify_falsification)
 target_compile_definitions(falsifier_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
 

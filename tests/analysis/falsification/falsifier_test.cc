@@ -14,8 +14,6 @@
 #include "analysis/falsification/counterexample.h"
 #include "analysis/falsification/input_mapping.h"
 #include "analysis/falsification/robustness.h"
-#include "analysis/falsification/trajectory_resampler.h"
-#include "tests/support/trajectory_dip.h"
 #include "analysis/falsification/search.h"
 #include "analysis/falsification/search_internal.h"
 #include "analysis/falsification/statistics.h"
@@ -52,34 +50,6 @@ TEST(SplitMix64, ReferenceValueAndDerivedSeeds) {
   for (uint64_t master = 0; master < 16; ++master)
     for (uint64_t i = 0; i < 64; ++i)
       EXPECT_TRUE(seen.insert(DeriveSeed(master, i)).second) << "master " << master << " i " << i;
-}
-
-// Two ticks of a run, 0.1 s apart (10 Hz), on either side of a dip of d*
-// along the simulated trajectory: the refinement re-integrates the interval
-// from the first tick's state under its held command and finds the dip that
-// the ticks' own values miss, at the dense resampling's minimum (an RK4
-// integration at a fixed 0.1 ms step, tests/support/trajectory_dip.h).
-TEST(Refinement, FollowsTheTrajectoryToTheDipBetweenTicks) {
-  const model::RobotModel model(M545());
-  const uint64_t seed = 7;
-  const test_support::DipRun run = test_support::FindDip(model, seed, 0.1, 6, 400);
-  ASSERT_TRUE(run.found) << "no dip between ticks found, seed " << seed;
-  const analysis::TickState& a = run.ticks[run.k];
-  const analysis::TickState& b = run.ticks[run.k + 1];
-  const double da = run.tick_d[run.k], db = run.tick_d[run.k + 1];
-  TrajectoryResampler resampler(model);
-  Eigen::VectorXd q_min;
-  double t_min = NAN;
-  const double refined =
-      RefineSegmentAlongTrajectory(&resampler, a, da, b, db, true, 32, &q_min, &t_min);
-  EXPECT_LT(refined, std::min(da, db) - 0.004) << "seed " << seed << " attempt " << run.attempts;
-  EXPECT_NEAR(refined, run.true_min, 1e-3) << "seed " << seed << " attempt " << run.attempts;
-  EXPECT_GE(refined, run.true_min - 1e-6) << "seed " << seed;  // the dense samples' minimum
-  EXPECT_GT(t_min, a.t);
-  EXPECT_LT(t_min, b.t);
-  auto data = model.MakeData();
-  model::Proximity prox = model.MakeProximity();
-  EXPECT_NEAR(test_support::FastDistance(model, data.get(), &prox, q_min), refined, 1e-9);
 }
 
 // Random search gives identical results with 1 and 2 threads for one seed.
