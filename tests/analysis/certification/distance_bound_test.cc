@@ -18,6 +18,7 @@
 #include "analysis/simulation/scenario.h"
 #include "analysis/simulation/simulator.h"
 #include "model/robot_model.h"
+#include "model/robot_source.h"
 #include "tests/support/trajectory_dip.h"
 
 namespace apverify::analysis {
@@ -51,15 +52,15 @@ DistanceBoundResult BoundOf(const test_support::DipRun& run, long budget) {
 
 // Every point of a body moves at most at |qdot_j| times the body's reach
 // from dof j's axis: the columns of the hull vertices' Jacobians, at random
-// configurations.
-TEST(DistanceBound, ReachBoundsEveryVertexJacobianColumn) {
-  const model::RobotModel& model = M545Model();
+// configurations, on the M545 and on the small URDF arm (a continuous, a
+// revolute and a prismatic joint, a fixed tool mount).
+void ExpectReachBoundsJacobians(const model::RobotModel& model, uint64_t seed) {
   ContinuousDistanceBound bound(model, {});
   auto data = model.MakeData();
-  std::mt19937_64 rng(11);
+  std::mt19937_64 rng(seed);
   const Eigen::VectorXd lo = model.lower_limits(), hi = model.upper_limits();
   Eigen::Matrix3Xd J(3, model.num_dofs());
-  int checked = 0;
+  int checked = 0, moved = 0;
   for (int trial = 0; trial < 20; ++trial) {
     Eigen::VectorXd q(model.num_dofs());
     for (int i = 0; i < q.size(); ++i)
@@ -76,10 +77,25 @@ TEST(DistanceBound, ReachBoundsEveryVertexJacobianColumn) {
             worst = std::max(worst, J.col(dof).norm());
             ++checked;
           }
-        EXPECT_LE(worst, reach + 1e-9) << "trial " << trial << " body " << body << " dof " << dof;
+        moved += worst > 0;
+        EXPECT_LE(worst, reach + 1e-9) << model.description().name << " seed " << seed
+                                       << " trial " << trial << " body " << body << " dof " << dof;
       }
   }
-  EXPECT_GT(checked, 1000);
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(moved, 0);
+}
+
+TEST(DistanceBound, ReachBoundsEveryVertexJacobianColumn) {
+  ExpectReachBoundsJacobians(M545Model(), 11);
+  model::RobotSource s;
+  const std::string dir = APVERIFY_TEST_DATA_DIR "/urdf";
+  s.path = dir + "/arm.urdf";
+  s.srdf = dir + "/arm.srdf";
+  s.package_paths = {dir + "/arm_pkg"};
+  s.use_ros_package_path = false;
+  const model::RobotModel arm(model::LoadRobot(s));
+  ExpectReachBoundsJacobians(arm, 12);
 }
 
 // A run at 10 Hz with a dip of d* between two ticks: from the ticks alone
