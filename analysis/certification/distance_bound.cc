@@ -109,7 +109,9 @@ ContinuousDistanceBound::ContinuousDistanceBound(const model::RobotModel& model,
   prev_ = make();
   cur_ = make();
   W_.setZero(n_);
+  W_prev_.setZero(n_);
   A_.setZero(n_);
+  A0_.setZero(n_);
   zero_.setZero(n_);
   M_.setIdentity(n_, n_);
   M_inv_.setIdentity(n_, n_);
@@ -170,11 +172,50 @@ double ContinuousDistanceBound::CalcReach(const Eigen::VectorXd& q, int body, in
   return 0;
 }
 
+void ContinuousDistanceBound::SpeedBounds(const Sample& a, const Sample& b, double h) {
+  for (int j = 0; j < n_; ++j)
+    W_[j] = std::abs(a.state.qdot[j] + b.state.qdot[j]) / 2 + A_[j] * h / 2;
+}
+
+bool ContinuousDistanceBound::StopAccelerations(const Sample& a, const Sample& b, double h) {
+  // Over the interval q_j stays within (q_a + q_b -+ W_j h) / 2 of both ends.
+  bool any = false;
+  for (int j = 0; j < n_; ++j) {
+    const model::Dof& dof = model_.dofs()[j];
+    const double hi = (a.state.q[j] + b.state.q[j] + W_[j] * h) / 2;
+    const double lo = (a.state.q[j] + b.state.q[j] - W_[j] * h) / 2;
+    if (hi > dof.upper || lo < dof.lower) any = true;
+  }
+  if (!any) return false;
+  if (!m_inv_valid_) {
+    model_.SetState(a.state.q, a.state.qdot, data_.get());
+    model_.CalcMassMatrix(*data_, &M_);
+    llt_.compute(M_);
+    M_inv_.setIdentity();
+    llt_.solveInPlace(M_inv_);
+    m_inv_valid_ = true;
+  }
+  A_ = A0_;
+  const double kappa = options_.acceleration_margin;
+  for (int j = 0; j < n_; ++j) {
+    const model::Dof& dof = model_.dofs()[j];
+    const double hi = (a.state.q[j] + b.state.q[j] + W_[j] * h) / 2;
+    const double lo = (a.state.q[j] + b.state.q[j] - W_[j] * h) / 2;
+    const double x = std::max({0.0, hi - dof.upper, dof.lower - lo});
+    if (x <= 0) continue;
+    // |f_stop| = k x (1 + d |qdot|) at most (model::RobotModel::CalcStopForce).
+    const double F = dof.stop_stiffness * x * (1 + dof.stop_dissipation * W_[j]);
+    for (int i = 0; i < n_; ++i) A_[i] += kappa * std::abs(M_inv_(i, j)) * F;
+  }
+  return true;
+}
+
 double ContinuousDistanceBound::IntervalBound(const Sample& a, const Sample& b) {
   const double h = b.state.t - a.state.t;
   const double ends = std::min(a.d, b.d);
   if (!(h > 0)) return ends;
   const double kappa = options_.acceleration_margin;
+  m_inv_valid_ = false;
   // A3: |qddot_j| <= A_j over the interval; the mean acceleration is a
   // lower bound of its largest value, so it is never below that.
   for (int j = 0; j < n_; ++j) {
@@ -182,36 +223,31 @@ double ContinuousDistanceBound::IntervalBound(const Sample& a, const Sample& b) 
     A_[j] = kappa * std::max({std::abs(a.acc_out[j]), std::abs(b.acc_in[j]), mean});
   }
   // A joint that may reach an end stop within the interval: the stop's
-  // largest force through M^-1 at the interval's start (A3').
-  for (int pass = 0; pass < 2; ++pass) {
-    for (int j = 0; j < n_; ++j)
-      W_[j] = std::abs(a.state.qdot[j] + b.state.qdot[j]) / 2 + A_[j] * h / 2;
-    bool stop = false;
-    for (int j = 0; j < n_ && !stop; ++j) {
-      const model::Dof& dof = model_.dofs()[j];
-      const double hi = std::max(a.state.q[j], b.state.q[j]) + W_[j] * h;
-      const double lo = std::min(a.state.q[j], b.state.q[j]) - W_[j] * h;
-      stop = hi > dof.upper || lo < dof.lower;
+  // largest force through M^-1 at the interval's start (A3'). That force
+  // grows with the speeds it allows, so W is iterated to a bound that
+  // reproduces itself (then, by continuity, the speeds never pass it); an
+  // interval where it does not settle bounds nothing.
+  A0_ = A_;
+  SpeedBounds(a, b, h);
+  bool settled = !StopAccelerations(a, b, h);
+  for (int it = 0; it < 30 && !settled; ++it) {
+    W_prev_ = W_;
+    SpeedBounds(a, b, h);
+    if ((W_ - W_prev_).maxCoeff() <= 1e-9 * (1 + W_prev_.maxCoeff())) {
+      W_ = W_ * (1 + 1e-6);
+      W_.array() += 1e-12;
+      W_prev_ = W_;
+      StopAccelerations(a, b, h);
+      SpeedBounds(a, b, h);
+      settled = (W_.array() < W_prev_.array()).all();
+      W_ = W_prev_;
+      break;
     }
-    if (!stop) break;
-    model_.SetState(a.state.q, a.state.qdot, data_.get());
-    model_.CalcMassMatrix(*data_, &M_);
-    llt_.compute(M_);
-    M_inv_.setIdentity();
-    llt_.solveInPlace(M_inv_);
-    for (int j = 0; j < n_; ++j) {
-      const model::Dof& dof = model_.dofs()[j];
-      const double hi = std::max(a.state.q[j], b.state.q[j]) + W_[j] * h;
-      const double lo = std::min(a.state.q[j], b.state.q[j]) - W_[j] * h;
-      const double x = std::max({0.0, hi - dof.upper, dof.lower - lo});
-      if (x <= 0) continue;
-      // |f_stop| = k x (1 + d |qdot|) at most (model::RobotModel::CalcStopForce).
-      const double F = dof.stop_stiffness * x * (1 + dof.stop_dissipation * W_[j]);
-      for (int i = 0; i < n_; ++i) A_[i] += kappa * std::abs(M_inv_(i, j)) * F;
-    }
+    StopAccelerations(a, b, h);
   }
+  if (!settled) return -INFINITY;
   // Per body, from the leaf up: the reach from each axis over the interval
-  // (A4): the mean of the ends' reaches plus half the displacement the
+  // (A1, A2): the mean of the ends' reaches plus half the displacement the
   // dofs below it can make.
   for (size_t body = 0; body < chain_.size(); ++body) {
     if (spheres_[body].empty()) continue;

@@ -86,6 +86,11 @@ class ContinuousDistanceBound {
   struct Sample;
   void Kinematics(Sample* s);
   double IntervalBound(const Sample& a, const Sample& b);
+  // W_ from A_ over an interval of h [s] (speeds at both ends, A3).
+  void SpeedBounds(const Sample& a, const Sample& b, double h);
+  // A_ = A0_ plus the end stops' accelerations at the speeds W_ (A3');
+  // false if no stop can be reached (A_ left alone).
+  bool StopAccelerations(const Sample& a, const Sample& b, double h);
   // The interval's bound after refining it; *violation: a sample with d* <= 0.
   double Refine(const Sample& a, const Sample& b, double tick_bound, bool* violation);
   void NoteSample(double d, const Eigen::VectorXd& q, double t);
@@ -114,10 +119,11 @@ class ContinuousDistanceBound {
   std::function<std::unique_ptr<Sample>()> make_sample_;
   std::unique_ptr<Sample> prev_, cur_;
   std::vector<std::unique_ptr<Sample>> pool_;  // the refinement's samples
-  Eigen::VectorXd W_, A_, zero_, tmp_;
+  Eigen::VectorXd W_, W_prev_, A_, A0_, zero_;
   std::vector<double> rmax_;  // per body and chain position, one interval
   Eigen::MatrixXd M_, M_inv_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
+  bool m_inv_valid_{false};  // M_inv_ is M^-1 at the current interval's start
   long seen_{0};
   bool have_prev_{false};
   DistanceBoundResult r_;

@@ -216,7 +216,8 @@ TEST(DistanceBound, NeverAboveTheTrueMinimumOverRandomRuns) {
   model::Proximity prox = model.MakeProximity();
   FastPlant fine(model, FastPlant::Method::kRk4, 1e-6, 1e-4);
   constexpr int kRuns = 200, kFiner = 10;
-  int valid = 0, positive = 0, refined_positive = 0, made_positive = 0;
+  int valid = 0, positive = 0, refined_positive = 0, made_positive = 0, open_at_stop = 0,
+      contact = 0;
   long samples = 0;
   double worst_slack = INFINITY;  // smallest truth - bound
   for (int seed = 1; seed <= kRuns; ++seed) {
@@ -224,7 +225,7 @@ TEST(DistanceBound, NeverAboveTheTrueMinimumOverRandomRuns) {
     const Scenario s = RandomRun(&rng);
     DistanceBoundOptions none, some;
     none.refine_budget = 0;
-    some.refine_budget = 400;
+    some.refine_budget = 4000;
     ContinuousDistanceBound ticks_only(model, none), refined(model, some);
     std::vector<TickState> ticks;
     std::vector<double> tick_d;
@@ -265,12 +266,16 @@ TEST(DistanceBound, NeverAboveTheTrueMinimumOverRandomRuns) {
     positive += a.bound > 0;
     refined_positive += b.bound > 0;
     made_positive += a.bound <= 0 && b.bound > 0;
+    open_at_stop += !(b.bound > 0) && b.sampled_min > 0 && r.stop_ticks > 0;
+    contact += b.status == DistanceBoundStatus::kViolation;
     samples += b.samples;
   }
   EXPECT_GE(valid, 190);
   std::printf("%d valid runs of %d: bound > 0 from the ticks alone in %d, refined in %d (%d made "
-              "positive by the refinement, %ld samples); smallest true minimum - bound %.3g m\n",
-              valid, kRuns, positive, refined_positive, made_positive, samples, worst_slack);
+              "positive by the refinement, %ld samples); a sample at d* <= 0 (contact) in %d; "
+              "inconclusive at an end stop in %d; smallest true minimum - bound %.3g m\n",
+              valid, kRuns, positive, refined_positive, made_positive, samples, contact,
+              open_at_stop, worst_slack);
 }
 
 // On the shipped scenarios of the default certification (its suite and the
