@@ -124,7 +124,6 @@ class ContinuousDistanceBound {
   Eigen::MatrixXd M_, M_inv_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
   bool m_inv_valid_{false};  // M_inv_ is M^-1 at the current interval's start
-  long seen_{0};
   bool have_prev_{false};
   DistanceBoundResult r_;
   double bound_{INFINITY}, bound_ticks_{INFINITY};
