@@ -32,6 +32,9 @@ rate_sweep:               # the falsification plan's full search at other contro
   rates: [50, 100, 200, 500, 1000, 2000]   # [Hz]; then bisection at the boundary
   resolution: 0.2         # stop when slow / fast rate <= 1.2
   required_rate: 1000     # [Hz] the controller's rate: a violation there or faster fails
+distance_bound:           # d* between the ticks (docs/distance_bound.md)
+  refine_budget: 20000    # d* samples per run the refinement may spend where the bound is <= 0
+  acceleration_margin: 2  # kappa of assumption A3
 invariants:
   energy_rise_tolerance: 1.0e-4        # x V_c_hat per tick while E_A > E_A,max
   limited_nominal_tolerance: 1.0e-9    # |f_o^L| above E_A,max [N, N m]
