@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "analysis/certification/distance_bound.h"
+#include "analysis/certification/run_watch.h"
 #include "analysis/simulation/plant.h"
 #include "analysis/simulation/scenario.h"
 #include "analysis/simulation/simulator.h"
@@ -303,6 +304,25 @@ TEST(DistanceBound, PositiveOnTheShippedScenarios) {
                 file, b.sampled_min, b.bound_ticks, b.bound, b.sampled_min - b.bound,
                 b.refined_intervals, b.intervals, b.samples);
   }
+}
+
+// A continuous-control run holds no command between its observations: its
+// evidence is "sampled only" (not computed), never a bound.
+TEST(DistanceBound, ContinuousControlIsNotBounded) {
+  Scenario s = LoadScenario(std::string(APVERIFY_SCENARIO_DIR) + "/m545_torque_schedule.yaml");
+  s.control_rate = 0;
+  s.duration = 0.05;
+  internal::RunWatch watch(s.method, s.params, {}, s.name, s.duration, *s.model, nullptr);
+  SimulationOptions so;
+  so.record_trace = false;
+  so.on_tick = [&](const TraceRow& row) { watch.Observe(row); };
+  const SimulationResult r = Simulate(s, so);
+  ASSERT_TRUE(r.completed);
+  const RunEvidence e = internal::MakeRun("scenario", s.name, s, r, watch, *s.model, {}, true);
+  EXPECT_EQ(e.distance_bound_status, DistanceBoundStatus::kNotComputed);
+  EXPECT_TRUE(std::isnan(e.distance_bound));
+  EXPECT_FALSE(e.refined);
+  EXPECT_EQ(e.min_distance, r.min_distance);
 }
 
 }  // namespace

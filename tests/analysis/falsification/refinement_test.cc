@@ -53,6 +53,55 @@ TEST(Refinement, FollowsTheTrajectoryToTheDipBetweenTicks) {
   EXPECT_NEAR(test_support::FastDistance(model, data.get(), &prox, q_min), refined, 1e-9);
 }
 
+// The resampled interval is the trajectory: under the held command its
+// samples match an independent fixed-step RK4 integration (0.01 ms) to 1e-7
+// and it lands on the next state; for a continuous-control run the Hermite
+// interpolant reproduces a cubic q(t) exactly.
+TEST(Refinement, ResamplerFollowsTheIntegratedTrajectory) {
+  const model::RobotModel model(M545());
+  const int n = model.num_dofs();
+  TickState a;
+  a.t = 0.3;
+  a.q = (Eigen::VectorXd(n) << 0.2, 0.6, -0.5, 0.4, -0.8).finished();
+  a.qdot = (Eigen::VectorXd(n) << 0.3, -0.4, 0.5, -0.2, 0.6).finished();
+  auto data = model.MakeData();
+  model.SetState(a.q, a.qdot, data.get());
+  model.CalcGravityCompensation(*data, &a.f_applied);
+  a.f_applied *= 0.9;
+  FastPlant rk4(model, FastPlant::Method::kRk4, 1e-6, 1e-5);
+  rk4.Reset(a.t, a.q, a.qdot);
+  TickState b = a;
+  const double h = 0.02;
+  ASSERT_TRUE(rk4.AdvanceTo(a.t + h, a.f_applied));
+  b.t = a.t + h;
+  b.q = rk4.q();
+  b.qdot = rk4.qdot();
+  TrajectoryResampler resampler(model);
+  ASSERT_TRUE(resampler.Resample(a, b, true, 8));
+  rk4.Reset(a.t, a.q, a.qdot);
+  for (int i = 0; i < 8; ++i) {
+    ASSERT_TRUE(rk4.AdvanceTo(resampler.time(i), a.f_applied));
+    EXPECT_LT((resampler.q().col(i) - rk4.q()).lpNorm<Eigen::Infinity>(), 1e-7) << "sample " << i;
+    EXPECT_LT((resampler.qdot().col(i) - rk4.qdot()).lpNorm<Eigen::Infinity>(), 1e-6)
+        << "sample " << i;
+  }
+  EXPECT_LT(resampler.end_gap().lpNorm<Eigen::Infinity>(), 1e-7);
+  EXPECT_DOUBLE_EQ(resampler.time(7), b.t);
+
+  // q(t) = c0 + c1 t + c2 t^2 + c3 t^3 per dof, sampled at both ends.
+  const Eigen::VectorXd c0 = a.q, c1 = a.qdot, c2 = Eigen::VectorXd::Constant(n, 0.7),
+                        c3 = Eigen::VectorXd::Constant(n, -1.3);
+  const auto q_at = [&](double t) { return Eigen::VectorXd(c0 + t * c1 + t * t * c2 + t * t * t * c3); };
+  const auto v_at = [&](double t) { return Eigen::VectorXd(c1 + 2 * t * c2 + 3 * t * t * c3); };
+  TickState c{0.0, q_at(0), v_at(0), a.f_applied}, d{0.25, q_at(0.25), v_at(0.25), a.f_applied};
+  ASSERT_TRUE(resampler.Resample(c, d, false, 5));
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_LT((resampler.q().col(i) - q_at(resampler.time(i))).lpNorm<Eigen::Infinity>(), 1e-12);
+    EXPECT_LT((resampler.qdot().col(i) - v_at(resampler.time(i))).lpNorm<Eigen::Infinity>(),
+              1e-11);
+  }
+}
+
 // The chord refinement this replaced (golden section on q_a + s (q_b - q_a)),
 // kept here only to measure against.
 double ChordMinimum(const model::RobotModel& model, model::ModelData* data,
