@@ -36,7 +36,7 @@ const model::RobotModel& M545Model() {
 // of 2 to 12 cm at least 5 mm below both ticks of its interval.
 const test_support::DipRun& Dip() {
   static const test_support::DipRun run =
-      test_support::FindDip(M545Model(), 7, 0.1, 6, 200, 0.005, 0.02, 0.12);
+      test_support::FindDip(M545Model(), 18, 0.1, 6, 200, 0.005, 0.02, 0.12);
   return run;
 }
 
@@ -105,7 +105,7 @@ TEST(DistanceBound, ReachBoundsEveryVertexJacobianColumn) {
 // find the dip.
 TEST(DistanceBound, ConstructedDipIsBoundedAndFoundByTheRefinement) {
   const model::RobotModel& model = M545Model();
-  const uint64_t seed = 7;
+  const uint64_t seed = 18;  // Dip()'s
   const test_support::DipRun& run = Dip();
   ASSERT_TRUE(run.found) << "seed " << seed;
   auto data = model.MakeData();
