@@ -65,17 +65,21 @@ std::string DistanceClaim(const analysis::RunEvidence& r) {
       FormatSignificant(std::isfinite(r.sampled_min_distance) ? r.sampled_min_distance
                                                               : r.min_distance, 6) + " m";
   const std::string refined =
-      std::to_string(r.bound_refined_intervals) + " of " + std::to_string(r.bound_intervals) +
-      " intervals refined along the re-integrated trajectory with " +
-      std::to_string(r.bound_refine_samples) + " d* samples";
+      r.bound_refined_intervals == 0
+          ? "from the " + std::to_string(r.bound_intervals) + " intervals' ends alone"
+          : std::to_string(r.bound_refined_intervals) + " of " +
+                std::to_string(r.bound_intervals) +
+                " intervals refined along the re-integrated trajectory with " +
+                std::to_string(r.bound_refine_samples) + " d* samples";
   switch (r.distance_bound_status) {
     case DistanceBoundStatus::kPositive:
       return "d* >= " + m + " over [0, " + FormatNumber(r.duration) +
              "] s (continuous-time bound; sampled minimum " + sampled + "; " + refined + ")";
     case DistanceBoundStatus::kViolation:
       return "violation: d* = " + sampled + " <= 0 at t = " +
-             FormatSignificant(r.bound_violation_time, 6) + " s (a sample" +
-             (r.bound_refine_samples > 0 ? ", ticks or refined" : "") + ")";
+             FormatSignificant(r.bound_violation_time, 6) + " s (" +
+             (r.collided ? "at a control tick" : "between the ticks, a sample of the refinement") +
+             ")";
     case DistanceBoundStatus::kInconclusive: {
       std::string t = "sampled only: d* >= " + sampled +
                       " at the samples; the continuous-time bound stays inconclusive";

@@ -138,7 +138,14 @@ TEST(DistanceClaim, WordingMatchesTheBoundsEvidence) {
   r.distance_bound = 0.125;
   EXPECT_TRUE(DistanceBounded(r));
   EXPECT_THAT(DistanceClaim(r), HasSubstr("d* >= 0.125 m over [0, 2] s (continuous-time bound"));
-  EXPECT_THAT(DistanceClaim(r), HasSubstr("sampled minimum 0.25 m"));
+  EXPECT_THAT(DistanceClaim(r), HasSubstr("sampled minimum 0.25 m; from the 2000 intervals' ends "
+                                          "alone)"));
+  r.bound_refined_intervals = 3;
+  r.bound_refine_samples = 40;
+  EXPECT_THAT(DistanceClaim(r), HasSubstr("3 of 2000 intervals refined along the re-integrated "
+                                          "trajectory with 40 d* samples"));
+  r.bound_refined_intervals = 0;
+  r.bound_refine_samples = 0;
   Evidence e;
   e.floor = analysis::EvidenceFloor{0, 0, 0, 0};
   e.runs = {r};
@@ -179,7 +186,11 @@ TEST(DistanceClaim, WordingMatchesTheBoundsEvidence) {
   r.distance_bound_status = DistanceBoundStatus::kViolation;
   r.sampled_min_distance = -0.002;
   r.bound_violation_time = 1.0005;
-  EXPECT_THAT(DistanceClaim(r), HasSubstr("violation: d* = -0.002 m <= 0 at t = 1.0005 s"));
+  EXPECT_THAT(DistanceClaim(r), HasSubstr("violation: d* = -0.002 m <= 0 at t = 1.0005 s "
+                                          "(between the ticks, a sample of the refinement)"));
+  r.collided = true;
+  EXPECT_THAT(DistanceClaim(r), HasSubstr("(at a control tick)"));
+  r.collided = false;
   e.runs = {r};
   DecideVerdict(&e);
   EXPECT_FALSE(e.pass);
