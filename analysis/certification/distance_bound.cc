@@ -27,6 +27,14 @@ const char* ToString(DistanceBoundStatus s) {
   return "?";
 }
 
+bool ParseDistanceBoundStatus(const std::string& name, DistanceBoundStatus* s) {
+  for (const DistanceBoundStatus v :
+       {DistanceBoundStatus::kNotComputed, DistanceBoundStatus::kPositive,
+        DistanceBoundStatus::kInconclusive, DistanceBoundStatus::kViolation})
+    if (name == ToString(v)) return *s = v, true;
+  return false;
+}
+
 // One state of the run (a tick or a refined sample) with what the bound
 // needs of it.
 struct ContinuousDistanceBound::Sample {
@@ -149,7 +157,8 @@ void ContinuousDistanceBound::Kinematics(Sample* s) {
       s->reach[chain_offset_[b] + p] = reach;
     }
   }
-  // Each pair's distance is at least d* and at least its bounding spheres'.
+  // Each pair's distance is at least d* (the minimum over the pairs, eq. 5)
+  // and at least its bounding spheres'.
   for (size_t p = 0; p < pairs_.size(); ++p) {
     const int a = pairs_[p].a, b = pairs_[p].b;
     double spheres = INFINITY;

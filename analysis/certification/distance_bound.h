@@ -38,6 +38,8 @@ enum class DistanceBoundStatus {
 };
 /// "not computed", "positive", "inconclusive", "violation".
 const char* ToString(DistanceBoundStatus s);
+/// False (and *s untouched) for an unknown name.
+bool ParseDistanceBoundStatus(const std::string& name, DistanceBoundStatus* s);
 
 /// The bound of one run.
 struct DistanceBoundResult {

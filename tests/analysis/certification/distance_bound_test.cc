@@ -306,6 +306,20 @@ TEST(DistanceBound, PositiveOnTheShippedScenarios) {
   }
 }
 
+// The status names round-trip, and an unknown one is refused.
+TEST(DistanceBound, StatusNamesRoundTrip) {
+  for (const DistanceBoundStatus v :
+       {DistanceBoundStatus::kNotComputed, DistanceBoundStatus::kPositive,
+        DistanceBoundStatus::kInconclusive, DistanceBoundStatus::kViolation}) {
+    DistanceBoundStatus back = DistanceBoundStatus::kNotComputed;
+    EXPECT_TRUE(ParseDistanceBoundStatus(ToString(v), &back)) << ToString(v);
+    EXPECT_EQ(back, v);
+  }
+  DistanceBoundStatus s = DistanceBoundStatus::kPositive;
+  EXPECT_FALSE(ParseDistanceBoundStatus("proven", &s));
+  EXPECT_EQ(s, DistanceBoundStatus::kPositive);
+}
+
 // A continuous-control run holds no command between its observations: its
 // evidence is "sampled only" (not computed), never a bound.
 TEST(DistanceBound, ContinuousControlIsNotBounded) {
