@@ -1,5 +1,5 @@
 // The continuous-time lower bound of d* between control ticks; the
-// derivation, with its assumptions A1-A6, is docs/distance_bound.md.
+// derivation, with its assumptions A0-A6, is docs/distance_bound.md.
 #include "analysis/certification/distance_bound.h"
 
 #include <algorithm>

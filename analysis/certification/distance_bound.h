@@ -2,7 +2,7 @@
 /// @file
 /// A certified lower bound of d* (eq. 5) over a run's whole horizon [0, T],
 /// not only at its control ticks (docs/distance_bound.md: the derivation and
-/// its assumptions A1-A6). Over each interval between two ticks, d* can fall
+/// its assumptions A0-A6). Over each interval between two ticks, d* can fall
 /// no faster than the largest speed at which a point of one collision body
 /// of a pair can move relative to the other: the joint speeds over the
 /// interval (bounded from the integrator's states at both ends and the
