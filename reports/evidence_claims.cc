@@ -74,7 +74,12 @@ std::string DistanceClaim(const analysis::RunEvidence& r) {
   switch (r.distance_bound_status) {
     case DistanceBoundStatus::kPositive:
       return "d* >= " + m + " over [0, " + FormatNumber(r.duration) +
-             "] s (continuous-time bound; sampled minimum " + sampled + "; " + refined + ")";
+             "] s (continuous-time bound; sampled minimum " + sampled + "; " + refined + ")" +
+             (r.bound_a3_breaches > 0
+                  ? "; but its acceleration assumption A3 failed at " +
+                        std::to_string(r.bound_a3_breaches) + " of " +
+                        std::to_string(r.bound_a3_checks) + " refinement checks"
+                  : "");
     case DistanceBoundStatus::kViolation:
       return "violation: d* = " + sampled + " <= 0 at t = " +
              FormatSignificant(r.bound_violation_time, 6) + " s (" +

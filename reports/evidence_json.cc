@@ -48,6 +48,8 @@ json DistanceBoundJson(const RunEvidence& r) {
           {"inconclusive_to", Number(r.bound_inconclusive_to)},
           {"reintegration_gap", Number(r.bound_reintegration_gap)},
           {"violation_time", Number(r.bound_violation_time)},
+          {"assumption_a3_checks", r.bound_a3_checks},
+          {"assumption_a3_breaches", r.bound_a3_breaches},
           {"claim", DistanceClaim(r)}};
 }
 

@@ -120,6 +120,7 @@ ContinuousDistanceBound::ContinuousDistanceBound(const model::RobotModel& model,
   W_prev_.setZero(n_);
   A_.setZero(n_);
   A0_.setZero(n_);
+  A_parent_.setZero(n_);
   zero_.setZero(n_);
   M_.setIdentity(n_, n_);
   M_inv_.setIdentity(n_, n_);
@@ -305,6 +306,15 @@ void ContinuousDistanceBound::NoteSample(double d, const Eigen::VectorXd& q, dou
 double ContinuousDistanceBound::Refine(const Sample& a, const Sample& b, double tick_bound,
                                        bool* violation) {
   double best = tick_bound;
+  // A3 checked where it can be: every refined sample's qddot against the
+  // interval's assumed bound (away from the end stops, which A3' covers).
+  const double h = b.state.t - a.state.t;
+  const bool stops =
+      model_.CalcRangeExcursion(a.state.q) > 0 || model_.CalcRangeExcursion(b.state.q) > 0;
+  for (int j = 0; j < n_; ++j)
+    A_parent_[j] = options_.acceleration_margin *
+             std::max({std::abs(a.acc_out[j]), std::abs(b.acc_in[j]),
+                       std::abs(b.state.qdot[j] - a.state.qdot[j]) / h});
   for (int n = 2; n <= kMaxSubdivision; n *= 2) {
     if (r_.samples + (n - 1) > options_.refine_budget) return best;
     if (!resampler_.Resample(a.state, b.state, true, n)) return best;
@@ -317,6 +327,11 @@ double ContinuousDistanceBound::Refine(const Sample& a, const Sample& b, double 
       s.state.f_applied = a.state.f_applied;
       resampler_.CalcAcceleration(s.state.q, s.state.qdot, a.state.f_applied, &s.acc_in);
       s.acc_out = s.acc_in;
+      if (!stops && model_.CalcRangeExcursion(s.state.q) == 0)
+        for (int j = 0; j < n_; ++j) {
+          ++r_.a3_checks;
+          r_.a3_breaches += std::abs(s.acc_in[j]) > A_parent_[j];
+        }
       s.d = resampler_.DistanceAt(s.state.q);
       ++r_.samples;
       NoteSample(s.d, s.state.q, s.state.t);

@@ -61,6 +61,10 @@ struct DistanceBoundResult {
   /// (taken off that interval's refined bound, A5).
   double max_reintegration_gap{0};
   long non_finite_ticks{0};        ///< ticks whose d* or state was not finite: no bound there
+  /// Assumption A3 checked at the refinement's samples away from the end
+  /// stops: (dof, sample) checks, and those whose |qddot_j| exceeded the
+  /// refined interval's assumed bound.
+  long a3_checks{0}, a3_breaches{0};
 };
 
 /// Fed a run's ticks in order (RunWatch, tests), it bounds d* between them.
@@ -121,7 +125,7 @@ class ContinuousDistanceBound {
   std::function<std::unique_ptr<Sample>()> make_sample_;
   std::unique_ptr<Sample> prev_, cur_;
   std::vector<std::unique_ptr<Sample>> pool_;  // the refinement's samples
-  Eigen::VectorXd W_, W_prev_, A_, A0_, zero_;
+  Eigen::VectorXd W_, W_prev_, A_, A0_, A_parent_, zero_;
   std::vector<double> rmax_;  // per body and chain position, one interval
   Eigen::MatrixXd M_, M_inv_;
   Eigen::LLT<Eigen::MatrixXd> llt_;

@@ -57,6 +57,9 @@ struct RunEvidence {
   double bound_inconclusive_from{NAN}, bound_inconclusive_to{NAN};  ///< [s] the first such interval
   double bound_reintegration_gap{0};  ///< [m] largest landing gap of a re-integrated interval
   double bound_violation_time{NAN};   ///< [s] of the first sample with d* <= 0, NaN if none
+  /// Assumption A3 (docs/distance_bound.md) checked at the refinement's
+  /// samples: (dof, sample) checks, and breaches of the assumed bound.
+  long bound_a3_checks{0}, bound_a3_breaches{0};
 };
 
 /// One falsification run.

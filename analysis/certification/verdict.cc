@@ -32,6 +32,11 @@ void DecideVerdict(Evidence* e) {
                            model::FormatSignificant(r.sampled_min_distance, 6) + " m <= 0 at t = " +
                            model::FormatSignificant(r.bound_violation_time, 6) +
                            " s (a tick or a sample of the refinement between ticks)");
+    if (r.bound_a3_breaches > 0)
+      e->not_shown.push_back(r.group + " " + r.name + ": the continuous-time bound's acceleration "
+                             "assumption A3 failed at " + std::to_string(r.bound_a3_breaches) +
+                             " of " + std::to_string(r.bound_a3_checks) +
+                             " refinement checks: raise distance_bound.acceleration_margin");
     if (r.distance_bound_status == DistanceBoundStatus::kInconclusive)
       e->not_shown.push_back(
           r.group + " " + r.name + ": d* between the ticks: sampled only, the continuous-time "

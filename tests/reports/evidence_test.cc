@@ -146,6 +146,21 @@ TEST(DistanceClaim, WordingMatchesTheBoundsEvidence) {
                                           "trajectory with 40 d* samples"));
   r.bound_refined_intervals = 0;
   r.bound_refine_samples = 0;
+  // A breach of the acceleration assumption is said beside the bound, and
+  // listed as not shown.
+  r.bound_a3_checks = 50;
+  r.bound_a3_breaches = 2;
+  EXPECT_THAT(DistanceClaim(r), HasSubstr("; but its acceleration assumption A3 failed at 2 of 50 "
+                                          "refinement checks"));
+  {
+    Evidence a3;
+    a3.floor = analysis::EvidenceFloor{0, 0, 0, 0};
+    a3.runs = {r};
+    DecideVerdict(&a3);
+    ASSERT_EQ(a3.not_shown.size(), 1u);
+    EXPECT_THAT(a3.not_shown[0], HasSubstr("assumption A3 failed at 2 of 50"));
+  }
+  r.bound_a3_checks = r.bound_a3_breaches = 0;
   Evidence e;
   e.floor = analysis::EvidenceFloor{0, 0, 0, 0};
   e.runs = {r};

@@ -219,8 +219,10 @@ TEST(DistanceBound, NeverAboveTheTrueMinimumOverRandomRuns) {
   constexpr int kRuns = 200, kFiner = 10;
   int valid = 0, positive = 0, refined_positive = 0, made_positive = 0, open_at_stop = 0,
       contact = 0;
-  long samples = 0;
+  long samples = 0, a3_checked = 0, a3_breached = 0, refine_a3_checks = 0, refine_a3_breaches = 0;
   double worst_slack = INFINITY;  // smallest truth - bound
+  double a3_ratio = 0;  // largest |qddot_j| / (the ends' largest), away from the end stops
+  Eigen::VectorXd acc_a, acc_b, acc;
   for (int seed = 1; seed <= kRuns; ++seed) {
     std::mt19937_64 rng(static_cast<uint64_t>(seed));
     const Scenario s = RandomRun(&rng);
@@ -247,13 +249,27 @@ TEST(DistanceBound, NeverAboveTheTrueMinimumOverRandomRuns) {
     for (size_t k = 0; k < ticks.size(); ++k) {
       if (tick_d[k] < truth) truth = tick_d[k], q_truth = ticks[k].q;
       if (k + 1 == ticks.size()) break;
-      fine.Reset(ticks[k].t, ticks[k].q, ticks[k].qdot);
+      // Assumption A3 measured on the fine samples, where no end stop acts.
+      const TickState &ta = ticks[k], &tb = ticks[k + 1];
+      const double h = tb.t - ta.t;
+      fine.CalcAcceleration(ta.q, ta.qdot, ta.f_applied, &acc_a);
+      fine.CalcAcceleration(tb.q, tb.qdot, ta.f_applied, &acc_b);
+      const bool stops = model.CalcRangeExcursion(ta.q) > 0 || model.CalcRangeExcursion(tb.q) > 0;
+      fine.Reset(ta.t, ta.q, ta.qdot);
       for (int i = 1; i < kFiner; ++i) {
-        ASSERT_TRUE(fine.AdvanceTo(ticks[k].t + (ticks[k + 1].t - ticks[k].t) * i / kFiner,
-                                   ticks[k].f_applied))
-            << "seed " << seed;
+        ASSERT_TRUE(fine.AdvanceTo(ta.t + h * i / kFiner, ta.f_applied)) << "seed " << seed;
         const double d = FastDistance(model, data.get(), &prox, fine.q());
         if (d < truth) truth = d, q_truth = fine.q();
+        if (stops || model.CalcRangeExcursion(fine.q()) > 0) continue;
+        const Eigen::VectorXd q_i = fine.q(), v_i = fine.qdot();
+        fine.CalcAcceleration(q_i, v_i, ta.f_applied, &acc);
+        for (int j = 0; j < acc.size(); ++j) {
+          const double ends = std::max({std::abs(acc_a[j]), std::abs(acc_b[j]),
+                                        std::abs(tb.qdot[j] - ta.qdot[j]) / h});
+          ++a3_checked;
+          a3_breached += std::abs(acc[j]) > DistanceBoundOptions{}.acceleration_margin * ends;
+          if (ends > 1e-6) a3_ratio = std::max(a3_ratio, std::abs(acc[j]) / ends);
+        }
       }
     }
     const double exact = FastDistance(model, data.get(), &prox, q_truth, geometry::Backend::kExact);
@@ -270,8 +286,15 @@ TEST(DistanceBound, NeverAboveTheTrueMinimumOverRandomRuns) {
     open_at_stop += !(b.bound > 0) && b.sampled_min > 0 && r.stop_ticks > 0;
     contact += b.status == DistanceBoundStatus::kViolation;
     samples += b.samples;
+    refine_a3_checks += b.a3_checks;
+    refine_a3_breaches += b.a3_breaches;
   }
   EXPECT_GE(valid, 190);
+  std::printf("assumption A3 (kappa %g) at the fine samples away from the end stops: breached at "
+              "%ld of %ld (joint, sample) checks; the largest |qddot| / the ends' largest %.3g; "
+              "the refinement's own checks: %ld of %ld\n",
+              DistanceBoundOptions{}.acceleration_margin, a3_breached, a3_checked, a3_ratio,
+              refine_a3_breaches, refine_a3_checks);
   std::printf("%d valid runs of %d: bound > 0 from the ticks alone in %d, refined in %d (%d made "
               "positive by the refinement, %ld samples); a sample at d* <= 0 (contact) in %d; "
               "inconclusive at an end stop in %d; smallest true minimum - bound %.3g m\n",
