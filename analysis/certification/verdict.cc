@@ -25,6 +25,29 @@ void DecideVerdict(Evidence* e) {
     if (r.exact.verdict == Verdict::kFail)
       e->reasons.push_back(r.group + " " + r.name + ": exact distance check failed: " +
                            r.exact.detail);
+    // The continuous-time bound of d* (docs/distance_bound.md): a sample with
+    // d* <= 0 is a violation; a bound that stays <= 0 is not shown.
+    if (r.distance_bound_status == DistanceBoundStatus::kViolation)
+      e->reasons.push_back(r.group + " " + r.name + ": d* = " +
+                           model::FormatSignificant(r.sampled_min_distance, 6) + " m <= 0 at t = " +
+                           model::FormatSignificant(r.bound_violation_time, 6) +
+                           " s (a tick or a sample of the refinement between ticks)");
+    if (r.bound_a3_breaches > 0)
+      e->not_shown.push_back(r.group + " " + r.name + ": the continuous-time bound's acceleration "
+                             "assumption A3 failed at " + std::to_string(r.bound_a3_breaches) +
+                             " of " + std::to_string(r.bound_a3_checks) +
+                             " refinement checks: raise distance_bound.acceleration_margin");
+    if (r.distance_bound_status == DistanceBoundStatus::kInconclusive)
+      e->not_shown.push_back(
+          r.group + " " + r.name + ": d* between the ticks: sampled only, the continuous-time "
+          "bound stays inconclusive" +
+          (r.bound_inconclusive_intervals > 0
+               ? " in " + std::to_string(r.bound_inconclusive_intervals) + " interval(s), first [" +
+                     model::FormatSignificant(r.bound_inconclusive_from, 6) + ", " +
+                     model::FormatSignificant(r.bound_inconclusive_to, 6) + "] s, after " +
+                     std::to_string(r.bound_refine_samples) + " of " +
+                     std::to_string(r.bound_refine_budget) + " refinement samples"
+               : std::string(" (a tick that was not finite)")));
   }
   for (const FalsificationEvidence& f : e->falsification) {
     const std::string run = "falsification of " + f.scenario + " (" + ToString(f.optimizer) +
