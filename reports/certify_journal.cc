@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <initializer_list>
 
+#include "analysis/certification/distance_bound.h"
 #include "model/file_hash.h"
 #include "model/yaml_reader.h"
 #include "reports/json_fields.h"
@@ -62,7 +63,24 @@ json RunToJson(const RunEvidence& r) {
             {"verdict", analysis::ToString(x.verdict)},
             {"detail", x.detail}}},
           {"path_d", Numbers(r.path_d)},
-          {"path_E", Numbers(r.path_E)}};
+          {"path_E", Numbers(r.path_E)},
+          {"distance_bound",
+           {{"status", analysis::ToString(r.distance_bound_status)},
+            {"bound", Exact(r.distance_bound)},
+            {"bound_ticks", Exact(r.distance_bound_ticks)},
+            {"time", Exact(r.distance_bound_time)},
+            {"sampled_min_distance", Exact(r.sampled_min_distance)},
+            {"intervals", r.bound_intervals},
+            {"refined_intervals", r.bound_refined_intervals},
+            {"inconclusive_intervals", r.bound_inconclusive_intervals},
+            {"refine_samples", r.bound_refine_samples},
+            {"refine_budget", r.bound_refine_budget},
+            {"inconclusive_from", Exact(r.bound_inconclusive_from)},
+            {"inconclusive_to", Exact(r.bound_inconclusive_to)},
+            {"reintegration_gap", Exact(r.bound_reintegration_gap)},
+            {"violation_time", Exact(r.bound_violation_time)},
+            {"a3_checks", r.bound_a3_checks},
+            {"a3_breaches", r.bound_a3_breaches}}}};
 }
 
 json FalsificationToJson(const FalsificationEvidence& f) {
@@ -177,6 +195,29 @@ RunEvidence RunFromJson(PartReader& rd, const json& j, const std::string& p) {
   }
   r.path_d = rd.Doubles(j, "path_d", p + ".path_d");
   r.path_E = rd.Doubles(j, "path_E", p + ".path_E");
+  if (const json* b = rd.Get(j, "distance_bound", p + ".distance_bound")) {
+    const std::string q = p + ".distance_bound";
+    const std::string status = rd.String(*b, "status", q + ".status");
+    if (!analysis::ParseDistanceBoundStatus(status, &r.distance_bound_status) &&
+        PartReader::Has(*b, "status"))
+      rd.Bad(q + ".status", (*b)["status"], "must be a distance-bound status");
+    r.distance_bound = rd.Double(*b, "bound", q + ".bound");
+    r.distance_bound_ticks = rd.Double(*b, "bound_ticks", q + ".bound_ticks");
+    r.distance_bound_time = rd.Double(*b, "time", q + ".time");
+    r.sampled_min_distance = rd.Double(*b, "sampled_min_distance", q + ".sampled_min_distance");
+    r.bound_intervals = rd.Long(*b, "intervals", q + ".intervals", 0);
+    r.bound_refined_intervals = rd.Long(*b, "refined_intervals", q + ".refined_intervals", 0);
+    r.bound_inconclusive_intervals =
+        rd.Long(*b, "inconclusive_intervals", q + ".inconclusive_intervals", 0);
+    r.bound_refine_samples = rd.Long(*b, "refine_samples", q + ".refine_samples", 0);
+    r.bound_refine_budget = rd.Long(*b, "refine_budget", q + ".refine_budget", 0);
+    r.bound_inconclusive_from = rd.Double(*b, "inconclusive_from", q + ".inconclusive_from");
+    r.bound_inconclusive_to = rd.Double(*b, "inconclusive_to", q + ".inconclusive_to");
+    r.bound_reintegration_gap = rd.Double(*b, "reintegration_gap", q + ".reintegration_gap");
+    r.bound_violation_time = rd.Double(*b, "violation_time", q + ".violation_time");
+    r.bound_a3_checks = rd.Long(*b, "a3_checks", q + ".a3_checks", 0);
+    r.bound_a3_breaches = rd.Long(*b, "a3_breaches", q + ".a3_breaches", 0);
+  }
   return r;
 }
 

@@ -12,6 +12,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "analysis/certification/distance_bound.h"
 #include "model/yaml_reader.h"
 
 namespace apverify::reports {
@@ -62,6 +63,22 @@ analysis::EvidencePart SomePart() {
   r.exact.detail = "tiers agree to 1e-15 m";
   r.path_d = {0.5, NAN, -0.0, 1e300};
   r.path_E = {0, INFINITY, 12.25};
+  r.distance_bound_status = analysis::DistanceBoundStatus::kInconclusive;
+  r.distance_bound = -0.0123;
+  r.distance_bound_ticks = -0.32;
+  r.distance_bound_time = 0.1 + 0.2;
+  r.sampled_min_distance = 0.0721;
+  r.bound_intervals = 2500;
+  r.bound_refined_intervals = 2325;
+  r.bound_inconclusive_intervals = 1;
+  r.bound_refine_samples = 13277;
+  r.bound_refine_budget = 20000;
+  r.bound_inconclusive_from = 1.25;
+  r.bound_inconclusive_to = 1.26;
+  r.bound_reintegration_gap = 1e-17;
+  r.bound_violation_time = NAN;
+  r.bound_a3_checks = 258870;
+  r.bound_a3_breaches = 3;
   p.runs.push_back(r);
   analysis::FalsificationEvidence f;
   f.scenario = "ap_plus_low_rate";
@@ -145,6 +162,23 @@ TEST(CertifyJournal, PartRoundTripsExactly) {
   EXPECT_TRUE(SameBits(y.path_d[3], 1e300));
   ASSERT_EQ(y.path_E.size(), 3u);
   EXPECT_TRUE(SameBits(y.path_E[1], INFINITY));
+  EXPECT_EQ(y.distance_bound_status, analysis::DistanceBoundStatus::kInconclusive);
+  for (auto [u, v] : {std::pair{x.distance_bound, y.distance_bound},
+                      {x.distance_bound_ticks, y.distance_bound_ticks},
+                      {x.distance_bound_time, y.distance_bound_time},
+                      {x.sampled_min_distance, y.sampled_min_distance},
+                      {x.bound_inconclusive_from, y.bound_inconclusive_from},
+                      {x.bound_inconclusive_to, y.bound_inconclusive_to},
+                      {x.bound_reintegration_gap, y.bound_reintegration_gap}})
+    EXPECT_TRUE(SameBits(u, v)) << u << " " << v;
+  EXPECT_TRUE(std::isnan(y.bound_violation_time));
+  EXPECT_EQ(y.bound_intervals, 2500);
+  EXPECT_EQ(y.bound_refined_intervals, 2325);
+  EXPECT_EQ(y.bound_inconclusive_intervals, 1);
+  EXPECT_EQ(y.bound_refine_samples, 13277);
+  EXPECT_EQ(y.bound_refine_budget, 20000);
+  EXPECT_EQ(y.bound_a3_checks, 258870);
+  EXPECT_EQ(y.bound_a3_breaches, 3);
 
   ASSERT_EQ(b.falsification.size(), 1u);
   const analysis::FalsificationEvidence &f = a.falsification[0], &g = b.falsification[0];

@@ -180,7 +180,9 @@ TEST(TradeoffM545Test, SmallTradeoffIsMonotoneMarkedAndThreadIndependent) {
     EXPECT_EQ(q.fit.fitted.E_A_trans, p.fit.fitted.E_A_trans);
     EXPECT_EQ(q.fit.final_cost, p.fit.final_cost);
     for (int m = 0; m < kNumMetrics; ++m)
-      if (!std::isnan(p.metrics.hard[m])) EXPECT_EQ(q.metrics.hard[m], p.metrics.hard[m]);
+      if (!std::isnan(p.metrics.hard[m])) {
+        EXPECT_EQ(q.metrics.hard[m], p.metrics.hard[m]);
+      }
     EXPECT_EQ(q.falsification.best.robustness.rho, p.falsification.best.robustness.rho);
     EXPECT_EQ(q.rates[0].best_rho, p.rates[0].best_rho);
   }
