@@ -107,11 +107,16 @@ class UrdfImporter {
     ApplyJointOptions(source_, freeze, file_, extra_, &joints_, &log_.errors, &log_.notes);
     ReadLinks();
     Fold();
+    // A link without a body cannot be assembled: stop here, with every
+    // problem found so far.
+    bool orphan = false;
     for (const LinkInfo& l : links_)
-      if (l.body < 0)
+      if (l.body < 0) {
         log_.errors.push_back(At("link", l.name) + "is not connected to the root link '" +
                               links_[root_].name + "' by the joints urdfdom read");
-    Throw();
+        orphan = true;
+      }
+    if (orphan) Throw();
     RobotDescription d = Assemble();
     if (has_srdf_) MapSrdf(&d);
     for (const std::string& m : PhysicalBoundViolations(d)) log_.errors.push_back(file_ + ": " + m);
@@ -271,7 +276,6 @@ class UrdfImporter {
       log_.errors.push_back(file_ + ": urdfdom read " + std::to_string(model_->joints_.size()) +
                             " joints, the file as tinyxml2 reads it has " +
                             std::to_string(joints_.size()) + "; check the joints' names");
-    Throw();
   }
 
   void ReadInertial(const urdf::Inertial& in, LinkInfo* l) {
