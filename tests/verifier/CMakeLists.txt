@@ -1,11 +1,14 @@
-# End-to-end tests of the command line: they run the apverify binary.
-apverify_test(cli_test SOURCES cli_test.cc LIBS apverify_model)
-target_link_libraries(cli_test PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(cli_test PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>"
-  APVERIFY_DATA_DIR="${APVERIFY_DATA_DIR}")
-add_dependencies(cli_test apverify)
-target_include_directories(cli_test PRIVATE ${CMAKE_SOURCE_DIR})
-target_compile_definitions(cli_test PRIVATE APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+# End-to-end tests of the command line: they run the apverify binary (the
+# commands, the falsification commands, hostile input).
+foreach(t cli_test falsify_cli_test hostile_cli_test)
+  apverify_test(${t} SOURCES ${t}.cc LIBS apverify_model)
+  target_link_libraries(${t} PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(${t} PRIVATE APVERIFY_BIN="$<TARGET_FILE:apverify>"
+    APVERIFY_DATA_DIR="${APVERIFY_DATA_DIR}"
+    APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+  add_dependencies(${t} apverify)
+  target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR})
+endforeach()
 
 # certify and check end to end, and the report rendered in headless Chromium
 # (Debian package chromium; the screenshot is kept in test-output/).
