@@ -73,6 +73,7 @@ class DescriptionParser {
           d.disabled_collisions.push_back(
               {r_.String(off[i], k, "a"), r_.String(off[i], k, "b"),
                r_.String(off[i], k, "reason", std::string())});
+          disabled_entry_.push_back(i);  // a bad entry before it is skipped
         }
     }
     d.input_files.insert(d.input_files.end(), mesh_files_.begin(), mesh_files_.end());
@@ -361,17 +362,21 @@ class DescriptionParser {
   }
 
   void CheckDisabled(const RobotDescription& d, const YAML::Node& off) {
-    for (size_t i = 0; i < d.disabled_collisions.size(); ++i)
+    for (size_t i = 0; i < d.disabled_collisions.size(); ++i) {
+      const size_t entry = disabled_entry_[i];  // its index in the file's list
       for (const char* side : {"a", "b"}) {
         const std::string name = side[0] == 'a' ? d.disabled_collisions[i].a
                                                 : d.disabled_collisions[i].b;
         if (!name.empty() && d.FindBody(name) < 0)
-          r_.Error(off[i][side], Index("disable_collisions", i) + "." + side, "names no body");
+          r_.Error(off[entry][side], Index("disable_collisions", entry) + "." + side,
+                   "names no body");
       }
+    }
   }
 
   YamlReader& r_;
   std::vector<std::string> mesh_files_;
+  std::vector<size_t> disabled_entry_;  ///< per disabled pair: its entry in disable_collisions
 };
 
 }  // namespace

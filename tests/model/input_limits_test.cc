@@ -302,6 +302,21 @@ TEST(FuzzFindings, UrdfLinkOrJointWithoutANameIsRefused) {
               HasSubstr("r.urdf:1: <joint> has no name attribute"));
 }
 
+// Found by the robot description fuzzer: a disable_collisions entry that is
+// not a map was skipped, and the check of the later entries' body names then
+// looked them up by their position among the pairs kept, indexing the skipped
+// scalar (yaml-cpp threw BadSubscript: terminate). Each entry is now checked at
+// its own index in the file.
+TEST(FuzzFindings, DisabledCollisionsAfterABadEntryAreCheckedAtTheirOwnIndex) {
+  const std::string text =
+      Robot() + "disable_collisions:\n  - not a pair\n  - {a: base, b: ghost, reason: x}\n";
+  const std::string m = InputErrorOf([&] { ParseRobotDescription("robot.yaml", text); });
+  EXPECT_THAT(m, HasSubstr("disable_collisions[0]"));
+  EXPECT_THAT(m, HasSubstr("disable_collisions[1].b"));
+  EXPECT_THAT(m, HasSubstr("names no body"));
+  EXPECT_THAT(m, Not(HasSubstr("disable_collisions[0].b")));
+}
+
 // Found by the URDF fuzzer: a joint named "&1" (an unescaped '&') is read
 // under one name by tinyxml2 and under another by urdfdom's parser; the joint
 // was skipped, its child link was left without a body, and the assembly
