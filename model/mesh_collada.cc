@@ -9,6 +9,7 @@
 #include <tinyxml2.h>
 
 #include <map>
+#include <set>
 #include <vector>
 
 #include "model/mesh_formats.h"
@@ -126,6 +127,37 @@ void CheckArraysAndAccessors(const tinyxml2::XMLElement& root) {
   }
 }
 
+// Every <input> of a mesh's <vertices> and primitives must name a semantic
+// assimp reads there: with any other (a mutated "&POSITION", or "VERTEX" or
+// "UV" inside <vertices>) assimp's COLLADA loader wrote past a buffer
+// (heap-buffer-overflow in a memmove, found by the mesh fuzzer).
+void CheckInputSemantics(const tinyxml2::XMLElement& root) {
+  static const std::set<std::string> kVertexData = {"POSITION", "NORMAL",      "TEXCOORD",
+                                                    "COLOR",    "TEXTANGENT",  "TEXBINORMAL",
+                                                    "BINORMAL", "TANGENT"};
+  static const std::set<std::string> kPrimitives = {"triangles", "polylist", "polygons",
+                                                    "trifans",   "tristrips", "lines",
+                                                    "linestrips"};
+  std::vector<const tinyxml2::XMLElement*> stack{&root};
+  while (!stack.empty()) {
+    const tinyxml2::XMLElement* e = stack.back();
+    stack.pop_back();
+    for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
+    const std::string tag = e->Name();
+    const bool vertices = tag == "vertices";
+    if (!vertices && !kPrimitives.count(tag)) continue;
+    for (auto* in = e->FirstChildElement("input"); in; in = in->NextSiblingElement("input")) {
+      const char* semantic = in->Attribute("semantic");
+      const std::string sem = semantic == nullptr ? "" : semantic;
+      if (kVertexData.count(sem) || (!vertices && sem == "VERTEX")) continue;
+      throw MeshError("the <input> at line " + std::to_string(in->GetLineNum()) + " of a <" +
+                      tag + "> has semantic=\"" + sem + "\"; it must be one of POSITION, " +
+                      "NORMAL, TEXCOORD, COLOR, TEXTANGENT, TEXBINORMAL, BINORMAL, TANGENT" +
+                      (vertices ? "" : ", VERTEX"));
+    }
+  }
+}
+
 void AddNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& X_parent,
              TriangleMesh* out) {
   const aiMatrix4x4 X = X_parent * node.mTransformation;
@@ -160,6 +192,7 @@ TriangleMesh ParseCollada(const std::string& bytes) {
     const tinyxml2::XMLElement* collada = doc.FirstChildElement("COLLADA");
     if (collada == nullptr) throw MeshError("has no <COLLADA> element; not a COLLADA file");
     CheckArraysAndAccessors(*collada);
+    CheckInputSemantics(*collada);
   }
   CheckCounts(bytes);
   static const char kSpace[] = " \t\r\n";

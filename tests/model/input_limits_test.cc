@@ -436,6 +436,45 @@ TEST(FuzzFindings, ColladaArraysAndAccessorsMustAgree) {
               HasSubstr("<accessor> at line 1 has no count attribute"));
 }
 
+// Found by the mesh fuzzer: a <vertices> input whose semantic was mutated
+// ("&POSITION"; likewise VERTEX or UV there) made assimp's COLLADA loader
+// write past a buffer (ASan: heap-buffer-overflow in a memmove). The inputs of
+// <vertices> and of the primitives must name a semantic assimp reads there.
+TEST(FuzzFindings, ColladaInputSemanticsAreOnesAssimpReads) {
+  testing::TempDir dir;
+  const auto mesh = [&](const std::string& vertex_semantic, const std::string& prim_semantic) {
+    return dir.Write(
+        "m.dae",
+        "<?xml version='1.0'?><COLLADA xmlns='http://www.collada.org/2005/11/COLLADASchema' "
+        "version='1.4.1'><library_geometries><geometry id='g'><mesh><source id='s'>"
+        "<float_array id='a' count='12'>0 0 0 1 0 0 0 1 0 0 0 1</float_array>"
+        "<technique_common><accessor source='#a' count='4' stride='3'><param name='X' "
+        "type='float'/><param name='Y' type='float'/><param name='Z' type='float'/></accessor>"
+        "</technique_common></source><vertices id='v'>\n<input semantic='" + vertex_semantic +
+        "' source='#s'/></vertices><triangles count='4'>\n\n<input semantic='" + prim_semantic +
+        "' source='#v' offset='0'/><p>0 2 1 0 1 3 0 3 2 1 2 3</p></triangles></mesh></geometry>"
+        "</library_geometries><library_visual_scenes><visual_scene id='vs'><node id='n'>"
+        "<instance_geometry url='#g'/></node></visual_scene></library_visual_scenes><scene>"
+        "<instance_visual_scene url='#vs'/></scene></COLLADA>");
+  };
+  const auto error_of = [](const std::string& path) {
+    try {
+      ReadMesh(path);
+    } catch (const MeshError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(read)");
+  };
+  EXPECT_EQ(ReadMesh(mesh("POSITION", "VERTEX")).triangles.size(), 4u);
+  EXPECT_THAT(error_of(mesh("&amp;POSITION", "VERTEX")),
+              AllOf(HasSubstr("m.dae"), HasSubstr("the <input> at line 2 of a <vertices> has "
+                                                  "semantic=\"&POSITION\"")));
+  EXPECT_THAT(error_of(mesh("VERTEX", "VERTEX")), HasSubstr("semantic=\"VERTEX\""));
+  EXPECT_THAT(error_of(mesh("UV", "VERTEX")), HasSubstr("semantic=\"UV\""));
+  EXPECT_THAT(error_of(mesh("POSITION", "VERTEXX")),
+              AllOf(HasSubstr("line 4 of a <triangles>"), HasSubstr("semantic=\"VERTEXX\"")));
+}
+
 // Found by the mesh fuzzer: a list property of a PLY element other than the
 // faces' vertex_indices (here of an element "fqce") went through a
 // float-to-int cast whatever its value (1e154: undefined behaviour, caught
