@@ -179,6 +179,11 @@ TriangleMesh ParsePly(const std::string& bytes) {
     std::uint64_t item = 0;
     for (const Property& p : e.properties)
       item += h.format == Format::kAscii ? 2 : (p.is_list ? p.count_size : p.size);
+    // Items without properties would be read from nothing, e.count times
+    // (a fuzz finding: 57763577637 of them, a hang).
+    if (item == 0 && e.count > 0)
+      throw MeshError("element '" + e.name + "' declares " + std::to_string(e.count) +
+                      " items but no properties; an item must hold at least one value");
     if (item > 0 && e.count > (room + 1) / item)
       throw MeshError("element '" + e.name + "' declares " + std::to_string(e.count) +
                       " items, more than the " + std::to_string(room) +

@@ -475,6 +475,24 @@ TEST(FuzzFindings, ColladaInputSemanticsAreOnesAssimpReads) {
               AllOf(HasSubstr("line 4 of a <triangles>"), HasSubstr("semantic=\"VERTEXX\"")));
 }
 
+// Found by the mesh fuzzer: a PLY element with no properties and a count of
+// 57763577637 passed the header's size check (its items take no bytes) and
+// was read from nothing that many times (a hang). Refused, naming it.
+TEST(FuzzFindings, PlyElementWithoutPropertiesHoldsNoItems) {
+  testing::TempDir dir;
+  const std::string path =
+      dir.Write("m.ply", "ply\nformat ascii 1.0\nelement nothing 57763577637\nend_header\n0 0 0\n");
+  EXPECT_THAT(InputErrorOf([&] {
+                try {
+                  ReadMesh(path);
+                } catch (const MeshError& e) {
+                  throw InputError({e.what()});
+                }
+              }),
+              AllOf(HasSubstr("m.ply"), HasSubstr("element 'nothing' declares 57763577637 items "
+                                                  "but no properties")));
+}
+
 // Found by the mesh fuzzer: a list property of a PLY element other than the
 // faces' vertex_indices (here of an element "fqce") went through a
 // float-to-int cast whatever its value (1e154: undefined behaviour, caught
