@@ -107,9 +107,7 @@ class UrdfImporter {
     ApplyJointOptions(source_, freeze, file_, extra_, &joints_, &log_.errors, &log_.notes);
     ReadLinks();
     Fold();
-    // A link without a body cannot be assembled: stop here, with every
-    // problem found so far.
-    bool orphan = false;
+    bool orphan = false;  // a link without a body cannot be assembled
     for (const LinkInfo& l : links_)
       if (l.body < 0) {
         log_.errors.push_back(At("link", l.name) + "is not connected to the root link '" +
@@ -176,8 +174,7 @@ class UrdfImporter {
       const urdf::JointConstSharedPtr uj = model_->getJoint(name);
       const std::string at = At("joint", name);
       if (!uj) {
-        // tinyxml2 and urdfdom's parser read the name differently (an
-        // unescaped '&', say): never looked up blindly, never skipped.
+        // Read differently by tinyxml2 and urdfdom (an unescaped '&'): refused.
         log_.errors.push_back(at + "urdfdom reads this joint under another name; write the name "
                               "attribute with XML escapes (&amp; &lt; &gt; &quot; &apos;)");
         continue;

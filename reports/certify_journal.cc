@@ -18,12 +18,6 @@ using analysis::InvariantResult;
 using analysis::RateEvidence;
 using analysis::RunEvidence;
 
-json Numbers(const std::vector<double>& v) {
-  json a = json::array();
-  for (double x : v) a.push_back(Exact(x));
-  return a;
-}
-
 json RunToJson(const RunEvidence& r) {
   json inv = json::array();
   for (const InvariantResult& i : r.invariants)
@@ -62,8 +56,8 @@ json RunToJson(const RunEvidence& r) {
             {"body_j", x.body_j},
             {"verdict", analysis::ToString(x.verdict)},
             {"detail", x.detail}}},
-          {"path_d", Numbers(r.path_d)},
-          {"path_E", Numbers(r.path_E)},
+          {"path_d", ExactNumbers(r.path_d)},
+          {"path_E", ExactNumbers(r.path_E)},
           {"distance_bound",
            {{"status", analysis::ToString(r.distance_bound_status)},
             {"bound", Exact(r.distance_bound)},
@@ -325,30 +319,18 @@ json CertifyJournalHeader(const analysis::CertifyConfig& c, const CertifyRunIden
 }
 
 std::vector<std::string> CertifyJournalMismatches(const json& was, const json& now) {
-  std::vector<std::string> out;
-  if (!was.is_object() || was.value("format", 0) != 1) {
-    out.push_back("the header is not an apverify certify journal of format 1");
-    return out;
-  }
-  const auto text = [](const json& o, const char* a, const char* b = nullptr) -> std::string {
-    if (!o.contains(a)) return "(absent)";
-    const json& v = b ? (o[a].is_object() && o[a].contains(b) ? o[a][b] : json()) : o[a];
-    return v.is_string() ? v.get<std::string>() : v.dump();
-  };
-  const auto differ = [&](const std::string& what, const char* a, const char* b = nullptr) {
-    const std::string x = text(was, a, b), y = text(now, a, b);
-    if (x != y) out.push_back(what + ": the journal's " + x + ", now " + y);
-  };
-  differ("the command", "command");
-  differ("the config's file", "config", "file");
-  differ("the config's hash (its file, scenarios and parameters)", "config", "hash");
-  differ("the robot's hash (its description and meshes)", "robot_hash");
-  differ("the seed", "seed");
-  differ("option --no-plots (plots)", "options", "plots");
-  differ("the stage experiments", "options", "experiments");
-  differ("the stage rate_sweep", "options", "rate_sweep");
-  differ("the tool's version (evidence is never pieced together from two builds)", "version");
-  return out;
+  return HeaderMismatches(was, now, "apverify certify", {
+      {"the command", "command", nullptr},
+      {"the config's file", "config", "file"},
+      {"the config's hash (its file, scenarios and parameters)", "config", "hash"},
+      {"the robot's hash (its description and meshes)", "robot_hash", nullptr},
+      {"the seed", "seed", nullptr},
+      {"option --no-plots (plots)", "options", "plots"},
+      {"the stage experiments", "options", "experiments"},
+      {"the stage rate_sweep", "options", "rate_sweep"},
+      {"the tool's version (evidence is never pieced together from two builds)", "version",
+       nullptr},
+  });
 }
 
 }  // namespace apverify::reports

@@ -138,4 +138,43 @@ struct JsonFieldReader {
 };
 
 
+// Exact numbers as a JSON list.
+inline json ExactNumbers(const std::vector<double>& v) {
+  json a = json::array();
+  for (double x : v) a.push_back(Exact(x));
+  return a;
+}
+
+/// One key a journal's header is compared on: what the message calls it,
+/// the key and (for a nested one) its sub-key.
+struct HeaderKey {
+  const char* what;
+  const char* key;
+  const char* sub;
+};
+
+/// One line per key whose value differs between a journal's header and
+/// this run's ("WHAT: the journal's X, now Y"); a header that is not of
+/// format 1 is one line naming `kind`.
+inline std::vector<std::string> HeaderMismatches(const json& was, const json& now,
+                                                 const std::string& kind,
+                                                 std::initializer_list<HeaderKey> keys) {
+  std::vector<std::string> out;
+  if (!was.is_object() || was.value("format", 0) != 1) {
+    out.push_back("the header is not an " + kind + " journal of format 1");
+    return out;
+  }
+  const auto text = [](const json& o, const HeaderKey& k) -> std::string {
+    if (!o.contains(k.key)) return "(absent)";
+    const json& top = o[k.key];
+    const json v = k.sub ? (top.is_object() && top.contains(k.sub) ? top[k.sub] : json()) : top;
+    return v.is_string() ? v.get<std::string>() : v.dump();
+  };
+  for (const HeaderKey& k : keys) {
+    const std::string x = text(was, k), y = text(now, k);
+    if (x != y) out.push_back(std::string(k.what) + ": the journal's " + x + ", now " + y);
+  }
+  return out;
+}
+
 }  // namespace apverify::reports

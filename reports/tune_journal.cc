@@ -18,12 +18,6 @@ json Vector(const Eigen::VectorXd& v) {
   return a;
 }
 
-json Numbers(const std::vector<double>& v) {
-  json a = json::array();
-  for (double x : v) a.push_back(Exact(x));
-  return a;
-}
-
 // The tuning's fields, read with every error collected.
 struct TuneReader : JsonFieldReader {
   Eigen::VectorXd Vector(const json& o, const std::string& key, const std::string& path) {
@@ -72,8 +66,8 @@ json FitJson(const analysis::TuneResult& f) {
           {"fitted", ParamsJson(f.fitted)},
           {"initial_cost", Exact(f.initial_cost)},
           {"final_cost", Exact(f.final_cost)},
-          {"start_fractions", Numbers(f.start_fractions)},
-          {"fitted_fractions", Numbers(f.fitted_fractions)},
+          {"start_fractions", ExactNumbers(f.start_fractions)},
+          {"fitted_fractions", ExactNumbers(f.fitted_fractions)},
           {"usable", f.usable},
           {"converged", f.converged},
           {"iterations", f.iterations},
@@ -84,7 +78,7 @@ json FitJson(const analysis::TuneResult& f) {
           {"jacobian_cols", f.jacobian.cols()},
           {"jacobian", jac},
           {"residuals", Vector(f.residuals)},
-          {"fraction_scale", Numbers(f.fraction_scale)}};
+          {"fraction_scale", ExactNumbers(f.fraction_scale)}};
 }
 
 analysis::TuneResult FitFrom(TuneReader& rd, const json& j, const std::string& p) {
@@ -375,30 +369,19 @@ json TuneJournalHeader(const analysis::TuneConfig& c, bool plots, bool certify,
 }
 
 std::vector<std::string> TuneJournalMismatches(const json& was, const json& now) {
-  std::vector<std::string> out;
-  if (!was.is_object() || was.value("format", 0) != 1) {
-    out.push_back("the header is not an apverify tune journal of format 1");
-    return out;
-  }
-  const auto text = [](const json& o, const char* a, const char* b) -> std::string {
-    if (!o.contains(a)) return "(absent)";
-    const json& v = b ? (o[a].is_object() && o[a].contains(b) ? o[a][b] : json()) : o[a];
-    return v.is_string() ? v.get<std::string>() : v.dump();
-  };
-  const auto differ = [&](const std::string& what, const char* a, const char* b = nullptr) {
-    const std::string x = text(was, a, b), y = text(now, a, b);
-    if (x != y) out.push_back(what + ": the journal's " + x + ", now " + y);
-  };
-  differ("the config's file", "config", "file");
-  differ("the config's hash (its file, base scenario, paths, falsification scenario, "
-         "certification template)", "config", "hash");
-  differ("the robot's hash (its description and meshes)", "robot_hash");
-  differ("the seed", "seed");
-  differ("option --no-plots (plots)", "options", "plots");
-  differ("option --no-certify (certify)", "options", "certify");
-  differ("option --certify-config", "options", "certify_config");
-  differ("the tool's version (results are never pieced together from two builds)", "version");
-  return out;
+  return HeaderMismatches(was, now, "apverify tune", {
+      {"the config's file", "config", "file"},
+      {"the config's hash (its file, base scenario, paths, falsification scenario, "
+       "certification template)",
+       "config", "hash"},
+      {"the robot's hash (its description and meshes)", "robot_hash", nullptr},
+      {"the seed", "seed", nullptr},
+      {"option --no-plots (plots)", "options", "plots"},
+      {"option --no-certify (certify)", "options", "certify"},
+      {"option --certify-config", "options", "certify_config"},
+      {"the tool's version (results are never pieced together from two builds)", "version",
+       nullptr},
+  });
 }
 
 }  // namespace apverify::reports

@@ -432,10 +432,9 @@ int main(int argc, char** argv) {
   cert_cmd->add_flag("!--no-plots", cert.plots, "Skip the figures (no gnuplot needed)");
   cert_cmd->add_flag("--json", cert.json, "Print evidence.json");
   const char* resume_help =
-      "Finish the killed run of this output folder: the units its journal "
-      "(certify_journal.jsonl) holds are not run again, and the evidence comes out as an "
-      "uninterrupted run's. Refused (exit 2, naming the key) if the config, its inputs, the "
-      "options or the tool's version differ from the journal's. Writes into DIR";
+      "Finish the killed run of this folder: the units its journal (certify_journal.jsonl) "
+      "holds are not run again; the evidence is an uninterrupted run's. Refused (exit 2, naming "
+      "the key) if the config, its inputs, the options or the version differ. Writes into DIR";
   cert_cmd->add_option("--resume", cert.resume, resume_help);
 
   CheckOptions chk;
@@ -468,9 +467,8 @@ int main(int argc, char** argv) {
   if (*fal_cmd) ResolvePreset(fal_cmd, &fal.search, &fal.flags);
   if (*camp_cmd) ResolvePreset(camp_cmd, &camp.campaign.search, &camp.flags);
   if (*camp_cmd) camp.out_given = camp_cmd->count("--out") > 0;
-  cert.out_given = cert_cmd->count("--out") > 0;
+  cert.out_given = cert_cmd->count("--out") > 0, chk.out_given = chk_cmd->count("--out") > 0;
   tune.out_given = tune_cmd->count("--out") > 0;
-  chk.out_given = chk_cmd->count("--out") > 0;
 
   apverify::model::SetCommandLinePackagePaths(package_paths);
   try {

@@ -22,6 +22,13 @@ inline std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
+/// `text` with every `from` replaced by `to`.
+inline std::string Replaced(std::string text, const std::string& from, const std::string& to) {
+  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
 /// Runs `command` with /bin/sh; stderr goes to `err_file` and is read back.
 inline CommandResult RunCommand(const std::string& command, const std::string& err_file) {
   CommandResult r;

@@ -36,12 +36,7 @@ using test::ReadFile;
 const std::string kConfig = std::string(APVERIFY_TEST_DATA_DIR) + "/certify/resume.yaml";
 const std::string kQuick = std::string(APVERIFY_TEST_DATA_DIR) + "/certify/quick.yaml";
 
-// `text` with every `from` replaced by `to`.
-std::string Replaced(std::string text, const std::string& from, const std::string& to) {
-  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
-    text.replace(at, from.size(), to);
-  return text;
-}
+using test::Replaced;
 
 // evidence.json without what differs between equal runs: times, the machine.
 json WithoutTimes(json j) {

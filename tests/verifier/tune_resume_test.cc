@@ -31,12 +31,7 @@ const std::string kTune = std::string(APVERIFY_TEST_DATA_DIR) + "/tune/resume.ya
 // Its falsification runs take about a second each here: room for a kill.
 const std::string kCertify = std::string(APVERIFY_TEST_DATA_DIR) + "/certify/resume.yaml";
 
-// `text` with every `from` replaced by `to`.
-std::string Replaced(std::string text, const std::string& from, const std::string& to) {
-  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
-    text.replace(at, from.size(), to);
-  return text;
-}
+using test::Replaced;
 
 // A JSON output without what differs between equal runs (times, the
 // machine), its folder spelled `as`.
