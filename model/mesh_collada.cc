@@ -158,6 +158,33 @@ void CheckInputSemantics(const tinyxml2::XMLElement& root) {
   }
 }
 
+// A primitive's count must be what assimp will read: it counts a <triangles>
+// or <polylist> once per <p> (count primitives each) and a <polygons> once
+// per <p> (one polygon each), and Debian's assimp asserts (abort) where the
+// total differs from count: a <triangles count="12"> without a <p>, found by
+// the mesh fuzzer.
+void CheckPrimitiveCounts(const tinyxml2::XMLElement& root) {
+  std::vector<const tinyxml2::XMLElement*> stack{&root};
+  while (!stack.empty()) {
+    const tinyxml2::XMLElement* e = stack.back();
+    stack.pop_back();
+    for (auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
+    const std::string tag = e->Name();
+    const bool per_p = tag == "triangles" || tag == "polylist";
+    if (!per_p && tag != "polygons") continue;
+    const std::string at = "the <" + tag + "> at line " + std::to_string(e->GetLineNum());
+    const std::uint64_t count = CountAttribute(*e, "count", at, true, 0);
+    std::uint64_t lists = 0;
+    for (auto* p = e->FirstChildElement("p"); p; p = p->NextSiblingElement("p")) ++lists;
+    if (per_p && count > 0 && lists != 1)
+      throw MeshError(at + " has count=\"" + std::to_string(count) + "\" and " +
+                      std::to_string(lists) + " <p> index lists; it must hold exactly one");
+    if (!per_p && lists != count)
+      throw MeshError(at + " has count=\"" + std::to_string(count) + "\" but " +
+                      std::to_string(lists) + " <p> polygons; they must be equal");
+  }
+}
+
 void AddNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& X_parent,
              TriangleMesh* out) {
   const aiMatrix4x4 X = X_parent * node.mTransformation;
@@ -193,6 +220,7 @@ TriangleMesh ParseCollada(const std::string& bytes) {
     if (collada == nullptr) throw MeshError("has no <COLLADA> element; not a COLLADA file");
     CheckArraysAndAccessors(*collada);
     CheckInputSemantics(*collada);
+    CheckPrimitiveCounts(*collada);
   }
   CheckCounts(bytes);
   static const char kSpace[] = " \t\r\n";

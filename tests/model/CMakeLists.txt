@@ -22,3 +22,4 @@ target_compile_definitions(ur5_import_test PRIVATE
   APVERIFY_SHARED_ROBOTS_DIR="${CMAKE_SOURCE_DIR}/../shared/robots")
 # Hostile inputs (issue 15): bounds, YAML limits, special and huge files.
 apverify_test(model_input_limits_test SOURCES input_limits_test.cc LIBS apverify_model)
+apverify_test(model_mesh_findings_test SOURCES mesh_findings_test.cc LIBS apverify_model)
