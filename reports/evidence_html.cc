@@ -53,6 +53,10 @@ void Parameters(const Evidence& e, HtmlPage* page) {
   for (const auto& [k, v] : params.items())
     t.rows.push_back({TextCell(k), TextCell(v.dump())});
   page->Table(t);
+  if (e.sampled_data_maxima.computed || !e.sampled_data_maxima.why_not.empty())
+    page->Paragraph(EscapeXml(analysis::DescribeSampledData(e.sampled_data_maxima, e.sampled_data)) +
+                        " (docs/sampled_data.md; a precondition of the guarantee at this rate: failing it fails the verdict).",
+                    "sampled-data", e.sampled_data.passes ? "" : "fail");
   if (e.warnings.empty()) return;
   page->Paragraph("Warnings of the parameters (UNSAFE ones break a precondition of the guarantee "
                   "and fail the verdict; ABLATION ones deviate from the method and are noted):",
@@ -216,8 +220,14 @@ void RateSweep(const Evidence& e, HtmlPage* page) {
   if (std::isfinite(e.required_rate))
     required = " The controller is required to run at " + Fixed(e.required_rate, 0) +
                " Hz or faster.";
+  std::string analysis_rate;
+  if (e.sampled_data_maxima.computed && !std::isnan(e.sampled_data.min_rate))
+    analysis_rate = " By analysis (the sampled-data precondition) the parameters pass from " +
+                    (std::isinf(e.sampled_data.min_rate) ? std::string("no rate")
+                                                         : Fixed(e.sampled_data.min_rate, 0) + " Hz") +
+                    ".";
   page->Paragraph("<strong>" + EscapeXml(RateBoundaryClaim(e)) + "</strong> (the scenarios run at " +
-                      Fixed(e.configured_rate, 0) + " Hz)." + required,
+                      Fixed(e.configured_rate, 0) + " Hz)." + required + analysis_rate,
                   "slowest-rate");
 }
 

@@ -79,6 +79,32 @@ json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
                 {"dofs", dofs}};
   j["parameters"] = ParamsToJson(e.method, e.params);
   j["parameter_warnings"] = analysis::WarningTexts(e.warnings);
+  {
+    const analysis::SampledDataMaxima& m = e.sampled_data_maxima;
+    const analysis::SampledDataBound& b = e.sampled_data;
+    j["sampled_data_precondition"] = {
+        {"computed", m.computed},
+        {"why_not", m.why_not},
+        {"gates_verdict", true},
+        {"rate", Number(b.rate)},
+        {"V_c_hat", Number(b.V_c_hat)},
+        {"peak", Number(b.peak)},
+        {"rise_above_E_A_max", Number(b.rise)},
+        {"rise_per_period_above_ceiling", Number(b.rise_above_ceiling)},
+        {"peak_from_below_E_A_trans", Number(b.peak_from_below)},
+        {"peak_from_transition", Number(b.peak_from_transition)},
+        {"passes", b.passes},
+        {"min_rate", Number(b.min_rate)},
+        {"maxima", {{"energy", m.energy},
+                    {"configurations", m.configurations},
+                    {"v_q", m.v_q},
+                    {"v_d", m.v_d},
+                    {"v_d_sq", m.v_d_sq},
+                    {"jacobian_lipschitz", m.jacobian_lipschitz},
+                    {"g_lipschitz", m.g_lipschitz},
+                    {"free_power", m.free_power}}},
+        {"derivation", "docs/sampled_data.md"}};
+  }
   j["tolerances"] = {{"energy_rise", e.tolerances.energy_rise},
                      {"limited_nominal", e.tolerances.limited_nominal},
                      {"distance_agreement", e.tolerances.distance_agreement}};

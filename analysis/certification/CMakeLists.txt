@@ -6,6 +6,7 @@ add_library(apverify_certification
   engine.cc
   invariants.cc
   run_watch.cc
+  sampled_data.cc
   stages.cc
   verdict.cc
 )

@@ -7,12 +7,17 @@
 #include "model/file_hash.h"
 #include "model/number_format.h"
 #include "model/robot_block.h"
+#include "analysis/falsification/statistics.h"
 #include "analysis/simulation/simulator.h"
 
 namespace apverify::analysis {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The stream of the master seed that samples the configurations of the
+// sampled-data precondition (the falsification's runs use 0, 1, ...).
+constexpr uint64_t kSampledDataStream = 0x5a3d0000u;
 
 double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
@@ -57,6 +62,19 @@ Certification::Certification(const CertifyConfig& c, CertificationOptions o,
                              d.lower, d.upper, d.effort});
   for (const auto& w : c.warnings) Stage("warning: " + w.text);
   if (!c.scenarios.empty()) e_.configured_rate = c.scenarios.front().control_rate;
+  // The sampled-data precondition, before any simulation (its own stream of
+  // the master seed for the sampled configurations).
+  if ((c.method == Method::kApPlus || c.method == Method::kApPlusSwitch) && e_.configured_rate > 0) {
+    e_.sampled_data_maxima = SampleSampledDataMaxima(model, c.params.ap_plus.VcHat(),
+                                                     DeriveSeed(c.seed, kSampledDataStream));
+    e_.sampled_data = BoundSampledData(e_.sampled_data_maxima, c.method, c.params.ap_plus,
+                                       e_.configured_rate);
+    const std::string line = DescribeSampledData(e_.sampled_data_maxima, e_.sampled_data);
+    Stage(line);
+    // A broken precondition, like E_A,max >= V_c_hat: it fails the verdict.
+    if (e_.sampled_data_maxima.computed && !e_.sampled_data.passes)
+      e_.warnings.push_back({ParamWarning::Kind::kUnsafe, "control_rate", line});
+  }
 }
 
 Certification::~Certification() = default;

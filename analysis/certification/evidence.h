@@ -13,6 +13,7 @@
 
 #include "analysis/certification/distance_bound.h"
 #include "analysis/certification/invariants.h"
+#include "analysis/certification/sampled_data.h"
 #include "analysis/falsification/options.h"
 #include "analysis/falsification/robustness.h"
 #include "analysis/safety/safety_params.h"
@@ -122,6 +123,12 @@ struct Evidence {
   Method method{Method::kApPlus};
   SafetyParams params;
   std::vector<ParamWarning> warnings;  ///< the parameters' (kUnsafe: a precondition broken)
+  /// The sampled-data precondition at the configured rate
+  /// (docs/sampled_data.md): computed before any simulation, reported beside
+  /// eq. 11 and the rate search; where it fails, `warnings` holds it as
+  /// UNSAFE (a broken precondition: the verdict fails).
+  SampledDataMaxima sampled_data_maxima;
+  SampledDataBound sampled_data;
   InvariantTolerances tolerances;
   EvidenceFloor floor;             ///< the least evidence a PASS needs (the config's)
   int control_points{0};           ///< per dof of the falsification's schedules

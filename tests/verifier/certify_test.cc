@@ -69,6 +69,20 @@ TEST_F(CertifyTest, QuickConfigPassesWithCompleteEvidence) {
   EXPECT_FALSE(e["provenance"]["version"].get<std::string>().empty());
   EXPECT_FALSE(e["provenance"]["git_commit"].get<std::string>().empty());
   EXPECT_EQ(e["parameters"]["E_A_max"], 6800.0);
+  // The sampled-data precondition: computed before the runs, its claim the
+  // same in evidence.json's not_shown, the log and the page.
+  const json& sd = e["sampled_data_precondition"];
+  ASSERT_TRUE(sd["computed"]) << sd;
+  EXPECT_TRUE(sd["gates_verdict"]);
+  EXPECT_GT(sd["maxima"]["configurations"].get<int>(), 2000);
+  EXPECT_EQ(sd["passes"].get<bool>(), sd["peak"].get<double>() < sd["V_c_hat"].get<double>());
+  EXPECT_EQ(sd["passes"].get<bool>(), sd["rate"].get<double>() >= sd["min_rate"].get<double>());
+  // Table 1 at 1 kHz passes it (docs/sampled_data.md): no UNSAFE warning.
+  EXPECT_TRUE(sd["passes"]) << sd;
+  EXPECT_EQ(sd["rate"], 1000.0);
+  EXPECT_LT(sd["min_rate"].get<double>(), 1000.0);
+  EXPECT_TRUE(e["parameter_warnings"].empty()) << e["parameter_warnings"];
+  EXPECT_THAT(r.err, HasSubstr("sampled-data precondition at "));
   // 1 scenario, 3 experiments x 2 methods, 1 worst falsification input.
   ASSERT_EQ(e["runs"].size(), 8u);
   for (const json& run : e["runs"]) {
@@ -114,6 +128,8 @@ TEST_F(CertifyTest, QuickConfigPassesWithCompleteEvidence) {
   EXPECT_THAT(html, Not(HasSubstr("http://")));  // self-contained: nothing to fetch
   EXPECT_THAT(html, Not(HasSubstr("https://")));
   EXPECT_THAT(html, Not(HasSubstr("is missing")));
+  EXPECT_THAT(html, HasSubstr("sampled-data precondition at "));
+  EXPECT_THAT(html, HasSubstr("By analysis (the sampled-data precondition) the parameters pass from "));
   EXPECT_EQ(std::count(html.begin(), html.end(), '\n') > 50, true);
   ExpectNoTemporaries(out);
 
@@ -215,6 +231,44 @@ TEST_F(CertifyTest, CheckGatesTheDefaultAndTheMutant) {
       if (i["id"] == "dissipation" && i["ticks_checked"].get<long>() > 10) exercised = true;
   EXPECT_TRUE(exercised);
   ExpectNoTemporaries(good);
+}
+
+// E_A,max within 200 J of V_c_hat at 1 kHz (issue 17 item 4): the
+// sampled-data precondition flags it before the first simulation and fails
+// the verdict; the benchmark's search falsifies it at that rate (guarantee
+// class, E_A past V_c_hat), so the flag is not the bound's looseness alone.
+TEST_F(CertifyTest, NearCeilingParametersFailTheSampledDataPreconditionAndAreFalsified) {
+  const std::string data = APVERIFY_TEST_DATA_DIR;
+  const fs::path out = dir_ / "near";
+  const auto r = Apverify("certify '" + data + "/certify/near_ceiling.yaml' --no-plots --out '" +
+                          out.string() + "'");
+  ASSERT_EQ(r.exit_code, 1) << r.out << r.err;
+  const size_t flag = r.err.find("UNSAFE: sampled-data precondition at 1000 Hz");
+  ASSERT_NE(flag, std::string::npos) << r.err;
+  EXPECT_LT(flag, r.err.find("scenario 1/1")) << "flagged before any simulation";
+  const json e = Json(out / "evidence.json");
+  EXPECT_EQ(e["verdict"], "fail");
+  const json& sd = e["sampled_data_precondition"];
+  EXPECT_FALSE(sd["passes"]);
+  EXPECT_GE(sd["peak"].get<double>(), 8000.0);
+  EXPECT_GT(sd["min_rate"].get<double>(), 1000.0);
+  bool reason = false;
+  for (const json& line : e["reasons"])
+    reason = reason || line.get<std::string>().find("parameters: UNSAFE: sampled-data "
+                                                    "precondition at 1000 Hz") == 0;
+  EXPECT_TRUE(reason) << e["reasons"];
+
+  const auto f = Apverify(
+      "falsify '" + data + "/sampled_data/near_ceiling.yaml' --optimizer neldermead "
+      "--init-samples 1 --restart-after 10 --initial-step 1.0 --box-margin 0.5 "
+      "--coarse-restarts 2 --saturation-weight 0.05 --control-points 3 --interpolation linear "
+      "--effort-fraction 0.5 --plant fast --budget 100 --seed 7 --out '" +
+      (dir_ / "near_falsify").string() + "'");
+  ASSERT_EQ(f.exit_code, 1) << f.out << f.err;
+  const json res = Json(dir_ / "near_falsify" / "result.json");
+  EXPECT_TRUE(res["falsified"]);
+  EXPECT_EQ(res["classification"], "guarantee");
+  EXPECT_GT(res["max_energy"].get<double>(), 8000.0);
 }
 
 TEST_F(CertifyTest, BadConfigIsRejectedWithEveryProblemAndNoOutput) {

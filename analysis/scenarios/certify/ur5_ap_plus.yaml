@@ -14,7 +14,7 @@ method:
   d0: 0.1           # [m]: an eighth of the 0.85 m reach (the M545: 0.8 m of 7 m)
   alpha: 100        # [N]: V_c_hat = alpha d0 = 10 J; alpha |J^T e| + g within the efforts
   E_A_max: 7        # [J] < V_c_hat, margin 3 J; 10x the kinetic energy of the task runs
-  E_A_trans: 5      # [J]
+  E_A_trans: 2      # [J]: the sampled-data precondition at 1 kHz (docs/sampled_data.md; 5 J fails it)
   kappa: 30         # [N s/m]
   epsilon: 10       # [s/m]: omega_A = 0 once the closest points part at 0.1 m/s
   d_start: 0.03     # [m]

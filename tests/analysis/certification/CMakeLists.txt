@@ -15,3 +15,8 @@ target_compile_definitions(engine_test PRIVATE
 apverify_test(distance_bound_test SOURCES distance_bound_test.cc LIBS apverify_certification)
 target_compile_definitions(distance_bound_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+
+# The sampled-data precondition: a slider by hand, the M545, runs' rises.
+apverify_test(sampled_data_test SOURCES sampled_data_test.cc LIBS apverify_certification)
+target_compile_definitions(sampled_data_test PRIVATE
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")

@@ -11,7 +11,7 @@ method:
   d0: 0.1
   alpha: 100
   E_A_max: 7
-  E_A_trans: 5
+  E_A_trans: 2
   kappa: 30
   epsilon: 10
   d_start: 0.03
