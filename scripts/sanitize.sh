@@ -39,7 +39,7 @@ export LSAN_OPTIONS="suppressions=$root/tests/sanitizer/lsan.supp:print_suppress
 # scenarios, counterexamples), geometry's and the safety library's. They are
 # built as one target (apverify_fast_tests), so that make compiles them all
 # in parallel.
-fast_tests=(geometry_test model_test robot_import_test model_input_limits_test
+fast_tests=(geometry_test model_test robot_import_test model_input_limits_test model_mesh_findings_test
             safety_test scenario_test counterexample_io_test)
 mkdir -p "$build"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++-14 \
