@@ -1,5 +1,5 @@
 // The sampled-data precondition: the derivation and its assumptions are in
-// docs/sampled_data.md; the equation labels S1-S5 below are that page's.
+// docs/sampled_data.md; the labels below are that page's: S1-S7 its assumptions, B1-B3 its bounds.
 #include "analysis/certification/sampled_data.h"
 
 #include <algorithm>
@@ -136,7 +136,7 @@ SampledDataMaxima SampleSampledDataMaxima(const model::RobotModel& model, double
       dg.col(i) = (gp - gm) / (2 * kStep);
     }
     m.g_lipschitz = std::max(m.g_lipschitz, dg.norm());
-    // S4: the power of an actuator-limited command, max over the box's
+    // B2: the power of an actuator-limited command, max over the box's
     // vertices of sqrt(2 E w^T M^-1 w), w = f - g (a convex function of f).
     double power = 0;
     if (n <= kMaxSignDofs) {
@@ -247,7 +247,7 @@ Peaks PeaksAt(const SampledDataMaxima& m, Method method, const ApPlusParams& p, 
   // drift from J_k qdot_k within the period: |J_k qddot| <= A + L_J |q - q_k|
   // |qddot| per point, summed over the pair: Delta <= (a_d + L_J v_q h a_q) h.
   const double drift = (m.a_d + m.jacobian_lipschitz * m.v_q * h * m.a_q) * h;
-  // S4: from a tick at energy E0 under any actuator-limited command. The
+  // B2: from a tick at energy E0 under any actuator-limited command. The
   // speeds scale with sqrt(E) (T <= E_A), so dE/dt <= k sqrt(E) with
   // k = (P + alpha v_d) / sqrt(V_c_hat), and E(h) <= (sqrt(E0) + k h / 2)^2.
   const double k_s = (m.free_power + p.alpha * m.v_d) / std::sqrt(m.energy);
@@ -255,7 +255,7 @@ Peaks PeaksAt(const SampledDataMaxima& m, Method method, const ApPlusParams& p, 
     const double r = std::sqrt(std::max(0.0, E0)) + k_s * h / 2;
     return r * r;
   };
-  // S3, per unit time: the held potential force, lambda_A omega_A alpha
+  // B1, per unit time: the held potential force, lambda_A omega_A alpha
   // ddot_k(t) with ddot_k(t_k) = x: omega_A(x) x <= 1 / (4 epsilon) (eq. 16),
   // plus alpha Delta; with omega_A held at 1 (and for the switching law, whose
   // f_A is not scaled), alpha (v_d + L_J v_q^2 h) instead. V_A's own change:
@@ -275,8 +275,8 @@ Peaks PeaksAt(const SampledDataMaxima& m, Method method, const ApPlusParams& p, 
     k.from_below = any_command(p.E_A_max);
     k.from_transition = k.from_below;
   } else {
-    k.from_below = any_command(p.E_A_trans);  // S4
-    // S5: |f_o^L| <= lambda_E f_max in the transitional zone (eq. 18).
+    k.from_below = any_command(p.E_A_trans);  // B2
+    // B3: |f_o^L| <= lambda_E f_max in the transitional zone (eq. 18).
     k.from_transition = limited ? std::max(p.E_A_max, p.E_A_trans + p.f_max * m.v_q * h) +
                                       k.rise_above
                                 : any_command(p.E_A_max);

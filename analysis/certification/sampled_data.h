@@ -54,15 +54,15 @@ struct SampledDataMaxima {
 SampledDataMaxima SampleSampledDataMaxima(const model::RobotModel& model, double energy,
                                           uint64_t seed, int samples = 2000);
 
-/// The bound at one control rate (docs/sampled_data.md, eqs. S1-S5).
+/// The bound at one control rate (docs/sampled_data.md, bounds B1-B3).
 struct SampledDataBound {
   double rate{0};               ///< [Hz]
   double period{0};             ///< h [s]
   double V_c_hat{0};            ///< alpha d0 [J] (eq. 11)
-  /// [J] per period above E_A,max under the law's held command (S3).
+  /// [J] per period above E_A,max under the law's held command (B1).
   double rise_above_ceiling{0};
   /// [J] the peak from a tick below E_A,trans under any actuator-limited
-  /// command (S4), and from a tick in the transitional zone (S5).
+  /// command (B2), and from a tick in the transitional zone (B3).
   double peak_from_below{0};
   double peak_from_transition{0};
   /// [J] max of the two, plus one period above E_A,max: the bound on E_A.

@@ -88,7 +88,7 @@ TEST(SampledData, SliderMaximaAndBoundByHand) {
   EXPECT_NEAR(m.a_d, 10, 1e-9);
   EXPECT_NEAR(m.a_q, 10, 1e-9);
 
-  // At 100 Hz (h = 0.01 s), S3-S5 by hand (epsilon = 10 s/m):
+  // At 100 Hz (h = 0.01 s), B1-B3 by hand (epsilon = 10 s/m):
   //   rise above E_A,max: h alpha (1 / (4 epsilon) + 10 h + v) + h kappa (10 h)^2 / 4
   //                       = 45.97 J
   //   from below:         speeds grow as sqrt(E): dE/dt <= k sqrt(E) with
@@ -189,9 +189,9 @@ TEST(SampledData, M545PeakAcrossSeedsAndSampleCounts) {
 // random torque schedules at the full actuator box on the fast plant, at
 // 1 kHz (the control scenario) and at 120 Hz (the moderate-rate mutant,
 // falsified there). Three checks per run, each on the ticks its assumptions
-// cover (a tick whose command saturated is outside S3 and S5):
-//  - from every tick, E_A at the next is below (sqrt(E_k) + k h / 2)^2 (S4);
-//  - from a tick at or above E_A,max, the rise to the next is below S3's;
+// cover (a tick whose command saturated is outside B1 and B3, assumption S3):
+//  - from every tick, E_A at the next is below (sqrt(E_k) + k h / 2)^2 (B2);
+//  - from a tick at or above E_A,max, the rise to the next is below B1's;
 //  - no tick's E_A is above the bound's peak.
 // The ratio bound / largest rise seen says how conservative it is.
 void ExpectRisesWithinTheBound(const char* file, int runs, uint64_t seed) {
@@ -238,8 +238,8 @@ void ExpectRisesWithinTheBound(const char* file, int runs, uint64_t seed) {
     const SimulationResult res = Simulate(s, o);
     EXPECT_TRUE(res.completed) << res.failure;
   }
-  std::printf("%s at %.0f Hz, %d runs: largest rise in one period %.4g J (S4's bound there %.4g "
-              "J, ratio %.3g); %ld ticks at or above E_A,max, largest rise %.4g J (S3: %.4g J); "
+  std::printf("%s at %.0f Hz, %d runs: largest rise in one period %.4g J (B2's bound there %.4g "
+              "J, ratio %.3g); %ld ticks at or above E_A,max, largest rise %.4g J (B1: %.4g J); "
               "%ld crossings of E_A,max; max E_A %.6g J (bound %.6g J)\n",
               file, s.control_rate, runs, worst_any, worst_any_bound,
               worst_any_bound / std::max(worst_any, 1e-300), ticks_above, worst_above,
