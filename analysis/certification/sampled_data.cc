@@ -121,6 +121,7 @@ SampledDataMaxima SampleSampledDataMaxima(const model::RobotModel& model, double
     model.CalcGravityCompensation(*data, &g);
     const Eigen::LLT<Eigen::MatrixXd> llt(M);
     M_inv = llt.solve(Eigen::MatrixXd::Identity(n, n));
+    const Eigen::MatrixXd L_inv = llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));  // M = L L^T
     // S2: |qdot|_2 <= sqrt(2 E / lambda_min(M)) on the ellipsoid.
     const double lambda_min =
         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues()[0];
@@ -176,7 +177,6 @@ SampledDataMaxima SampleSampledDataMaxima(const model::RobotModel& model, double
         }
       }
       model.SetState(q, zero, data.get());
-      const Eigen::MatrixXd L_inv = llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));
       std::vector<Eigen::MatrixXd> g_z(n);  // L^-1 Gamma_i L^-T
       for (int i = 0; i < n; ++i) g_z[i] = L_inv * gamma[i] * L_inv.transpose();
       double sum = 0;
@@ -190,7 +190,6 @@ SampledDataMaxima SampleSampledDataMaxima(const model::RobotModel& model, double
       }
       C = 2 * energy * std::sqrt(sum);
     }
-    const Eigen::MatrixXd L_inv = llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));
     const double d_norm = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(
                               L_inv * damping.asDiagonal() * L_inv.transpose(),
                               Eigen::EigenvaluesOnly)

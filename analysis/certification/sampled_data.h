@@ -32,7 +32,8 @@ struct SampledDataMaxima {
   /// (s_b the fastest hull vertex of body b: sqrt(2 E lambda_max(J M^-1 J^T))).
   double v_d{0};
   /// Over the pairs: max of L_a + L_b, the point Jacobians' Lipschitz
-  /// constants [m/rad^2 or 1/m] (central differences), and of s_a^2 + s_b^2.
+  /// constants [m/rad^2 or 1/m] (central differences), and of s_a^2 + s_b^2
+  /// (reported; B1 bounds the held damping through the drift, not by it).
   double jacobian_lipschitz{0};
   double v_d_sq{0};
   double g_lipschitz{0};   ///< max |dg/dq|_F [N m/rad, N/m]
