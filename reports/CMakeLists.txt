@@ -1,13 +1,11 @@
-find_package(Git QUIET)
-set(APVERIFY_GIT_COMMIT "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
-    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE commit
-    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE rc)
-  if(rc EQUAL 0 AND commit)
-    set(APVERIFY_GIT_COMMIT "${commit}")
-  endif()
-endif()
+# The commit the outputs record, read at every build (not only at configure
+# time, so that a rebuilt binary never names an older commit).
+set(APVERIFY_GIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/git_commit.h)
+add_custom_target(apverify_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${APVERIFY_GIT_HEADER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/git_commit.cmake
+  BYPRODUCTS ${APVERIFY_GIT_HEADER}
+  COMMENT "Reading the git commit")
 
 # Everything the tool writes: atomic files, provenance, JSON, gnuplot figures,
 # counterexample files, and the outputs of each command (evidence, campaign,
@@ -43,4 +41,6 @@ target_include_directories(apverify_reports PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_reports PUBLIC apverify_certification apverify_tuning
   nlohmann_json::nlohmann_json)
 set_source_files_properties(provenance.cc PROPERTIES COMPILE_DEFINITIONS
-  "APVERIFY_VERSION=\"${PROJECT_VERSION}\";APVERIFY_GIT_COMMIT=\"${APVERIFY_GIT_COMMIT}\"")
+  "APVERIFY_VERSION=\"${PROJECT_VERSION}\"")
+add_dependencies(apverify_reports apverify_git_commit)
+target_include_directories(apverify_reports PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -91,8 +91,10 @@ void Invariants(const Evidence& e, HtmlPage* page) {
       "Each run is a closed-loop simulation of the nominal controller, the safety module sampled "
       "with a zero-order hold, and the plant its scenario names (column integrator: Simbody's "
       "integrators, or the fast plant's eigen-*) with saturating actuators; every invariant is "
-      "evaluated at every control tick. Tolerances: energy rise " +
-      Sci(e.tolerances.energy_rise) + " × V_c_hat per tick, |f_o^L| ≤ " +
+      "evaluated at every control tick. Tolerances: energy rise above E_A,max per period derived "
+      "from the integrator's error (its accuracy and steps, docs/certification.md; " +
+      Sci(e.tolerances.energy_rise) + " × V_c_hat per tick for an integrator without error "
+      "control), |f_o^L| ≤ " +
       Sci(e.tolerances.limited_nominal) + ".");
 }
 

@@ -105,7 +105,13 @@ json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
                     {"free_power", m.free_power}}},
         {"derivation", "docs/sampled_data.md"}};
   }
+  // energy_rise: for an integrator without error control only; every other
+  // run's rise tolerance is derived per period (the dissipation invariant's
+  // limit and detail).
   j["tolerances"] = {{"energy_rise", e.tolerances.energy_rise},
+                     {"energy_rise_derivation",
+                      "per period from the integrator's error (docs/certification.md); "
+                      "energy_rise x V_c_hat only without error control"},
                      {"limited_nominal", e.tolerances.limited_nominal},
                      {"distance_agreement", e.tolerances.distance_agreement}};
   j["distance_bound"] = {

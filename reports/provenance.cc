@@ -8,9 +8,7 @@
 #ifndef APVERIFY_VERSION
 #define APVERIFY_VERSION "0.0.0"
 #endif
-#ifndef APVERIFY_GIT_COMMIT
-#define APVERIFY_GIT_COMMIT "unknown"
-#endif
+#include "git_commit.h"  // APVERIFY_GIT_COMMIT, written at build time
 
 namespace apverify::reports {
 

@@ -3,6 +3,7 @@
 add_library(apverify_certification
   certify_config.cc
   distance_bound.cc
+  energy_error.cc
   engine.cc
   invariants.cc
   run_watch.cc

@@ -116,6 +116,7 @@ ContinuousDistanceBound::ContinuousDistanceBound(const model::RobotModel& model,
   make_sample_ = make;
   prev_ = make();
   cur_ = make();
+  rates_ = make();
   W_.setZero(n_);
   W_prev_.setZero(n_);
   A_.setZero(n_);
@@ -180,6 +181,24 @@ double ContinuousDistanceBound::CalcReach(const Eigen::VectorXd& q, int body, in
   for (size_t p = 0; p < chain_[body].size(); ++p)
     if (chain_[body][p] == dof) return s.reach[chain_offset_[body] + p];
   return 0;
+}
+
+void ContinuousDistanceBound::CalcDistanceRates(const Eigen::VectorXd& q, Eigen::VectorXd* G) {
+  Sample& s = *rates_;
+  s.state.q = q;
+  s.d = 0;
+  Kinematics(&s);
+  G->setZero(n_);
+  for (const Pair& p : pairs_) {
+    for (const int i : p.only_a) {
+      const int j = chain_[p.a][i];
+      (*G)[j] = std::max((*G)[j], s.reach[chain_offset_[p.a] + i]);
+    }
+    for (const int i : p.only_b) {
+      const int j = chain_[p.b][i];
+      (*G)[j] = std::max((*G)[j], s.reach[chain_offset_[p.b] + i]);
+    }
+  }
 }
 
 void ContinuousDistanceBound::SpeedBounds(const Sample& a, const Sample& b, double h) {

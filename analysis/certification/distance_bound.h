@@ -87,6 +87,13 @@ class ContinuousDistanceBound {
   /// the axis; prismatic: 1, the speed per unit of qdot); 0 if the dof does
   /// not move the body. For tests: |column dof of a point's Jacobian| <= it.
   double CalcReach(const Eigen::VectorXd& q, int body, int dof);
+  /// G_j [m per rad or per m] at q: how fast any collision pair's distance
+  /// can change with dof j alone, the largest over the pairs of the reach
+  /// from j's axis of the pair's body that j moves without the other (a dof
+  /// that moves both bodies moves them rigidly: 0). So |d d_AB / d q_j| <=
+  /// G_j for every pair, and V_A of eq. 14 changes with q_j at most at
+  /// alpha G_j, whichever pair is closest. Allocates nothing.
+  void CalcDistanceRates(const Eigen::VectorXd& q, Eigen::VectorXd* G);
 
  private:
   struct Sample;
@@ -123,6 +130,7 @@ class ContinuousDistanceBound {
   std::vector<Eigen::Vector3d> axis_child_;  // per dof, in its child body's frame
   std::vector<Eigen::Vector3d> axis_W_, origin_W_;  // per dof at the sample in hand
   std::function<std::unique_ptr<Sample>()> make_sample_;
+  std::unique_ptr<Sample> rates_;  // CalcDistanceRates' kinematics
   std::unique_ptr<Sample> prev_, cur_;
   std::vector<std::unique_ptr<Sample>> pool_;  // the refinement's samples
   Eigen::VectorXd W_, W_prev_, A_, A0_, A_parent_, zero_;

@@ -38,7 +38,9 @@ InvariantMonitor::InvariantMonitor(Method method, const SafetyParams& params,
       tol_(tol),
       energy_law_(method == Method::kApPlus || method == Method::kApPlusSwitch) {}
 
-void InvariantMonitor::Observe(const TraceRow& row) {
+void InvariantMonitor::Observe(const TraceRow& row) { Observe(row, NAN); }
+
+void InvariantMonitor::Observe(const TraceRow& row, double rise_tolerance) {
   ++ticks_;
   const SafetyDiagnostics& d = row.diag;
   // d* = +inf (no pair) is a valid distance; NaN is not.
@@ -61,9 +63,14 @@ void InvariantMonitor::Observe(const TraceRow& row) {
   // Dissipation: from a tick above E_A,max to the next (eqs. 19-22).
   if (have_prev_ && prev_E_ > p_.E_A_max) {
     ++rise_ticks_;
+    const bool derived = std::isfinite(rise_tolerance);
+    ++(derived ? derived_ticks_ : constant_ticks_);
+    const double limit = derived ? rise_tolerance : tol_.energy_rise * p_.VcHat();
     const double rise = d.E_A - prev_E_;
-    if (rise > max_rise_) {
+    if (rise - limit > max_excess_) {
+      max_excess_ = rise - limit;
       max_rise_ = rise;
+      rise_limit_ = limit;
       t_rise_ = row.t;
     }
   }
@@ -153,12 +160,23 @@ std::vector<InvariantResult> InvariantMonitor::Finish(const SimulationResult& re
       r.detail += "; d* not a number on " + std::to_string(nonfinite_d_) + " ticks";
     out.push_back(r);
   }
-  out.push_back(AboveCeiling(
-      "dissipation",
-      "while E_A > E_A,max, E_A rises by at most tol * V_c_hat per tick (eqs. 19-22)",
-      "no energy regulation for method ", "E_A never exceeded E_A,max: nothing to dissipate",
-      "largest rise %.3g J (allowed %.3g J, t = %.3f s)", " ticks above E_A,max",
-      tol_.energy_rise * vc, rise_ticks_, max_rise_, t_rise_));
+  {
+    // The tightest period: the one whose rise came closest to (or went
+    // furthest over) its own tolerance.
+    const char* rule =
+        constant_ticks_ == 0
+            ? "while E_A > E_A,max, E_A rises from one tick to the next by at most the "
+              "integrator's error on E_A over the period (eqs. 19-22; the tolerance derived "
+              "per period from the integrator's accuracy and steps)"
+            : "while E_A > E_A,max, E_A rises by at most tol * V_c_hat per tick (eqs. 19-22; "
+              "the integrator has no error control to derive the tolerance from)";
+    InvariantResult r = AboveCeiling(
+        "dissipation", rule, "no energy regulation for method ",
+        "E_A never exceeded E_A,max: nothing to dissipate",
+        "largest rise against its tolerance: %.3g J (allowed %.3g J there, t = %.3f s)",
+        " ticks above E_A,max", rise_limit_, rise_ticks_, max_rise_, t_rise_);
+    out.push_back(r);
+  }
   out.push_back(AboveCeiling("limiting",
                              "|f_o^L| = 0 whenever E_A >= E_A,max (eqs. 18, 19), and the command "
                              "sent equals the one for no nominal command (f_o := g)",

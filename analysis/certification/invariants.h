@@ -6,7 +6,8 @@
 ///                   energy argument of the guarantee;
 ///  - no_collision:  d* > 0 at every tick (eq. 5);
 ///  - dissipation:   while E_A > E_A,max, E_A does not rise from one tick to
-///                   the next by more than a tolerance (lambda_E = 0 there,
+///                   the next by more than the integrator's error on E_A
+///                   over the period (EnergyErrorBound; lambda_E = 0 there,
 ///                   eqs. 19-22, so by eq. 3 dE_A/dt = qdot^T ((omega_A - 1)
 ///                   f_A + f_D) <= 0);
 ///  - limiting:      |f_o^L| = 0 whenever E_A >= E_A,max (eqs. 18, 19);
@@ -73,8 +74,9 @@ constexpr double kMaxAccelerationMargin = 1e3;
 /// Tolerances of the checks (all >= 0).
 struct InvariantTolerances {
   /// Largest rise of E_A from one tick to the next while E_A > E_A,max,
-  /// relative to V_c_hat. The zero-order hold makes the sampled law differ
-  /// from the continuous one by O(1/rate), so the rise is small, not zero.
+  /// relative to V_c_hat, for an integrator without error control only
+  /// (eigen-rk4): every other run's tolerance is derived per period from the
+  /// integrator's error (EnergyErrorBound, docs/certification.md).
   double energy_rise{1e-4};
   /// Largest |f_o^L| [N, N m] counted as zero above E_A,max.
   double limited_nominal{1e-9};
@@ -113,6 +115,10 @@ class InvariantMonitor {
  public:
   InvariantMonitor(Method method, const SafetyParams& params, InvariantTolerances tol = {});
   void Observe(const TraceRow& row);
+  /// The same, with the dissipation check's tolerance [J] for the period
+  /// that ends at this row (EnergyErrorBound::PeriodTolerance); NaN: the
+  /// config's energy_rise x V_c_hat (no error control to derive it from).
+  void Observe(const TraceRow& row, double rise_tolerance);
   /// The results, one per InvariantIds() entry. A tick whose d* (or, for
   /// the energy laws, E_A) is not finite fails no_collision (energy_bound):
   /// nothing is certified about it. No ticks at all: n/a.
@@ -132,8 +138,10 @@ class InvariantMonitor {
   bool energy_law_;  // AP+ or ap+switch: the energy invariants apply
   double max_E_{-INFINITY}, t_max_E_{NAN};
   double min_d_{INFINITY}, t_min_d_{NAN};
-  double max_rise_{-INFINITY}, t_rise_{NAN};
-  long rise_ticks_{0};
+  // Dissipation: the period whose rise most exceeds its tolerance, that
+  // rise and tolerance; the periods with a derived tolerance and without.
+  double max_excess_{-INFINITY}, max_rise_{NAN}, rise_limit_{NAN}, t_rise_{NAN};
+  long rise_ticks_{0}, derived_ticks_{0}, constant_ticks_{0};
   double max_fol_{-INFINITY}, t_fol_{NAN};
   long fol_ticks_{0};
   long ticks_{0};

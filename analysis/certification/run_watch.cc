@@ -12,12 +12,21 @@ RunWatch::RunWatch(Method method, const SafetyParams& params, const InvariantTol
     : monitor(method, params, tol),
       distance(&model, method == Method::kAp ? params.ap.d0 : params.ap_plus.d0),
       bound(model, tol.distance_bound),
+      energy_error(model, params.ap_plus, tol.distance_agreement),
+      energy_law_(method == Method::kApPlus || method == Method::kApPlusSwitch),
       label_(std::move(label)),
       duration_(duration),
       progress_(std::move(progress)) {}
 
 void RunWatch::Observe(const TraceRow& row) {
-  monitor.Observe(row);
+  // The tolerance of the period ending here, before the bound's Observe
+  // (whose kinematics CalcDistanceRates does not touch).
+  double rise_tolerance = NAN;
+  if (energy_law_) {
+    energy_error.Observe(row, bound);
+    rise_tolerance = energy_error.PeriodTolerance();
+  }
+  monitor.Observe(row, rise_tolerance);
   const double d = row.diag.d_star;
   if (std::isfinite(d)) distance.Observe(row.t, row.q, row.qdot, row.f_applied, d);
   bound.Observe(row);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "analysis/certification/distance_bound.h"
+#include "analysis/certification/energy_error.h"
 #include "analysis/certification/evidence.h"
 #include "analysis/certification/invariants.h"
 #include "analysis/falsification/robustness.h"
@@ -30,9 +31,11 @@ class RunWatch {
   InvariantMonitor monitor;
   RefinedDistance distance;
   ContinuousDistanceBound bound;  ///< d* bounded between the ticks
+  EnergyErrorBound energy_error;  ///< the dissipation check's tolerance per period
   std::vector<double> path_d, path_E;
 
  private:
+  bool energy_law_;
   std::string label_;
   double duration_;
   Progress progress_;

@@ -56,6 +56,7 @@ FalsifierResult NloptSearch(const Scenario& scenario, const InputMapping& mappin
       if (uniform) ++out.uniform_violations;
       if (out.first_violation_simulations < 0) out.first_violation_simulations = out.simulations;
     }
+    if (o.on_simulation) o.on_simulation(ev);
     if (out.best_index < 0 || Better(ev, out.best)) {
       out.best = std::move(ev);
       out.best_index = index;

@@ -16,6 +16,8 @@
 
 namespace apverify::analysis {
 
+struct Evaluation;  // robustness.h: one simulated input
+
 /// The search algorithms: NLopt's global (crs2, isres, direct-l, mlsl with a
 /// local bobyqa) and local (bobyqa, sbplx, neldermead) optimizers, and
 /// uniform random search.
@@ -137,6 +139,9 @@ struct FalsifierOptions {
   /// Called after every simulation (serial optimizers) or in index order
   /// (random search) with the count so far and the best rho; may be empty.
   std::function<void(long simulations, double best_rho)> on_progress;
+  /// Called with every simulation's evaluation, in the same order as
+  /// on_progress (a test's or a study's look at every run); may be empty.
+  std::function<void(const Evaluation&)> on_simulation;
 
   /// The preset the settings started from ("benchmark", "random"), recorded
   /// in the outputs; empty when they were set one by one (a config file).

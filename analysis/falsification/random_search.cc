@@ -45,11 +45,12 @@ FalsifierResult RandomSearch(const Scenario& scenario, const InputMapping& mappi
         while (i < cur && !stop_at.compare_exchange_weak(cur, i)) {
         }
       }
-      if (o.on_progress) {
+      if (o.on_progress || o.on_simulation) {
         std::lock_guard<std::mutex> lock(progress_mutex);
         ++finished;
         best_rho = std::min(best_rho, results[i].robustness.rho);
-        o.on_progress(finished, best_rho);
+        if (o.on_progress) o.on_progress(finished, best_rho);
+        if (o.on_simulation) o.on_simulation(results[i]);
       }
     }
   };

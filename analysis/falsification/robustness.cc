@@ -206,13 +206,28 @@ Evaluation EvaluateInput(const Scenario& scenario, const InputMapping& mapping,
   const auto note_violation = [&rb](Margin m, double t) {
     if (rb.broken == Margin::kNone) rb.broken = m, rb.violation_time = t;
   };
+  const double E_A_max = scenario.params.ap_plus.E_A_max;
+  double prev_E = NAN;
+  bool prev_above_unsaturated = false;
   options.on_tick = [&](const TraceRow& row) {
     const double vc = row.diag.V_c_hat;
     const double E_A = row.diag.E_A;
     const double d = row.diag.d_star;
     if ((energy_law && !std::isfinite(E_A)) || std::isnan(d) || d == -INFINITY) {
       ++rb.non_finite_ticks;  // never skipped: a numerical failure
+      prev_E = NAN;
       return;
+    }
+    if (energy_law) {
+      // From ticks below V_c_hat only: above it the energy-bounded speeds
+      // the bounds rest on (S2) no longer hold.
+      if (std::isfinite(prev_E) && prev_E < vc) {
+        rb.max_period_rise = std::max(rb.max_period_rise, E_A - prev_E);
+        if (prev_above_unsaturated)
+          rb.max_rise_above_ceiling = std::max(rb.max_rise_above_ceiling, E_A - prev_E);
+      }
+      prev_E = E_A;
+      prev_above_unsaturated = E_A >= E_A_max && row.f == row.f_applied;
     }
     // A tick that breaks both is a collision: the distance is named (with
     // the bounded potential, d* <= 0 puts V_A at V_c_hat, so E_A >= V_c_hat

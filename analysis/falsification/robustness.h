@@ -98,6 +98,13 @@ struct Robustness {
   /// Ticks whose E_A (under an energy law) or d* was NaN, or d* = -inf: a
   /// numerical failure, never skipped.
   long non_finite_ticks{0};
+  /// [J] The largest rise of E_A from a tick below V_c_hat to the next (an
+  /// energy law's run), and the largest from such a tick at or above
+  /// E_A,max whose command was delivered unsaturated: what the sampled-data
+  /// precondition's per-period bounds (B2, B1) are held against. -inf where
+  /// no such period was seen.
+  double max_period_rise{-INFINITY};
+  double max_rise_above_ceiling{-INFINITY};
 };
 
 /// Why a run violated the property, or why it is no evidence.

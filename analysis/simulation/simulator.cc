@@ -167,6 +167,10 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
     r.trace.reserve(static_cast<size_t>(scenario.duration / trace_dt) + 2);
 
   Eigen::VectorXd q(n), qdot(n);
+  // Every integrator but eigen-rk4 (fixed steps) controls its local error.
+  const double accuracy = scenario.integrator.type == IntegratorType::kEigenRk4
+                              ? NAN
+                              : scenario.integrator.accuracy;
   double next_trace = 0;
   TraceRow row;
   try {
@@ -193,6 +197,8 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
       const bool want_trace = options.record_trace && t >= next_trace - 1e-9;
       const bool want_row = want_trace || options.on_tick || k == num_ticks;
       Observe(loop, t, q, &row, want_row || k % 10 == 0, &r);
+      row.integrator_steps = fast ? plant->num_steps_taken() : simbody->num_steps_taken();
+      row.integrator_accuracy = accuracy;
       if (want_trace) {
         r.trace.push_back(row);
         next_trace += trace_dt;

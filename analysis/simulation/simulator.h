@@ -28,6 +28,11 @@ struct TraceRow {
   /// |f - f(f_o := g)| where the energy law cuts the nominal command, with
   /// SimulationOptions::probe_nominal (ControlLoop::ProbeNominal); NaN else.
   double nominal_influence{NAN};
+  /// Steps the plant's integrator had taken from the start up to this tick.
+  long integrator_steps{0};
+  /// The accuracy its error control keeps per step (a relative error with a
+  /// unit floor); NaN for an integrator without error control (eigen-rk4).
+  double integrator_accuracy{NAN};
 };
 
 /// What a closed-loop simulation showed.

@@ -36,6 +36,6 @@ distance_bound:           # d* between the ticks (docs/distance_bound.md)
   refine_budget: 20000    # d* samples per run the refinement may spend where the bound is <= 0
   acceleration_margin: 2  # kappa of assumption A3
 invariants:
-  energy_rise_tolerance: 1.0e-4        # x V_c_hat per tick while E_A > E_A,max
+  energy_rise_tolerance: 1.0e-4        # x V_c_hat per tick above E_A,max, eigen-rk4 runs only (others: derived)
   limited_nominal_tolerance: 1.0e-9    # |f_o^L| above E_A,max [N, N m]
   distance_agreement_tolerance: 1.0e-9 # |d*_fast - d*_exact| [m]

@@ -44,6 +44,6 @@ rate_sweep:
   resolution: 0.2
   required_rate: 1000     # [Hz]
 invariants:
-  energy_rise_tolerance: 1.0e-4
+  energy_rise_tolerance: 1.0e-4        # eigen-rk4 runs only; the others derive it per period
   limited_nominal_tolerance: 1.0e-9
   distance_agreement_tolerance: 1.0e-9

@@ -11,6 +11,8 @@
 #include "analysis/certification/sampled_data.h"
 #include "analysis/falsification/input_mapping.h"
 #include "analysis/falsification/options.h"
+#include "analysis/falsification/robustness.h"
+#include "analysis/falsification/search.h"
 #include "analysis/simulation/scenario.h"
 #include "analysis/simulation/simulator.h"
 #include "model/description.h"
@@ -20,38 +22,11 @@
 namespace apverify::analysis {
 namespace {
 
-// A 100 kg slider along x (gravity along -z: g = 0), its actuator 1000 N,
-// beside a wall welded to the base; the slider's only pair is with the wall.
-const char* kSlider = R"(name: slider
-gravity: [0, 0, -9.81]
-bodies:
-  - name: base
-    mass: 10
-    com: [0, 0, 0]
-    inertia: {ixx: 1, iyy: 1, izz: 1}
-  - name: wall
-    mass: 10
-    com: [0, 0, 0]
-    inertia: {ixx: 1, iyy: 1, izz: 1}
-    collision:
-      - box: {size: [0.1, 1, 1]}
-  - name: slider
-    mass: 100
-    com: [0, 0, 0]
-    inertia: {ixx: 1, iyy: 1, izz: 1}
-    collision:
-      - box: {size: [0.2, 0.2, 0.2]}
-joints:
-  - {name: weld, type: fixed, parent: base, child: wall, xyz: [-2, 0, 0]}
-  - name: slide
-    type: prismatic
-    parent: base
-    child: slider
-    axis: [1, 0, 0]
-    lower: -1
-    upper: 1
-    effort: 1000
-)";
+// A 100 kg slider along x beside a wall (tests/data/robots/slider.yaml).
+model::RobotModel Slider() {
+  return model::RobotModel(
+      model::LoadRobotDescription(std::string(APVERIFY_TEST_DATA_DIR) + "/robots/slider.yaml"));
+}
 
 ApPlusParams SliderParams() {
   ApPlusParams p;
@@ -67,7 +42,7 @@ ApPlusParams SliderParams() {
 }
 
 TEST(SampledData, SliderMaximaAndBoundByHand) {
-  const model::RobotModel model(model::ParseRobotDescription("slider.yaml", kSlider));
+  const model::RobotModel model = Slider();
   const ApPlusParams p = SliderParams();
   const double E = p.VcHat();
   const SampledDataMaxima m = SampleSampledDataMaxima(model, E, 7, 50);
@@ -251,6 +226,54 @@ void ExpectRisesWithinTheBound(const char* file, int runs, uint64_t seed) {
 TEST(SampledData, RisesOfSeededRunsStayWithinTheBound) {
   ExpectRisesWithinTheBound("ap_plus_control.yaml", 30, 11);
   ExpectRisesWithinTheBound("ap_plus_moderate_rate.yaml", 30, 12);
+}
+
+// The same against the falsification benchmark's own runs: every simulation
+// of its NLopt search (the benchmark preset: Nelder-Mead from one uniform
+// sample, restarts, the saturation-shaped rho, 3 linear control points at
+// half the actuator box, the fast plant), the whole budget spent. Each run's
+// largest one-period rise from a tick below V_c_hat must stay below the
+// largest B2 allows from any energy below V_c_hat, k h sqrt(V_c_hat) +
+// (k h / 2)^2, and from an unsaturated tick at or above E_A,max below B1's.
+void ExpectBenchmarkRisesWithinTheBound(const char* file, long budget, uint64_t seed) {
+  const Scenario s = LoadScenario(std::string(APVERIFY_SCENARIO_DIR) + "/mutants/" + file);
+  const ApPlusParams& p = s.params.ap_plus;
+  const SampledDataMaxima& m = M545Maxima();
+  const SampledDataBound b = BoundSampledData(m, s.method, p, s.control_rate);
+  const double h = 1 / s.control_rate, vc = p.VcHat();
+  const double k = (m.free_power + p.alpha * m.v_d) / std::sqrt(m.energy);
+  const double below = k * h * std::sqrt(vc) + (k * h / 2) * (k * h / 2);
+  FalsifierOptions o = PresetOptions(Preset::kBenchmark);
+  o.plant = PlantChoice::kFast;
+  o.budget = budget;
+  o.seed = seed;
+  o.keep_going = true;
+  double worst = -INFINITY, worst_above = -INFINITY;
+  long runs = 0, above = 0, violations = 0;
+  o.on_simulation = [&](const Evaluation& ev) {
+    ++runs;
+    violations += ev.violates();
+    worst = std::max(worst, ev.robustness.max_period_rise);
+    if (ev.robustness.max_rise_above_ceiling > -INFINITY) {
+      ++above;
+      worst_above = std::max(worst_above, ev.robustness.max_rise_above_ceiling);
+    }
+  };
+  const FalsifierResult r = Falsify(s, o);
+  EXPECT_EQ(runs, r.simulations);
+  EXPECT_GT(worst, 0) << file;
+  EXPECT_LE(worst, below) << file;
+  if (above > 0) EXPECT_LE(worst_above, b.rise_above_ceiling) << file;
+  std::printf("%s at %.0f Hz, the benchmark search (seed %llu, %ld simulations, %ld violating): "
+              "largest rise in one period %.4g J (B2 allows %.4g J, ratio %.3g); %ld runs with "
+              "unsaturated ticks at or above E_A,max, largest rise from them %.4g J (B1 %.4g J)\n",
+              file, s.control_rate, static_cast<unsigned long long>(seed), runs, violations,
+              worst, below, below / worst, above, worst_above, b.rise_above_ceiling);
+}
+
+TEST(SampledData, RisesOfTheBenchmarkSearchStayWithinTheBound) {
+  ExpectBenchmarkRisesWithinTheBound("ap_plus_control.yaml", 20, 7);
+  ExpectBenchmarkRisesWithinTheBound("ap_plus_moderate_rate.yaml", 20, 7);
 }
 
 }  // namespace

@@ -1,0 +1,93 @@
+#include "analysis/certification/energy_error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace apverify::analysis {
+
+EnergyErrorBound::EnergyErrorBound(const model::RobotModel& model, const ApPlusParams& params,
+                                   double distance_agreement)
+    : model_(model),
+      p_(params),
+      distance_agreement_(distance_agreement),
+      n_(model.num_dofs()),
+      data_(model.MakeData()) {
+  M_.setZero(n_, n_);
+  G_.setZero(n_);
+  q_.setZero(n_);
+  w_prev_.setZero(2 * n_);
+  w_cur_.setZero(2 * n_);
+}
+
+EnergyErrorBound::~EnergyErrorBound() = default;
+
+void EnergyErrorBound::Observe(const TraceRow& row, ContinuousDistanceBound& rates) {
+  const double E = row.diag.E_A;
+  if (row.q.size() != n_ || row.qdot.size() != n_ || !row.q.allFinite() ||
+      !row.qdot.allFinite() || !std::isfinite(E)) {
+    Reset();
+    return;
+  }
+  // Only a period that starts above E_A,max is checked: the weights are
+  // needed at its two ends alone.
+  const bool checked_end = have_prev_ && E_prev_ > p_.E_A_max;
+  if (!(E > p_.E_A_max) && !checked_end) {
+    tolerance_ = NAN;
+    steps_prev_ = row.integrator_steps;
+    E_prev_ = E;
+    have_prev_ = true;
+    return;
+  }
+  // dE/dqdot = M qdot (T = 1/2 qdot^T M qdot).
+  model_.SetState(row.q, row.qdot, data_.get());
+  model_.CalcMassMatrix(*data_, &M_);
+  for (int i = 0; i < n_; ++i)
+    w_cur_[n_ + i] = std::abs(M_.row(i).dot(row.qdot)) * std::max(1.0, std::abs(row.qdot[i]));
+  // dV_A/dq_j: alpha times d*'s rate with q_j, where V_A is not 0 (eq. 14).
+  // The bound covers every pair, so a switch of the closest pair within the
+  // error's reach changes nothing.
+  const bool in_range = !(row.diag.d_star > p_.d0);
+  if (in_range) rates.CalcDistanceRates(row.q, &G_);
+  // dT/dq_j by central differences of M (T is smooth in q).
+  q_ = row.q;
+  for (int j = 0; j < n_; ++j) {
+    const double step = 1e-6 * std::max(1.0, std::abs(row.q[j]));
+    q_[j] = row.q[j] + step;
+    model_.SetState(q_, row.qdot, data_.get());
+    model_.CalcMassMatrix(*data_, &M_);
+    const double T_plus = 0.5 * row.qdot.dot(M_ * row.qdot);
+    q_[j] = row.q[j] - step;
+    model_.SetState(q_, row.qdot, data_.get());
+    model_.CalcMassMatrix(*data_, &M_);
+    const double T_minus = 0.5 * row.qdot.dot(M_ * row.qdot);
+    q_[j] = row.q[j];
+    const double dT = std::abs(T_plus - T_minus) / (2 * step);
+    const double dV = in_range ? p_.alpha * G_[j] : 0.0;
+    w_cur_[j] = (dT + dV) * std::max(1.0, std::abs(row.q[j]));
+  }
+  tolerance_ = NAN;
+  if (checked_end && std::isfinite(row.integrator_accuracy)) {
+    // I1, I2: each accepted step's local error is at most its estimate, whose
+    // RMS over the 2n components, relative with a unit floor, is <= acc: so
+    // each component is within sqrt(2n) acc max(1, |y_i|). I3: the period's
+    // errors add (its steps are few and short: no growth in between).
+    const long steps = std::max(1L, row.integrator_steps - steps_prev_);
+    double sum = 0;
+    for (int i = 0; i < 2 * n_; ++i) sum += std::max(w_prev_[i], w_cur_[i]);
+    const double integration =
+        static_cast<double>(steps) * std::sqrt(2.0 * n_) * row.integrator_accuracy * sum;
+    // I4: E_A's own evaluation at both ends: V_A through the fast tier's d*
+    // (within distance_agreement of the exact one) and T's sum of n^2 terms.
+    const double eps = std::numeric_limits<double>::epsilon();
+    const double evaluation = 2 * p_.alpha * distance_agreement_ +
+                              4.0 * n_ * n_ * eps * (std::abs(E_prev_) + std::abs(E));
+    tolerance_ = integration + evaluation;
+  }
+  std::swap(w_prev_, w_cur_);
+  steps_prev_ = row.integrator_steps;
+  E_prev_ = E;
+  have_prev_ = true;
+}
+
+}  // namespace apverify::analysis
