@@ -5,12 +5,24 @@
 set(commit "unknown")
 find_package(Git QUIET)
 if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
-    WORKING_DIRECTORY ${SOURCE_DIR} OUTPUT_VARIABLE head
-    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE rc)
-  if(rc EQUAL 0 AND head)
+  # Only the project's own checkout counts, not a repository around it.
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --show-toplevel
+    WORKING_DIRECTORY ${SOURCE_DIR} OUTPUT_VARIABLE top
+    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE rc_top)
+  get_filename_component(top "${top}" REALPATH)
+  get_filename_component(src "${SOURCE_DIR}" REALPATH)
+  set(head "")
+  if(rc_top EQUAL 0 AND top STREQUAL src)
+    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
+      WORKING_DIRECTORY ${SOURCE_DIR} OUTPUT_VARIABLE head
+      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE rc)
+  endif()
+  if(head)
     set(commit "${head}")
-    execute_process(COMMAND ${GIT_EXECUTABLE} status --porcelain --untracked-files=no
+    # --no-optional-locks: a build beside a `git commit` must not take the
+    # index lock.
+    execute_process(COMMAND ${GIT_EXECUTABLE} --no-optional-locks status --porcelain
+      --untracked-files=no
       WORKING_DIRECTORY ${SOURCE_DIR} OUTPUT_VARIABLE changes
       OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE rc)
     if(NOT rc EQUAL 0 OR changes)

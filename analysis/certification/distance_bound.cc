@@ -117,6 +117,7 @@ ContinuousDistanceBound::ContinuousDistanceBound(const model::RobotModel& model,
   prev_ = make();
   cur_ = make();
   rates_ = make();
+  rates_->state.q.setZero(n_);  // CalcDistanceRates assigns into it
   W_.setZero(n_);
   W_prev_.setZero(n_);
   A_.setZero(n_);

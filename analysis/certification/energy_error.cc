@@ -16,8 +16,11 @@ EnergyErrorBound::EnergyErrorBound(const model::RobotModel& model, const ApPlusP
   M_.setZero(n_, n_);
   G_.setZero(n_);
   q_.setZero(n_);
-  w_prev_.setZero(2 * n_);
-  w_cur_.setZero(2 * n_);
+  Mv_.setZero(n_);
+  g_prev_.setZero(2 * n_);
+  g_cur_.setZero(2 * n_);
+  s_prev_.setZero(2 * n_);
+  s_cur_.setZero(2 * n_);
 }
 
 EnergyErrorBound::~EnergyErrorBound() = default;
@@ -39,11 +42,16 @@ void EnergyErrorBound::Observe(const TraceRow& row, ContinuousDistanceBound& rat
     have_prev_ = true;
     return;
   }
-  // dE/dqdot = M qdot (T = 1/2 qdot^T M qdot).
+  // dE/dqdot = M qdot (T = 1/2 qdot^T M qdot), each component scaled by
+  // max(1, |y_i|) as the error control scales it.
   model_.SetState(row.q, row.qdot, data_.get());
   model_.CalcMassMatrix(*data_, &M_);
-  for (int i = 0; i < n_; ++i)
-    w_cur_[n_ + i] = std::abs(M_.row(i).dot(row.qdot)) * std::max(1.0, std::abs(row.qdot[i]));
+  Mv_.noalias() = M_ * row.qdot;
+  for (int i = 0; i < n_; ++i) {
+    g_cur_[n_ + i] = std::abs(Mv_[i]);
+    s_cur_[i] = std::max(1.0, std::abs(row.q[i]));
+    s_cur_[n_ + i] = std::max(1.0, std::abs(row.qdot[i]));
+  }
   // dV_A/dq_j: alpha times d*'s rate with q_j, where V_A is not 0 (eq. 14).
   // The bound covers every pair, so a switch of the closest pair within the
   // error's reach changes nothing.
@@ -56,27 +64,31 @@ void EnergyErrorBound::Observe(const TraceRow& row, ContinuousDistanceBound& rat
     q_[j] = row.q[j] + step;
     model_.SetState(q_, row.qdot, data_.get());
     model_.CalcMassMatrix(*data_, &M_);
-    const double T_plus = 0.5 * row.qdot.dot(M_ * row.qdot);
+    Mv_.noalias() = M_ * row.qdot;
+    const double T_plus = 0.5 * row.qdot.dot(Mv_);
     q_[j] = row.q[j] - step;
     model_.SetState(q_, row.qdot, data_.get());
     model_.CalcMassMatrix(*data_, &M_);
-    const double T_minus = 0.5 * row.qdot.dot(M_ * row.qdot);
+    Mv_.noalias() = M_ * row.qdot;
+    const double T_minus = 0.5 * row.qdot.dot(Mv_);
     q_[j] = row.q[j];
     const double dT = std::abs(T_plus - T_minus) / (2 * step);
-    const double dV = in_range ? p_.alpha * G_[j] : 0.0;
-    w_cur_[j] = (dT + dV) * std::max(1.0, std::abs(row.q[j]));
+    g_cur_[j] = dT + (in_range ? p_.alpha * G_[j] : 0.0);
   }
   tolerance_ = NAN;
   if (checked_end && std::isfinite(row.integrator_accuracy)) {
-    // I1, I2: each accepted step's local error is at most its estimate, whose
-    // RMS over the 2n components, relative with a unit floor, is <= acc: so
-    // each component is within sqrt(2n) acc max(1, |y_i|). I3: the period's
-    // errors add (its steps are few and short: no growth in between).
+    // I1, I2: each accepted step's local error is at most its estimate, and
+    // the larger of that estimate's RMS norms over q and over qdot (n
+    // components each, relative with a unit floor) is <= acc: each component
+    // is within sqrt(n) acc max(1, |y_i|). I3: the period's errors add, each
+    // gradient and scale the larger of the period's two ends.
     const long steps = std::max(1L, row.integrator_steps - steps_prev_);
     double sum = 0;
-    for (int i = 0; i < 2 * n_; ++i) sum += std::max(w_prev_[i], w_cur_[i]);
+    for (int i = 0; i < 2 * n_; ++i)
+      sum += std::max(g_prev_[i], g_cur_[i]) * std::max(s_prev_[i], s_cur_[i]);
     const double integration =
-        static_cast<double>(steps) * std::sqrt(2.0 * n_) * row.integrator_accuracy * sum;
+        static_cast<double>(steps) * std::sqrt(static_cast<double>(n_)) *
+        row.integrator_accuracy * sum;
     // I4: E_A's own evaluation at both ends: V_A through the fast tier's d*
     // (within distance_agreement of the exact one) and T's sum of n^2 terms.
     const double eps = std::numeric_limits<double>::epsilon();
@@ -84,7 +96,8 @@ void EnergyErrorBound::Observe(const TraceRow& row, ContinuousDistanceBound& rat
                               4.0 * n_ * n_ * eps * (std::abs(E_prev_) + std::abs(E));
     tolerance_ = integration + evaluation;
   }
-  std::swap(w_prev_, w_cur_);
+  std::swap(g_prev_, g_cur_);
+  std::swap(s_prev_, s_cur_);
   steps_prev_ = row.integrator_steps;
   E_prev_ = E;
   have_prev_ = true;

@@ -12,12 +12,12 @@
 /// check can see without any fault of the law is what those errors do to
 /// E_A = T + V_A (eq. 14):
 ///
-///   |dE| <= s sqrt(2n) acc sum_i |dE/dy_i| max(1, |y_i|)  +  round-off,
+///   |dE| <= s sqrt(n) acc sum_i |dE/dy_i| max(1, |y_i|)  +  round-off,
 ///
 /// s the steps of the period, acc the integrator's accuracy, y = (q, qdot),
 /// dE/dqdot = M qdot, dE/dq_j = dT/dq_j + dV_A/dq_j with |dV_A/dq_j| <=
 /// alpha G_j (ContinuousDistanceBound::CalcDistanceRates), each |dE/dy_i|
-/// and |y_i| the larger of the period's two ends.
+/// and each max(1, |y_i|) the larger of the period's two ends.
 
 #include <memory>
 
@@ -40,12 +40,13 @@ class EnergyErrorBound {
                    double distance_agreement);
   ~EnergyErrorBound();
 
-  /// The weights w_i = |dE/dy_i| max(1, |y_i|) at the row's state (2n: q's,
-  /// then qdot's) into the slot for the current tick; `rates` gives G.
+  /// |dE/dy_i| and max(1, |y_i|) at the row's state (2n each: q's, then
+  /// qdot's), where a checked period starts or ends there; `rates` gives G.
   void Observe(const TraceRow& row, ContinuousDistanceBound& rates);
   /// The tolerance [J] of the rise from the previous observed tick to the
   /// current one: NaN without a previous tick, or where the integrator has
-  /// no error control (row.integrator_accuracy NaN).
+  /// no error control to derive it from (row.integrator_accuracy NaN: eigen-rk4,
+  /// or continuous control, whose observations are interpolated states).
   double PeriodTolerance() const { return tolerance_; }
   /// Forget the previous tick (the next one starts a new period chain).
   void Reset() { have_prev_ = false; tolerance_ = NAN; }
@@ -57,7 +58,8 @@ class EnergyErrorBound {
   int n_;
   std::unique_ptr<model::ModelData> data_;
   Eigen::MatrixXd M_;
-  Eigen::VectorXd G_, q_, w_prev_, w_cur_;
+  Eigen::VectorXd G_, q_, Mv_;
+  Eigen::VectorXd g_prev_, g_cur_, s_prev_, s_cur_;  // |dE/dy_i|, max(1, |y_i|)
   long steps_prev_{0};
   double E_prev_{0};
   bool have_prev_{false};

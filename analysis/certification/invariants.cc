@@ -169,7 +169,8 @@ std::vector<InvariantResult> InvariantMonitor::Finish(const SimulationResult& re
               "integrator's error on E_A over the period (eqs. 19-22; the tolerance derived "
               "per period from the integrator's accuracy and steps)"
             : "while E_A > E_A,max, E_A rises by at most tol * V_c_hat per tick (eqs. 19-22; "
-              "the integrator has no error control to derive the tolerance from)";
+              "no error control to derive the tolerance from: eigen-rk4, or continuous control's "
+              "interpolated states)";
     InvariantResult r = AboveCeiling(
         "dissipation", rule, "no energy regulation for method ",
         "E_A never exceeded E_A,max: nothing to dissipate",

@@ -139,8 +139,11 @@ struct FalsifierOptions {
   /// Called after every simulation (serial optimizers) or in index order
   /// (random search) with the count so far and the best rho; may be empty.
   std::function<void(long simulations, double best_rho)> on_progress;
-  /// Called with every simulation's evaluation, in the same order as
-  /// on_progress (a test's or a study's look at every run); may be empty.
+  /// Called with every simulation's evaluation (a test's or a study's look
+  /// at every run): the serial optimizers in order, before on_progress; the
+  /// random search as each sample finishes (under a lock, in completion
+  /// order with several threads, including samples beyond a violation that
+  /// stopped the search). May be empty.
   std::function<void(const Evaluation&)> on_simulation;
 
   /// The preset the settings started from ("benchmark", "random"), recorded

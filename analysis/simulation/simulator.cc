@@ -167,10 +167,13 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
     r.trace.reserve(static_cast<size_t>(scenario.duration / trace_dt) + 2);
 
   Eigen::VectorXd q(n), qdot(n);
-  // Every integrator but eigen-rk4 (fixed steps) controls its local error.
-  const double accuracy = scenario.integrator.type == IntegratorType::kEigenRk4
-                              ? NAN
-                              : scenario.integrator.accuracy;
+  // Every integrator but eigen-rk4 (fixed steps) controls its local error;
+  // under continuous control Simbody steps past the observations and
+  // interpolates them, which its error control does not cover.
+  const double accuracy =
+      !sampled || scenario.integrator.type == IntegratorType::kEigenRk4
+          ? NAN
+          : scenario.integrator.accuracy;
   double next_trace = 0;
   TraceRow row;
   try {

@@ -31,7 +31,8 @@ struct TraceRow {
   /// Steps the plant's integrator had taken from the start up to this tick.
   long integrator_steps{0};
   /// The accuracy its error control keeps per step (a relative error with a
-  /// unit floor); NaN for an integrator without error control (eigen-rk4).
+  /// unit floor) at states on the ticks; NaN for an integrator without error
+  /// control (eigen-rk4) and under continuous control (interpolated states).
   double integrator_accuracy{NAN};
 };
 

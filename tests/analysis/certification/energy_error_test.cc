@@ -49,8 +49,8 @@ TraceRow SliderRow(double q, double qdot, double d_star, double E_A, long steps,
 
 // The slider (100 kg, prismatic, beside a wall): M = 100, dT/dq = 0, and
 // d*'s rate with q is 1 (a prismatic dof moves every point at qdot), so by
-// hand at each end w_q = alpha max(1, |q|) (V_A > 0 there) and w_v = 100
-// |qdot| max(1, |qdot|).
+// hand |dE/dq| = alpha where V_A > 0 (else 0) and |dE/dqdot| = 100 |qdot|,
+// each scaled by the larger max(1, |y|) of the period's ends.
 TEST(EnergyErrorBound, SliderToleranceByHand) {
   const model::RobotModel model(
       model::LoadRobotDescription(std::string(APVERIFY_TEST_DATA_DIR) + "/robots/slider.yaml"));
@@ -65,29 +65,35 @@ TEST(EnergyErrorBound, SliderToleranceByHand) {
   // One step later: q = -0.8961, d* = 0.9539, V_A = 46.1 J, qdot 3.85, T =
   // 741.125 J.
   e.Observe(SliderRow(-0.8961, 3.85, 0.9539, 787.225, 11, acc), rates);
-  // w_q = 1000 at both ends (|q| < 1); w_v = max(390 * 3.9, 385 * 3.85) =
-  // 1521; one step: sqrt(2) acc (1000 + 1521), plus the evaluation's 2
-  // alpha agreement = 2e-6 J and 4 eps (810.5 + 787.225).
+  // n = 1, so sqrt(n) = 1. q: |dE/dq| = 1000 at both ends, max(1, |q|) = 1;
+  // qdot: max(390, 385) = 390 times max(3.9, 3.85) = 3.9, 1521. One step:
+  // acc (1000 + 1521), plus the evaluation's 2 alpha agreement = 2e-6 J and
+  // 4 eps (810.5 + 787.225).
   const double eps = std::numeric_limits<double>::epsilon();
-  const double by_hand =
-      std::sqrt(2.0) * acc * (1000 + 1521) + 2 * 1000 * agreement + 4 * eps * 1597.725;
+  const double by_hand = acc * (1000 + 1521) + 2 * 1000 * agreement + 4 * eps * 1597.725;
   EXPECT_NEAR(e.PeriodTolerance(), by_hand, 1e-12);
-  EXPECT_NEAR(e.PeriodTolerance(), 3.5672e-3, 1e-7);
+  EXPECT_NEAR(e.PeriodTolerance(), 2.523e-3, 1e-7);
   // The period from a tick below E_A,max is not checked: no tolerance.
   e.Observe(SliderRow(-0.89, 3.8, 0.96, 762.0, 12, acc), rates);
   EXPECT_TRUE(std::isnan(e.PeriodTolerance()));
-  // Three steps, |q| = 1.5 and |qdot| = 4: w_q = 1500, w_v = 400 * 4 = 1600.
+  // Three steps, |q| = 1.5 at the end and |qdot| = 4: 1000 * 1.5 + 400 * 4.
   e.Reset();
   e.Observe(SliderRow(0.0, 4.0, 0.90, 900.0, 20, acc), rates);
   e.Observe(SliderRow(-1.5, 4.0, 0.90, 900.0, 23, acc), rates);
-  EXPECT_NEAR(e.PeriodTolerance(),
-              3 * std::sqrt(2.0) * acc * (1500 + 1600) + 2e-6 + 4 * eps * 1800, 1e-12);
+  EXPECT_NEAR(e.PeriodTolerance(), 3 * acc * (1500 + 1600) + 2e-6 + 4 * eps * 1800, 1e-12);
+  // The gradient's and the scale's maxima at different ends: V_A's gradient
+  // 1000 at the start (d* = 0.95 <= d0, |q| = 0.9), none at the end (d* =
+  // 3.35 > d0) where |q| = 1.5: the larger gradient times the larger scale,
+  // 1000 * 1.5 (not the larger product, 1000 * 1), plus 400 * 4.
+  e.Reset();
+  e.Observe(SliderRow(-0.9, 4.0, 0.95, 850.0, 0, acc), rates);
+  e.Observe(SliderRow(1.5, 4.0, 3.35, 800.0, 1, acc), rates);
+  EXPECT_NEAR(e.PeriodTolerance(), acc * (1500 + 1600) + 2e-6 + 4 * eps * 1650, 1e-12);
   // Out of the potential's range (d* > d0 at both ends) V_A has no gradient.
   e.Reset();
   e.Observe(SliderRow(0.5, 4.5, 2.35, 1012.5, 0, acc), rates);
   e.Observe(SliderRow(0.5045, 4.5, 2.3545, 1012.5, 1, acc), rates);
-  EXPECT_NEAR(e.PeriodTolerance(), std::sqrt(2.0) * acc * (450 * 4.5) + 2e-6 + 4 * eps * 2025,
-              1e-12);
+  EXPECT_NEAR(e.PeriodTolerance(), acc * (450 * 4.5) + 2e-6 + 4 * eps * 2025, 1e-12);
   // An integrator without error control (eigen-rk4): nothing to derive.
   e.Reset();
   e.Observe(SliderRow(-0.9, 3.9, 0.95, 810.5, 0, NAN), rates);

@@ -263,7 +263,9 @@ void ExpectBenchmarkRisesWithinTheBound(const char* file, long budget, uint64_t 
   EXPECT_EQ(runs, r.simulations);
   EXPECT_GT(worst, 0) << file;
   EXPECT_LE(worst, below) << file;
-  if (above > 0) EXPECT_LE(worst_above, b.rise_above_ceiling) << file;
+  if (above > 0) {
+    EXPECT_LE(worst_above, b.rise_above_ceiling) << file;
+  }
   std::printf("%s at %.0f Hz, the benchmark search (seed %llu, %ld simulations, %ld violating): "
               "largest rise in one period %.4g J (B2 allows %.4g J, ratio %.3g); %ld runs with "
               "unsaturated ticks at or above E_A,max, largest rise from them %.4g J (B1 %.4g J)\n",

@@ -363,7 +363,7 @@ TEST(FastPlant, SaturationAgreesWithSimbody) {
   EXPECT_DOUBLE_EQ(fast.trace.back().f_applied[3], 30000.0);
   const Deviation dev = Compare(ref, fast);
   EXPECT_GT((fast.trace.back().q - s.q0).norm(), 0.05) << "the arm moves";
-  std::printf("saturated push: stops %d/%d ticks, first at %.4f/%.4f s, excursion %.3g/%.3g\n",
+  std::printf("saturated push: stops %ld/%ld ticks, first at %.4f/%.4f s, excursion %.3g/%.3g\n",
               ref.stop_ticks, fast.stop_ticks, ref.first_stop_time, fast.first_stop_time,
               ref.max_range_excursion, fast.max_range_excursion);
   // The push holds a joint in its end stop from 0.18 s on: both plants engage
@@ -406,8 +406,11 @@ TEST(FastPlant, EndStopHoldsAJointPushedIntoIt) {
     EXPECT_NEAR(last.q[0], resting, 1e-5);
     EXPECT_NEAR(last.qdot[0], 0.0, 1e-3);
     EXPECT_GT(last.range_excursion, 0.0);
-    for (const TraceRow& row : r->trace)
-      if (row.t < r->first_stop_time - 1e-9) EXPECT_EQ(row.range_excursion, 0.0) << row.t;
+    for (const TraceRow& row : r->trace) {
+      if (row.t < r->first_stop_time - 1e-9) {
+        EXPECT_EQ(row.range_excursion, 0.0) << row.t;
+      }
+    }
   }
   std::printf("turn into its stop: first at %.3f/%.3f s, overshoot %.4g/%.4g rad, rests at "
               "%.7f/%.7f (upper + 1 mrad = %.7f)\n",
