@@ -93,6 +93,18 @@ struct QueryResult::Scratch {
   std::vector<int> piece_order;           // each pair's piece pairs by lower bound
   internal::FastSolverPtr solver;
   std::string num, den;                   // exact tier's fraction of one piece pair
+  // Carried from the last fast-tier query on this scratch: each body's pose
+  // (its bounding sphere's centre and its rotation) and a lower bound of
+  // each pair's distance there. A pair can come no closer than that bound
+  // minus how far its two bodies' spheres moved since, so a pair whose
+  // carried bound exceeds both the cutoff and the best distance so far is
+  // skipped: it could neither be within the cutoff nor the closest.
+  bool have_carried{false};
+  std::vector<Eigen::Vector3d> prev_center_W;
+  std::vector<Eigen::Matrix3d> prev_R;
+  std::vector<double> carried_lb;  // per pair, at the last query [m]
+  std::vector<double> carried;     // per pair, moved to this query [m]
+  std::vector<double> evaluated_lb;  // per pair evaluated by this query, else NaN [m]
 };
 
 CollisionWorld::CollisionWorld(std::vector<CollisionBody> bodies,
@@ -199,6 +211,11 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
     s->pair_lb.resize(w.pairs.size());
     s->order.reserve(w.pairs.size());
     s->piece_order.resize(w.piece_pairs.size());
+    s->prev_center_W.resize(w.bodies.size());
+    s->prev_R.resize(w.bodies.size());
+    s->carried_lb.resize(w.pairs.size());
+    s->carried.resize(w.pairs.size());
+    s->evaluated_lb.resize(w.pairs.size());
     s->solver = internal::MakeFastSolver();
     out->scratch = std::move(s);
   }
@@ -222,6 +239,23 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
   for (std::size_t k = 0; k < w.flat_piece.size(); ++k) {
     s.center_W[k] = X_WB[w.flat_body[k]] * w.flat_piece[k]->bounding_center();
   }
+  // The carried bounds, moved to these poses: a point of body i's sphere
+  // (centre c, radius r) moves by at most |X c - X' c| + |R - R'|_F r, and a
+  // pair's distance falls by at most its two bodies' moves. Fast tier only
+  // (the exact tier's callers ask for every pair's exact value).
+  const bool carry = backend == Backend::kFast;
+  const bool use_carried = carry && s.have_carried;
+  if (use_carried) {
+    for (int p = 0; p < np; ++p) {
+      const auto [a, b] = w.pairs[p];
+      const double move_a = (s.body_center_W[a] - s.prev_center_W[a]).norm() +
+                            (X_WB[a].linear() - s.prev_R[a]).norm() * w.body_radius[a];
+      const double move_b = (s.body_center_W[b] - s.prev_center_W[b]).norm() +
+                            (X_WB[b].linear() - s.prev_R[b]).norm() * w.body_radius[b];
+      s.carried[p] = s.carried_lb[p] - move_a - move_b;
+    }
+  }
+  for (int p = 0; p < np; ++p) s.evaluated_lb[p] = NAN;
 
   out->within.clear();
   out->narrow_phase_calls = 0;
@@ -261,10 +295,14 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
     double pair_best = kInf, pair_signed = kInf;
     int pair_k = -1;
     std::string pair_num, pair_den;  // stay empty (no allocation) on the fast tier
+    double rest_lb = kInf;  // the smallest bound of the piece pairs not evaluated
     for (int i = 0; i < n; ++i) {
       const int k = order[i];
       const double lb = s.piece_lb[k];
-      if (lb > pair_best || (lb > cutoff && lb > best)) break;
+      if (lb > pair_best || (lb > cutoff && lb > best)) {
+        rest_lb = lb;
+        break;
+      }
       const PiecePair& pp = w.piece_pairs[k];
       NarrowPhase(*w.flat_piece[pp.flat_a], X_WB[a], *w.flat_piece[pp.flat_b], X_WB[b], backend,
                   &s, &d);
@@ -281,6 +319,10 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
       }
     }
     if (pair_k < 0) return;
+    // The pair's distance is at least its best piece pair's, up to the fast
+    // tier's duality gap (at most 1e-10 m, else the exact tier answered), and
+    // at least the bound of the piece pairs left out; none in contact.
+    s.evaluated_lb[p] = pair_signed > 0 ? std::min(pair_best - 1e-10, rest_lb) : -kInf;
     const bool is_within = pair_best <= cutoff;
     const bool is_best = !have_best || Better(pair_d, best, best_signed);
     if (!is_within && !is_best) return;
@@ -319,8 +361,26 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
   for (int p : s.order) {
     // Bounds increase and d* only decreases: no later pair can matter.
     if (s.pair_lb[p] > cutoff && s.pair_lb[p] > best) break;
+    // Its carried bound shows it can matter neither: its distance would be
+    // above best, so the result is the same without it.
+    if (use_carried && s.carried[p] > cutoff && s.carried[p] > best) continue;
     evaluate_pair(p);
   }
+  // Carry this query's bounds to the next one: an evaluated pair's own, else
+  // the better of the moved carried bound and this query's sphere bound;
+  // 1e-9 m below, for the rounding of the moves and the bounds.
+  if (carry) {
+    for (int p = 0; p < np; ++p) {
+      double lb = s.evaluated_lb[p];
+      if (std::isnan(lb)) lb = use_carried ? std::max(s.carried[p], s.pair_lb[p]) : s.pair_lb[p];
+      s.carried_lb[p] = lb - 1e-9;
+    }
+    for (std::size_t i = 0; i < w.bodies.size(); ++i) {
+      s.prev_center_W[i] = s.body_center_W[i];
+      s.prev_R[i] = X_WB[i].linear();
+    }
+  }
+  s.have_carried = carry;
   // Report `within` in pair order, independent of the broad phase's order.
   std::sort(out->within.begin(), out->within.end(),
             [](const PairResult& x, const PairResult& y) { return x.pair < y.pair; });

@@ -83,7 +83,10 @@ class CollisionWorld {
   /// Fills out->closest with the globally closest pair and out->within with
   /// every pair whose distance is <= `cutoff` [m]. Pairs whose bounding
   /// volumes are farther apart than both the cutoff and the best distance so
-  /// far are skipped.
+  /// far are skipped, and so are pairs whose distance at `out`'s previous
+  /// fast-tier query, less how far their bodies have moved since, is (the
+  /// result is the same bit for bit: such a pair could be neither within the
+  /// cutoff nor the closest).
   /// @throws std::invalid_argument if X_WB.size() != num_bodies() or there are no pairs.
   void Query(const std::vector<Eigen::Isometry3d>& X_WB, double cutoff, Backend backend,
              QueryResult* out) const;

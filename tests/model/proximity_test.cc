@@ -362,6 +362,56 @@ namespace {
 // the very d*, pair and witness points of a query that computes every pair
 // (cutoff +inf), bit for bit, with fewer narrow phases: the d* refinement of
 // the falsifier relies on it (analysis/falsification/robustness.cc).
+// The bounds a QueryResult carries from one query to the next (skipping a
+// pair whose carried bound shows it can be neither within the cutoff nor the
+// closest) change no result: along random walks in joint space (steps of a
+// control tick at up to 3 rad/s, and jumps), a query that carries them gives
+// bit for bit what a fresh QueryResult gives, for the closest pair alone
+// (AP+), with the cutoff d0 (AP), and with exact-tier queries in between;
+// and on the small steps it hands fewer piece pairs to the narrow phase.
+TEST_F(ProximityTest, CarriedBoundsChangeNoResult) {
+  std::mt19937_64 rng(11);
+  auto data = model_->MakeData();
+  std::uniform_real_distribution<double> u(-1, 1);
+  long carried_calls = 0, fresh_calls = 0;
+  for (const double cutoff : {-std::numeric_limits<double>::infinity(), kCutoff}) {
+    geometry::QueryResult carried;
+    Eigen::VectorXd q = RandomQ(rng);
+    for (int k = 0; k < 4000; ++k) {
+      if (k % 500 == 499) {
+        q = RandomQ(rng);  // a jump
+      } else {
+        for (int i = 0; i < q.size(); ++i) q[i] += 3e-3 * u(rng);
+      }
+      const std::vector<Eigen::Isometry3d> X = SetQ(q, data.get());
+      if (k % 97 == 0) {  // an exact query on the same result drops the carried bounds
+        world().Query(X, cutoff, Backend::kExact, &carried);
+      }
+      world().Query(X, cutoff, Backend::kFast, &carried);
+      geometry::QueryResult fresh;
+      world().Query(X, cutoff, Backend::kFast, &fresh);
+      const std::string ctx = Describe(11, k, q);
+      ASSERT_EQ(carried.closest.pair, fresh.closest.pair) << ctx;
+      ASSERT_EQ(carried.closest.piece_a, fresh.closest.piece_a) << ctx;
+      ASSERT_EQ(carried.closest.piece_b, fresh.closest.piece_b) << ctx;
+      ASSERT_EQ(carried.closest.distance, fresh.closest.distance) << ctx;
+      ASSERT_EQ(carried.closest.signed_distance, fresh.closest.signed_distance) << ctx;
+      ASSERT_EQ(carried.closest.p_WA, fresh.closest.p_WA) << ctx;
+      ASSERT_EQ(carried.closest.p_WB, fresh.closest.p_WB) << ctx;
+      ASSERT_EQ(carried.within.size(), fresh.within.size()) << ctx;
+      for (std::size_t i = 0; i < fresh.within.size(); ++i) {
+        ASSERT_EQ(carried.within[i].pair, fresh.within[i].pair) << ctx;
+        ASSERT_EQ(carried.within[i].distance, fresh.within[i].distance) << ctx;
+      }
+      carried_calls += carried.narrow_phase_calls;
+      fresh_calls += fresh.narrow_phase_calls;
+    }
+  }
+  std::cout << "narrow-phase calls with carried bounds " << carried_calls << ", without "
+            << fresh_calls << "\n";
+  EXPECT_LT(carried_calls, fresh_calls);
+}
+
 TEST(ClosestOnly, SameClosestPairAsEveryPair) {
   const RobotModel model(LoadRobotDescription(BuiltinRobotPath()));
   std::mt19937_64 rng(3);
