@@ -102,6 +102,7 @@ struct QueryResult::Scratch {
   bool have_carried{false};
   std::vector<Eigen::Vector3d> prev_center_W;
   std::vector<Eigen::Matrix3d> prev_R;
+  std::vector<double> body_move;   // per body, how far its sphere moved since [m]
   std::vector<double> carried_lb;  // per pair, at the last query [m]
   std::vector<double> carried;     // per pair, moved to this query [m]
   std::vector<double> evaluated_lb;  // per pair evaluated by this query, else NaN [m]
@@ -213,6 +214,7 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
     s->piece_order.resize(w.piece_pairs.size());
     s->prev_center_W.resize(w.bodies.size());
     s->prev_R.resize(w.bodies.size());
+    s->body_move.resize(w.bodies.size());
     s->carried_lb.resize(w.pairs.size());
     s->carried.resize(w.pairs.size());
     s->evaluated_lb.resize(w.pairs.size());
@@ -246,13 +248,13 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
   const bool carry = backend == Backend::kFast;
   const bool use_carried = carry && s.have_carried;
   if (use_carried) {
+    for (std::size_t i = 0; i < w.bodies.size(); ++i) {
+      s.body_move[i] = (s.body_center_W[i] - s.prev_center_W[i]).norm() +
+                       (X_WB[i].linear() - s.prev_R[i]).norm() * w.body_radius[i];
+    }
     for (int p = 0; p < np; ++p) {
       const auto [a, b] = w.pairs[p];
-      const double move_a = (s.body_center_W[a] - s.prev_center_W[a]).norm() +
-                            (X_WB[a].linear() - s.prev_R[a]).norm() * w.body_radius[a];
-      const double move_b = (s.body_center_W[b] - s.prev_center_W[b]).norm() +
-                            (X_WB[b].linear() - s.prev_R[b]).norm() * w.body_radius[b];
-      s.carried[p] = s.carried_lb[p] - move_a - move_b;
+      s.carried[p] = s.carried_lb[p] - s.body_move[a] - s.body_move[b];
     }
   }
   for (int p = 0; p < np; ++p) s.evaluated_lb[p] = NAN;

@@ -124,8 +124,7 @@ int RunCertify(const CertifyOptions& o) {
   analysis::Evidence& e = *run;
   const std::string evidence = out + "/evidence.json", junit = out + "/junit.xml",
                     report = out + "/report.html";
-  if (o.plots && (e.method == analysis::Method::kApPlus ||
-                  e.method == analysis::Method::kApPlusSwitch)) {
+  if (o.plots && analysis::HasEnergyLaw(e.method)) {
     reports::PlotCertifiedZones(e, provenance, out + "/figures");
     e.figures.insert(e.figures.begin(),
                      {"figures/fig2_zones.png",

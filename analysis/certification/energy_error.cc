@@ -35,11 +35,9 @@ void EnergyErrorBound::Observe(const TraceRow& row, ContinuousDistanceBound& rat
   // Only a period that starts above E_A,max is checked: the weights are
   // needed at its two ends alone.
   const bool checked_end = have_prev_ && E_prev_ > p_.E_A_max;
+  tolerance_ = NAN;
   if (!(E > p_.E_A_max) && !checked_end) {
-    tolerance_ = NAN;
-    steps_prev_ = row.integrator_steps;
-    E_prev_ = E;
-    have_prev_ = true;
+    Remember(row, E);
     return;
   }
   // dE/dqdot = M qdot (T = 1/2 qdot^T M qdot), each component scaled by
@@ -57,25 +55,21 @@ void EnergyErrorBound::Observe(const TraceRow& row, ContinuousDistanceBound& rat
   // error's reach changes nothing.
   const bool in_range = !(row.diag.d_star > p_.d0);
   if (in_range) rates.CalcDistanceRates(row.q, &G_);
-  // dT/dq_j by central differences of M (T is smooth in q).
+  // dT/dq_j by central differences of T (smooth in q), the model's own.
   q_ = row.q;
+  const auto T_at = [&](double qj, int j) {
+    q_[j] = qj;
+    model_.SetState(q_, row.qdot, data_.get());
+    return model_.CalcKineticEnergy(*data_);
+  };
   for (int j = 0; j < n_; ++j) {
     const double step = 1e-6 * std::max(1.0, std::abs(row.q[j]));
-    q_[j] = row.q[j] + step;
-    model_.SetState(q_, row.qdot, data_.get());
-    model_.CalcMassMatrix(*data_, &M_);
-    Mv_.noalias() = M_ * row.qdot;
-    const double T_plus = 0.5 * row.qdot.dot(Mv_);
-    q_[j] = row.q[j] - step;
-    model_.SetState(q_, row.qdot, data_.get());
-    model_.CalcMassMatrix(*data_, &M_);
-    Mv_.noalias() = M_ * row.qdot;
-    const double T_minus = 0.5 * row.qdot.dot(Mv_);
+    const double T_plus = T_at(row.q[j] + step, j);
+    const double T_minus = T_at(row.q[j] - step, j);
     q_[j] = row.q[j];
     const double dT = std::abs(T_plus - T_minus) / (2 * step);
     g_cur_[j] = dT + (in_range ? p_.alpha * G_[j] : 0.0);
   }
-  tolerance_ = NAN;
   if (checked_end && std::isfinite(row.integrator_accuracy)) {
     // I1, I2: each accepted step's local error is at most its estimate, and
     // the larger of that estimate's RMS norms over q and over qdot (n
@@ -98,6 +92,10 @@ void EnergyErrorBound::Observe(const TraceRow& row, ContinuousDistanceBound& rat
   }
   std::swap(g_prev_, g_cur_);
   std::swap(s_prev_, s_cur_);
+  Remember(row, E);
+}
+
+void EnergyErrorBound::Remember(const TraceRow& row, double E) {
   steps_prev_ = row.integrator_steps;
   E_prev_ = E;
   have_prev_ = true;

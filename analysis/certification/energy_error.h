@@ -52,6 +52,8 @@ class EnergyErrorBound {
   void Reset() { have_prev_ = false; tolerance_ = NAN; }
 
  private:
+  void Remember(const TraceRow& row, double E);  // the tick as the next period's start
+
   const model::RobotModel& model_;
   ApPlusParams p_;
   double distance_agreement_;

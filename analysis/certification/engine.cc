@@ -64,7 +64,7 @@ Certification::Certification(const CertifyConfig& c, CertificationOptions o,
   if (!c.scenarios.empty()) e_.configured_rate = c.scenarios.front().control_rate;
   // The sampled-data precondition, before any simulation (its own stream of
   // the master seed for the sampled configurations).
-  if ((c.method == Method::kApPlus || c.method == Method::kApPlusSwitch) && e_.configured_rate > 0) {
+  if (HasEnergyLaw(c.method) && e_.configured_rate > 0) {
     e_.sampled_data_maxima = SampleSampledDataMaxima(model, c.params.ap_plus.VcHat(),
                                                      DeriveSeed(c.seed, kSampledDataStream));
     e_.sampled_data = BoundSampledData(e_.sampled_data_maxima, c.method, c.params.ap_plus,

@@ -36,7 +36,7 @@ InvariantMonitor::InvariantMonitor(Method method, const SafetyParams& params,
     : method_(method),
       p_(params.ap_plus),
       tol_(tol),
-      energy_law_(method == Method::kApPlus || method == Method::kApPlusSwitch) {}
+      energy_law_(HasEnergyLaw(method)) {}
 
 void InvariantMonitor::Observe(const TraceRow& row) { Observe(row, NAN); }
 
@@ -64,7 +64,7 @@ void InvariantMonitor::Observe(const TraceRow& row, double rise_tolerance) {
   if (have_prev_ && prev_E_ > p_.E_A_max) {
     ++rise_ticks_;
     const bool derived = std::isfinite(rise_tolerance);
-    ++(derived ? derived_ticks_ : constant_ticks_);
+    if (!derived) ++constant_ticks_;
     const double limit = derived ? rise_tolerance : tol_.energy_rise * p_.VcHat();
     const double rise = d.E_A - prev_E_;
     if (rise - limit > max_excess_) {
@@ -171,12 +171,11 @@ std::vector<InvariantResult> InvariantMonitor::Finish(const SimulationResult& re
             : "while E_A > E_A,max, E_A rises by at most tol * V_c_hat per tick (eqs. 19-22; "
               "no error control to derive the tolerance from: eigen-rk4, or continuous control's "
               "interpolated states)";
-    InvariantResult r = AboveCeiling(
+    out.push_back(AboveCeiling(
         "dissipation", rule, "no energy regulation for method ",
         "E_A never exceeded E_A,max: nothing to dissipate",
         "largest rise against its tolerance: %.3g J (allowed %.3g J there, t = %.3f s)",
-        " ticks above E_A,max", rise_limit_, rise_ticks_, max_rise_, t_rise_);
-    out.push_back(r);
+        " ticks above E_A,max", rise_limit_, rise_ticks_, max_rise_, t_rise_));
   }
   out.push_back(AboveCeiling("limiting",
                              "|f_o^L| = 0 whenever E_A >= E_A,max (eqs. 18, 19), and the command "

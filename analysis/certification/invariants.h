@@ -139,9 +139,9 @@ class InvariantMonitor {
   double max_E_{-INFINITY}, t_max_E_{NAN};
   double min_d_{INFINITY}, t_min_d_{NAN};
   // Dissipation: the period whose rise most exceeds its tolerance, that
-  // rise and tolerance; the periods with a derived tolerance and without.
+  // rise and tolerance; the periods judged by the config's constant.
   double max_excess_{-INFINITY}, max_rise_{NAN}, rise_limit_{NAN}, t_rise_{NAN};
-  long rise_ticks_{0}, derived_ticks_{0}, constant_ticks_{0};
+  long rise_ticks_{0}, constant_ticks_{0};
   double max_fol_{-INFINITY}, t_fol_{NAN};
   long fol_ticks_{0};
   long ticks_{0};

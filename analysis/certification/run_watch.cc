@@ -13,7 +13,7 @@ RunWatch::RunWatch(Method method, const SafetyParams& params, const InvariantTol
       distance(&model, method == Method::kAp ? params.ap.d0 : params.ap_plus.d0),
       bound(model, tol.distance_bound),
       energy_error(model, params.ap_plus, tol.distance_agreement),
-      energy_law_(method == Method::kApPlus || method == Method::kApPlusSwitch),
+      energy_law_(HasEnergyLaw(method)),
       label_(std::move(label)),
       duration_(duration),
       progress_(std::move(progress)) {}

@@ -20,7 +20,7 @@ std::string ParamsHash(Method method, const SafetyParams& p) {
     }
   };
   if (method == Method::kAp) add(ApParamFields(), p.ap);
-  if (method == Method::kApPlus || method == Method::kApPlusSwitch)
+  if (HasEnergyLaw(method))
     add(ApPlusParamFields(), p.ap_plus);
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx",

@@ -118,7 +118,7 @@ bool ParseViolation(const std::string& name, Violation* v) {
 }
 
 bool PreconditionsHold(const Scenario& s) {
-  return (s.method == Method::kApPlus || s.method == Method::kApPlusSwitch) &&
+  return HasEnergyLaw(s.method) &&
          !AnyUnsafe(s.params.Warnings(s.method));
 }
 
@@ -201,8 +201,7 @@ Evaluation EvaluateInput(const Scenario& scenario, const InputMapping& mapping,
   options.q0 = &ev.q0;
   options.qdot0 = &ev.qdot0;
   options.max_wall_s = max_wall_s;
-  const bool energy_law = scenario.method == Method::kApPlus ||
-                         scenario.method == Method::kApPlusSwitch;
+  const bool energy_law = HasEnergyLaw(scenario.method);
   const auto note_violation = [&rb](Margin m, double t) {
     if (rb.broken == Margin::kNone) rb.broken = m, rb.violation_time = t;
   };

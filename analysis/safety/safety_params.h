@@ -42,6 +42,12 @@ enum class Method {
 /// "none", "ap", "ap+", "ap+switch".
 const char* ToString(Method method);
 
+/// Whether the method regulates E_A (AP+ and the switching law): the energy
+/// bound of eq. 11 and the invariants above E_A,max apply to it.
+inline bool HasEnergyLaw(Method method) {
+  return method == Method::kApPlus || method == Method::kApPlusSwitch;
+}
+
 /// Parses the spellings returned by ToString(Method). Returns false (and
 /// leaves *method untouched) for anything else.
 bool ParseMethod(const std::string& text, Method* method);

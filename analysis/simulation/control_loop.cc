@@ -42,8 +42,7 @@ void ControlLoop::Tick(double t, const Eigen::VectorXd& q, const Eigen::VectorXd
   const SafetyInput in{q, qdot, f_o_, M_, g_, prox_};
   module_->Compute(in, &f_, &diag_);
   nominal_influence_ = NAN;
-  if (probe_nominal_ && (scenario_.method == Method::kApPlus ||
-                         scenario_.method == Method::kApPlusSwitch)) {
+  if (probe_nominal_ && HasEnergyLaw(scenario_.method)) {
     const double E_max = scenario_.params.ap_plus.E_A_max;
     const bool cut = scenario_.method == Method::kApPlus ? diag_.E_A >= E_max : diag_.E_A > E_max;
     if (cut) {

@@ -24,7 +24,7 @@ std::string NumericKeys(Method m) {
       if (f.number) keys += std::string(keys.empty() ? "" : ", ") + f.key;
   };
   if (m == Method::kAp) add(ApParamFields());
-  if (m == Method::kApPlus || m == Method::kApPlusSwitch) add(ApPlusParamFields());
+  if (HasEnergyLaw(m)) add(ApPlusParamFields());
   return keys;
 }
 

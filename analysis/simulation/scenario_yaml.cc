@@ -24,7 +24,7 @@ YAML::Node MethodNode(Method method, const SafetyParams& p) {
   YAML::Node m;
   m["name"] = ToString(method);
   if (method == Method::kAp) WriteFields(ApParamFields(), p.ap, &m);
-  if (method == Method::kApPlus || method == Method::kApPlusSwitch)
+  if (HasEnergyLaw(method))
     WriteFields(ApPlusParamFields(), p.ap_plus, &m);
   return m;
 }
