@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -146,6 +147,49 @@ void BM_ControlTickModel(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_ControlTickModel)->Unit(benchmark::kMicrosecond);
+
+// One evaluation of the fast plant's qddot at a state: by the mass matrix
+// (SetState, the Jacobians' M, g, c, Eigen's LLT) and by CalcForwardDynamics
+// (SetState, CRBA, RNEA, L D L^T).
+void BM_QddotByMassMatrix(benchmark::State& state) {
+  const M545& r = Robot();
+  auto data = r.model.MakeData();
+  const int n = r.model.num_dofs();
+  const Eigen::VectorXd qdot = Eigen::VectorXd::Constant(n, 0.1);
+  const Eigen::VectorXd tau = Eigen::VectorXd::Constant(n, 1000);
+  Eigen::MatrixXd M(n, n);
+  Eigen::VectorXd g(n), c(n), qddot(n);
+  Eigen::LLT<Eigen::MatrixXd> llt(n);
+  int k = 0;
+  for (auto _ : state) {
+    r.model.SetState(r.configurations[k], qdot, data.get());
+    r.model.CalcDynamicsTerms(*data, &M, &g, &c);
+    qddot = tau - c - g;
+    llt.compute(M);
+    llt.solveInPlace(qddot);
+    benchmark::DoNotOptimize(qddot.data());
+    k = (k + 1) % kConfigurations;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_QddotByMassMatrix)->Unit(benchmark::kMicrosecond);
+
+void BM_QddotByRecursive(benchmark::State& state) {
+  const M545& r = Robot();
+  auto data = r.model.MakeData();
+  const int n = r.model.num_dofs();
+  const Eigen::VectorXd qdot = Eigen::VectorXd::Constant(n, 0.1);
+  const Eigen::VectorXd tau = Eigen::VectorXd::Constant(n, 1000);
+  Eigen::VectorXd qddot(n);
+  int k = 0;
+  for (auto _ : state) {
+    r.model.CalcForwardDynamics(r.configurations[k], qdot, tau, data.get(), &qddot);
+    benchmark::DoNotOptimize(qddot.data());
+    k = (k + 1) % kConfigurations;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_QddotByRecursive)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace apverify::model

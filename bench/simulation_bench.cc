@@ -84,6 +84,37 @@ void BM_TickAp(benchmark::State& state) { Tick(state, Method::kAp); }
 BENCHMARK(BM_TickApPlus);
 BENCHMARK(BM_TickAp);
 
+// The tick as a simulation sees it: the states of a 2 s closed-loop run at
+// 1 kHz (fast plant), ticked in their order, so that what a query carries to
+// the next one (bounds, GJK's warm start) is as in a run.
+void TickAlongRun(benchmark::State& state, Method method) {
+  const Scenario s = TaskScenario(method);
+  const auto controller = MakeTaskPdController(s.controller.task_pd, 5);
+  std::vector<Eigen::VectorXd> qs, vs;
+  {
+    ControlLoop loop(s, *controller);
+    FastPlant plant(loop.model(), FastPlant::Method::kRkMerson, 1e-6, 1e-3);
+    plant.Reset(0, s.q0, s.qdot0);
+    for (int k = 0; k < 2000; ++k) {
+      qs.push_back(plant.q());
+      vs.push_back(plant.qdot());
+      loop.Tick(1e-3 * k, plant.q(), plant.qdot());
+      if (!plant.AdvanceTo(1e-3 * (k + 1), loop.f_applied())) break;
+    }
+  }
+  ControlLoop loop(s, *controller);
+  size_t k = 0;
+  for (auto _ : state) {
+    loop.Tick(0.001 * static_cast<double>(k), qs[k % qs.size()], vs[k % qs.size()]);
+    benchmark::DoNotOptimize(loop.f_applied().data());
+    ++k;
+  }
+}
+void BM_TickApPlusAlongRun(benchmark::State& state) { TickAlongRun(state, Method::kApPlus); }
+void BM_TickApAlongRun(benchmark::State& state) { TickAlongRun(state, Method::kAp); }
+BENCHMARK(BM_TickApPlusAlongRun);
+BENCHMARK(BM_TickApAlongRun);
+
 // 2 s of the closed loop at 1 kHz: task-space controller, AP+, on the plant
 // the integrator type selects (Simbody's RK-Merson by default; eigen-*: the
 // fast plant of analysis/plant.h). Counters: the real-time factor, and per

@@ -106,6 +106,9 @@ struct QueryResult::Scratch {
   std::vector<double> carried_lb;  // per pair, at the last query [m]
   std::vector<double> carried;     // per pair, moved to this query [m]
   std::vector<double> evaluated_lb;  // per pair evaluated by this query, else NaN [m]
+  // Per piece pair, the fast tier's warm start: p_B - p_A at its last
+  // separated evaluation on this scratch (zero: none yet).
+  std::vector<Eigen::Vector3d> warm;
 };
 
 CollisionWorld::CollisionWorld(std::vector<CollisionBody> bodies,
@@ -183,10 +186,11 @@ const std::vector<std::pair<int, int>>& CollisionWorld::pairs() const { return i
 
 namespace {
 
-// Narrow phase of one piece pair by the given tier.
+// Narrow phase of one piece pair by the given tier; `warm` is the fast
+// tier's warm start of the piece pair (may be null).
 void NarrowPhase(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const ConvexPiece& b,
                  const Eigen::Isometry3d& X_WB, Backend backend, QueryResult::Scratch* s,
-                 internal::PieceDistance* d);
+                 internal::PieceDistance* d, Eigen::Vector3d* warm = nullptr);
 
 }  // namespace
 
@@ -218,6 +222,7 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
     s->carried_lb.resize(w.pairs.size());
     s->carried.resize(w.pairs.size());
     s->evaluated_lb.resize(w.pairs.size());
+    s->warm.assign(w.piece_pairs.size(), Eigen::Vector3d::Zero());
     s->solver = internal::MakeFastSolver();
     out->scratch = std::move(s);
   }
@@ -307,7 +312,7 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
       }
       const PiecePair& pp = w.piece_pairs[k];
       NarrowPhase(*w.flat_piece[pp.flat_a], X_WB[a], *w.flat_piece[pp.flat_b], X_WB[b], backend,
-                  &s, &d);
+                  &s, &d, out->warm_start ? &s.warm[k] : nullptr);
       ++out->narrow_phase_calls;
       if (pair_k < 0 || Better(d, pair_best, pair_signed)) {
         pair_best = d.distance;
@@ -428,9 +433,9 @@ namespace {
 
 void NarrowPhase(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const ConvexPiece& b,
                  const Eigen::Isometry3d& X_WB, Backend backend, QueryResult::Scratch* s,
-                 internal::PieceDistance* d) {
+                 internal::PieceDistance* d, Eigen::Vector3d* warm) {
   if (backend == Backend::kFast) {
-    internal::FastDistance(a, X_WA, b, X_WB, s->solver.get(), d);
+    internal::FastDistance(a, X_WA, b, X_WB, s->solver.get(), d, warm);
   } else {
     internal::ExactDistance(a, X_WA, b, X_WB, d, &s->num, &s->den);
   }

@@ -57,6 +57,13 @@ struct QueryResult {
   /// contacts, which a control loop cannot afford; overlapping pairs then
   /// have distance 0 and signed_distance 0.
   bool penetration_depth{false};
+  /// Whether the fast tier starts each piece pair's GJK from its separation
+  /// direction at this result's last query of it (on by default: a control
+  /// loop's small steps then need few GJK iterations). The distance is the
+  /// same to GJK's tolerance; where the closest points are not unique
+  /// (parallel faces) other ones may be returned, so a result then depends
+  /// on its query history (each simulation owns its own).
+  bool warm_start{true};
   /// Scratch of the broad phase and the fast tier; owned here so that a const
   /// CollisionWorld can serve several threads, each with its own result.
   struct Scratch;

@@ -84,7 +84,15 @@ struct PlacedConvex {
   const std::vector<fcl::Vector3d>* vertices;  // in the convex's frame C
   Eigen::Matrix3d R_WC;
   Eigen::Vector3d p_WC;
+  // GJK's first search direction, world (the first object's only).
+  Eigen::Vector3d first_dir{Eigen::Vector3d::UnitX()};
 };
+
+// libccd's first direction: the warm start's (libccd's own is +x).
+void FirstDirection(const void* obj1, const void* /*obj2*/, ccd_vec3_t* dir) {
+  const Eigen::Vector3d& d = static_cast<const PlacedConvex*>(obj1)->first_dir;
+  ccdVec3Set(dir, d.x(), d.y(), d.z());
+}
 
 // libccd support function of a placed fcl::Convexd: the vertex farthest
 // along the query direction. The same as FCL's supportConvex except that
@@ -198,7 +206,8 @@ std::shared_ptr<const FastGeometry> MakeFastGeometry(
 }
 
 void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const ConvexPiece& b,
-                  const Eigen::Isometry3d& X_WB, FastSolver* solver, PieceDistance* out) {
+                  const Eigen::Isometry3d& X_WB, FastSolver* solver, PieceDistance* out,
+                  Eigen::Vector3d* warm) {
   namespace fd = fcl::detail;
   const fcl::Convexd& ca = *PieceAccess::Fast(a).convex;
   const fcl::Convexd& cb = *PieceAccess::Fast(b).convex;
@@ -215,7 +224,7 @@ void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const Con
     // `new ccd_convex_t`, and the solver's sanity assertions (which
     // libfcl.so is built with: an abort, not an exception, in degenerate EPA
     // polytopes) follow this library's NDEBUG.
-    const PlacedConvex oa{&ca.getVertices(), X_WA.linear(), X_WA.translation()};
+    PlacedConvex oa{&ca.getVertices(), X_WA.linear(), X_WA.translation()};
     const PlacedConvex ob{&cb.getVertices(), X_WB.linear(), X_WB.translation()};
     ccd_t ccd;
     CCD_INIT(&ccd);
@@ -225,7 +234,28 @@ void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const Con
     ccd.dist_tolerance = solver->distance_tolerance;
     ccd.epa_tolerance = solver->epa_tolerance;
     ccd_simplex_t simplex;
-    if (fd::libccd_extension::__ccdGJK(&oa, &ob, &ccd, &simplex) != 0) {
+    // Warm start: the last separation's direction p_B - p_A is where the
+    // Minkowski difference A - B was nearest the origin. The distance loop
+    // starts from its support point, and the intersection test is needed
+    // only if the loop does not certify a separation: a distance d within a
+    // gap g < d shows |x| >= d - g > 0 for every point x of A - B. (The
+    // intersection test, if it runs, starts along the same direction.)
+    bool warm_done = false;
+    if (warm && warm->squaredNorm() > 0) {
+      oa.first_dir = *warm;
+      ccd.first_dir = &FirstDirection;
+      ccd_vec3_t dir;
+      ccdVec3Set(&dir, warm->x(), warm->y(), warm->z());
+      ccd_support_t first;
+      __ccdSupport(&oa, &ob, &dir, &ccd, &first);
+      ccdSimplexInit(&simplex);
+      ccdSimplexAdd(&simplex, &first);
+      d = GjkDistance(&oa, &ob, &ccd, &simplex, solver->gap_tolerance, &p1, &p2, &gap);
+      warm_done = std::isfinite(d) && gap <= solver->max_gap && d > gap && d > 1e-15;
+    }
+    if (warm_done) {
+      // Separated, from the warm start: d, p1 and p2 are set.
+    } else if (fd::libccd_extension::__ccdGJK(&oa, &ob, &ccd, &simplex) != 0) {
       // Separated: the distance and the nearest points (world).
       d = GjkDistance(&oa, &ob, &ccd, &simplex, solver->gap_tolerance, &p1, &p2, &gap);
     } else if (solver->penetration_depth) {
@@ -253,7 +283,14 @@ void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const Con
       !p_WA.allFinite() || !p_WB.allFinite()) {
     ExactDistance(a, X_WA, b, X_WB, out, nullptr, nullptr);
     out->from_exact_fallback = true;
+    if (warm) warm->setZero();
     return;
+  }
+  if (warm) {
+    if (d > 0)
+      *warm = p_WB - p_WA;
+    else
+      warm->setZero();
   }
   out->signed_distance = d;
   out->distance = d > 0 ? d : 0.0;

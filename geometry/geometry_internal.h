@@ -52,9 +52,14 @@ struct PieceDistance {
 };
 
 /// Fast tier (FCL). Falls back to the exact tier if FCL throws. Allocates
-/// nothing itself (FCL may; see fast_distance.cc).
+/// nothing itself (FCL may; see fast_distance.cc). `warm`, if given, is the
+/// pair's warm start: GJK begins along it when it is not zero, and it
+/// receives p_WB - p_WA of a separated result (zero otherwise). The distance
+/// is the same to GJK's tolerance either way; where the closest points are
+/// not unique (parallel faces) a warm start may return other ones.
 void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const ConvexPiece& b,
-                  const Eigen::Isometry3d& X_WB, FastSolver* solver, PieceDistance* out);
+                  const Eigen::Isometry3d& X_WB, FastSolver* solver, PieceDistance* out,
+                  Eigen::Vector3d* warm = nullptr);
 
 /// The same through stock fcl::distance() (GST_LIBCCD, signed, nearest
 /// points), without fallback; for tests that compare against FCL's own path

@@ -23,6 +23,7 @@ add_library(apverify_model
   pose_util.cc
   primitive_shapes.cc
   robot_dynamics.cc
+  robot_forward_dynamics.cc
   robot_model.cc
   robot_source.cc
   simbody_plant.cc

@@ -50,6 +50,14 @@ RobotModel::RobotModel(RobotDescription description)
       link.X_PJ.linear() = RotationFromRpy(jd.rpy);
       link.X_PJ.translation() = jd.xyz;
       link.axis = jd.axis;
+      {
+        Eigen::Matrix3d K;
+        K << 0, -jd.axis.z(), jd.axis.y(), jd.axis.z(), 0, -jd.axis.x(), -jd.axis.y(),
+            jd.axis.x(), 0;
+        link.A_K = link.X_PJ.linear() * K;
+        link.A_K2 = link.A_K * K;
+        link.axis_P = link.X_PJ.linear() * jd.axis;
+      }
       if (jd.type == JointType::kFixed && base_body_[p]) base_body_[c] = true;
       if (jd.type != JointType::kFixed) {
         link.dof = static_cast<int>(dofs_.size());
@@ -177,6 +185,20 @@ std::unique_ptr<ModelData> RobotModel::MakeData() const {
   data->alpha_.setZero(3, num_bodies());
   data->q_ = Eigen::VectorXd::Zero(n);
   data->qdot_ = Eigen::VectorXd::Zero(n);
+  ModelData::Recursive& R = data->recursive_;
+  R.R_WB.assign(num_bodies(), Eigen::Matrix3d::Identity());
+  R.p_WB.assign(num_bodies(), Eigen::Vector3d::Zero());
+  R.w_WB = R.p_WB;
+  R.v_WBo = R.p_WB;
+  R.m.assign(num_bodies(), 0.0);
+  for (auto* v : {&R.h, &R.acc_w, &R.acc_v, &R.f_n, &R.f_p})
+    v->assign(num_bodies(), Eigen::Vector3d::Zero());
+  R.J.assign(num_bodies(), Eigen::Matrix3d::Zero());
+  R.s_w.assign(n, Eigen::Vector3d::Zero());
+  R.s_v = R.s_w;
+  R.M.setZero(n, n);  // entries of dofs on different branches stay 0
+  R.rhs.setZero(n);
+  R.ldlt.Resize(n);
   // Every link once, the fixed base's included: SetState and the dynamics
   // leave those (constant) entries as they are from here on.
   for (const Link& l : links_) LinkKinematics(l, data->q_, data->qdot_, data.get());

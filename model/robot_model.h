@@ -10,6 +10,7 @@
 #include "geometry/collision_world.h"
 #include "model/description.h"
 #include "model/proximity.h"
+#include "model/small_ldlt.h"
 
 namespace apverify::model {
 
@@ -100,6 +101,19 @@ class RobotModel {
   /// Coriolis and centrifugal generalized forces c(q, qdot), so that
   /// M qddot + c + (-tau_gravity) = tau.
   void CalcBiasForces(const ModelData& data, Eigen::VectorXd* c) const;
+  /// Forward dynamics at (q, qdot), allocation free
+  /// (model/robot_forward_dynamics.cc): qddot = M^-1 (tau - c - g), tau every
+  /// generalized force but gravity's and the bias forces (the fast plant's),
+  /// by the recursive algorithms: the kinematics, composite rigid bodies for
+  /// M and Newton-Euler for c + g, then M = L D L^T. Uses the data as
+  /// scratch only: its state (SetState's) is left as it was. Equal to
+  /// solving with CalcDynamicsTerms' M, g, c to round-off, not bit for bit;
+  /// NaN where M is not positive definite (a state that is not finite).
+  /// @throws std::invalid_argument if a size is not num_dofs().
+  void CalcForwardDynamics(const Eigen::Ref<const Eigen::VectorXd>& q,
+                           const Eigen::Ref<const Eigen::VectorXd>& qdot,
+                           const Eigen::Ref<const Eigen::VectorXd>& tau, ModelData* data,
+                           Eigen::VectorXd* qddot) const;
   /// Kinetic energy T = 1/2 qdot^T M qdot [J].
   double CalcKineticEnergy(const ModelData& data) const;
   /// Gravitational potential V_g = -sum m_i g . p_com,i [J] (moving bodies;
@@ -143,6 +157,11 @@ class RobotModel {
     JointType type{JointType::kFixed};
     Eigen::Isometry3d X_PJ{Eigen::Isometry3d::Identity()};  // joint frame in the parent
     Eigen::Vector3d axis{Eigen::Vector3d::UnitZ()};          // in the joint (= child) frame
+    // For CalcForwardDynamics' kinematics: the joint frame's rotation A, and
+    // A K, A K^2 with K = [axis]x (Rodrigues: A R(q) = A + sin q A K +
+    // (1 - cos q) A K^2), and the axis in the parent frame, A axis.
+    Eigen::Matrix3d A_K{Eigen::Matrix3d::Zero()}, A_K2{Eigen::Matrix3d::Zero()};
+    Eigen::Vector3d axis_P{Eigen::Vector3d::UnitZ()};
   };
   std::vector<Link> links_;
   // The links of the fixed base (the root and what is welded to it) have
@@ -181,6 +200,24 @@ class ModelData {
   // of mass's Jacobian and I_W times those of its rotation's.
   mutable std::vector<Eigen::Vector3d> jv_, ijw_;
   mutable Eigen::Matrix3Xd acc_, alpha_;  // per body: bias accelerations
+  // Scratch of CalcForwardDynamics (world coordinates about the origin).
+  struct Recursive {
+    // Per body: pose (rotation, origin), angular velocity, origin velocity.
+    std::vector<Eigen::Matrix3d> R_WB;
+    std::vector<Eigen::Vector3d> p_WB, w_WB, v_WBo;
+    // Per body: mass, first moment and rotational inertia about the origin
+    // (the body's, then its subtree's), acceleration at qddot = 0, and the
+    // force (angular, linear) on it, then on its subtree.
+    std::vector<double> m;
+    std::vector<Eigen::Vector3d> h, acc_w, acc_v, f_n, f_p;
+    std::vector<Eigen::Matrix3d> J;
+    // Per dof: the motion subspace (angular, linear).
+    std::vector<Eigen::Vector3d> s_w, s_v;
+    Eigen::MatrixXd M;    // the mass matrix
+    Eigen::VectorXd rhs;  // tau - c - g
+    SmallLdlt ldlt;
+  };
+  mutable Recursive recursive_;
 };
 
 }  // namespace apverify::model

@@ -37,14 +37,12 @@ FastPlant::FastPlant(const model::RobotModel& model, Method method, double accur
     throw std::invalid_argument("FastPlant: max_step = " + std::to_string(max_step) +
                                 "; must be >= 0");
   const int n = model.num_dofs();
-  for (Eigen::VectorXd* v : {&q_, &v_, &q1_, &v1_, &qs_, &vs_, &g_, &c_, &rhs_, &acc_})
-    v->setZero(n);
+  for (Eigen::VectorXd* v : {&q_, &v_, &q1_, &v1_, &qs_, &vs_, &rhs_, &acc_}) v->setZero(n);
   damping_.resize(n);
   for (int i = 0; i < n; ++i) damping_[i] = model.dofs()[i].damping;
   kq_.setZero(n, 5);
   kv_.setZero(n, 5);
-  M_.setIdentity(n, n);
-  llt_.compute(M_);  // sizes its storage once
+  ldlt_.Resize(n);
 }
 
 FastPlant::~FastPlant() = default;
@@ -65,22 +63,30 @@ void FastPlant::Reset(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&
 
 void FastPlant::CalcAcceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                                  const Eigen::VectorXd& f, Eigen::VectorXd* qddot) {
-  model_.SetState(q, qdot, data_.get());
-  model_.CalcDynamicsTerms(*data_, &M_, &g_, &c_);
-  Solve(q, qdot, f, M_, g_, c_, qddot);
+  ++evaluations_;
+  // M qddot + c + g = f - D qdot + f_stop, by the recursive algorithms.
+  AppliedForces(q, qdot, f);
+  model_.CalcForwardDynamics(q, qdot, rhs_, data_.get(), qddot);
 }
 
-void FastPlant::Solve(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+void FastPlant::AppliedForces(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                              const Eigen::VectorXd& f) {
+  // f - D qdot + f_stop, the end stops as the Simbody plant's
+  // MobilityLinearStop (0 within range).
+  rhs_ = f - damping_.cwiseProduct(qdot);
+  for (int k = 0; k < rhs_.size(); ++k) rhs_[k] += model_.CalcStopForce(k, q[k], qdot[k]);
+}
+
+bool FastPlant::Solve(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                       const Eigen::VectorXd& f, const Eigen::MatrixXd& M,
                       const Eigen::VectorXd& g, const Eigen::VectorXd& c, Eigen::VectorXd* qddot) {
+  // M qddot = f - c - g - D qdot + f_stop; M is symmetric positive definite.
+  if (!ldlt_.Compute(M)) return false;
   ++evaluations_;
-  // M qddot = f - c - g - D qdot; M is symmetric positive definite.
-  rhs_ = f - c - g - damping_.cwiseProduct(qdot);
-  // The end stops, as the Simbody plant's MobilityLinearStop (0 within range).
-  for (int k = 0; k < rhs_.size(); ++k) rhs_[k] += model_.CalcStopForce(k, q[k], qdot[k]);
-  llt_.compute(M);
-  *qddot = rhs_;
-  llt_.solveInPlace(*qddot);
+  AppliedForces(q, qdot, f);
+  rhs_ -= c + g;
+  ldlt_.Solve(rhs_, qddot);
+  return true;
 }
 
 // Stage i: the derivative of (q, qdot) at the stage state (qs_, vs_).
@@ -161,14 +167,16 @@ bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f, const StateTer
     return false;
   }
   // A new interval may hold other forces: the first stage is computed anew,
-  // from the caller's M, g and c if they are this very state's.
+  // from the caller's M, g and c if they are this very state's (a solve with
+  // that M instead of the recursive algorithms: the same to round-off).
   stage0_valid_ = false;
   if (terms && terms->q && terms->qdot && terms->M && terms->g && terms->c &&
       SameBits(*terms->q, q_) && SameBits(*terms->qdot, v_) && t_end - t_ > tiny) {
     kq_.col(0) = v_;
-    Solve(q_, v_, f, *terms->M, *terms->g, *terms->c, &acc_);
-    kv_.col(0) = acc_;
-    stage0_valid_ = true;
+    if (Solve(q_, v_, f, *terms->M, *terms->g, *terms->c, &acc_)) {
+      kv_.col(0) = acc_;
+      stage0_valid_ = true;
+    }
   }
   if (method_ == Method::kRk4) {
     const double span = t_end - t_;

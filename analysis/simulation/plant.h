@@ -2,7 +2,6 @@
 #include <memory>
 #include <string>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "model/robot_model.h"
@@ -10,13 +9,13 @@
 namespace apverify::analysis {
 
 /// The fast plant tier: the same multibody model as the Simbody plant, its
-/// forward dynamics computed by the project's own recursive dynamics
-/// (model::RobotModel's M, c, g) and integrated by an explicit Runge-Kutta
-/// method in Eigen whose steps end on the control ticks. Between two calls of
-/// AdvanceTo the generalized forces are held (zero-order hold); joint damping
-/// is the description's viscous damping and the end stops are
-/// RobotModel::CalcStopForce, as in the Simbody plant. Once built it
-/// allocates nothing.
+/// forward dynamics computed by the project's own recursive algorithms
+/// (model::RobotModel::CalcForwardDynamics: CRBA, RNEA, L D L^T) and
+/// integrated by an explicit Runge-Kutta method in Eigen whose steps end on
+/// the control ticks. Between two calls of AdvanceTo the generalized forces
+/// are held (zero-order hold); joint damping is the description's viscous
+/// damping and the end stops are RobotModel::CalcStopForce, as in the Simbody
+/// plant. Once built it allocates nothing.
 class FastPlant {
  public:
   enum class Method {
@@ -54,14 +53,15 @@ class FastPlant {
   /// Returns false, leaving the state at the last accepted step and the
   /// reason in failure(), if the step size underflows or the state stops
   /// being finite. If `terms` is given and its state is the plant's, bit for
-  /// bit, the first stage takes M, g and c from it instead of computing them
-  /// again (the result is the same to the bit). A step attempt that is
+  /// bit, the first stage solves with its M, g and c instead of computing
+  /// them again by the recursive algorithms (the same to round-off:
+  /// tests/analysis/simulation/simulator_test.cc). A step attempt that is
   /// rejected leaves its first stage for the next attempt from the same state.
   bool AdvanceTo(double t_end, const Eigen::VectorXd& f, const StateTerms* terms = nullptr);
 
   /// The plant's equation of motion, M(q) qddot + c(q, qdot) + g(q) = f - D qdot
   /// + f_stop(q, qdot) (D the diagonal joint damping, f_stop the end stops),
-  /// solved for qddot.
+  /// solved for qddot by model::RobotModel::CalcForwardDynamics.
   void CalcAcceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                         const Eigen::VectorXd& f, Eigen::VectorXd* qddot);
 
@@ -80,8 +80,12 @@ class FastPlant {
   // embedded method (0 for RK4).
   double AttemptStep(double h, const Eigen::VectorXd& f);
   void Stage(int i, const Eigen::VectorXd& f);
-  // qddot from M, g, c at (q, qdot): M qddot = f - c - g - D qdot + f_stop.
-  void Solve(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& f,
+  // rhs_ = f - D qdot + f_stop(q, qdot).
+  void AppliedForces(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                     const Eigen::VectorXd& f);
+  // qddot from M, g, c at (q, qdot): M qddot = f - c - g - D qdot + f_stop;
+  // false (nothing computed) if M is not positive definite.
+  bool Solve(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::VectorXd& f,
              const Eigen::MatrixXd& M, const Eigen::VectorXd& g, const Eigen::VectorXd& c,
              Eigen::VectorXd* qddot);
 
@@ -92,9 +96,8 @@ class FastPlant {
   double t_{0}, h_next_{0};
   Eigen::VectorXd q_, v_, q1_, v1_, qs_, vs_;
   Eigen::MatrixXd kq_, kv_;  // stage derivatives, one column per stage
-  Eigen::VectorXd damping_, g_, c_, rhs_, acc_;
-  Eigen::MatrixXd M_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::VectorXd damping_, rhs_, acc_;
+  model::SmallLdlt ldlt_;  // of the caller's M
   // Whether column 0 of kq_, kv_ holds the derivative at (q_, v_) under the
   // forces of the current AdvanceTo.
   bool stage0_valid_{false};

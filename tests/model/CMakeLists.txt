@@ -6,6 +6,10 @@ apverify_simbody_sources(robot_model_test.cc)
 # The fast dynamics against the straightforward form they replaced, bit for bit.
 apverify_test(dynamics_identity_test
   SOURCES dynamics_identity_test.cc dynamics_reference.cc LIBS apverify_model)
+# The recursive forward dynamics by hand and against the mass matrix's solve.
+apverify_test(forward_dynamics_test SOURCES forward_dynamics_test.cc LIBS apverify_model)
+target_compile_definitions(forward_dynamics_test PRIVATE
+  APVERIFY_SHARED_ROBOTS_DIR="${CMAKE_SOURCE_DIR}/../shared/robots")
 apverify_test(proximity_test SOURCES proximity_test.cc LIBS apverify_model)
 apverify_test(proximity_alloc_test SOURCES proximity_alloc_test.cc LIBS apverify_model
   apverify_counting_allocator)

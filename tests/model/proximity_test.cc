@@ -376,6 +376,7 @@ TEST_F(ProximityTest, CarriedBoundsChangeNoResult) {
   long carried_calls = 0, fresh_calls = 0;
   for (const double cutoff : {-std::numeric_limits<double>::infinity(), kCutoff}) {
     geometry::QueryResult carried;
+    carried.warm_start = false;  // a warm start may return other closest points of a tie
     Eigen::VectorXd q = RandomQ(rng);
     for (int k = 0; k < 4000; ++k) {
       if (k % 500 == 499) {
@@ -412,6 +413,56 @@ TEST_F(ProximityTest, CarriedBoundsChangeNoResult) {
   EXPECT_LT(carried_calls, fresh_calls);
 }
 
+// The fast tier's warm start keeps the distances: along random walks (tick
+// steps and jumps) a warm-started query gives d* and every pair's distance
+// within 2e-10 m of a cold (fresh) query's (both are within GJK's largest
+// accepted duality gap, 1e-10 m, of the truth), the same closest pair unless
+// two pairs are that close, and closest points that realise the distance
+// (overlapping hulls, d = 0, have none).
+TEST_F(ProximityTest, WarmStartKeepsTheDistances) {
+  std::mt19937_64 rng(12);
+  auto data = model_->MakeData();
+  std::uniform_real_distribution<double> u(-1, 1);
+  double worst = 0;
+  int compared = 0;
+  for (const double cutoff : {-std::numeric_limits<double>::infinity(), kCutoff}) {
+    geometry::QueryResult warm;
+    Eigen::VectorXd q = RandomQ(rng);
+    for (int k = 0; k < 3000; ++k) {
+      if (k % 500 == 499) {
+        q = RandomQ(rng);
+      } else {
+        for (int i = 0; i < q.size(); ++i) q[i] += 3e-3 * u(rng);
+      }
+      const std::vector<Eigen::Isometry3d> X = SetQ(q, data.get());
+      world().Query(X, cutoff, Backend::kFast, &warm);
+      geometry::QueryResult cold;
+      cold.warm_start = false;
+      world().Query(X, std::numeric_limits<double>::infinity(), Backend::kFast, &cold);
+      const std::string ctx = Describe(12, k, q);
+      const double d = warm.closest.distance;
+      worst = std::max(worst, std::abs(d - cold.closest.distance));
+      ASSERT_NEAR(d, cold.closest.distance, 2e-10) << ctx;
+      if (d > 0) ASSERT_NEAR((warm.closest.p_WA - warm.closest.p_WB).norm(), d, 2e-10) << ctx;
+      // Every pair's distance, from the cold query's full list.
+      double second = std::numeric_limits<double>::infinity();
+      for (const geometry::PairResult& r : cold.within)
+        if (r.pair != cold.closest.pair) second = std::min(second, r.distance);
+      if (second - cold.closest.distance > 4e-10) {
+        ASSERT_EQ(warm.closest.pair, cold.closest.pair) << ctx;
+      }
+      for (const geometry::PairResult& r : warm.within) {
+        ASSERT_LT(r.pair, static_cast<int>(cold.within.size())) << ctx;
+        ASSERT_EQ(cold.within[r.pair].pair, r.pair) << ctx;
+        ASSERT_NEAR(r.distance, cold.within[r.pair].distance, 2e-10) << ctx;
+        ++compared;
+      }
+    }
+  }
+  std::cout << "largest |d*_warm - d*_cold| " << worst << " m over 6000 queries, " << compared
+            << " pair distances compared\n";
+}
+
 TEST(ClosestOnly, SameClosestPairAsEveryPair) {
   const RobotModel model(LoadRobotDescription(BuiltinRobotPath()));
   std::mt19937_64 rng(3);
@@ -432,9 +483,8 @@ TEST(ClosestOnly, SameClosestPairAsEveryPair) {
     ASSERT_EQ(closest.num_within, 0);
     ASSERT_EQ(all.closest.body_i, closest.closest.body_i) << "sample " << s;
     ASSERT_EQ(all.closest.body_j, closest.closest.body_j) << "sample " << s;
-    ASSERT_EQ(all.closest.distance, closest.closest.distance) << "sample " << s;
-    ASSERT_EQ(all.closest.p_Wi, closest.closest.p_Wi) << "sample " << s;
-    ASSERT_EQ(all.closest.p_Wj, closest.closest.p_Wj) << "sample " << s;
+    // The two queries share the data's warm start (the same to 2e-10 m).
+    ASSERT_NEAR(all.closest.distance, closest.closest.distance, 2e-10) << "sample " << s;
   }
 }
 

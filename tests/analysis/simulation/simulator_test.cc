@@ -1,6 +1,8 @@
 // Closed-loop simulation of the M545: the plant, sampling, saturation, and
 // the AP+ guarantee over seeded random nominal torque schedules.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -209,11 +211,12 @@ namespace apverify::analysis {
 namespace {
 
 // The fast plant's first stage from the caller's M, g and c (the control
-// tick's), and a rejected attempt's first stage kept for the next attempt,
-// change no bit of the run: the same states as a plant that computes every
-// stage, with fewer evaluations. The turn is driven into its end stop (the
-// stiff stop makes Merson reject steps) and back.
-TEST(FastPlantReuse, FirstStageFromTheTickIsBitForBitTheSame) {
+// tick's, solved as they are) follows a plant that runs the recursive
+// algorithms for every stage to round-off, and a rejected attempt's first
+// stage kept for the next attempt saves one evaluation in five. The turn is
+// driven into its end stop (the stiff stop makes Merson reject steps) and
+// back.
+TEST(FastPlantReuse, FirstStageFromTheTickIsTheSameToRoundOff) {
   const Scenario s = BaseScenario();
   const model::RobotModel& model = *s.model;
   const int n = model.num_dofs();
@@ -225,6 +228,7 @@ TEST(FastPlantReuse, FirstStageFromTheTickIsBitForBitTheSame) {
   auto data = model.MakeData();
   Eigen::MatrixXd M(n, n);
   Eigen::VectorXd g(n), c(n), f(n);
+  double worst_q = 0, worst_v = 0;
   for (int k = 1; k <= 1500; ++k) {
     Eigen::VectorXd q = reuse.q(), qdot = reuse.qdot();
     model.SetState(q, qdot, data.get());
@@ -235,10 +239,14 @@ TEST(FastPlantReuse, FirstStageFromTheTickIsBitForBitTheSame) {
     ASSERT_TRUE(plain.AdvanceTo(1e-3 * k, f)) << plain.failure();
     ASSERT_TRUE(reuse.AdvanceTo(1e-3 * k, f, &terms)) << reuse.failure();
     for (int i = 0; i < n; ++i) {
-      ASSERT_EQ(plain.q()[i], reuse.q()[i]) << "tick " << k;
-      ASSERT_EQ(plain.qdot()[i], reuse.qdot()[i]) << "tick " << k;
+      worst_q = std::max(worst_q, std::abs(plain.q()[i] - reuse.q()[i]));
+      worst_v = std::max(worst_v, std::abs(plain.qdot()[i] - reuse.qdot()[i]));
     }
   }
+  std::printf("first stage from the tick's M, g, c vs the recursive algorithms over 1.5 s: largest "
+              "|dq| %.2e, |dqdot| %.2e\n", worst_q, worst_v);
+  EXPECT_LT(worst_q, 1e-11);
+  EXPECT_LT(worst_v, 1e-9);
   EXPECT_EQ(plain.num_steps_attempted(), reuse.num_steps_attempted());
   EXPECT_GT(plain.num_steps_attempted(), plain.num_steps_taken()) << "no rejected step";
   // 5 evaluations per attempt without reuse; one fewer per rejected attempt.
