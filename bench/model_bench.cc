@@ -150,7 +150,7 @@ BENCHMARK(BM_ControlTickModel)->Unit(benchmark::kMicrosecond);
 
 // One evaluation of the fast plant's qddot at a state: by the mass matrix
 // (SetState, the Jacobians' M, g, c, Eigen's LLT) and by CalcForwardDynamics
-// (SetState, CRBA, RNEA, L D L^T).
+// (its own kinematics, CRBA, RNEA, L D L^T).
 void BM_QddotByMassMatrix(benchmark::State& state) {
   const M545& r = Robot();
   auto data = r.model.MakeData();

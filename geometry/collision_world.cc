@@ -266,6 +266,7 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
 
   out->within.clear();
   out->narrow_phase_calls = 0;
+  out->warm_answers = 0;
   double best = kInf, best_signed = kInf;
   bool have_best = false;
   internal::PieceDistance d, pair_d;
@@ -314,6 +315,7 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
       NarrowPhase(*w.flat_piece[pp.flat_a], X_WB[a], *w.flat_piece[pp.flat_b], X_WB[b], backend,
                   &s, &d, out->warm_start ? &s.warm[k] : nullptr);
       ++out->narrow_phase_calls;
+      if (d.from_warm_start) ++out->warm_answers;
       if (pair_k < 0 || Better(d, pair_best, pair_signed)) {
         pair_best = d.distance;
         pair_signed = d.signed_distance;
@@ -369,7 +371,8 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
     // Bounds increase and d* only decreases: no later pair can matter.
     if (s.pair_lb[p] > cutoff && s.pair_lb[p] > best) break;
     // Its carried bound shows it can matter neither: its distance would be
-    // above best, so the result is the same without it.
+    // above best, so the result is the same without it (bit for bit without
+    // the warm start; with it, the pair's warm direction is not renewed).
     if (use_carried && s.carried[p] > cutoff && s.carried[p] > best) continue;
     evaluate_pair(p);
   }

@@ -58,12 +58,16 @@ struct QueryResult {
   /// have distance 0 and signed_distance 0.
   bool penetration_depth{false};
   /// Whether the fast tier starts each piece pair's GJK from its separation
-  /// direction at this result's last query of it (on by default: a control
+  /// direction at this result's last query of it (off by default; a control
   /// loop's small steps then need few GJK iterations). The distance is the
-  /// same to GJK's tolerance; where the closest points are not unique
-  /// (parallel faces) other ones may be returned, so a result then depends
-  /// on its query history (each simulation owns its own).
-  bool warm_start{true};
+  /// same to GJK's tolerance, not bit for bit, and where the closest points
+  /// are not unique (parallel faces) other ones may be returned: a result then
+  /// depends on its query history, so only a simulation's own control loop,
+  /// which owns its result from the first tick, turns it on.
+  bool warm_start{false};
+  /// Narrow-phase calls of the last query that the warm start answered
+  /// (the intersection test skipped).
+  int warm_answers{0};
   /// Scratch of the broad phase and the fast tier; owned here so that a const
   /// CollisionWorld can serve several threads, each with its own result.
   struct Scratch;
@@ -91,9 +95,9 @@ class CollisionWorld {
   /// every pair whose distance is <= `cutoff` [m]. Pairs whose bounding
   /// volumes are farther apart than both the cutoff and the best distance so
   /// far are skipped, and so are pairs whose distance at `out`'s previous
-  /// fast-tier query, less how far their bodies have moved since, is (the
-  /// result is the same bit for bit: such a pair could be neither within the
-  /// cutoff nor the closest).
+  /// fast-tier query, less how far their bodies have moved since, is (such a
+  /// pair could be neither within the cutoff nor the closest: without the
+  /// warm start the result is the same bit for bit).
   /// @throws std::invalid_argument if X_WB.size() != num_bodies() or there are no pairs.
   void Query(const std::vector<Eigen::Isometry3d>& X_WB, double cutoff, Backend backend,
              QueryResult* out) const;

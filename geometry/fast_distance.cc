@@ -216,6 +216,7 @@ void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const Con
   ccdVec3Set(&p1, 0.0, 0.0, 0.0);
   ccdVec3Set(&p2, 0.0, 0.0, 0.0);
   bool threw = false;
+  bool warm_done = false;
   double gap = 0;
   try {
     const FclCallGuard guard;
@@ -240,7 +241,6 @@ void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const Con
     // only if the loop does not certify a separation: a distance d within a
     // gap g < d shows |x| >= d - g > 0 for every point x of A - B. (The
     // intersection test, if it runs, starts along the same direction.)
-    bool warm_done = false;
     if (warm && warm->squaredNorm() > 0) {
       oa.first_dir = *warm;
       ccd.first_dir = &FirstDirection;
@@ -283,6 +283,7 @@ void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const Con
       !p_WA.allFinite() || !p_WB.allFinite()) {
     ExactDistance(a, X_WA, b, X_WB, out, nullptr, nullptr);
     out->from_exact_fallback = true;
+    out->from_warm_start = false;
     if (warm) warm->setZero();
     return;
   }
@@ -297,6 +298,7 @@ void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const Con
   out->p_WA = p_WA;
   out->p_WB = p_WB;
   out->from_exact_fallback = false;
+  out->from_warm_start = warm_done;
 }
 
 PieceDistance StockFclDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA,

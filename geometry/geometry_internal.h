@@ -49,6 +49,7 @@ struct PieceDistance {
   Eigen::Vector3d p_WA{Eigen::Vector3d::Zero()};
   Eigen::Vector3d p_WB{Eigen::Vector3d::Zero()};
   bool from_exact_fallback{false};
+  bool from_warm_start{false};  ///< the warm start certified the separation
 };
 
 /// Fast tier (FCL). Falls back to the exact tier if FCL throws. Allocates

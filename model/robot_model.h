@@ -184,6 +184,10 @@ class ModelData {
  public:
   const Eigen::VectorXd& q() const { return q_; }
   const Eigen::VectorXd& qdot() const { return qdot_; }
+  /// Whether CalcProximity's fast-tier queries on this data start GJK warm
+  /// (geometry::QueryResult::warm_start; off unless turned on: a control
+  /// loop's own data, queried tick after tick).
+  void set_warm_start(bool on) { query_.warm_start = on; }
 
  private:
   friend class RobotModel;

@@ -1,4 +1,6 @@
 #pragma once
+#include <cmath>
+
 #include <Eigen/Core>
 
 namespace apverify::model {
@@ -19,7 +21,8 @@ class SmallLdlt {
   int size() const { return static_cast<int>(d_.size()); }
 
   /// Factorises M (its lower triangle is read; size() x size()). False if a
-  /// pivot is not positive (M not positive definite, or not finite).
+  /// pivot is not positive and finite (M not positive definite, or an entry
+  /// not finite).
   bool Compute(const Eigen::MatrixXd& M) {
     const int n = size();
     for (int j = 0; j < n; ++j) {
@@ -28,7 +31,7 @@ class SmallLdlt {
         ld_[k] = L_(j, k) * d_[k];
         d -= L_(j, k) * ld_[k];
       }
-      if (!(d > 0)) return false;
+      if (!(d > 0) || !std::isfinite(d)) return false;
       d_[j] = d;
       inv_d_[j] = 1 / d;
       for (int i = j + 1; i < n; ++i) {
@@ -40,9 +43,10 @@ class SmallLdlt {
     return true;
   }
 
-  /// x = M^-1 b after Compute (x may be b).
+  /// x = M^-1 b after Compute (x may be b; sized here if it is not).
   void Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x) const {
     const int n = size();
+    if (x->size() != n) x->resize(n);
     Eigen::VectorXd& y = *x;
     for (int i = 0; i < n; ++i) {  // L y = b
       double s = b[i];

@@ -4,8 +4,10 @@
 # run). Exact agreement is asked of what the benchmark table is made of:
 # falsified or not, simulations to the first violation, class, violations in
 # the run's budget; the best rho and the largest saturation ratio are compared
-# to a tolerance (default 1e-3, absolute). Prints every row that differs and
-# the largest differences; exits 1 if a row differs beyond that.
+# to a tolerance (default 1e-3, absolute; an empty field, a value that was not
+# finite, equals only an empty field). Prints every row that differs and the
+# largest differences; exits 1 if a row differs beyond that, 2 if a file lacks
+# a column.
 #
 #   scripts/compare_campaigns.sh OLD/campaign.csv NEW/campaign.csv [RHO_TOL]
 set -euo pipefail
@@ -20,10 +22,23 @@ awk -F, -v tol="${3:-1e-3}" -v old="$1" -v new="$2" '
   FNR == 1 {
     ++file
     for (i = 1; i <= NF; ++i) col[file, $i] = i
+    split("scenario run falsified simulations classification violations best_robustness max_saturation_ratio", need, " ")
+    for (i in need)
+      if (!((file, need[i]) in col)) {
+        printf "compare_campaigns: %s has no column %s\n", FILENAME, need[i] > "/dev/stderr"
+        exit_code = 2
+        exit 2
+      }
     next
   }
   function v(name) { return $(col[file, name]) }
   function abs(x) { return x < 0 ? -x : x }
+  # |a - b| of two fields; an empty field (a value that was not finite) equals
+  # only an empty field: infinite difference otherwise.
+  function diff(a, b) {
+    if (a == "" || b == "") return a == b ? 0 : "inf" + 0
+    return abs(a - b)
+  }
   {
     key = v("scenario") " run " v("run")
     row = v("falsified") " " v("simulations") " " v("classification") " " v("violations")
@@ -35,11 +50,12 @@ awk -F, -v tol="${3:-1e-3}" -v old="$1" -v new="$2" '
     }
   }
   END {
+    if (exit_code) exit exit_code
     bad = 0; same = 0; worst_rho = 0; worst_sat = 0
     for (i = 1; i <= n; ++i) {
       k = order[i]
       if (!(k in n_row)) { print k ": missing in " new; ++bad; continue }
-      d_rho = abs(o_rho[k] - n_rho[k]); d_sat = abs(o_sat[k] - n_sat[k])
+      d_rho = diff(o_rho[k], n_rho[k]); d_sat = diff(o_sat[k], n_sat[k])
       if (d_rho > worst_rho) { worst_rho = d_rho; worst_rho_at = k }
       if (d_sat > worst_sat) { worst_sat = d_sat; worst_sat_at = k }
       if (o_row[k] != n_row[k] || d_rho > tol || d_sat > tol) {

@@ -5,7 +5,9 @@
 # (A B A B ..., one warm-up pair first; --keep-going, so that every run spends
 # its whole budget), the CPU time (user + sys) of the whole process on one
 # thread; then the AP+ control tick of simulation_bench
-# (random states, and the states of a run in their order). Prints per row the
+# (random states, and the states of a run in their order; a benchmark the old
+# build lacks is skipped: build its simulation_bench from the new
+# bench/simulation_bench.cc to compare). Prints per row the
 # medians, simulations per CPU second and the median of the pair-by-pair
 # ratios new/old (below 1: the new build is faster).
 #
@@ -42,8 +44,10 @@ cpu_of() {
     --optimizer random --budget "$4" --plant "$3" --keep-going --threads 1 --out "$work/out" \
     --json \
     > /dev/null 2> "$work/err" || {
-    # exit 1 is a violation found: a result, not a failure
-    [ "$?" -eq 1 ] || { cat "$work/err" >&2; exit 2; }
+    # exit 1 (a violation found) and 3 (runs that failed numerically) are
+    # results; 2 is bad input
+    rc=$?
+    [ "$rc" -eq 1 ] || [ "$rc" -eq 3 ] || { cat "$work/err" >&2; exit 2; }
   }
   # (time writes "Command exited with non-zero status 1" above the figures)
   tail -n 1 "$work/time" | awk '{ printf "%.4f\n", $1 + $2 }'

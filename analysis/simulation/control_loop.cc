@@ -17,6 +17,10 @@ ControlLoop::ControlLoop(const Scenario& scenario, const NominalController& cont
       controller_(controller.Clone()),
       effort_(model_.effort_limits()) {
   const int n = model_.num_dofs();
+  // The loop's distance queries follow one trajectory, tick after tick: GJK
+  // starts from each pair's last separation (the same distances to GJK's
+  // tolerance; tests/model/proximity_test.cc).
+  data_->set_warm_start(true);
   if (scenario.q0.size() != n || scenario.qdot0.size() != n)
     throw std::invalid_argument("the initial state has " + std::to_string(scenario.q0.size()) +
                                 " entries; the robot has " + std::to_string(n) + " dofs");

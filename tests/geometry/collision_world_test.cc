@@ -136,9 +136,6 @@ TEST(CollisionWorld, BroadPhaseMatchesBruteForceFast) {
   for (int w = 0; w < 10; ++w) {
     const CollisionWorld world = test::RandomWorld(rng, 15, 50);
     QueryResult out;
-    // The broad phase is exact: the same bits as the brute force's cold GJK
-    // (a warm start moves distances in the last bits: WarmStartKeepsTheDistances).
-    out.warm_start = false;
     for (int c = 0; c < 40; ++c) {
       const std::vector<Isometry3d> X = test::RandomPoses(rng, 15, 1.5);
       const double cutoff = std::uniform_real_distribution<double>(0.0, 0.6)(rng);

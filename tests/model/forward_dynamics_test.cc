@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -100,6 +101,8 @@ TEST(SmallLdlt, SolvesByHandAndAsEigen) {
   EXPECT_FALSE(ldlt.Compute(M));
   M << std::nan(""), 0, 0, 1;
   EXPECT_FALSE(ldlt.Compute(M));
+  M << 1, 0.5, 0.5, std::numeric_limits<double>::infinity();  // an infinite last pivot
+  EXPECT_FALSE(ldlt.Compute(M));
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int n = 1; n <= 8; ++n) {
@@ -168,19 +171,24 @@ TEST(ForwardDynamics, EqualsTheMassMatrixSolveOnTheSlider) {
   CompareWithMassMatrix(model, 200, 2);
 }
 
-// A tree: a turntable carrying two arms, one on a revolute joint with a body
-// welded to it, one on a prismatic joint tilted in space, so that M couples
-// the turn with both arms and not the arms with each other.
+// A tree on a pedestal welded to the base at a tilted, shifted pose (a fixed
+// base that is not the world frame): a turntable carrying two arms, one on a
+// revolute joint with a body welded to it, one on a prismatic joint tilted in
+// space, so that M couples the turn with both arms and not the arms with
+// each other.
 const char* kTree = R"(name: tree
 gravity: [0, 0, -9.81]
 bodies:
   - {name: base, mass: 10, com: [0, 0, 0], inertia: {ixx: 1, iyy: 1, izz: 1}}
+  - {name: pedestal, mass: 50, com: [0, 0, 0.3], inertia: {ixx: 4, iyy: 4, izz: 2}}
   - {name: turret, mass: 30, com: [0.1, 0, 0.2], inertia: {ixx: 2, iyy: 3, izz: 2.5}}
   - {name: arm_a, mass: 12, com: [0.6, 0.05, 0], inertia: {ixx: 0.2, iyy: 1.1, izz: 1.2}}
   - {name: tip_a, mass: 3, com: [0.1, 0, 0.05], inertia: {ixx: 0.02, iyy: 0.03, izz: 0.03}}
   - {name: arm_b, mass: 8, com: [0, 0, 0.4], inertia: {ixx: 0.5, iyy: 0.5, izz: 0.1}}
 joints:
-  - {name: turn, type: revolute, parent: base, child: turret, axis: [0, 0, 1], lower: -3,
+  - {name: mount, type: fixed, parent: base, child: pedestal, xyz: [0.5, -0.2, 0.8],
+     rpy: [0.2, -0.3, 0.7]}
+  - {name: turn, type: revolute, parent: pedestal, child: turret, axis: [0, 0, 1], lower: -3,
      upper: 3, effort: 500}
   - {name: lift, type: revolute, parent: turret, child: arm_a, xyz: [0.2, 0.1, 0.5],
      rpy: [0.1, 0, 0.3], axis: [0, 1, 0], lower: -2, upper: 2, effort: 300}

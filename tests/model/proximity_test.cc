@@ -376,7 +376,6 @@ TEST_F(ProximityTest, CarriedBoundsChangeNoResult) {
   long carried_calls = 0, fresh_calls = 0;
   for (const double cutoff : {-std::numeric_limits<double>::infinity(), kCutoff}) {
     geometry::QueryResult carried;
-    carried.warm_start = false;  // a warm start may return other closest points of a tie
     Eigen::VectorXd q = RandomQ(rng);
     for (int k = 0; k < 4000; ++k) {
       if (k % 500 == 499) {
@@ -425,8 +424,10 @@ TEST_F(ProximityTest, WarmStartKeepsTheDistances) {
   std::uniform_real_distribution<double> u(-1, 1);
   double worst = 0;
   int compared = 0;
+  long warm_answers = 0, warm_calls = 0;
   for (const double cutoff : {-std::numeric_limits<double>::infinity(), kCutoff}) {
     geometry::QueryResult warm;
+    warm.warm_start = true;
     Eigen::VectorXd q = RandomQ(rng);
     for (int k = 0; k < 3000; ++k) {
       if (k % 500 == 499) {
@@ -436,9 +437,10 @@ TEST_F(ProximityTest, WarmStartKeepsTheDistances) {
       }
       const std::vector<Eigen::Isometry3d> X = SetQ(q, data.get());
       world().Query(X, cutoff, Backend::kFast, &warm);
-      geometry::QueryResult cold;
-      cold.warm_start = false;
+      geometry::QueryResult cold;  // warm_start off: the default
       world().Query(X, std::numeric_limits<double>::infinity(), Backend::kFast, &cold);
+      warm_answers += warm.warm_answers;
+      warm_calls += warm.narrow_phase_calls;
       const std::string ctx = Describe(12, k, q);
       const double d = warm.closest.distance;
       worst = std::max(worst, std::abs(d - cold.closest.distance));
@@ -460,7 +462,10 @@ TEST_F(ProximityTest, WarmStartKeepsTheDistances) {
     }
   }
   std::cout << "largest |d*_warm - d*_cold| " << worst << " m over 6000 queries, " << compared
-            << " pair distances compared\n";
+            << " pair distances compared; " << warm_answers << " of " << warm_calls
+            << " narrow-phase calls answered by the warm start\n";
+  // The warm path ran: most calls on the small steps are answered by it.
+  EXPECT_GT(warm_answers, warm_calls / 2);
 }
 
 TEST(ClosestOnly, SameClosestPairAsEveryPair) {
@@ -483,8 +488,9 @@ TEST(ClosestOnly, SameClosestPairAsEveryPair) {
     ASSERT_EQ(closest.num_within, 0);
     ASSERT_EQ(all.closest.body_i, closest.closest.body_i) << "sample " << s;
     ASSERT_EQ(all.closest.body_j, closest.closest.body_j) << "sample " << s;
-    // The two queries share the data's warm start (the same to 2e-10 m).
-    ASSERT_NEAR(all.closest.distance, closest.closest.distance, 2e-10) << "sample " << s;
+    ASSERT_EQ(all.closest.distance, closest.closest.distance) << "sample " << s;
+    ASSERT_EQ(all.closest.p_Wi, closest.closest.p_Wi) << "sample " << s;
+    ASSERT_EQ(all.closest.p_Wj, closest.closest.p_Wj) << "sample " << s;
   }
 }
 
