@@ -82,24 +82,20 @@ void RobotModel::CalcForwardDynamics(const Eigen::Ref<const Eigen::VectorXd>& q,
     p_B = p_P + R_P * l.X_PJ.translation();
     w = w_P;
     Vec3 a_W = Vec3::Zero();
-    if (l.dof >= 0) {
-      const double qk = q[l.dof], qdk = qdot[l.dof];
-      a_W = R_P * l.axis_P;
-      if (l.type == JointType::kRevolute) {
-        const double s = std::sin(qk), c = std::cos(qk);
-        const Mat3 A_R = l.X_PJ.linear() + s * l.A_K + (1 - c) * l.A_K2;
-        R_B.noalias() = R_P * A_R;
-        w += qdk * a_W;
-        v_Bo = v_P + w_P.cross(p_B - p_P);
-      } else {
-        R_B.noalias() = R_P * l.X_PJ.linear();
-        p_B += qk * a_W;
-        v_Bo = v_P + w_P.cross(p_B - p_P) + qdk * a_W;
-      }
+    const bool revolute = l.dof >= 0 && l.type == JointType::kRevolute;
+    const bool prismatic = l.dof >= 0 && !revolute;
+    if (l.dof >= 0) a_W = R_P * l.axis_P;
+    if (revolute) {
+      const double s = std::sin(q[l.dof]), c = std::cos(q[l.dof]);
+      const Mat3 A_R = l.X_PJ.linear() + s * l.A_K + (1 - c) * l.A_K2;
+      R_B.noalias() = R_P * A_R;
+      w += qdot[l.dof] * a_W;
     } else {
       R_B.noalias() = R_P * l.X_PJ.linear();
-      v_Bo = v_P + w_P.cross(p_B - p_P);
+      if (prismatic) p_B += q[l.dof] * a_W;
     }
+    v_Bo = v_P + w_P.cross(p_B - p_P);
+    if (prismatic) v_Bo += qdot[l.dof] * a_W;
     const BodyDescription& bd = description_.bodies[b];
     const double m = bd.mass;
     const Vec3 c = R_B * bd.com + p_B;
@@ -119,7 +115,7 @@ void RobotModel::CalcForwardDynamics(const Eigen::Ref<const Eigen::VectorXd>& q,
       const int k = l.dof;
       Vec3& s_w = R.s_w[k];
       Vec3& s_v = R.s_v[k];
-      if (l.type == JointType::kRevolute) {
+      if (revolute) {
         s_w = a_W;
         s_v = p_B.cross(a_W);
       } else {
