@@ -22,6 +22,7 @@ add_library(apverify_model
   pair_survey.cc
   pose_util.cc
   primitive_shapes.cc
+  chain_dynamics.cc
   robot_dynamics.cc
   robot_forward_dynamics.cc
   robot_model.cc

@@ -50,14 +50,6 @@ RobotModel::RobotModel(RobotDescription description)
       link.X_PJ.linear() = RotationFromRpy(jd.rpy);
       link.X_PJ.translation() = jd.xyz;
       link.axis = jd.axis;
-      {
-        Eigen::Matrix3d K;
-        K << 0, -jd.axis.z(), jd.axis.y(), jd.axis.z(), 0, -jd.axis.x(), -jd.axis.y(),
-            jd.axis.x(), 0;
-        link.A_K = link.X_PJ.linear() * K;
-        link.A_K2 = link.A_K * K;
-        link.axis_P = link.X_PJ.linear() * jd.axis;
-      }
       if (jd.type == JointType::kFixed && base_body_[p]) base_body_[c] = true;
       if (jd.type != JointType::kFixed) {
         link.dof = static_cast<int>(dofs_.size());
@@ -82,6 +74,11 @@ RobotModel::RobotModel(RobotDescription description)
     if (!base_body_[links_[i].body]) moving_links_.push_back(static_cast<int>(i));
   for (int b = 0; b < nb; ++b)
     if (!base_body_[b]) moving_bodies_.push_back(b);
+  {
+    std::vector<ChainDynamics::Joint> joints;
+    for (const Link& l : links_) joints.push_back({l.body, l.parent, l.dof, l.type, l.X_PJ, l.axis});
+    chain_ = ChainDynamics(joints, d.bodies, base_body_, d.gravity, num_dofs());
+  }
   // The first Simbody system: it checks that Simbody accepts the model.
   std::unique_ptr<SimbodySystem> first = BuildSimbody();
   impl_->free.push_back(std::move(first));
@@ -185,20 +182,7 @@ std::unique_ptr<ModelData> RobotModel::MakeData() const {
   data->alpha_.setZero(3, num_bodies());
   data->q_ = Eigen::VectorXd::Zero(n);
   data->qdot_ = Eigen::VectorXd::Zero(n);
-  ModelData::Recursive& R = data->recursive_;
-  R.R_WB.assign(num_bodies(), Eigen::Matrix3d::Identity());
-  R.p_WB.assign(num_bodies(), Eigen::Vector3d::Zero());
-  R.w_WB = R.p_WB;
-  R.v_WBo = R.p_WB;
-  R.m.assign(num_bodies(), 0.0);
-  for (auto* v : {&R.h, &R.acc_w, &R.acc_v, &R.f_n, &R.f_p})
-    v->assign(num_bodies(), Eigen::Vector3d::Zero());
-  R.J.assign(num_bodies(), Eigen::Matrix3d::Zero());
-  R.s_w.assign(n, Eigen::Vector3d::Zero());
-  R.s_v = R.s_w;
-  R.M.setZero(n, n);  // entries of dofs on different branches stay 0
-  R.rhs.setZero(n);
-  R.ldlt.Resize(n);
+  data->chain_ = chain_.MakeWorkspace();
   // Every link once, the fixed base's included: SetState and the dynamics
   // leave those (constant) entries as they are from here on.
   for (const Link& l : links_) LinkKinematics(l, data->q_, data->qdot_, data.get());

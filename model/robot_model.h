@@ -10,7 +10,7 @@
 #include "geometry/collision_world.h"
 #include "model/description.h"
 #include "model/proximity.h"
-#include "model/small_ldlt.h"
+#include "model/chain_dynamics.h"
 
 namespace apverify::model {
 
@@ -102,7 +102,7 @@ class RobotModel {
   /// M qddot + c + (-tau_gravity) = tau.
   void CalcBiasForces(const ModelData& data, Eigen::VectorXd* c) const;
   /// Forward dynamics at (q, qdot), allocation free
-  /// (model/robot_forward_dynamics.cc): qddot = M^-1 (tau - c - g), tau every
+  /// (model/chain_dynamics.h): qddot = M^-1 (tau - c - g), tau every
   /// generalized force but gravity's and the bias forces (the fast plant's),
   /// by the recursive algorithms: the kinematics, composite rigid bodies for
   /// M and Newton-Euler for c + g, then M = L D L^T. Uses the data as
@@ -157,11 +157,6 @@ class RobotModel {
     JointType type{JointType::kFixed};
     Eigen::Isometry3d X_PJ{Eigen::Isometry3d::Identity()};  // joint frame in the parent
     Eigen::Vector3d axis{Eigen::Vector3d::UnitZ()};          // in the joint (= child) frame
-    // For CalcForwardDynamics' kinematics: the joint frame's rotation A, and
-    // A K, A K^2 with K = [axis]x (Rodrigues: A R(q) = A + sin q A K +
-    // (1 - cos q) A K^2), and the axis in the parent frame, A axis.
-    Eigen::Matrix3d A_K{Eigen::Matrix3d::Zero()}, A_K2{Eigen::Matrix3d::Zero()};
-    Eigen::Vector3d axis_P{Eigen::Vector3d::UnitZ()};
   };
   std::vector<Link> links_;
   // The links of the fixed base (the root and what is welded to it) have
@@ -174,6 +169,8 @@ class RobotModel {
                       const Eigen::Ref<const Eigen::VectorXd>& qdot, ModelData* data) const;
   // The bias accelerations (acc_, alpha_ of the data) of one link.
   void LinkBiasAcceleration(const Link& l, const ModelData& data) const;
+  // The dofs' bodies compiled for the recursive algorithms.
+  ChainDynamics chain_;
   std::vector<std::pair<int, int>> pairs_;
   std::unique_ptr<geometry::CollisionWorld> world_;
   std::unique_ptr<Impl> impl_;
@@ -204,24 +201,8 @@ class ModelData {
   // of mass's Jacobian and I_W times those of its rotation's.
   mutable std::vector<Eigen::Vector3d> jv_, ijw_;
   mutable Eigen::Matrix3Xd acc_, alpha_;  // per body: bias accelerations
-  // Scratch of CalcForwardDynamics (world coordinates about the origin).
-  struct Recursive {
-    // Per body: pose (rotation, origin), angular velocity, origin velocity.
-    std::vector<Eigen::Matrix3d> R_WB;
-    std::vector<Eigen::Vector3d> p_WB, w_WB, v_WBo;
-    // Per body: mass, first moment and rotational inertia about the origin
-    // (the body's, then its subtree's), acceleration at qddot = 0, and the
-    // force (angular, linear) on it, then on its subtree.
-    std::vector<double> m;
-    std::vector<Eigen::Vector3d> h, acc_w, acc_v, f_n, f_p;
-    std::vector<Eigen::Matrix3d> J;
-    // Per dof: the motion subspace (angular, linear).
-    std::vector<Eigen::Vector3d> s_w, s_v;
-    Eigen::MatrixXd M;    // the mass matrix
-    Eigen::VectorXd rhs;  // tau - c - g
-    SmallLdlt ldlt;
-  };
-  mutable Recursive recursive_;
+  // Scratch of CalcForwardDynamics.
+  mutable ChainDynamics::Workspace chain_;
 };
 
 }  // namespace apverify::model

@@ -445,7 +445,9 @@ TEST_F(ProximityTest, WarmStartKeepsTheDistances) {
       const double d = warm.closest.distance;
       worst = std::max(worst, std::abs(d - cold.closest.distance));
       ASSERT_NEAR(d, cold.closest.distance, 2e-10) << ctx;
-      if (d > 0) ASSERT_NEAR((warm.closest.p_WA - warm.closest.p_WB).norm(), d, 2e-10) << ctx;
+      if (d > 0) {
+        ASSERT_NEAR((warm.closest.p_WA - warm.closest.p_WB).norm(), d, 2e-10) << ctx;
+      }
       // Every pair's distance, from the cold query's full list.
       double second = std::numeric_limits<double>::infinity();
       for (const geometry::PairResult& r : cold.within)

@@ -1,0 +1,89 @@
+#pragma once
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "model/description.h"
+#include "model/small_ldlt.h"
+
+namespace apverify::model {
+
+/// The moving part of a fixed-base robot, compiled once for the recursive
+/// algorithms (model/chain_dynamics.cc): the fast plant's forward dynamics
+/// qddot = M^-1 (tau - c - g). A body welded to a
+/// moving one is merged into it (the joint's mass properties combined), each
+/// body's frame is turned onto its principal axes of inertia, and the fixed
+/// base's poses are folded into the constants of the joints on it, so that a
+/// state-dependent pass runs over the dofs' bodies only and turns no inertia
+/// matrix. Equal to solving with the Jacobians' M, g and c
+/// (model/robot_dynamics.cc) to round-off; tests/model/forward_dynamics_test.cc holds it by hand and to
+/// those. Constant once built; the state-dependent work goes to a Workspace.
+class ChainDynamics {
+ public:
+  /// One joint of the description, parents first (breadth first from the root).
+  struct Joint {
+    int body{-1};    ///< the child body (index into the bodies)
+    int parent{-1};  ///< the parent body
+    int dof{-1};     ///< -1: a fixed joint
+    JointType type{JointType::kFixed};
+    Eigen::Isometry3d X_PJ{Eigen::Isometry3d::Identity()};  ///< joint frame in the parent's
+    Eigen::Vector3d axis{Eigen::Vector3d::UnitZ()};          ///< in the joint frame
+  };
+
+  /// Scratch of one evaluation, per dof's body: pose, spatial velocity and
+  /// acceleration at qddot = 0 (world coordinates about the world origin),
+  /// motion subspace, inertia and force, the body's and then its subtree's.
+  struct Node {
+    Eigen::Matrix3d R, J;
+    Eigen::Vector3d p, w, v, aw, av, sw, sv, h, fn, fp;
+    double m{0};
+  };
+  struct Workspace {
+    std::vector<Node> nodes;
+    Eigen::MatrixXd M;
+    Eigen::VectorXd rhs;
+    SmallLdlt ldlt;
+  };
+
+  ChainDynamics() = default;
+  /// `base_body[b]`: b is welded to the world (the root, at the identity, and
+  /// what fixed joints hold to it). `joints` parents first.
+  ChainDynamics(const std::vector<Joint>& joints, const std::vector<BodyDescription>& bodies,
+                const std::vector<bool>& base_body, const Eigen::Vector3d& gravity, int num_dofs);
+
+  int num_dofs() const { return num_dofs_; }
+  /// A workspace sized for this chain.
+  Workspace MakeWorkspace() const;
+
+  /// qddot = M^-1 (tau - c - g) at (q, qdot), allocation free (qddot sized
+  /// num_dofs). False, with qddot NaN, if M is not positive definite (a state
+  /// that is not finite).
+  bool ForwardDynamics(const double* q, const double* qdot, const double* tau, Workspace* ws,
+                       Eigen::VectorXd* qddot) const;
+
+ private:
+  // One dof's body (with what is welded to it), in the frame of its
+  // principal axes of inertia. Its joint's constants are in the parent
+  // body's principal frame, or in the world if the parent is of the base:
+  // R = R_P (A0 + sin q A1 + (1 - cos q) A2) (revolute; R_P A0 prismatic),
+  // origin p = p_P + R_P t (+ q a for a prismatic joint), axis a = R_P axis.
+  struct Entry {
+    int parent{-1};  // index into entries_; -1: on the fixed base
+    int dof{-1};
+    bool revolute{true};
+    Eigen::Matrix3d A0{Eigen::Matrix3d::Identity()}, A1{Eigen::Matrix3d::Zero()},
+        A2{Eigen::Matrix3d::Zero()};
+    Eigen::Vector3d t{Eigen::Vector3d::Zero()}, axis{Eigen::Vector3d::UnitZ()};
+    double m{0};
+    Eigen::Vector3d com{Eigen::Vector3d::Zero()}, lambda{Eigen::Vector3d::Zero()};  // c, moments
+    int anc_begin{0}, anc_end{0};  // this entry and its ancestors in anc_
+  };
+  void Pass(const double* q, const double* qdot, Workspace* ws) const;
+  std::vector<Entry> entries_;
+  std::vector<int> anc_;
+  Eigen::Vector3d a0_{Eigen::Vector3d::Zero()};  // the base's acceleration, -gravity
+  int num_dofs_{0};
+};
+
+}  // namespace apverify::model
