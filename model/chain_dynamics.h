@@ -11,14 +11,14 @@ namespace apverify::model {
 
 /// The moving part of a fixed-base robot, compiled once for the recursive
 /// algorithms (model/chain_dynamics.cc): the fast plant's forward dynamics
-/// qddot = M^-1 (tau - c - g). A body welded to a
-/// moving one is merged into it (the joint's mass properties combined), each
-/// body's frame is turned onto its principal axes of inertia, and the fixed
-/// base's poses are folded into the constants of the joints on it, so that a
-/// state-dependent pass runs over the dofs' bodies only and turns no inertia
-/// matrix. Equal to solving with the Jacobians' M, g and c
-/// (model/robot_dynamics.cc) to round-off; tests/model/forward_dynamics_test.cc holds it by hand and to
-/// those. Constant once built; the state-dependent work goes to a Workspace.
+/// qddot = M^-1 (tau - c - g). A body welded to a moving one is merged into
+/// it (the mass properties combined), each body's frame is turned onto its
+/// principal axes of inertia, and the fixed base's poses are folded into the
+/// constants of the joints on it, so that a state-dependent pass runs over
+/// the dofs' bodies only and turns no inertia matrix. Equal to solving with
+/// the Jacobians' M, g and c (model/robot_dynamics.cc) to round-off;
+/// tests/model/forward_dynamics_test.cc holds it by hand and to those.
+/// Constant once built; the state-dependent work goes to a Workspace.
 class ChainDynamics {
  public:
   /// One joint of the description, parents first (breadth first from the root).
