@@ -169,15 +169,18 @@ void ChainDynamics::Pass(const double* q, const double* qdot, Workspace* ws) con
     const Entry& e = entries_[i];
     Node& x = nodes[i];
     const double qk = q[e.dof], qd = qdot[e.dof];
+    // The joint's rotation: A0 + sin q A1 + (1 - cos q) A2, or A0.
+    Mat3 A;
+    if (e.revolute) {
+      double s, c;
+      ::sincos(qk, &s, &c);
+      A = e.A0 + s * e.A1 + (1 - c) * e.A2;
+    } else {
+      A = e.A0;
+    }
     Vec3 a;
     if (e.parent < 0) {
-      if (e.revolute) {
-        double s, c;
-        ::sincos(qk, &s, &c);
-        x.R = e.A0 + s * e.A1 + (1 - c) * e.A2;
-      } else {
-        x.R = e.A0;
-      }
+      x.R = A;
       x.p = e.t;
       a = e.axis;
       x.w.setZero();
@@ -186,14 +189,7 @@ void ChainDynamics::Pass(const double* q, const double* qdot, Workspace* ws) con
       x.av = a0_;
     } else {
       const Node& P = nodes[e.parent];
-      if (e.revolute) {
-        double s, c;
-        ::sincos(qk, &s, &c);
-        const Mat3 A = e.A0 + s * e.A1 + (1 - c) * e.A2;
-        x.R.noalias() = P.R * A;
-      } else {
-        x.R.noalias() = P.R * e.A0;
-      }
+      x.R.noalias() = P.R * A;
       x.p.noalias() = P.p + P.R * e.t;
       a.noalias() = P.R * e.axis;
       x.w = P.w;
@@ -267,7 +263,7 @@ void ChainDynamics::Pass(const double* q, const double* qdot, Workspace* ws) con
   }
 }
 
-bool ChainDynamics::ForwardDynamics(const double* q, const double* qdot, const double* tau,
+void ChainDynamics::ForwardDynamics(const double* q, const double* qdot, const double* tau,
                                     Workspace* ws, Eigen::VectorXd* qddot) const {
   Pass(q, qdot, ws);
   // M qddot = tau - S^T f: a subtree's force is final once its children
@@ -282,10 +278,9 @@ bool ChainDynamics::ForwardDynamics(const double* q, const double* qdot, const d
   // the integrator to reject.
   if (!ws->ldlt.Compute(ws->M)) {
     qddot->setConstant(std::numeric_limits<double>::quiet_NaN());
-    return false;
+    return;
   }
   ws->ldlt.Solve(ws->rhs, qddot);
-  return true;
 }
 
 }  // namespace apverify::model

@@ -52,14 +52,13 @@ class ChainDynamics {
   ChainDynamics(const std::vector<Joint>& joints, const std::vector<BodyDescription>& bodies,
                 const std::vector<bool>& base_body, const Eigen::Vector3d& gravity, int num_dofs);
 
-  int num_dofs() const { return num_dofs_; }
   /// A workspace sized for this chain.
   Workspace MakeWorkspace() const;
 
   /// qddot = M^-1 (tau - c - g) at (q, qdot), allocation free (qddot sized
-  /// num_dofs). False, with qddot NaN, if M is not positive definite (a state
-  /// that is not finite).
-  bool ForwardDynamics(const double* q, const double* qdot, const double* tau, Workspace* ws,
+  /// num_dofs); NaN if M is not positive definite (a state that is not
+  /// finite).
+  void ForwardDynamics(const double* q, const double* qdot, const double* tau, Workspace* ws,
                        Eigen::VectorXd* qddot) const;
 
  private:

@@ -8,9 +8,9 @@
 #include <Eigen/Geometry>
 
 #include "geometry/collision_world.h"
+#include "model/chain_dynamics.h"
 #include "model/description.h"
 #include "model/proximity.h"
-#include "model/chain_dynamics.h"
 
 namespace apverify::model {
 

@@ -1,5 +1,6 @@
 #pragma once
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -25,36 +26,32 @@ class SmallLdlt {
   /// pivot is not positive and finite (M not positive definite, or an entry
   /// not finite).
   bool Compute(const Eigen::MatrixXd& M) {
-    switch (size()) {  // the loops unrolled for the sizes of robot arms
-      case 1: return Factor<1>(M.data());
-      case 2: return Factor<2>(M.data());
-      case 3: return Factor<3>(M.data());
-      case 4: return Factor<4>(M.data());
-      case 5: return Factor<5>(M.data());
-      case 6: return Factor<6>(M.data());
-      case 7: return Factor<7>(M.data());
-      case 8: return Factor<8>(M.data());
-      default: return Factor<0>(M.data());
-    }
+    return BySize([&](auto N) { return Factor<decltype(N)::value>(M.data()); });
   }
 
   /// x = M^-1 b after Compute (x may be b; sized here if it is not).
   void Solve(const Eigen::VectorXd& b, Eigen::VectorXd* x) const {
     if (x->size() != size()) x->resize(size());
-    switch (size()) {
-      case 1: return Substitute<1>(b.data(), x->data());
-      case 2: return Substitute<2>(b.data(), x->data());
-      case 3: return Substitute<3>(b.data(), x->data());
-      case 4: return Substitute<4>(b.data(), x->data());
-      case 5: return Substitute<5>(b.data(), x->data());
-      case 6: return Substitute<6>(b.data(), x->data());
-      case 7: return Substitute<7>(b.data(), x->data());
-      case 8: return Substitute<8>(b.data(), x->data());
-      default: return Substitute<0>(b.data(), x->data());
-    }
+    BySize([&](auto N) { Substitute<decltype(N)::value>(b.data(), x->data()); });
   }
 
  private:
+  // f(std::integral_constant<int, N>()) with N = size() for 1 to 8 (the
+  // loops unrolled for the sizes of robot arms), N = 0 beyond.
+  template <class F>
+  auto BySize(F&& f) const -> decltype(f(std::integral_constant<int, 0>())) {
+    switch (size()) {
+      case 1: return f(std::integral_constant<int, 1>());
+      case 2: return f(std::integral_constant<int, 2>());
+      case 3: return f(std::integral_constant<int, 3>());
+      case 4: return f(std::integral_constant<int, 4>());
+      case 5: return f(std::integral_constant<int, 5>());
+      case 6: return f(std::integral_constant<int, 6>());
+      case 7: return f(std::integral_constant<int, 7>());
+      case 8: return f(std::integral_constant<int, 8>());
+      default: return f(std::integral_constant<int, 0>());
+    }
+  }
   // N > 0: the size, known to the compiler; 0: size(). The same operations
   // in the same order either way. M and L column major.
   template <int N>
