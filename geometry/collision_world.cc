@@ -70,6 +70,12 @@ struct CollisionWorld::Impl {
     }
   }
   void CheckFinite(const std::vector<Eigen::Isometry3d>& X_WB) const {
+    // x * 0 is (+-)0 for a finite x and NaN otherwise, so a sum of those is 0
+    // iff every entry is finite: one vectorised sum per pose and one branch,
+    // a search for the culprit only if there is one.
+    double sum = 0;
+    for (const Eigen::Isometry3d& X : X_WB) sum += (X.matrix().array() * 0.0).sum();
+    if (sum == 0) return;
     for (std::size_t i = 0; i < X_WB.size(); ++i) {
       if (!X_WB[i].matrix().allFinite()) {
         std::ostringstream os;
@@ -106,9 +112,9 @@ struct QueryResult::Scratch {
   std::vector<double> carried_lb;  // per pair, at the last query [m]
   std::vector<double> carried;     // per pair, moved to this query [m]
   std::vector<double> evaluated_lb;  // per pair evaluated by this query, else NaN [m]
-  // Per piece pair, the fast tier's warm start: p_B - p_A at its last
-  // separated evaluation on this scratch (zero: none yet).
-  std::vector<Eigen::Vector3d> warm;
+  // Per piece pair, the fast tier's warm start from its last separated
+  // evaluation on this scratch (none yet: zero direction).
+  std::vector<internal::GjkWarm> warm;
 };
 
 CollisionWorld::CollisionWorld(std::vector<CollisionBody> bodies,
@@ -190,7 +196,7 @@ namespace {
 // tier's warm start of the piece pair (may be null).
 void NarrowPhase(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const ConvexPiece& b,
                  const Eigen::Isometry3d& X_WB, Backend backend, QueryResult::Scratch* s,
-                 internal::PieceDistance* d, Eigen::Vector3d* warm = nullptr);
+                 internal::PieceDistance* d, internal::GjkWarm* warm = nullptr);
 
 }  // namespace
 
@@ -222,7 +228,7 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
     s->carried_lb.resize(w.pairs.size());
     s->carried.resize(w.pairs.size());
     s->evaluated_lb.resize(w.pairs.size());
-    s->warm.assign(w.piece_pairs.size(), Eigen::Vector3d::Zero());
+    s->warm.assign(w.piece_pairs.size(), internal::GjkWarm{});
     s->solver = internal::MakeFastSolver();
     out->scratch = std::move(s);
   }
@@ -237,11 +243,16 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
   }
   const int np = static_cast<int>(w.pairs.size());
   int first = 0;
+  double first_lb = kInf;  // s.pair_lb[first], kept out of memory
   for (int p = 0; p < np; ++p) {
     const auto [a, b] = w.pairs[p];
-    s.pair_lb[p] =
+    const double lb =
         (s.body_center_W[a] - s.body_center_W[b]).norm() - w.body_radius[a] - w.body_radius[b];
-    if (s.pair_lb[p] < s.pair_lb[first]) first = p;
+    s.pair_lb[p] = lb;
+    if (p == 0 || lb < first_lb) {
+      first = p;
+      first_lb = lb;
+    }
   }
   for (std::size_t k = 0; k < w.flat_piece.size(); ++k) {
     s.center_W[k] = X_WB[w.flat_body[k]] * w.flat_piece[k]->bounding_center();
@@ -254,8 +265,12 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
   const bool use_carried = carry && s.have_carried;
   if (use_carried) {
     for (std::size_t i = 0; i < w.bodies.size(); ++i) {
-      s.body_move[i] = (s.body_center_W[i] - s.prev_center_W[i]).norm() +
-                       (X_WB[i].linear() - s.prev_R[i]).norm() * w.body_radius[i];
+      // A body that has not moved (the fixed base's) moves by exactly 0,
+      // without the two square roots.
+      const double dc = (s.body_center_W[i] - s.prev_center_W[i]).squaredNorm();
+      const double dR = (X_WB[i].linear() - s.prev_R[i]).squaredNorm();
+      s.body_move[i] =
+          dc == 0 && dR == 0 ? 0.0 : std::sqrt(dc) + std::sqrt(dR) * w.body_radius[i];
     }
     for (int p = 0; p < np; ++p) {
       const auto [a, b] = w.pairs[p];
@@ -267,6 +282,7 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
   out->within.clear();
   out->narrow_phase_calls = 0;
   out->warm_answers = 0;
+  out->support_calls = 0;
   double best = kInf, best_signed = kInf;
   bool have_best = false;
   internal::PieceDistance d, pair_d;
@@ -315,6 +331,7 @@ void CollisionWorld::Query(const std::vector<Eigen::Isometry3d>& X_WB, double cu
       NarrowPhase(*w.flat_piece[pp.flat_a], X_WB[a], *w.flat_piece[pp.flat_b], X_WB[b], backend,
                   &s, &d, out->warm_start ? &s.warm[k] : nullptr);
       ++out->narrow_phase_calls;
+      out->support_calls += d.support_calls;
       if (d.from_warm_start) ++out->warm_answers;
       if (pair_k < 0 || Better(d, pair_best, pair_signed)) {
         pair_best = d.distance;
@@ -436,7 +453,7 @@ namespace {
 
 void NarrowPhase(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const ConvexPiece& b,
                  const Eigen::Isometry3d& X_WB, Backend backend, QueryResult::Scratch* s,
-                 internal::PieceDistance* d, Eigen::Vector3d* warm) {
+                 internal::PieceDistance* d, internal::GjkWarm* warm) {
   if (backend == Backend::kFast) {
     internal::FastDistance(a, X_WA, b, X_WB, s->solver.get(), d, warm);
   } else {

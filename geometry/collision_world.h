@@ -57,9 +57,10 @@ struct QueryResult {
   /// contacts, which a control loop cannot afford; overlapping pairs then
   /// have distance 0 and signed_distance 0.
   bool penetration_depth{false};
-  /// Whether the fast tier starts each piece pair's GJK from its separation
-  /// direction at this result's last query of it (off by default; a control
-  /// loop's small steps then need few GJK iterations). The distance is the
+  /// Whether the fast tier starts each piece pair's GJK from where this
+  /// result's last query of it ended: the vertex pairs of its final simplex,
+  /// else its separation direction (off by default; a control loop's small
+  /// steps then need few GJK iterations). The distance is the
   /// same to GJK's tolerance, not bit for bit, and where the closest points
   /// are not unique (parallel faces) other ones may be returned: a result then
   /// depends on its query history, so only a simulation's own control loop,
@@ -68,6 +69,9 @@ struct QueryResult {
   /// Narrow-phase calls of the last query that the warm start answered
   /// (the intersection test skipped).
   int warm_answers{0};
+  /// Support-function evaluations of the last query's fast-tier narrow
+  /// phase (both pieces of every piece pair).
+  int support_calls{0};
   /// Scratch of the broad phase and the fast tier; owned here so that a const
   /// CollisionWorld can serve several threads, each with its own result.
   struct Scratch;

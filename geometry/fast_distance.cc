@@ -31,6 +31,7 @@
 // Release build has NDEBUG); FCL's own failure signals (exceptions, -1) are
 // answered by the exact tier.
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <limits>
 #include <memory>
@@ -86,6 +87,38 @@ struct PlacedConvex {
   Eigen::Vector3d p_WC;
   // GJK's first search direction, world (the first object's only).
   Eigen::Vector3d first_dir{Eigen::Vector3d::UnitX()};
+  // Written by the support function: the vertex it returned last, and how
+  // often it ran.
+  mutable int last{0};
+  mutable int calls{0};
+
+  // Vertex i placed in the world, as the support function places it.
+  void Place(int i, ccd_vec3_t* v) const {
+    const Eigen::Vector3d p_WV = R_WC * (*vertices)[i] + p_WC;
+    ccdVec3Set(v, p_WV.x(), p_WV.y(), p_WV.z());
+  }
+};
+
+// The supports one FastDistance call made through Support(): each Minkowski
+// point with its two vertices, so that GJK's final simplex can be kept as
+// vertex pairs (GjkWarm).
+struct SupportLog {
+  static constexpr int kSize = 64;
+  struct Entry {
+    ccd_vec3_t v;
+    int a, b;
+  };
+  Entry entries[kSize];
+  int n{0};
+  void Add(const ccd_vec3_t& v, int a, int b) {
+    if (n < kSize) entries[n++] = {v, a, b};
+  }
+  // The entry of a simplex point (its bits), or null.
+  const Entry* Find(const ccd_vec3_t& v) const {
+    for (int k = n - 1; k >= 0; --k)
+      if (std::memcmp(&entries[k].v, &v, sizeof v) == 0) return &entries[k];
+    return nullptr;
+  }
 };
 
 // libccd's first direction: the warm start's (libccd's own is +x).
@@ -114,12 +147,27 @@ void SupportConvexNoAlloc(const void* obj, const ccd_vec3_t* dir_W, ccd_vec3_t* 
       best = i;
     }
   }
-  const Eigen::Vector3d p_WV = c->R_WC * vertices[best] + c->p_WC;
-  ccdVec3Set(v, p_WV.x(), p_WV.y(), p_WV.z());
+  c->last = static_cast<int>(best);
+  ++c->calls;
+  c->Place(c->last, v);
+}
+
+// libccd's __ccdSupport (the support point of the Minkowski difference A - B
+// along dir: A's along dir less B's along -dir), the same operations, with
+// the vertices logged.
+void Support(const PlacedConvex& A, const PlacedConvex& B, const ccd_vec3_t* dir_in,
+             ccd_support_t* s, SupportLog* log) {
+  ccd_vec3_t dir;
+  ccdVec3Copy(&dir, dir_in);
+  SupportConvexNoAlloc(&A, &dir, &s->v1);
+  ccdVec3Scale(&dir, -CCD_ONE);
+  SupportConvexNoAlloc(&B, &dir, &s->v2);
+  ccdVec3Sub2(&s->v, &s->v1, &s->v2);
+  log->Add(s->v, A.last, B.last);
 }
 
 // GJK distance of two separated objects, from the simplex that FCL's GJK
-// intersection test (__ccdGJK) left. This is FCL 0.7's
+// intersection test (__ccdGJK) left, or a warm start's. This is FCL 0.7's
 // libccd_extension::_ccdDist with its termination test replaced: _ccdDist
 // stops when the new support point's norm is within the tolerance of the
 // current distance, which also happens far from the optimum on symmetric
@@ -128,8 +176,9 @@ void SupportConvexNoAlloc(const void* obj, const ccd_vec3_t* dir_W, ccd_vec3_t* 
 // nearest the origin and w the support point of the Minkowski difference
 // along -v, |v| - (v.w)/|v| bounds the error of |v| from above. Returns the
 // distance and sets *gap to that bound at exit [m].
-double GjkDistance(const void* obj1, const void* obj2, const ccd_t* ccd, ccd_simplex_t* simplex,
-                   double gap_tolerance, ccd_vec3_t* p1, ccd_vec3_t* p2, double* gap) {
+double GjkDistance(const PlacedConvex& obj1, const PlacedConvex& obj2, const ccd_t* ccd,
+                   ccd_simplex_t* simplex, double gap_tolerance, SupportLog* log, ccd_vec3_t* p1,
+                   ccd_vec3_t* p2, double* gap) {
   namespace le = fcl::detail::libccd_extension;
   double last_dist = CCD_REAL_MAX;
   ccd_vec3_t closest_p;
@@ -153,6 +202,10 @@ double GjkDistance(const void* obj1, const void* obj2, const ccd_t* ccd, ccd_sim
       // is nearer.
       dist = le::simplexReduceToTriangle(simplex, last_dist, &closest_p);
     }
+    if (std::isnan(dist)) {  // a degenerate simplex: no distance from it
+      *gap = dist;
+      return dist;
+    }
     if (dist <= 1e-15) {  // touching
       *gap = 0;
       le::extractClosestPoints(simplex, p1, p2, &closest_p);
@@ -163,7 +216,7 @@ double GjkDistance(const void* obj1, const void* obj2, const ccd_t* ccd, ccd_sim
     ccdVec3Scale(&dir, -CCD_ONE);
     ccdVec3Normalize(&dir);
     ccd_support_t last;
-    __ccdSupport(obj1, obj2, &dir, ccd, &last);
+    Support(obj1, obj2, &dir, &last, log);
     // Every point x of the Minkowski difference has |x| >= -dir.x >= -dir.w.
     *gap = dist + ccdVec3Dot(&dir, &last.v);
     if (*gap <= gap_tolerance || last_dist - dist < ccd->dist_tolerance) {
@@ -207,7 +260,7 @@ std::shared_ptr<const FastGeometry> MakeFastGeometry(
 
 void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const ConvexPiece& b,
                   const Eigen::Isometry3d& X_WB, FastSolver* solver, PieceDistance* out,
-                  Eigen::Vector3d* warm) {
+                  GjkWarm* warm) {
   namespace fd = fcl::detail;
   const fcl::Convexd& ca = *PieceAccess::Fast(a).convex;
   const fcl::Convexd& cb = *PieceAccess::Fast(b).convex;
@@ -217,7 +270,12 @@ void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const Con
   ccdVec3Set(&p2, 0.0, 0.0, 0.0);
   bool threw = false;
   bool warm_done = false;
+  bool by_gjk = false;  // d, p1, p2 from GjkDistance: its simplex can be kept
   double gap = 0;
+  PlacedConvex oa{&ca.getVertices(), X_WA.linear(), X_WA.translation()};
+  const PlacedConvex ob{&cb.getVertices(), X_WB.linear(), X_WB.translation()};
+  ccd_simplex_t simplex;
+  SupportLog log;
   try {
     const FclCallGuard guard;
     // What GJKSolver_libccd::shapeSignedDistance does, spelled out so that it
@@ -225,8 +283,6 @@ void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const Con
     // `new ccd_convex_t`, and the solver's sanity assertions (which
     // libfcl.so is built with: an abort, not an exception, in degenerate EPA
     // polytopes) follow this library's NDEBUG.
-    PlacedConvex oa{&ca.getVertices(), X_WA.linear(), X_WA.translation()};
-    const PlacedConvex ob{&cb.getVertices(), X_WB.linear(), X_WB.translation()};
     ccd_t ccd;
     CCD_INIT(&ccd);
     ccd.support1 = &SupportConvexNoAlloc;
@@ -234,30 +290,44 @@ void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const Con
     ccd.max_iterations = solver->max_iterations;
     ccd.dist_tolerance = solver->distance_tolerance;
     ccd.epa_tolerance = solver->epa_tolerance;
-    ccd_simplex_t simplex;
-    // Warm start: the last separation's direction p_B - p_A is where the
-    // Minkowski difference A - B was nearest the origin. The distance loop
-    // starts from its support point, and the intersection test is needed
-    // only if the loop does not certify a separation: a distance d within a
-    // gap g < d shows |x| >= d - g > 0 for every point x of A - B. (The
-    // intersection test, if it runs, starts along the same direction.)
-    if (warm && warm->squaredNorm() > 0) {
-      oa.first_dir = *warm;
+    // Warm start, from the last separation of this piece pair: its final
+    // simplex, the same vertex pairs at these poses (points of the Minkowski
+    // difference A - B, near its point nearest the origin after a small
+    // step), or else the support point along its direction p_B - p_A. The
+    // intersection test is needed only if the distance loop does not certify
+    // a separation: a distance d within a gap g < d shows |x| >= d - g > 0
+    // for every point x of A - B. (The intersection test, if it runs,
+    // starts along the same direction.)
+    if (warm && warm->dir.squaredNorm() > 0) {
+      oa.first_dir = warm->dir;
       ccd.first_dir = &FirstDirection;
-      ccd_vec3_t dir;
-      ccdVec3Set(&dir, warm->x(), warm->y(), warm->z());
-      ccd_support_t first;
-      __ccdSupport(&oa, &ob, &dir, &ccd, &first);
       ccdSimplexInit(&simplex);
-      ccdSimplexAdd(&simplex, &first);
-      d = GjkDistance(&oa, &ob, &ccd, &simplex, solver->gap_tolerance, &p1, &p2, &gap);
+      if (warm->n > 0) {
+        for (int k = 0; k < warm->n; ++k) {
+          ccd_support_t sk;
+          oa.Place(warm->a[k], &sk.v1);
+          ob.Place(warm->b[k], &sk.v2);
+          ccdVec3Sub2(&sk.v, &sk.v1, &sk.v2);
+          log.Add(sk.v, warm->a[k], warm->b[k]);
+          ccdSimplexAdd(&simplex, &sk);
+        }
+      } else {
+        ccd_vec3_t dir;
+        ccdVec3Set(&dir, warm->dir.x(), warm->dir.y(), warm->dir.z());
+        ccd_support_t first;
+        Support(oa, ob, &dir, &first, &log);
+        ccdSimplexAdd(&simplex, &first);
+      }
+      d = GjkDistance(oa, ob, &ccd, &simplex, solver->gap_tolerance, &log, &p1, &p2, &gap);
       warm_done = std::isfinite(d) && gap <= solver->max_gap && d > gap && d > 1e-15;
     }
     if (warm_done) {
       // Separated, from the warm start: d, p1 and p2 are set.
+      by_gjk = true;
     } else if (fd::libccd_extension::__ccdGJK(&oa, &ob, &ccd, &simplex) != 0) {
       // Separated: the distance and the nearest points (world).
-      d = GjkDistance(&oa, &ob, &ccd, &simplex, solver->gap_tolerance, &p1, &p2, &gap);
+      d = GjkDistance(oa, ob, &ccd, &simplex, solver->gap_tolerance, &log, &p1, &p2, &gap);
+      by_gjk = true;
     } else if (solver->penetration_depth) {
       // Overlapping: minus the penetration depth from EPA, or -1 if it
       // failed. (Repeats the GJK intersection test, then runs EPA.)
@@ -275,23 +345,38 @@ void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const Con
   } catch (const std::exception&) {
     threw = true;
   }
+  out->support_calls = oa.calls + ob.calls;
   const Eigen::Vector3d p_WA(ccdVec3X(&p1), ccdVec3Y(&p1), ccdVec3Z(&p1));
   const Eigen::Vector3d p_WB(ccdVec3X(&p2), ccdVec3Y(&p2), ccdVec3Z(&p2));
   // d == -1 exactly is FCL's failure value, not a depth; a large gap means GJK
   // stalled short of the optimum: ask the exact tier.
   if (threw || !std::isfinite(d) || d == -1.0 || !(gap <= solver->max_gap) ||
       !p_WA.allFinite() || !p_WB.allFinite()) {
+    const int calls = out->support_calls;
     ExactDistance(a, X_WA, b, X_WB, out, nullptr, nullptr);
     out->from_exact_fallback = true;
     out->from_warm_start = false;
-    if (warm) warm->setZero();
+    out->support_calls = calls;
+    if (warm) *warm = GjkWarm{};
     return;
   }
   if (warm) {
-    if (d > 0)
-      *warm = p_WB - p_WA;
-    else
-      warm->setZero();
+    *warm = GjkWarm{};
+    if (d > 0) {
+      warm->dir = p_WB - p_WA;
+      // The final simplex as vertex pairs, if every point of it came from a
+      // logged support (the intersection test's do not).
+      const int size = by_gjk ? ccdSimplexSize(&simplex) : 0;
+      int kept = 0;
+      for (int k = 0; k < size && k < 3; ++k) {
+        const SupportLog::Entry* e = log.Find(ccdSimplexPoint(&simplex, k)->v);
+        if (!e) break;
+        warm->a[k] = e->a;
+        warm->b[k] = e->b;
+        ++kept;
+      }
+      warm->n = kept == size && size <= 3 ? kept : 0;
+    }
   }
   out->signed_distance = d;
   out->distance = d > 0 ? d : 0.0;

@@ -42,6 +42,17 @@ void SetPenetrationDepth(FastSolver* solver, bool on);
 /// allocation test tell FCL's heap use from ours).
 bool InsideFclCall();
 
+/// The fast tier's warm start of one piece pair, from its last separated
+/// result: the separation direction p_B - p_A (zero: none), and the vertex
+/// pairs (a[k] of A, b[k] of B) whose differences made GJK's final simplex
+/// (n = 0: not kept). At the next poses GJK starts from that simplex, which a
+/// small step leaves near the optimum; failing that, along the direction.
+struct GjkWarm {
+  Eigen::Vector3d dir{Eigen::Vector3d::Zero()};
+  int n{0};
+  int a[3]{0, 0, 0}, b[3]{0, 0, 0};
+};
+
 /// Distance of two placed pieces, in the world frame.
 struct PieceDistance {
   double distance{0};         ///< [m] >= 0
@@ -50,17 +61,18 @@ struct PieceDistance {
   Eigen::Vector3d p_WB{Eigen::Vector3d::Zero()};
   bool from_exact_fallback{false};
   bool from_warm_start{false};  ///< the warm start certified the separation
+  int support_calls{0};  ///< support-function evaluations (both pieces; fast tier)
 };
 
 /// Fast tier (FCL). Falls back to the exact tier if FCL throws. Allocates
 /// nothing itself (FCL may; see fast_distance.cc). `warm`, if given, is the
-/// pair's warm start: GJK begins along it when it is not zero, and it
-/// receives p_WB - p_WA of a separated result (zero otherwise). The distance
-/// is the same to GJK's tolerance either way; where the closest points are
-/// not unique (parallel faces) a warm start may return other ones.
+/// pair's warm start: GJK begins from its simplex, or along its direction,
+/// and it receives those of a separated result (cleared otherwise). The
+/// distance is the same to GJK's tolerance either way; where the closest
+/// points are not unique (parallel faces) a warm start may return other ones.
 void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const ConvexPiece& b,
                   const Eigen::Isometry3d& X_WB, FastSolver* solver, PieceDistance* out,
-                  Eigen::Vector3d* warm = nullptr);
+                  GjkWarm* warm = nullptr);
 
 /// The same through stock fcl::distance() (GST_LIBCCD, signed, nearest
 /// points), without fallback; for tests that compare against FCL's own path

@@ -22,6 +22,7 @@
 //    M_jk = S_j^T F for every dof j from k to the base.
 #include "model/chain_dynamics.h"
 
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -37,14 +38,6 @@ Mat3 Skew(const Vec3& a) {
   Mat3 K;
   K << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
   return K;
-}
-
-// The momentum of inertia (m, h, J) moving with [w; v]: [J w + h x v; m v - h x w].
-inline __attribute__((always_inline)) void Momentum(double m, const Vec3& h, const Mat3& J,
-                                                    const Vec3& w, const Vec3& v, Vec3* n,
-                                                    Vec3* p) {
-  *n = J * w + h.cross(v);
-  *p = m * v - h.cross(w);
 }
 
 // Mass, centre of mass and inertia about it of bodies given in one frame.
@@ -154,13 +147,94 @@ ChainDynamics::ChainDynamics(const std::vector<Joint>& joints,
 ChainDynamics::Workspace ChainDynamics::MakeWorkspace() const {
   Workspace ws;
   ws.nodes.assign(entries_.size(), Node{});
+  ws.ref_q.assign(entries_.size(), 0.0);
+  ws.ref_sin.assign(entries_.size(), 0.0);
+  ws.ref_cos.assign(entries_.size(), 1.0);
   ws.M.setZero(num_dofs_, num_dofs_);  // entries of dofs on different branches stay 0
   ws.rhs.setZero(num_dofs_);
   ws.ldlt.Resize(num_dofs_);
   return ws;
 }
 
-void ChainDynamics::Pass(const double* q, const double* qdot, Workspace* ws) const {
+namespace {
+
+// The pass's arithmetic on plain arrays of doubles (3x3 matrices column
+// major, as Eigen stores them: A(r, c) = a[r + 3 c]), each sum taken left to
+// right. Written out instead of Eigen's fixed-size expressions, which store
+// a 3-vector as a pair and a single and load it back as other pairs: a load
+// across two stores waits for both to retire (no store forwarding).
+inline void Cross(const double* a, const double* b, double* out) {
+  const double x = a[1] * b[2] - a[2] * b[1];
+  const double y = a[2] * b[0] - a[0] * b[2];
+  const double z = a[0] * b[1] - a[1] * b[0];
+  out[0] = x;
+  out[1] = y;
+  out[2] = z;
+}
+inline double Dot(const double* a, const double* b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+// out = A b (A column major).
+inline void MatVec(const double* A, const double* b, double* out) {
+  const double x = A[0] * b[0] + A[3] * b[1] + A[6] * b[2];
+  const double y = A[1] * b[0] + A[4] * b[1] + A[7] * b[2];
+  const double z = A[2] * b[0] + A[5] * b[1] + A[8] * b[2];
+  out[0] = x;
+  out[1] = y;
+  out[2] = z;
+}
+// The momentum of inertia (m, h, J) moving with [w; v]: [J w + h x v; m v - h x w].
+inline void MomentumOf(double m, const double* h, const double* J, const double* w, const double* v,
+                       double* n, double* p) {
+  double Jw[3], hv[3], hw[3];
+  MatVec(J, w, Jw);
+  Cross(h, v, hv);
+  Cross(h, w, hw);
+  for (int r = 0; r < 3; ++r) {
+    n[r] = Jw[r] + hv[r];
+    p[r] = m * v[r] - hw[r];
+  }
+}
+
+}  // namespace
+
+void ChainDynamics::SinCosNear(double d, double s0, double c0, double* s, double* c) {
+  // The Taylor polynomials of d through d^9 and d^8: the next terms are below
+  // 1e-19 relative for |d| <= kReferenceReach.
+  const double d2 = d * d;
+  const double sd =
+      d + d * d2 * (-1.0 / 6 + d2 * (1.0 / 120 + d2 * (-1.0 / 5040 + d2 * (1.0 / 362880))));
+  const double cd = 1 + d2 * (-0.5 + d2 * (1.0 / 24 + d2 * (-1.0 / 720 + d2 * (1.0 / 40320))));
+  *s = s0 * cd + c0 * sd;
+  *c = c0 * cd - s0 * sd;
+}
+
+void ChainDynamics::SetReference(const double* q_ref, Workspace* ws) const {
+  const int ne = static_cast<int>(entries_.size());
+  for (int i = 0; i < ne; ++i) {
+    const double q0 = q_ref[entries_[i].dof];
+    ws->ref_q[i] = q0;
+    if (entries_[i].revolute) ::sincos(q0, &ws->ref_sin[i], &ws->ref_cos[i]);
+  }
+  ws->has_reference = true;
+}
+
+std::atomic<bool> ChainDynamics::allow_avx2_{true};
+
+void ChainDynamics::AllowAvx2(bool on) { allow_avx2_.store(on, std::memory_order_relaxed); }
+
+bool ChainDynamics::UsesAvx2() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  static const bool cpu_has = __builtin_cpu_supports("avx2");
+  return cpu_has && allow_avx2_.load(std::memory_order_relaxed);
+#else
+  return false;
+#endif
+}
+
+inline __attribute__((always_inline)) void ChainDynamics::Pass(const double* q,
+                                                               const double* qdot,
+                                                               Workspace* ws) const {
   // Parents first: pose, velocity, acceleration at qddot = 0, inertia and
   // the force that takes.
   Node* nodes = ws->nodes.data();
@@ -170,108 +244,148 @@ void ChainDynamics::Pass(const double* q, const double* qdot, Workspace* ws) con
     Node& x = nodes[i];
     const double qk = q[e.dof], qd = qdot[e.dof];
     // The joint's rotation: A0 + sin q A1 + (1 - cos q) A2, or A0.
-    Mat3 A;
+    double A[9];
+    const double* A0 = e.A0.data();
     if (e.revolute) {
       double s, c;
-      ::sincos(qk, &s, &c);
-      A = e.A0 + s * e.A1 + (1 - c) * e.A2;
+      const double d = ws->has_reference ? qk - ws->ref_q[i] : kReferenceReach + 1;
+      if (std::abs(d) <= kReferenceReach)  // false for a NaN angle
+        SinCosNear(d, ws->ref_sin[i], ws->ref_cos[i], &s, &c);
+      else
+        ::sincos(qk, &s, &c);
+      const double omc = 1 - c;
+      const double *A1 = e.A1.data(), *A2 = e.A2.data();
+      for (int k = 0; k < 9; ++k) A[k] = A0[k] + s * A1[k] + omc * A2[k];
     } else {
-      A = e.A0;
+      for (int k = 0; k < 9; ++k) A[k] = A0[k];
     }
-    Vec3 a;
+    double a[3];
     if (e.parent < 0) {
-      x.R = A;
-      x.p = e.t;
-      a = e.axis;
-      x.w.setZero();
-      x.v.setZero();
-      x.aw.setZero();
-      x.av = a0_;
+      for (int k = 0; k < 9; ++k) x.R[k] = A[k];
+      for (int r = 0; r < 3; ++r) {
+        x.p[r] = e.t[r];
+        a[r] = e.axis[r];
+        x.w[r] = 0;
+        x.v[r] = 0;
+        x.aw[r] = 0;
+        x.av[r] = a0_[r];
+      }
     } else {
       const Node& P = nodes[e.parent];
-      x.R.noalias() = P.R * A;
-      x.p.noalias() = P.p + P.R * e.t;
-      a.noalias() = P.R * e.axis;
-      x.w = P.w;
-      x.v = P.v;
-      x.aw = P.aw;
-      x.av = P.av;
+      for (int col = 0; col < 3; ++col) MatVec(P.R, A + 3 * col, x.R + 3 * col);
+      double Rt[3];
+      MatVec(P.R, e.t.data(), Rt);
+      MatVec(P.R, e.axis.data(), a);
+      for (int r = 0; r < 3; ++r) {
+        x.p[r] = P.p[r] + Rt[r];
+        x.w[r] = P.w[r];
+        x.v[r] = P.v[r];
+        x.aw[r] = P.aw[r];
+        x.av[r] = P.av[r];
+      }
     }
     if (e.revolute) {
-      x.sw = a;
-      x.sv = x.p.cross(a);
-      x.w += qd * x.sw;
-      x.v += qd * x.sv;
-      x.aw += qd * x.w.cross(x.sw);
-      x.av += qd * (x.w.cross(x.sv) + x.v.cross(x.sw));
+      for (int r = 0; r < 3; ++r) x.sw[r] = a[r];
+      Cross(x.p, a, x.sv);
+      for (int r = 0; r < 3; ++r) {
+        x.w[r] += qd * x.sw[r];
+        x.v[r] += qd * x.sv[r];
+      }
+      double t1[3], t2[3], t3[3];
+      Cross(x.w, x.sw, t1);
+      Cross(x.w, x.sv, t2);
+      Cross(x.v, x.sw, t3);
+      for (int r = 0; r < 3; ++r) {
+        x.aw[r] += qd * t1[r];
+        x.av[r] += qd * (t2[r] + t3[r]);
+      }
     } else {
-      x.p += qk * a;
-      x.sw.setZero();
-      x.sv = a;
-      x.v += qd * x.sv;
-      x.av += qd * x.w.cross(x.sv);
+      for (int r = 0; r < 3; ++r) {
+        x.p[r] += qk * a[r];
+        x.sw[r] = 0;
+        x.sv[r] = a[r];
+        x.v[r] += qd * x.sv[r];
+      }
+      double t2[3];
+      Cross(x.w, x.sv, t2);
+      for (int r = 0; r < 3; ++r) x.av[r] += qd * t2[r];
     }
     const double m = e.m;
-    const Vec3 c = x.p + x.R * e.com;
+    double c[3];
+    MatVec(x.R, e.com.data(), c);
+    for (int r = 0; r < 3; ++r) {
+      c[r] += x.p[r];
+      x.h[r] = m * c[r];
+    }
     x.m = m;
-    x.h = m * c;
     // J = R diag(lambda) R^T + (h . c) 1 - h c^T, the six entries of a
     // symmetric matrix.
-    const Mat3 U = x.R * e.lambda.asDiagonal();
-    const double hc = x.h.dot(c);
+    const double* R = x.R;
+    const double* lambda = e.lambda.data();
+    const double hc = Dot(x.h, c);
     for (int r = 0; r < 3; ++r)
       for (int s = r; s < 3; ++s) {
-        double J = U(r, 0) * x.R(s, 0) + U(r, 1) * x.R(s, 1) + U(r, 2) * x.R(s, 2) - x.h[r] * c[s];
+        double J = R[r] * lambda[0] * R[s] + R[r + 3] * lambda[1] * R[s + 3] +
+                   R[r + 6] * lambda[2] * R[s + 6] - x.h[r] * c[s];
         if (r == s) J += hc;
-        x.J(r, s) = J;
-        x.J(s, r) = J;
+        x.J[r + 3 * s] = J;
+        x.J[s + 3 * r] = J;
       }
-    Vec3 na, pa, nv, pv;
-    Momentum(m, x.h, x.J, x.aw, x.av, &na, &pa);
-    Momentum(m, x.h, x.J, x.w, x.v, &nv, &pv);
-    x.fn = na + x.w.cross(nv) + x.v.cross(pv);
-    x.fp = pa + x.w.cross(pv);
+    double na[3], pa[3], nv[3], pv[3], wn[3], vp[3], wp[3];
+    MomentumOf(m, x.h, x.J, x.aw, x.av, na, pa);
+    MomentumOf(m, x.h, x.J, x.w, x.v, nv, pv);
+    Cross(x.w, nv, wn);
+    Cross(x.v, pv, vp);
+    Cross(x.w, pv, wp);
+    for (int r = 0; r < 3; ++r) {
+      x.fn[r] = na[r] + wn[r] + vp[r];
+      x.fp[r] = pa[r] + wp[r];
+    }
   }
   // Children first: the subtrees' inertias and forces, and M.
-  Eigen::MatrixXd& M = ws->M;
+  double* M = ws->M.data();
+  const int n = num_dofs_;
   for (int i = ne - 1; i >= 0; --i) {
     const Entry& e = entries_[i];
     Node& x = nodes[i];
     const int k = e.dof;
-    Vec3 Fn, Fp;  // I^C S
+    double Fn[3], Fp[3];  // I^C S
     if (e.revolute) {
-      Momentum(x.m, x.h, x.J, x.sw, x.sv, &Fn, &Fp);
+      MomentumOf(x.m, x.h, x.J, x.sw, x.sv, Fn, Fp);
     } else {
-      Fn = x.h.cross(x.sv);
-      Fp = x.m * x.sv;
+      Cross(x.h, x.sv, Fn);
+      for (int r = 0; r < 3; ++r) Fp[r] = x.m * x.sv[r];
     }
     for (int at = e.anc_begin; at < e.anc_end; ++at) {
       const int j = anc_[at];
-      const double M_jk = nodes[j].sw.dot(Fn) + nodes[j].sv.dot(Fp);
+      const double M_jk = Dot(nodes[j].sw, Fn) + Dot(nodes[j].sv, Fp);
       const int dj = entries_[j].dof;
-      M(dj, k) = M_jk;
-      M(k, dj) = M_jk;
+      M[dj + n * k] = M_jk;
+      M[k + n * dj] = M_jk;
     }
     if (e.parent >= 0) {
       Node& P = nodes[e.parent];
       P.m += x.m;
-      P.h += x.h;
-      P.J += x.J;
-      P.fn += x.fn;
-      P.fp += x.fp;
+      for (int r = 0; r < 3; ++r) {
+        P.h[r] += x.h[r];
+        P.fn[r] += x.fn[r];
+        P.fp[r] += x.fp[r];
+      }
+      for (int r = 0; r < 9; ++r) P.J[r] += x.J[r];
     }
   }
 }
 
-void ChainDynamics::ForwardDynamics(const double* q, const double* qdot, const double* tau,
-                                    Workspace* ws, Eigen::VectorXd* qddot) const {
+inline __attribute__((always_inline)) void ChainDynamics::ForwardDynamicsBody(
+    const double* q, const double* qdot, const double* tau, Workspace* ws,
+    Eigen::VectorXd* qddot) const {
   Pass(q, qdot, ws);
   // M qddot = tau - S^T f: a subtree's force is final once its children
   // are summed, which Pass has done for every node.
   for (size_t i = 0; i < entries_.size(); ++i) {
     const Node& x = ws->nodes[i];
     const int k = entries_[i].dof;
-    ws->rhs[k] = tau[k] - (x.sw.dot(x.fn) + x.sv.dot(x.fp));
+    ws->rhs[k] = tau[k] - (Dot(x.sw, x.fn) + Dot(x.sv, x.fp));
   }
   if (qddot->size() != num_dofs_) qddot->resize(num_dofs_);
   // A pivot that is not positive (non-finite states) leaves qddot NaN for
@@ -282,5 +396,23 @@ void ChainDynamics::ForwardDynamics(const double* q, const double* qdot, const d
   }
   ws->ldlt.Solve(ws->rhs, qddot);
 }
+
+void ChainDynamics::ForwardDynamics(const double* q, const double* qdot, const double* tau,
+                                    Workspace* ws, Eigen::VectorXd* qddot) const {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (UsesAvx2()) return ForwardDynamicsAvx2(q, qdot, tau, ws, qddot);
+#endif
+  ForwardDynamicsBody(q, qdot, tau, ws, qddot);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// The same source compiled for AVX2 (three-operand instructions: fewer
+// register copies; no fused multiply-adds, which would round differently).
+__attribute__((target("avx2"))) void ChainDynamics::ForwardDynamicsAvx2(
+    const double* q, const double* qdot, const double* tau, Workspace* ws,
+    Eigen::VectorXd* qddot) const {
+  ForwardDynamicsBody(q, qdot, tau, ws, qddot);
+}
+#endif
 
 }  // namespace apverify::model

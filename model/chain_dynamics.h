@@ -1,4 +1,5 @@
 #pragma once
+#include <atomic>
 #include <vector>
 
 #include <Eigen/Core>
@@ -35,8 +36,8 @@ class ChainDynamics {
   /// acceleration at qddot = 0 (world coordinates about the world origin),
   /// motion subspace, inertia and force, the body's and then its subtree's.
   struct Node {
-    Eigen::Matrix3d R, J;
-    Eigen::Vector3d p, w, v, aw, av, sw, sv, h, fn, fp;
+    double R[9], J[9];  // column major
+    double p[3], w[3], v[3], aw[3], av[3], sw[3], sv[3], h[3], fn[3], fp[3];
     double m{0};
   };
   struct Workspace {
@@ -44,6 +45,9 @@ class ChainDynamics {
     Eigen::MatrixXd M;
     Eigen::VectorXd rhs;
     SmallLdlt ldlt;
+    // SetReference's angles and their sines and cosines, per entry.
+    bool has_reference{false};
+    std::vector<double> ref_q, ref_sin, ref_cos;
   };
 
   ChainDynamics() = default;
@@ -60,6 +64,28 @@ class ChainDynamics {
   /// finite).
   void ForwardDynamics(const double* q, const double* qdot, const double* tau, Workspace* ws,
                        Eigen::VectorXd* qddot) const;
+
+  /// Angles q_ref (num_dofs) near which ForwardDynamics on `ws` takes a
+  /// revolute joint's sine and cosine by angle addition from those at q_ref
+  /// (libm's sincos, here, once), with Taylor polynomials of the difference,
+  /// when it is within kReferenceReach: for the stages of an integration step,
+  /// whose angles lie within the step's motion of its start. Within 2 ulp of
+  /// libm's; exactly libm's at q_ref itself. ClearReference ends it.
+  static constexpr double kReferenceReach = 0.0625;  // [rad]
+  void SetReference(const double* q_ref, Workspace* ws) const;
+  static void ClearReference(Workspace* ws) { ws->has_reference = false; }
+  /// sin and cos of q0 + d from s0 = sin q0 and c0 = cos q0, for |d| <=
+  /// kReferenceReach: sin = s0 cos d + c0 sin d, cos = c0 cos d - s0 sin d,
+  /// cos d and sin d by their Taylor polynomials.
+  static void SinCosNear(double d, double s0, double c0, double* s, double* c);
+
+  /// Whether ForwardDynamics may run its AVX2 build on a CPU that has AVX2
+  /// (on by default): the same source and operations without fused
+  /// multiply-adds, so the same results bit for bit either way
+  /// (forward_dynamics_test). Process-wide.
+  static void AllowAvx2(bool on);
+  /// Whether passes run the AVX2 build (allowed, and the CPU has it).
+  static bool UsesAvx2();
 
  private:
   // One dof's body (with what is welded to it), in the frame of its
@@ -79,6 +105,12 @@ class ChainDynamics {
     int anc_begin{0}, anc_end{0};  // this entry and its ancestors in anc_
   };
   void Pass(const double* q, const double* qdot, Workspace* ws) const;
+  // ForwardDynamics's body, and its AVX2 build.
+  void ForwardDynamicsBody(const double* q, const double* qdot, const double* tau, Workspace* ws,
+                           Eigen::VectorXd* qddot) const;
+  void ForwardDynamicsAvx2(const double* q, const double* qdot, const double* tau, Workspace* ws,
+                           Eigen::VectorXd* qddot) const;
+  static std::atomic<bool> allow_avx2_;
   std::vector<Entry> entries_;
   std::vector<int> anc_;
   Eigen::Vector3d a0_{Eigen::Vector3d::Zero()};  // the base's acceleration, -gravity

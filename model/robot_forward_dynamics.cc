@@ -20,4 +20,17 @@ void RobotModel::CalcForwardDynamics(const Eigen::Ref<const Eigen::VectorXd>& q,
   chain_.ForwardDynamics(q.data(), qdot.data(), tau.data(), &data->chain_, qddot);
 }
 
+void RobotModel::SetAngleReference(const Eigen::Ref<const Eigen::VectorXd>& q_ref,
+                                   ModelData* data) const {
+  if (q_ref.size() != num_dofs())
+    throw std::invalid_argument("RobotModel::SetAngleReference: q_ref has " +
+                                std::to_string(q_ref.size()) + " entries; the model has " +
+                                std::to_string(num_dofs()) + " dofs");
+  chain_.SetReference(q_ref.data(), &data->chain_);
+}
+
+void RobotModel::ClearAngleReference(ModelData* data) const {
+  ChainDynamics::ClearReference(&data->chain_);
+}
+
 }  // namespace apverify::model

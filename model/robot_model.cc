@@ -143,19 +143,6 @@ Eigen::VectorXd RobotModel::effort_limits() const {
 
 const std::vector<std::pair<int, int>>& RobotModel::collision_pairs() const { return pairs_; }
 
-double RobotModel::CalcStopForce(int k, double q, double qdot) const {
-  const Dof& d = dofs_[k];
-  if (q > d.upper) {
-    const double x = q - d.upper;
-    return std::min(0.0, -d.stop_stiffness * x * (1 + d.stop_dissipation * qdot));
-  }
-  if (q < d.lower) {
-    const double x = q - d.lower;
-    return std::max(0.0, -d.stop_stiffness * x * (1 - d.stop_dissipation * qdot));
-  }
-  return 0.0;
-}
-
 double RobotModel::CalcRangeExcursion(const Eigen::Ref<const Eigen::VectorXd>& q, int* dof) const {
   double worst = 0;
   int at = -1;

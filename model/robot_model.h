@@ -1,4 +1,5 @@
 #pragma once
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <utility>
@@ -61,7 +62,19 @@ class RobotModel {
   /// Simbody's MobilityLinearStop): 0 within [lower, upper], beyond the upper
   /// limit min(0, -k x (1 + d qdot)) with x = q - upper, below the lower
   /// max(0, -k x (1 - d qdot)) with x = q - lower [N m or N].
-  double CalcStopForce(int k, double q, double qdot) const;
+  /// (Inline: every stage of the fast plant asks it for every dof.)
+  double CalcStopForce(int k, double q, double qdot) const {
+    const Dof& d = dofs_[k];
+    if (q > d.upper) {
+      const double x = q - d.upper;
+      return std::min(0.0, -d.stop_stiffness * x * (1 + d.stop_dissipation * qdot));
+    }
+    if (q < d.lower) {
+      const double x = q - d.lower;
+      return std::max(0.0, -d.stop_stiffness * x * (1 - d.stop_dissipation * qdot));
+    }
+    return 0.0;
+  }
   /// How far q lies outside the joint ranges: the largest overshoot over the
   /// dofs [rad or m] (0 within every range), and the dof (-1 if none).
   double CalcRangeExcursion(const Eigen::Ref<const Eigen::VectorXd>& q, int* dof = nullptr) const;
@@ -114,6 +127,12 @@ class RobotModel {
                            const Eigen::Ref<const Eigen::VectorXd>& qdot,
                            const Eigen::Ref<const Eigen::VectorXd>& tau, ModelData* data,
                            Eigen::VectorXd* qddot) const;
+  /// Angles near which CalcForwardDynamics on `data` takes the joints' sines
+  /// and cosines from those at q_ref by angle addition (an integration
+  /// step's stages: ChainDynamics::SetReference), until ClearAngleReference.
+  /// @throws std::invalid_argument if q_ref's size is not num_dofs().
+  void SetAngleReference(const Eigen::Ref<const Eigen::VectorXd>& q_ref, ModelData* data) const;
+  void ClearAngleReference(ModelData* data) const;
   /// Kinetic energy T = 1/2 qdot^T M qdot [J].
   double CalcKineticEnergy(const ModelData& data) const;
   /// Gravitational potential V_g = -sum m_i g . p_com,i [J] (moving bodies;

@@ -53,16 +53,24 @@ class SmallLdlt {
     }
   }
   // N > 0: the size, known to the compiler; 0: size(). The same operations
-  // in the same order either way. M and L column major.
+  // in the same order either way. M and L column major. For N > 0 the loops
+  // are unrolled and the factor is built in local arrays (registers) and
+  // stored once: a pivot's chain of divisions then does not wait on stores
+  // and loads of the values it has just computed.
   template <int N>
   bool Factor(const double* M) {
     const int n = N > 0 ? N : size();
-    double* L = L_.data();
-    double* dd = d_.data();
-    double* inv = inv_d_.data();
-    double* ld = ld_.data();
+    // N > 0: in local arrays (registers), stored once at the end.
+    constexpr int kLocal = N > 0 ? N : 1;
+    double L_local[kLocal * kLocal], d_local[kLocal], inv_local[kLocal], ld_local[kLocal];
+    double* L = N > 0 ? L_local : L_.data();
+    double* dd = N > 0 ? d_local : d_.data();
+    double* inv = N > 0 ? inv_local : inv_d_.data();
+    double* ld = N > 0 ? ld_local : ld_.data();
+#pragma GCC unroll 8
     for (int j = 0; j < n; ++j) {
       double d = M[j + j * n];
+#pragma GCC unroll 8
       for (int k = 0; k < j; ++k) {
         ld[k] = L[j + k * n] * dd[k];
         d -= L[j + k * n] * ld[k];
@@ -70,10 +78,20 @@ class SmallLdlt {
       if (!(d > 0) || !std::isfinite(d)) return false;
       dd[j] = d;
       inv[j] = 1 / d;
+#pragma GCC unroll 8
       for (int i = j + 1; i < n; ++i) {
         double s = M[i + j * n];
+#pragma GCC unroll 8
         for (int k = 0; k < j; ++k) s -= L[i + k * n] * ld[k];
         L[i + j * n] = s * inv[j];
+      }
+    }
+    if constexpr (N > 0) {
+      double* Lm = L_.data();
+      for (int j = 0; j < N; ++j) {
+        d_[j] = dd[j];
+        inv_d_[j] = inv[j];
+        for (int i = j + 1; i < N; ++i) Lm[i + j * N] = L[i + j * N];
       }
     }
     return true;
@@ -83,16 +101,25 @@ class SmallLdlt {
     const int n = N > 0 ? N : size();
     const double* L = L_.data();
     const double* inv = inv_d_.data();
+    // N > 0: the unknowns in a local array (registers), stored at the end.
+    double x_local[N > 0 ? N : 1];
+    double* x = N > 0 ? x_local : y;
+#pragma GCC unroll 8
     for (int i = 0; i < n; ++i) {  // L y = b
       double s = b[i];
-      for (int k = 0; k < i; ++k) s -= L[i + k * n] * y[k];
-      y[i] = s;
+#pragma GCC unroll 8
+      for (int k = 0; k < i; ++k) s -= L[i + k * n] * x[k];
+      x[i] = s;
     }
+#pragma GCC unroll 8
     for (int i = n - 1; i >= 0; --i) {  // L^T x = D^-1 y
-      double s = y[i] * inv[i];
-      for (int k = i + 1; k < n; ++k) s -= L[k + i * n] * y[k];
-      y[i] = s;
+      double s = x[i] * inv[i];
+#pragma GCC unroll 8
+      for (int k = i + 1; k < n; ++k) s -= L[k + i * n] * x[k];
+      x[i] = s;
     }
+    if constexpr (N > 0)
+      for (int k = 0; k < N; ++k) y[k] = x[k];
   }
   Eigen::MatrixXd L_;
   Eigen::VectorXd d_, inv_d_, ld_;  // D, 1 / D, a row of L D

@@ -48,17 +48,23 @@ void SafetyModule::CheckInputSizes(const SafetyInput& in) const {
 
 namespace {
 
+// Every entry finite, as allFinite(): x * 0 is (+-)0 for a finite x and NaN
+// otherwise, so the sum (vectorised, one branch) is 0 exactly then.
+template <class Derived>
+bool Finite(const Eigen::DenseBase<Derived>& x) {
+  return (x.derived().array() * 0.0).sum() == 0;
+}
+
 bool PairFinite(const model::PairProximity& p) {
   if (!internal::HasPair(p)) return true;
-  return std::isfinite(p.distance) && p.e_ij.allFinite() && p.J_i.allFinite() &&
-         p.J_j.allFinite();
+  return std::isfinite(p.distance) && Finite(p.e_ij) && Finite(p.J_i) && Finite(p.J_j);
 }
 
 }  // namespace
 
 bool SafetyModule::InputsFinite(const SafetyInput& in, bool all_within) const {
-  if (!(in.q.allFinite() && in.qdot.allFinite() && in.f_o.allFinite() && in.M.allFinite() &&
-        in.g.allFinite() && PairFinite(in.prox.closest)))
+  if (!(Finite(in.q) && Finite(in.qdot) && Finite(in.f_o) && Finite(in.M) && Finite(in.g) &&
+        PairFinite(in.prox.closest)))
     return false;
   if (all_within)
     for (int k = 0; k < in.prox.num_within; ++k)

@@ -73,8 +73,8 @@ void FastPlant::AppliedForces(const Eigen::VectorXd& q, const Eigen::VectorXd& q
                               const Eigen::VectorXd& f) {
   // f - D qdot + f_stop, the end stops as the Simbody plant's
   // MobilityLinearStop (0 within range).
-  rhs_ = f - damping_.cwiseProduct(qdot);
-  for (int k = 0; k < rhs_.size(); ++k) rhs_[k] += model_.CalcStopForce(k, q[k], qdot[k]);
+  for (int k = 0; k < rhs_.size(); ++k)
+    rhs_[k] = (f[k] - damping_[k] * qdot[k]) + model_.CalcStopForce(k, q[k], qdot[k]);
 }
 
 bool FastPlant::Solve(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
@@ -98,6 +98,14 @@ void FastPlant::Stage(int i, const Eigen::VectorXd& f) {
 
 double FastPlant::AttemptStep(double h, const Eigen::VectorXd& f) {
   ++steps_attempted_;
+  // The stages' angles lie within the step's motion of q_: their sines and
+  // cosines by angle addition from q_'s (the same to a few ulp).
+  model_.SetAngleReference(q_, data_.get());
+  struct Clear {
+    const model::RobotModel& model;
+    model::ModelData* data;
+    ~Clear() { model.ClearAngleReference(data); }
+  } clear{model_, data_.get()};
   // The first stage depends on the start state and f alone: a rejected
   // attempt's serves the next attempt from the same state.
   if (!stage0_valid_) {
@@ -124,24 +132,39 @@ double FastPlant::AttemptStep(double h, const Eigen::VectorXd& f) {
   // Merson's 4(3) pair: k1 at t, k2 and k3 at t + h/3, k4 at t + h/2, k5 at
   // t + h; the fourth-order solution y + h/6 (k1 + 4 k4 + k5), and the error
   // estimate h/30 (2 k1 - 9 k3 + 8 k4 - k5) (a fifth of the difference from
-  // the third-order solution y + h/2 (k1 - 3 k3 + 4 k4)).
-  qs_ = q_ + (h / 3) * kq_.col(0);
-  vs_ = v_ + (h / 3) * kv_.col(0);
+  // the third-order solution y + h/2 (k1 - 3 k3 + 4 k4)). Plain loops over
+  // q and qdot alike, each entry's operations in the order written (as
+  // Eigen's expressions evaluate them), without the expressions' per-call
+  // overhead on a handful of entries.
+  const int n = static_cast<int>(q_.size());
+  const double* k[2][5];
+  for (int i = 0; i < 5; ++i) {
+    k[0][i] = kq_.col(i).data();
+    k[1][i] = kv_.col(i).data();
+  }
+  const double* y[2] = {q_.data(), v_.data()};
+  double* __restrict ys[2] = {qs_.data(), vs_.data()};  // apart from y and the stages
+  double* __restrict y1[2] = {q1_.data(), v1_.data()};
+  const double h3 = h / 3, h6 = h / 6, h8 = h / 8, h2 = h / 2, h30 = h / 30;
+  for (int s = 0; s < 2; ++s)
+    for (int i = 0; i < n; ++i) ys[s][i] = y[s][i] + h3 * k[s][0][i];
   Stage(1, f);
-  qs_ = q_ + (h / 6) * (kq_.col(0) + kq_.col(1));
-  vs_ = v_ + (h / 6) * (kv_.col(0) + kv_.col(1));
+  for (int s = 0; s < 2; ++s)
+    for (int i = 0; i < n; ++i) ys[s][i] = y[s][i] + h6 * (k[s][0][i] + k[s][1][i]);
   Stage(2, f);
-  qs_ = q_ + (h / 8) * (kq_.col(0) + 3 * kq_.col(2));
-  vs_ = v_ + (h / 8) * (kv_.col(0) + 3 * kv_.col(2));
+  for (int s = 0; s < 2; ++s)
+    for (int i = 0; i < n; ++i) ys[s][i] = y[s][i] + h8 * (k[s][0][i] + 3 * k[s][2][i]);
   Stage(3, f);
-  qs_ = q_ + (h / 2) * (kq_.col(0) - 3 * kq_.col(2) + 4 * kq_.col(3));
-  vs_ = v_ + (h / 2) * (kv_.col(0) - 3 * kv_.col(2) + 4 * kv_.col(3));
+  for (int s = 0; s < 2; ++s)
+    for (int i = 0; i < n; ++i)
+      ys[s][i] = y[s][i] + h2 * (k[s][0][i] - 3 * k[s][2][i] + 4 * k[s][3][i]);
   Stage(4, f);
-  q1_ = q_ + (h / 6) * (kq_.col(0) + 4 * kq_.col(3) + kq_.col(4));
-  v1_ = v_ + (h / 6) * (kv_.col(0) + 4 * kv_.col(3) + kv_.col(4));
-  // The error estimates reuse the stage buffers (the stages are spent).
-  qs_ = (h / 30) * (2 * kq_.col(0) - 9 * kq_.col(2) + 8 * kq_.col(3) - kq_.col(4));
-  vs_ = (h / 30) * (2 * kv_.col(0) - 9 * kv_.col(2) + 8 * kv_.col(3) - kv_.col(4));
+  // The error estimates go to the stage buffers (the stages are spent).
+  for (int s = 0; s < 2; ++s)
+    for (int i = 0; i < n; ++i) {
+      y1[s][i] = y[s][i] + h6 * (k[s][0][i] + 4 * k[s][3][i] + k[s][4][i]);
+      ys[s][i] = h30 * (2 * k[s][0][i] - 9 * k[s][2][i] + 8 * k[s][3][i] - k[s][4][i]);
+    }
   return std::max(WeightedRms(qs_, q_, q1_), WeightedRms(vs_, v_, v1_));
 }
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -122,6 +123,67 @@ TEST(SmallLdlt, SolvesByHandAndAsEigen) {
   }
 }
 
+// Angle addition from a reference: sin and cos of q0 + d within 2.5e-16 of
+// libm's over the reach (exactly s0 and c0 at d = 0); qddot with a
+// reference set at q0 within 1e-12 of qddot without (relative to its
+// largest entry; an ulp in an angle's sine moves the M545's qddot by up to
+// about 1e-13 so), at states whose angles are up to the reach away, and
+// exactly it at the reference and once the reference is cleared.
+TEST(ForwardDynamics, AngleReferenceKeepsSinCosAndQddot) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double reach = ChainDynamics::kReferenceReach;
+  double worst = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const double q0 = 4 * u(rng);
+    const double q = q0 + reach * u(rng);
+    const double d = q - q0;  // exact (Sterbenz): the Pass's difference
+    double s0, c0, s, c;
+    ::sincos(q0, &s0, &c0);
+    ChainDynamics::SinCosNear(d, s0, c0, &s, &c);
+    worst = std::max({worst, std::abs(s - std::sin(q)), std::abs(c - std::cos(q))});
+  }
+  std::printf("angle addition: largest difference from libm %.2e over 200000 angles\n", worst);
+  EXPECT_LT(worst, 2.5e-16);
+  double s, c;
+  ChainDynamics::SinCosNear(0, 0.6, 0.8, &s, &c);
+  EXPECT_EQ(s, 0.6);
+  EXPECT_EQ(c, 0.8);
+
+  const RobotModel model(LoadRobotDescription(BuiltinRobotPath()));
+  const int n = model.num_dofs();
+  auto plain = model.MakeData(), near = model.MakeData();
+  Eigen::VectorXd q0(n), q(n), qdot(n), tau(n), a(n), b(n);
+  double worst_qddot = 0;
+  for (int sample = 0; sample < 500; ++sample) {
+    for (int i = 0; i < n; ++i) {
+      const Dof& dof = model.dofs()[i];
+      q0[i] = 0.5 * (dof.lower + dof.upper) + 0.4 * (dof.upper - dof.lower) * u(rng);
+      qdot[i] = 2 * u(rng);
+      tau[i] = dof.effort * u(rng);
+    }
+    model.SetAngleReference(q0, near.get());
+    const double step = sample % 5 == 4 ? 3 * reach : reach;  // some beyond the reach
+    for (int i = 0; i < n; ++i) q[i] = q0[i] + step * u(rng);
+    model.CalcForwardDynamics(q, qdot, tau, plain.get(), &a);
+    model.CalcForwardDynamics(q, qdot, tau, near.get(), &b);
+    const double scale = 1 + a.cwiseAbs().maxCoeff();
+    worst_qddot = std::max(worst_qddot, (a - b).cwiseAbs().maxCoeff() / scale);
+    EXPECT_LT((a - b).cwiseAbs().maxCoeff() / scale, 1e-12) << "sample " << sample;
+    model.CalcForwardDynamics(q0, qdot, tau, plain.get(), &a);
+    model.CalcForwardDynamics(q0, qdot, tau, near.get(), &b);
+    EXPECT_EQ(a, b) << "at the reference, sample " << sample;
+    model.ClearAngleReference(near.get());
+    model.CalcForwardDynamics(q, qdot, tau, near.get(), &b);
+    model.CalcForwardDynamics(q, qdot, tau, plain.get(), &a);
+    EXPECT_EQ(a, b) << "cleared, sample " << sample;
+  }
+  std::printf("qddot with a reference: largest relative difference %.2e\n", worst_qddot);
+  EXPECT_GT(worst_qddot, 0);  // the angle addition ran (its last bits differ from libm's)
+  EXPECT_THROW(model.SetAngleReference(Eigen::VectorXd::Zero(n + 1), near.get()),
+               std::invalid_argument);
+}
+
 // qddot by the recursive algorithms equals M^-1 (tau - c - g) from
 // CalcDynamicsTerms (the Jacobians' virtual work) solved by Eigen's LLT,
 // at random states: q within and beyond the ranges, qdot up to 3 units per
@@ -221,6 +283,46 @@ TEST(ForwardDynamics, EqualsTheMassMatrixSolveOnTheUr5) {
   const RobotModel model(LoadRobot(s));
   const double worst = CompareWithMassMatrix(model, 2000, 3);
   std::printf("UR5: largest relative difference %.2e\n", worst);
+}
+
+// The pass's AVX2 build gives the portable build's qddot bit for bit (no
+// fused multiply-adds), at random states of the M545, the tree and the UR5.
+void ExpectAvx2EqualsPortable(const RobotModel& model, uint64_t seed) {
+  const int n = model.num_dofs();
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto data = model.MakeData();
+  Eigen::VectorXd q(n), qdot(n), tau(n), a(n), b(n);
+  for (int sample = 0; sample < 1000; ++sample) {
+    for (int i = 0; i < n; ++i) {
+      q[i] = 3 * u(rng);
+      qdot[i] = 3 * u(rng);
+      tau[i] = 1000 * u(rng);
+    }
+    ChainDynamics::AllowAvx2(true);
+    model.CalcForwardDynamics(q, qdot, tau, data.get(), &a);
+    ChainDynamics::AllowAvx2(false);
+    ASSERT_FALSE(ChainDynamics::UsesAvx2());
+    model.CalcForwardDynamics(q, qdot, tau, data.get(), &b);
+    ChainDynamics::AllowAvx2(true);
+    ASSERT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * n), 0) << "sample " << sample;
+  }
+}
+
+TEST(ForwardDynamics, Avx2BuildEqualsThePortableBuild) {
+  ChainDynamics::AllowAvx2(true);
+  if (!ChainDynamics::UsesAvx2()) GTEST_SKIP() << "this CPU has no AVX2";
+  ExpectAvx2EqualsPortable(RobotModel(LoadRobotDescription(BuiltinRobotPath())), 9);
+  ExpectAvx2EqualsPortable(RobotModel(ParseRobotDescription("tree.yaml", kTree)), 10);
+  const std::string robots = APVERIFY_SHARED_ROBOTS_DIR;
+  const std::string ur = robots + "/example-robot-data/robots/ur_description";
+  if (!std::filesystem::is_directory(ur)) return;
+  RobotSource s;
+  s.path = ur + "/urdf/ur5_robot.urdf";
+  s.srdf = ur + "/srdf/ur5.srdf";
+  s.package_paths = {robots};
+  s.use_ros_package_path = false;
+  ExpectAvx2EqualsPortable(RobotModel(LoadRobot(s)), 11);
 }
 
 }  // namespace

@@ -412,19 +412,19 @@ TEST_F(ProximityTest, CarriedBoundsChangeNoResult) {
   EXPECT_LT(carried_calls, fresh_calls);
 }
 
-// The fast tier's warm start keeps the distances: along random walks (tick
-// steps and jumps) a warm-started query gives d* and every pair's distance
-// within 2e-10 m of a cold (fresh) query's (both are within GJK's largest
-// accepted duality gap, 1e-10 m, of the truth), the same closest pair unless
-// two pairs are that close, and closest points that realise the distance
-// (overlapping hulls, d = 0, have none).
+// The fast tier's warm start (from the last simplex) keeps the distances:
+// along random walks (tick steps and jumps) a warm-started query gives d* and
+// every pair's distance within 2e-10 m of a cold query's (both are within
+// GJK's largest accepted duality gap, 1e-10 m, of the truth), the same
+// closest pair unless two pairs are that close, and closest points that
+// realise the distance (overlapping hulls, d = 0, have none).
 TEST_F(ProximityTest, WarmStartKeepsTheDistances) {
   std::mt19937_64 rng(12);
   auto data = model_->MakeData();
   std::uniform_real_distribution<double> u(-1, 1);
   double worst = 0;
   int compared = 0;
-  long warm_answers = 0, warm_calls = 0;
+  long warm_answers = 0, warm_calls = 0, warm_supports = 0, cold_calls = 0, cold_supports = 0;
   for (const double cutoff : {-std::numeric_limits<double>::infinity(), kCutoff}) {
     geometry::QueryResult warm;
     warm.warm_start = true;
@@ -441,6 +441,9 @@ TEST_F(ProximityTest, WarmStartKeepsTheDistances) {
       world().Query(X, std::numeric_limits<double>::infinity(), Backend::kFast, &cold);
       warm_answers += warm.warm_answers;
       warm_calls += warm.narrow_phase_calls;
+      warm_supports += warm.support_calls;
+      cold_calls += cold.narrow_phase_calls;
+      cold_supports += cold.support_calls;
       const std::string ctx = Describe(12, k, q);
       const double d = warm.closest.distance;
       worst = std::max(worst, std::abs(d - cold.closest.distance));
@@ -465,9 +468,13 @@ TEST_F(ProximityTest, WarmStartKeepsTheDistances) {
   }
   std::cout << "largest |d*_warm - d*_cold| " << worst << " m over 6000 queries, " << compared
             << " pair distances compared; " << warm_answers << " of " << warm_calls
-            << " narrow-phase calls answered by the warm start\n";
-  // The warm path ran: most calls on the small steps are answered by it.
+            << " narrow-phase calls answered by the warm start; supports per call "
+            << double(warm_supports) / warm_calls << " warm, " << double(cold_supports) / cold_calls
+            << " cold\n";
+  // The warm path ran: most calls on the small steps are answered by it, and
+  // from the last simplex they need under half the cold calls' supports.
   EXPECT_GT(warm_answers, warm_calls / 2);
+  EXPECT_LT(double(warm_supports) / warm_calls, 0.5 * double(cold_supports) / cold_calls);
 }
 
 TEST(ClosestOnly, SameClosestPairAsEveryPair) {
