@@ -84,7 +84,7 @@ class ChainDynamics {
   /// multiply-adds, so the same results bit for bit either way
   /// (forward_dynamics_test). Process-wide.
   static void AllowAvx2(bool on);
-  /// Whether passes run the AVX2 build (allowed, and the CPU has it).
+  /// Whether ForwardDynamics runs the AVX2 build (allowed, and the CPU has it).
   static bool UsesAvx2();
 
  private:
