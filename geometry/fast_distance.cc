@@ -352,11 +352,9 @@ void FastDistance(const ConvexPiece& a, const Eigen::Isometry3d& X_WA, const Con
   // stalled short of the optimum: ask the exact tier.
   if (threw || !std::isfinite(d) || d == -1.0 || !(gap <= solver->max_gap) ||
       !p_WA.allFinite() || !p_WB.allFinite()) {
-    const int calls = out->support_calls;
-    ExactDistance(a, X_WA, b, X_WB, out, nullptr, nullptr);
+    ExactDistance(a, X_WA, b, X_WB, out, nullptr, nullptr);  // keeps support_calls
     out->from_exact_fallback = true;
     out->from_warm_start = false;
-    out->support_calls = calls;
     if (warm) *warm = GjkWarm{};
     return;
   }
