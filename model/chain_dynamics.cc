@@ -34,6 +34,18 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
+using Lanes = ChainDynamics::Lanes;
+
+// The helpers below take and return Lanes by value; they are internal and
+// inlined, so GCC's note that such a return differs between the SSE2 and
+// the AVX calling conventions concerns no call.
+#pragma GCC diagnostic ignored "-Wpsabi"
+#define APV_INLINE inline __attribute__((always_inline))
+APV_INLINE Lanes ToLanes(const Vec3& a) { return Lanes{a.x(), a.y(), a.z(), 0}; }
+void ToColumns(const Mat3& A, Lanes* cols) {
+  for (int c = 0; c < 3; ++c) cols[c] = ToLanes(A.col(c));
+}
+
 Mat3 Skew(const Vec3& a) {
   Mat3 K;
   K << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
@@ -76,7 +88,7 @@ ChainDynamics::ChainDynamics(const std::vector<Joint>& joints,
                              const std::vector<BodyDescription>& bodies,
                              const std::vector<bool>& base_body, const Eigen::Vector3d& gravity,
                              int num_dofs)
-    : a0_(-gravity), num_dofs_(num_dofs) {
+    : a0_(ToLanes(-gravity)), num_dofs_(num_dofs) {
   const int nb = static_cast<int>(bodies.size());
   // X[b]: a base body's world pose, a moving body's pose in the (original)
   // frame of the dof body it is welded to (the identity for that body).
@@ -119,25 +131,25 @@ ChainDynamics::ChainDynamics(const std::vector<Joint>& joints,
     const Mat3& I = mp.inertia;
     if (I(0, 1) == 0 && I(0, 2) == 0 && I(1, 2) == 0 && I(1, 0) == 0 && I(2, 0) == 0 &&
         I(2, 1) == 0) {
-      e.lambda = I.diagonal();
+      e.lambda = ToLanes(I.diagonal());
     } else {
       const Eigen::SelfAdjointEigenSolver<Mat3> es(0.5 * (I + I.transpose()));
       Q[i] = es.eigenvectors();
       if (Q[i].determinant() < 0) Q[i].col(2) *= -1;
-      e.lambda = es.eigenvalues();
+      e.lambda = ToLanes(es.eigenvalues());
     }
-    e.com = Q[i].transpose() * mp.com;
+    e.com = ToLanes(Q[i].transpose() * mp.com);
   }
   for (int i = 0; i < ne; ++i) {
     Entry& e = entries_[i];
     const Mat3 QPt = e.parent >= 0 ? Mat3(Q[e.parent].transpose()) : Mat3::Identity();
     const Mat3 A = QPt * X_joint[i].linear();
     const Mat3 K = Skew(axis[i]);
-    e.A0 = A * Q[i];
-    e.A1 = A * K * Q[i];
-    e.A2 = A * K * K * Q[i];
-    e.t = QPt * X_joint[i].translation();
-    e.axis = A * axis[i];
+    ToColumns(A * Q[i], e.A0);
+    ToColumns(A * K * Q[i], e.A1);
+    ToColumns(A * K * K * Q[i], e.A2);
+    e.t = ToLanes(QPt * X_joint[i].translation());
+    e.axis = ToLanes(A * axis[i]);
     e.anc_begin = static_cast<int>(anc_.size());
     for (int at = i; at >= 0; at = entries_[at].parent) anc_.push_back(at);
     e.anc_end = static_cast<int>(anc_.size());
@@ -158,42 +170,29 @@ ChainDynamics::Workspace ChainDynamics::MakeWorkspace() const {
 
 namespace {
 
-// The pass's arithmetic on plain arrays of doubles (3x3 matrices column
-// major, as Eigen stores them: A(r, c) = a[r + 3 c]), each sum taken left to
-// right. Written out instead of Eigen's fixed-size expressions, which store
-// a 3-vector as a pair and a single and load it back as other pairs: a load
-// across two stores waits for both to retire (no store forwarding).
-inline void Cross(const double* a, const double* b, double* out) {
-  const double x = a[1] * b[2] - a[2] * b[1];
-  const double y = a[2] * b[0] - a[0] * b[2];
-  const double z = a[0] * b[1] - a[1] * b[0];
-  out[0] = x;
-  out[1] = y;
-  out[2] = z;
+// The pass's arithmetic on 3-vectors in Lanes (lane 3 held at 0) and 3x3
+// matrices as three such columns. Each lane computes what the scalar
+// formula computes for its coordinate, in the same order (x = a1 b2 - a2 b1,
+// sums left to right), so the results do not depend on the lane width.
+typedef long long Index4 __attribute__((vector_size(32)));
+APV_INLINE Lanes Yzx(Lanes a) { return __builtin_shuffle(a, Index4{1, 2, 0, 3}); }
+APV_INLINE Lanes Splat(double x) { return Lanes{x, x, x, x}; }
+// a x b: t = a b_yzx - a_yzx b holds (z, x, y), each as the scalar formula
+// (t_0 = a0 b1 - a1 b0), and t_yzx is the cross product.
+APV_INLINE Lanes Cross(Lanes a, Lanes b) { return Yzx(a * Yzx(b) - Yzx(a) * b); }
+APV_INLINE double Dot(Lanes a, Lanes b) {
+  const Lanes p = a * b;
+  return p[0] + p[1] + p[2];
 }
-inline double Dot(const double* a, const double* b) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-// out = A b (A column major).
-inline void MatVec(const double* A, const double* b, double* out) {
-  const double x = A[0] * b[0] + A[3] * b[1] + A[6] * b[2];
-  const double y = A[1] * b[0] + A[4] * b[1] + A[7] * b[2];
-  const double z = A[2] * b[0] + A[5] * b[1] + A[8] * b[2];
-  out[0] = x;
-  out[1] = y;
-  out[2] = z;
+// A b, A by its columns: (A_0 b0 + A_1 b1) + A_2 b2.
+APV_INLINE Lanes MatVec(const Lanes* A, Lanes b) {
+  return A[0] * Splat(b[0]) + A[1] * Splat(b[1]) + A[2] * Splat(b[2]);
 }
 // The momentum of inertia (m, h, J) moving with [w; v]: [J w + h x v; m v - h x w].
-inline void MomentumOf(double m, const double* h, const double* J, const double* w, const double* v,
-                       double* n, double* p) {
-  double Jw[3], hv[3], hw[3];
-  MatVec(J, w, Jw);
-  Cross(h, v, hv);
-  Cross(h, w, hw);
-  for (int r = 0; r < 3; ++r) {
-    n[r] = Jw[r] + hv[r];
-    p[r] = m * v[r] - hw[r];
-  }
+APV_INLINE void MomentumOf(double m, Lanes h, const Lanes* J, Lanes w, Lanes v, Lanes* n,
+                           Lanes* p) {
+  *n = MatVec(J, w) + Cross(h, v);
+  *p = Splat(m) * v - Cross(h, w);
 }
 
 }  // namespace
@@ -215,6 +214,20 @@ void ChainDynamics::SetReference(const double* q_ref, Workspace* ws) const {
     const double q0 = q_ref[entries_[i].dof];
     ws->ref_q[i] = q0;
     if (entries_[i].revolute) ::sincos(q0, &ws->ref_sin[i], &ws->ref_cos[i]);
+  }
+  ws->has_reference = true;
+}
+
+void ChainDynamics::SetReference(const double* q_ref, const double* sin_ref,
+                                 const double* cos_ref, Workspace* ws) const {
+  const int ne = static_cast<int>(entries_.size());
+  for (int i = 0; i < ne; ++i) {
+    const int k = entries_[i].dof;
+    ws->ref_q[i] = q_ref[k];
+    if (entries_[i].revolute) {
+      ws->ref_sin[i] = sin_ref[k];
+      ws->ref_cos[i] = cos_ref[k];
+    }
   }
   ws->has_reference = true;
 }
@@ -243,9 +256,9 @@ inline __attribute__((always_inline)) void ChainDynamics::Pass(const double* q,
     const Entry& e = entries_[i];
     Node& x = nodes[i];
     const double qk = q[e.dof], qd = qdot[e.dof];
+    const Lanes vqd = Splat(qd);
     // The joint's rotation: A0 + sin q A1 + (1 - cos q) A2, or A0.
-    double A[9];
-    const double* A0 = e.A0.data();
+    Lanes A[3];
     if (e.revolute) {
       double s, c;
       const double d = ws->has_reference ? qk - ws->ref_q[i] : kReferenceReach + 1;
@@ -253,94 +266,78 @@ inline __attribute__((always_inline)) void ChainDynamics::Pass(const double* q,
         SinCosNear(d, ws->ref_sin[i], ws->ref_cos[i], &s, &c);
       else
         ::sincos(qk, &s, &c);
-      const double omc = 1 - c;
-      const double *A1 = e.A1.data(), *A2 = e.A2.data();
-      for (int k = 0; k < 9; ++k) A[k] = A0[k] + s * A1[k] + omc * A2[k];
+      const Lanes vs = Splat(s), omc = Splat(1 - c);
+      for (int k = 0; k < 3; ++k) A[k] = e.A0[k] + vs * e.A1[k] + omc * e.A2[k];
     } else {
-      for (int k = 0; k < 9; ++k) A[k] = A0[k];
+      for (int k = 0; k < 3; ++k) A[k] = e.A0[k];
     }
-    double a[3];
+    Lanes a, w, v, aw, av;
     if (e.parent < 0) {
-      for (int k = 0; k < 9; ++k) x.R[k] = A[k];
-      for (int r = 0; r < 3; ++r) {
-        x.p[r] = e.t[r];
-        a[r] = e.axis[r];
-        x.w[r] = 0;
-        x.v[r] = 0;
-        x.aw[r] = 0;
-        x.av[r] = a0_[r];
-      }
+      for (int k = 0; k < 3; ++k) x.R[k] = A[k];
+      x.p = e.t;
+      a = e.axis;
+      w = v = aw = Lanes{0, 0, 0, 0};
+      av = a0_;
     } else {
       const Node& P = nodes[e.parent];
-      for (int col = 0; col < 3; ++col) MatVec(P.R, A + 3 * col, x.R + 3 * col);
-      double Rt[3];
-      MatVec(P.R, e.t.data(), Rt);
-      MatVec(P.R, e.axis.data(), a);
-      for (int r = 0; r < 3; ++r) {
-        x.p[r] = P.p[r] + Rt[r];
-        x.w[r] = P.w[r];
-        x.v[r] = P.v[r];
-        x.aw[r] = P.aw[r];
-        x.av[r] = P.av[r];
-      }
+      for (int k = 0; k < 3; ++k) x.R[k] = MatVec(P.R, A[k]);
+      x.p = P.p + MatVec(P.R, e.t);
+      a = MatVec(P.R, e.axis);
+      w = P.w;
+      v = P.v;
+      aw = P.aw;
+      av = P.av;
     }
     if (e.revolute) {
-      for (int r = 0; r < 3; ++r) x.sw[r] = a[r];
-      Cross(x.p, a, x.sv);
-      for (int r = 0; r < 3; ++r) {
-        x.w[r] += qd * x.sw[r];
-        x.v[r] += qd * x.sv[r];
-      }
-      double t1[3], t2[3], t3[3];
-      Cross(x.w, x.sw, t1);
-      Cross(x.w, x.sv, t2);
-      Cross(x.v, x.sw, t3);
-      for (int r = 0; r < 3; ++r) {
-        x.aw[r] += qd * t1[r];
-        x.av[r] += qd * (t2[r] + t3[r]);
-      }
+      x.sw = a;
+      x.sv = Cross(x.p, a);
+      w += vqd * x.sw;
+      v += vqd * x.sv;
+      aw += vqd * Cross(w, x.sw);
+      av += vqd * (Cross(w, x.sv) + Cross(v, x.sw));
     } else {
-      for (int r = 0; r < 3; ++r) {
-        x.p[r] += qk * a[r];
-        x.sw[r] = 0;
-        x.sv[r] = a[r];
-        x.v[r] += qd * x.sv[r];
-      }
-      double t2[3];
-      Cross(x.w, x.sv, t2);
-      for (int r = 0; r < 3; ++r) x.av[r] += qd * t2[r];
+      x.p += Splat(qk) * a;
+      x.sw = Lanes{0, 0, 0, 0};
+      x.sv = a;
+      v += vqd * x.sv;
+      av += vqd * Cross(w, x.sv);
     }
+    x.w = w;
+    x.v = v;
+    x.aw = aw;
+    x.av = av;
     const double m = e.m;
-    double c[3];
-    MatVec(x.R, e.com.data(), c);
-    for (int r = 0; r < 3; ++r) {
-      c[r] += x.p[r];
-      x.h[r] = m * c[r];
-    }
+    const Lanes c = MatVec(x.R, e.com) + x.p;
+    x.h = Splat(m) * c;
     x.m = m;
-    // J = R diag(lambda) R^T + (h . c) 1 - h c^T, the six entries of a
-    // symmetric matrix.
-    const double* R = x.R;
-    const double* lambda = e.lambda.data();
+    // J = R diag(lambda) R^T + (h . c) 1 - h c^T, symmetric: the upper
+    // triangle's entry (r, s), r <= s, is lane r of U_s = sum_k (R_k
+    // lambda_k) R_sk - h c_s (+ h . c for r = s); the lower one mirrors it.
     const double hc = Dot(x.h, c);
-    for (int r = 0; r < 3; ++r)
-      for (int s = r; s < 3; ++s) {
-        double J = R[r] * lambda[0] * R[s] + R[r + 3] * lambda[1] * R[s + 3] +
-                   R[r + 6] * lambda[2] * R[s + 6] - x.h[r] * c[s];
-        if (r == s) J += hc;
-        x.J[r + 3 * s] = J;
-        x.J[s + 3 * r] = J;
-      }
-    double na[3], pa[3], nv[3], pv[3], wn[3], vp[3], wp[3];
-    MomentumOf(m, x.h, x.J, x.aw, x.av, na, pa);
-    MomentumOf(m, x.h, x.J, x.w, x.v, nv, pv);
-    Cross(x.w, nv, wn);
-    Cross(x.v, pv, vp);
-    Cross(x.w, pv, wp);
-    for (int r = 0; r < 3; ++r) {
-      x.fn[r] = na[r] + wn[r] + vp[r];
-      x.fp[r] = pa[r] + wp[r];
-    }
+    const Lanes* R = x.R;
+    const Lanes RL[3] = {R[0] * Splat(e.lambda[0]), R[1] * Splat(e.lambda[1]),
+                         R[2] * Splat(e.lambda[2])};
+    Lanes U[3];
+    for (int s = 0; s < 3; ++s)
+      U[s] = RL[0] * Splat(R[0][s]) + RL[1] * Splat(R[1][s]) + RL[2] * Splat(R[2][s]) -
+             x.h * Splat(c[s]);
+    // By shuffles in registers: a column assembled by stores of its lanes
+    // and then loaded whole would wait for the stores (no forwarding).
+    const Lanes vhc = Splat(hc);
+    U[0] = __builtin_shuffle(U[0], U[0] + vhc, Index4{4, 1, 2, 3});
+    U[1] = __builtin_shuffle(U[1], U[1] + vhc, Index4{0, 5, 2, 3});
+    U[2] = __builtin_shuffle(U[2], U[2] + vhc, Index4{0, 1, 6, 3});
+    Lanes J[3];
+    J[0] = __builtin_shuffle(__builtin_shuffle(U[0], U[1], Index4{0, 4, 2, 3}), U[2],
+                             Index4{0, 1, 4, 3});
+    J[1] = __builtin_shuffle(U[1], U[2], Index4{0, 1, 5, 3});
+    J[2] = U[2];
+    for (int k = 0; k < 3; ++k) x.J[k] = J[k];
+    Lanes na, pa, nv, pv;
+    MomentumOf(m, x.h, J, aw, av, &na, &pa);
+    MomentumOf(m, x.h, J, w, v, &nv, &pv);
+    x.fn = na + Cross(w, nv) + Cross(v, pv);
+    x.fp = pa + Cross(w, pv);
   }
   // Children first: the subtrees' inertias and forces, and M.
   double* M = ws->M.data();
@@ -349,12 +346,12 @@ inline __attribute__((always_inline)) void ChainDynamics::Pass(const double* q,
     const Entry& e = entries_[i];
     Node& x = nodes[i];
     const int k = e.dof;
-    double Fn[3], Fp[3];  // I^C S
+    Lanes Fn, Fp;  // I^C S
     if (e.revolute) {
-      MomentumOf(x.m, x.h, x.J, x.sw, x.sv, Fn, Fp);
+      MomentumOf(x.m, x.h, x.J, x.sw, x.sv, &Fn, &Fp);
     } else {
-      Cross(x.h, x.sv, Fn);
-      for (int r = 0; r < 3; ++r) Fp[r] = x.m * x.sv[r];
+      Fn = Cross(x.h, x.sv);
+      Fp = Splat(x.m) * x.sv;
     }
     for (int at = e.anc_begin; at < e.anc_end; ++at) {
       const int j = anc_[at];
@@ -366,12 +363,10 @@ inline __attribute__((always_inline)) void ChainDynamics::Pass(const double* q,
     if (e.parent >= 0) {
       Node& P = nodes[e.parent];
       P.m += x.m;
-      for (int r = 0; r < 3; ++r) {
-        P.h[r] += x.h[r];
-        P.fn[r] += x.fn[r];
-        P.fp[r] += x.fp[r];
-      }
-      for (int r = 0; r < 9; ++r) P.J[r] += x.J[r];
+      P.h += x.h;
+      P.fn += x.fn;
+      P.fp += x.fp;
+      for (int r = 0; r < 3; ++r) P.J[r] += x.J[r];
     }
   }
 }

@@ -32,12 +32,19 @@ class ChainDynamics {
     Eigen::Vector3d axis{Eigen::Vector3d::UnitZ()};          ///< in the joint frame
   };
 
+  /// Four doubles in one register (AVX) or two (SSE2): a 3-vector in lanes
+  /// 0-2 (lane 3 is 0), or a column of a 3x3 matrix. GCC's vector
+  /// extension: each operation lane by lane, as the scalar one. Aligned to
+  /// 32 bytes explicitly: GCC's default alignment for the type follows the
+  /// instruction set (16 without AVX), and the AVX2 build must agree with
+  /// the rest on the layout.
+  typedef double Lanes __attribute__((vector_size(32), aligned(32)));
   /// Scratch of one evaluation, per dof's body: pose, spatial velocity and
   /// acceleration at qddot = 0 (world coordinates about the world origin),
   /// motion subspace, inertia and force, the body's and then its subtree's.
   struct Node {
-    double R[9], J[9];  // column major
-    double p[3], w[3], v[3], aw[3], av[3], sw[3], sv[3], h[3], fn[3], fp[3];
+    Lanes R[3], J[3];  // columns
+    Lanes p, w, v, aw, av, sw, sv, h, fn, fp;
     double m{0};
   };
   struct Workspace {
@@ -73,6 +80,10 @@ class ChainDynamics {
   /// libm's; exactly libm's at q_ref itself. ClearReference ends it.
   static constexpr double kReferenceReach = 0.0625;  // [rad]
   void SetReference(const double* q_ref, Workspace* ws) const;
+  /// The same with sin q_ref and cos q_ref given (num_dofs each; a
+  /// prismatic dof's entries are not read).
+  void SetReference(const double* q_ref, const double* sin_ref, const double* cos_ref,
+                    Workspace* ws) const;
   static void ClearReference(Workspace* ws) { ws->has_reference = false; }
   /// sin and cos of q0 + d from s0 = sin q0 and c0 = cos q0, for |d| <=
   /// kReferenceReach: sin = s0 cos d + c0 sin d, cos = c0 cos d - s0 sin d,
@@ -97,11 +108,10 @@ class ChainDynamics {
     int parent{-1};  // index into entries_; -1: on the fixed base
     int dof{-1};
     bool revolute{true};
-    Eigen::Matrix3d A0{Eigen::Matrix3d::Identity()}, A1{Eigen::Matrix3d::Zero()},
-        A2{Eigen::Matrix3d::Zero()};
-    Eigen::Vector3d t{Eigen::Vector3d::Zero()}, axis{Eigen::Vector3d::UnitZ()};
+    Lanes A0[3], A1[3], A2[3];  // columns
+    Lanes t, axis;
     double m{0};
-    Eigen::Vector3d com{Eigen::Vector3d::Zero()}, lambda{Eigen::Vector3d::Zero()};  // c, moments
+    Lanes com, lambda;  // c, principal moments
     int anc_begin{0}, anc_end{0};  // this entry and its ancestors in anc_
   };
   void Pass(const double* q, const double* qdot, Workspace* ws) const;
@@ -113,7 +123,7 @@ class ChainDynamics {
   static std::atomic<bool> allow_avx2_;
   std::vector<Entry> entries_;
   std::vector<int> anc_;
-  Eigen::Vector3d a0_{Eigen::Vector3d::Zero()};  // the base's acceleration, -gravity
+  Lanes a0_{0, 0, 0, 0};  // the base's acceleration, -gravity
   int num_dofs_{0};
 };
 

@@ -29,6 +29,10 @@ void RobotModel::SetAngleReference(const Eigen::Ref<const Eigen::VectorXd>& q_re
   chain_.SetReference(q_ref.data(), &data->chain_);
 }
 
+void RobotModel::SetAngleReference(const ModelData& state, ModelData* data) const {
+  chain_.SetReference(state.q_.data(), state.sin_q_.data(), state.cos_q_.data(), &data->chain_);
+}
+
 void RobotModel::ClearAngleReference(ModelData* data) const {
   ChainDynamics::ClearReference(&data->chain_);
 }

@@ -163,6 +163,8 @@ std::unique_ptr<ModelData> RobotModel::MakeData() const {
   data->v_WBo_.assign(num_bodies(), Eigen::Vector3d::Zero());
   data->axis_W_.assign(n, Eigen::Vector3d::Zero());
   data->origin_W_.assign(n, Eigen::Vector3d::Zero());
+  data->sin_q_.assign(n, 0.0);
+  data->cos_q_.assign(n, 1.0);
   data->jv_.assign(n, Eigen::Vector3d::Zero());
   data->ijw_.assign(n, Eigen::Vector3d::Zero());
   data->acc_.setZero(3, num_bodies());
@@ -189,6 +191,30 @@ void RobotModel::SetState(const Eigen::Ref<const Eigen::VectorXd>& q,
   for (int i : moving_links_) LinkKinematics(links_[i], q, qdot, data);
 }
 
+namespace {
+
+// The rotation by the angle q about the unit axis a from s = sin q and
+// c = cos q: Eigen::AngleAxisd(q, a).toRotationMatrix()'s operations, in its
+// order (the same bits, given the same sine and cosine).
+Eigen::Matrix3d RotationAbout(const Eigen::Vector3d& a, double s, double c) {
+  const Eigen::Vector3d sin_a = s * a;
+  const Eigen::Vector3d cos1_a = (1 - c) * a;
+  Eigen::Matrix3d R;
+  double t = cos1_a.x() * a.y();
+  R(0, 1) = t - sin_a.z();
+  R(1, 0) = t + sin_a.z();
+  t = cos1_a.x() * a.z();
+  R(0, 2) = t + sin_a.y();
+  R(2, 0) = t - sin_a.y();
+  t = cos1_a.y() * a.z();
+  R(1, 2) = t - sin_a.x();
+  R(2, 1) = t + sin_a.x();
+  R.diagonal() = cos1_a.cwiseProduct(a).array() + c;
+  return R;
+}
+
+}  // namespace
+
 void RobotModel::LinkKinematics(const Link& l, const Eigen::Ref<const Eigen::VectorXd>& q,
                                 const Eigen::Ref<const Eigen::VectorXd>& qdot,
                                 ModelData* data) const {
@@ -211,7 +237,11 @@ void RobotModel::LinkKinematics(const Link& l, const Eigen::Ref<const Eigen::Vec
     const double qk = q[l.dof], qdk = qdot[l.dof];
     const Eigen::Vector3d a_W = X.linear() * l.axis;
     if (l.type == JointType::kRevolute) {
-      X.linear() = X.linear() * Eigen::AngleAxisd(qk, l.axis).toRotationMatrix();
+      double sq, cq;
+      ::sincos(qk, &sq, &cq);  // what std::sin and std::cos give (glibc)
+      data->sin_q_[l.dof] = sq;
+      data->cos_q_[l.dof] = cq;
+      X.linear() = X.linear() * RotationAbout(l.axis, sq, cq);
       w += qdk * a_W;
     } else {
       X.translation() += qk * a_W;

@@ -132,6 +132,10 @@ class RobotModel {
   /// step's stages: ChainDynamics::SetReference), until ClearAngleReference.
   /// @throws std::invalid_argument if q_ref's size is not num_dofs().
   void SetAngleReference(const Eigen::Ref<const Eigen::VectorXd>& q_ref, ModelData* data) const;
+  /// The same with `state`'s angles (SetState's q) as q_ref, taking their
+  /// sines and cosines from `state` (SetState computed them with the same
+  /// libm sincos): no trigonometric call. `state` may be `data`.
+  void SetAngleReference(const ModelData& state, ModelData* data) const;
   void ClearAngleReference(ModelData* data) const;
   /// Kinetic energy T = 1/2 qdot^T M qdot [J].
   double CalcKineticEnergy(const ModelData& data) const;
@@ -214,6 +218,8 @@ class ModelData {
   geometry::QueryResult query_;
   // Per dof: the joint's world axis and a point on it, at the current state.
   std::vector<Eigen::Vector3d> axis_W_, origin_W_;
+  // Per dof: sin q and cos q of a revolute dof (0 and 1 for a prismatic one).
+  std::vector<double> sin_q_, cos_q_;
   // Per body: angular velocity and the velocity of its origin, world frame.
   std::vector<Eigen::Vector3d> w_WB_, v_WBo_;
   // Scratch of the dynamics, per dof of one body: the columns of its centre

@@ -100,7 +100,10 @@ double FastPlant::AttemptStep(double h, const Eigen::VectorXd& f) {
   ++steps_attempted_;
   // The stages' angles lie within the step's motion of q_: their sines and
   // cosines by angle addition from q_'s (the same to a few ulp).
-  model_.SetAngleReference(q_, data_.get());
+  if (reference_state_)
+    model_.SetAngleReference(*reference_state_, data_.get());
+  else
+    model_.SetAngleReference(q_, data_.get());
   struct Clear {
     const model::RobotModel& model;
     model::ModelData* data;
@@ -177,6 +180,15 @@ bool SameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 }  // namespace
 
+double FastPlant::StepFactor(double err, double accuracy) {
+  // 0.9 (acc/err)^(1/4) >= 5 once acc/err >= 953: below err = acc/1000
+  // (acc/err > 999.99, so 0.9 (acc/err)^(1/4) > 5.06) the factor is at its
+  // bound of 5, the value pow and the clamp give, without the pow (the
+  // common case on a fine step).
+  if (err < 1e-3 * accuracy) return 5.0;
+  return std::clamp(0.9 * std::pow(accuracy / err, 0.25), 0.1, 5.0);
+}
+
 bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f, const StateTerms* terms) {
   if (f.size() != q_.size())
     throw std::invalid_argument("FastPlant::AdvanceTo: f has " + std::to_string(f.size()) +
@@ -193,6 +205,11 @@ bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f, const StateTer
   // from the caller's M, g and c if they are this very state's (a solve with
   // that M instead of the recursive algorithms: the same to round-off).
   stage0_valid_ = false;
+  reference_state_ = terms && terms->data && SameBits(terms->data->q(), q_) ? terms->data : nullptr;
+  struct Forget {  // the caller's data is not held beyond this call
+    const model::ModelData*& state;
+    ~Forget() { state = nullptr; }
+  } forget{reference_state_};
   if (terms && terms->q && terms->qdot && terms->M && terms->g && terms->c &&
       SameBits(*terms->q, q_) && SameBits(*terms->qdot, v_) && t_end - t_ > tiny) {
     kq_.col(0) = v_;
@@ -216,6 +233,7 @@ bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f, const StateTer
       q_.swap(q1_);
       v_.swap(v1_);
       stage0_valid_ = false;
+      reference_state_ = nullptr;  // q_ moved on
       ++steps_taken_;
       t_ = k + 1 == steps ? t_end : t_ + h;
     }
@@ -243,14 +261,13 @@ bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f, const StateTer
     if (last) h = remaining;
     const double err = AttemptStep(h, f);
     const bool finite = q1_.allFinite() && v1_.allFinite() && std::isfinite(err);
-    // Step size control for a fourth-order local error: h (acc/err)^(1/4)
-    // with a safety factor, growth at most 5x and shrinking at most 10x.
-    double factor = 0.1;
-    if (finite) factor = err > 0 ? std::clamp(0.9 * std::pow(accuracy_ / err, 0.25), 0.1, 5.0) : 5.0;
+    // Step size control: growth at most 5x and shrinking at most 10x.
+    const double factor = finite ? StepFactor(err, accuracy_) : 0.1;
     if (finite && err <= accuracy_) {
       q_.swap(q1_);
       v_.swap(v1_);
       stage0_valid_ = false;
+      reference_state_ = nullptr;  // q_ moved on
       ++steps_taken_;
       t_ = last ? t_end : t_ + h;
       // A step cut short at the tick does not shrink the prediction.

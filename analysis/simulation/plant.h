@@ -40,13 +40,16 @@ class FastPlant {
   void Reset(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot);
 
   /// M, g and c that the caller has computed already at a state (q, qdot),
-  /// by the same model functions the plant calls (the control tick's).
+  /// by the same model functions the plant calls (the control tick's), and
+  /// optionally the model data SetState was called on at that q (its
+  /// joints' sines and cosines).
   struct StateTerms {
     const Eigen::VectorXd* q;
     const Eigen::VectorXd* qdot;
     const Eigen::MatrixXd* M;
     const Eigen::VectorXd* g;
     const Eigen::VectorXd* c;
+    const model::ModelData* data{nullptr};
   };
 
   /// Integrates from time() to t_end with the generalized forces f held.
@@ -57,6 +60,9 @@ class FastPlant {
   /// them again by the recursive algorithms (the same to round-off:
   /// tests/analysis/simulation/simulator_test.cc). A step attempt that is
   /// rejected leaves its first stage for the next attempt from the same state.
+  /// If `terms` has data at the plant's q, bit for bit, the steps from that
+  /// state take their stages' angle reference (RobotModel::SetAngleReference)
+  /// from it instead of calling sincos again: the same numbers.
   bool AdvanceTo(double t_end, const Eigen::VectorXd& f, const StateTerms* terms = nullptr);
 
   /// The plant's equation of motion, M(q) qddot + c(q, qdot) + g(q) = f - D qdot
@@ -64,6 +70,11 @@ class FastPlant {
   /// solved for qddot by model::RobotModel::CalcForwardDynamics.
   void CalcAcceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                         const Eigen::VectorXd& f, Eigen::VectorXd* qddot);
+
+  /// The Merson step's size factor for the next step from this one's error
+  /// norm: 0.9 (accuracy / err)^(1/4) (a fourth-order local error, with a
+  /// safety factor), clamped to [0.1, 5].
+  static double StepFactor(double err, double accuracy);
 
   double time() const { return t_; }
   const Eigen::VectorXd& q() const { return q_; }
@@ -101,6 +112,9 @@ class FastPlant {
   // Whether column 0 of kq_, kv_ holds the derivative at (q_, v_) under the
   // forces of the current AdvanceTo.
   bool stage0_valid_{false};
+  // Model data at q_ (SetState's, the caller's), for the angle reference of
+  // the steps from q_ within one AdvanceTo; null if none.
+  const model::ModelData* reference_state_{nullptr};
   std::string failure_;
   long steps_taken_{0}, steps_attempted_{0}, evaluations_{0};
 };

@@ -219,7 +219,7 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
         // The fast plant: steps end on the tick, the command is held over it;
         // its first stage reuses the tick's M, g and c (the same state).
         const FastPlant::StateTerms terms{&loop.data().q(), &loop.data().qdot(), &loop.M(),
-                                          &loop.g(), &loop.c()};
+                                          &loop.g(), &loop.c(), &loop.data()};
         if (!plant->AdvanceTo(t_next, loop.f_applied(), &terms)) {
           r.failure = "integrator failed: " + plant->failure();
           break;

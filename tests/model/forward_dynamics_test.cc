@@ -184,6 +184,41 @@ TEST(ForwardDynamics, AngleReferenceKeepsSinCosAndQddot) {
                std::invalid_argument);
 }
 
+// A reference taken from a state's model data (SetState's sines and
+// cosines, no sincos call) is the reference at its q: the same qddot bit for
+// bit at states around it (a step's stages); another state's reference gives
+// other bits.
+TEST(ForwardDynamics, AngleReferenceFromAStateIsTheSame) {
+  const RobotModel model(LoadRobotDescription(BuiltinRobotPath()));
+  const int n = model.num_dofs();
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto state = model.MakeData(), by_q = model.MakeData(), by_state = model.MakeData();
+  Eigen::VectorXd q0(n), q(n), qdot(n), tau(n), a(n), b(n);
+  for (int sample = 0; sample < 300; ++sample) {
+    for (int i = 0; i < n; ++i) {
+      const Dof& dof = model.dofs()[i];
+      q0[i] = 0.5 * (dof.lower + dof.upper) + 0.6 * (dof.upper - dof.lower) * u(rng);
+      qdot[i] = 2 * u(rng);
+      tau[i] = dof.effort * u(rng);
+    }
+    model.SetState(q0, qdot, state.get());
+    model.SetAngleReference(q0, by_q.get());
+    model.SetAngleReference(*state, by_state.get());
+    for (int i = 0; i < n; ++i) q[i] = q0[i] + ChainDynamics::kReferenceReach * u(rng);
+    model.CalcForwardDynamics(q, qdot, tau, by_q.get(), &a);
+    model.CalcForwardDynamics(q, qdot, tau, by_state.get(), &b);
+    ASSERT_EQ(a, b) << "sample " << sample;
+  }
+  // The reference is the state's: another state's angles give other bits.
+  model.SetAngleReference(q0, by_q.get());
+  model.CalcForwardDynamics(q, qdot, tau, by_q.get(), &a);
+  model.SetState(q0 + Eigen::VectorXd::Constant(n, 1e-3), qdot, state.get());
+  model.SetAngleReference(*state, by_state.get());
+  model.CalcForwardDynamics(q, qdot, tau, by_state.get(), &b);
+  EXPECT_NE(a, b);
+}
+
 // qddot by the recursive algorithms equals M^-1 (tau - c - g) from
 // CalcDynamicsTerms (the Jacobians' virtual work) solved by Eigen's LLT,
 // at random states: q within and beyond the ranges, qdot up to 3 units per

@@ -202,6 +202,27 @@ TEST(FastPlant, PassiveEnergyBalanceOnM545) {
   }
 }
 
+// The Merson step factor, 0.9 (acc/err)^(1/4) within [0.1, 5], at error
+// norms from 1e-20 to 1e4 times the accuracy (log-uniform), against the
+// formula written out here; its shortcut below acc/1000 included. By hand:
+// err = acc/16 gives 0.9 * 2 = 1.8.
+TEST(FastPlant, StepFactorIsTheClampedFourthRoot) {
+  EXPECT_DOUBLE_EQ(FastPlant::StepFactor(1e-6 / 16, 1e-6), 1.8);
+  EXPECT_EQ(FastPlant::StepFactor(0, 1e-6), 5.0);
+  EXPECT_EQ(FastPlant::StepFactor(1e-2, 1e-6), 0.1);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> exponent(-20, 4), acc_exponent(-10, -2);
+  int shortcut = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const double acc = std::pow(10.0, acc_exponent(rng));
+    const double err = acc * std::pow(10.0, exponent(rng));
+    const double full = std::min(5.0, std::max(0.1, 0.9 * std::pow(acc / err, 0.25)));
+    ASSERT_EQ(FastPlant::StepFactor(err, acc), full) << "err " << err << ", accuracy " << acc;
+    shortcut += err < 1e-3 * acc;
+  }
+  EXPECT_GT(shortcut, 100000);  // the shortcut was taken, and agreed
+}
+
 // Bad use is reported: forces that are not finite fail the step (the state
 // stays at the last good one), a step backwards in time throws.
 TEST(FastPlant, BadInputIsReported) {

@@ -269,6 +269,28 @@ TEST(FastPlantReuse, FirstStageFromTheTickIsTheSameToRoundOff) {
     ASSERT_TRUE(p.AdvanceTo(1e-3, f, &doubled));
     EXPECT_NE(ref.qdot(), p.qdot());
   }
+  {
+    // With the tick's model data too, the stages' angle reference comes from
+    // it (no sincos): the same run bit for bit, rejected steps included.
+    FastPlant with(model, FastPlant::Method::kRkMerson, 1e-6, 1e-3);
+    FastPlant without(model, FastPlant::Method::kRkMerson, 1e-6, 1e-3);
+    with.Reset(0, q0, Eigen::VectorXd::Zero(n));
+    without.Reset(0, q0, Eigen::VectorXd::Zero(n));
+    for (int k = 1; k <= 1500; ++k) {
+      const Eigen::VectorXd q = with.q(), qdot = with.qdot();
+      model.SetState(q, qdot, data.get());
+      model.CalcDynamicsTerms(*data, &M, &g, &c);
+      f = g;
+      f[0] += k < 800 ? 8e4 : -8e4;
+      const FastPlant::StateTerms plain_terms{&q, &qdot, &M, &g, &c};
+      const FastPlant::StateTerms data_terms{&q, &qdot, &M, &g, &c, data.get()};
+      ASSERT_TRUE(without.AdvanceTo(1e-3 * k, f, &plain_terms)) << without.failure();
+      ASSERT_TRUE(with.AdvanceTo(1e-3 * k, f, &data_terms)) << with.failure();
+      ASSERT_EQ(with.q(), without.q()) << "tick " << k;
+      ASSERT_EQ(with.qdot(), without.qdot()) << "tick " << k;
+    }
+    EXPECT_GT(with.num_steps_attempted(), with.num_steps_taken()) << "no rejected step";
+  }
   // Terms of another state are not used.
   const Eigen::VectorXd other = reuse.q() + Eigen::VectorXd::Constant(n, 1e-3);
   const FastPlant::StateTerms wrong{&other, &reuse.qdot(), &M, &g, &c};
