@@ -174,8 +174,7 @@ namespace {
 // matrices as three such columns. Each lane computes what the scalar
 // formula computes for its coordinate, in the same order (x = a1 b2 - a2 b1,
 // sums left to right), so the results do not depend on the lane width.
-typedef long long Index4 __attribute__((vector_size(32)));
-APV_INLINE Lanes Yzx(Lanes a) { return __builtin_shuffle(a, Index4{1, 2, 0, 3}); }
+APV_INLINE Lanes Yzx(Lanes a) { return __builtin_shufflevector(a, a, 1, 2, 0, 3); }
 APV_INLINE Lanes Splat(double x) { return Lanes{x, x, x, x}; }
 // a x b: t = a b_yzx - a_yzx b holds (z, x, y), each as the scalar formula
 // (t_0 = a0 b1 - a1 b0), and t_yzx is the cross product.
@@ -324,13 +323,14 @@ inline __attribute__((always_inline)) void ChainDynamics::Pass(const double* q,
     // By shuffles in registers: a column assembled by stores of its lanes
     // and then loaded whole would wait for the stores (no forwarding).
     const Lanes vhc = Splat(hc);
-    U[0] = __builtin_shuffle(U[0], U[0] + vhc, Index4{4, 1, 2, 3});
-    U[1] = __builtin_shuffle(U[1], U[1] + vhc, Index4{0, 5, 2, 3});
-    U[2] = __builtin_shuffle(U[2], U[2] + vhc, Index4{0, 1, 6, 3});
+    // (__builtin_shufflevector(a, b, i...): lane i of a, or i - 4 of b.)
+    U[0] = __builtin_shufflevector(U[0], U[0] + vhc, 4, 1, 2, 3);
+    U[1] = __builtin_shufflevector(U[1], U[1] + vhc, 0, 5, 2, 3);
+    U[2] = __builtin_shufflevector(U[2], U[2] + vhc, 0, 1, 6, 3);
     Lanes J[3];
-    J[0] = __builtin_shuffle(__builtin_shuffle(U[0], U[1], Index4{0, 4, 2, 3}), U[2],
-                             Index4{0, 1, 4, 3});
-    J[1] = __builtin_shuffle(U[1], U[2], Index4{0, 1, 5, 3});
+    J[0] = __builtin_shufflevector(__builtin_shufflevector(U[0], U[1], 0, 4, 2, 3), U[2], 0, 1,
+                                   4, 3);
+    J[1] = __builtin_shufflevector(U[1], U[2], 0, 1, 5, 3);
     J[2] = U[2];
     for (int k = 0; k < 3; ++k) x.J[k] = J[k];
     Lanes na, pa, nv, pv;
