@@ -33,7 +33,8 @@ class ChainDynamics {
   };
 
   /// Four doubles in one register (AVX) or two (SSE2): a 3-vector in lanes
-  /// 0-2 (lane 3 is 0), or a column of a 3x3 matrix. GCC's vector
+  /// 0-2 (lane 3 is 0 for finite inputs, and never read), or a column of a
+  /// 3x3 matrix. GCC's vector
   /// extension: each operation lane by lane, as the scalar one. Aligned to
   /// 32 bytes explicitly: GCC's default alignment for the type follows the
   /// instruction set (16 without AVX), and the AVX2 build must agree with
@@ -108,10 +109,10 @@ class ChainDynamics {
     int parent{-1};  // index into entries_; -1: on the fixed base
     int dof{-1};
     bool revolute{true};
-    Lanes A0[3], A1[3], A2[3];  // columns
-    Lanes t, axis;
+    Lanes A0[3]{}, A1[3]{}, A2[3]{};  // columns
+    Lanes t{}, axis{};
     double m{0};
-    Lanes com, lambda;  // c, principal moments
+    Lanes com{}, lambda{};  // c, principal moments
     int anc_begin{0}, anc_end{0};  // this entry and its ancestors in anc_
   };
   void Pass(const double* q, const double* qdot, Workspace* ws) const;

@@ -30,6 +30,12 @@ void RobotModel::SetAngleReference(const Eigen::Ref<const Eigen::VectorXd>& q_re
 }
 
 void RobotModel::SetAngleReference(const ModelData& state, ModelData* data) const {
+  if (state.q_.size() != num_dofs() || state.sin_q_.size() != state.cos_q_.size() ||
+      static_cast<int>(state.sin_q_.size()) != num_dofs())
+    throw std::invalid_argument("RobotModel::SetAngleReference: the state's data has " +
+                                std::to_string(state.q_.size()) +
+                                " dofs; the model has " + std::to_string(num_dofs()) +
+                                " (data made by another model)");
   chain_.SetReference(state.q_.data(), state.sin_q_.data(), state.cos_q_.data(), &data->chain_);
 }
 

@@ -135,6 +135,7 @@ class RobotModel {
   /// The same with `state`'s angles (SetState's q) as q_ref, taking their
   /// sines and cosines from `state` (SetState computed them with the same
   /// libm sincos): no trigonometric call. `state` may be `data`.
+  /// @throws std::invalid_argument if `state` is not sized for this model.
   void SetAngleReference(const ModelData& state, ModelData* data) const;
   void ClearAngleReference(ModelData* data) const;
   /// Kinetic energy T = 1/2 qdot^T M qdot [J].

@@ -187,8 +187,24 @@ TEST(ForwardDynamics, AngleReferenceKeepsSinCosAndQddot) {
 // A reference taken from a state's model data (SetState's sines and
 // cosines, no sincos call) is the reference at its q: the same qddot bit for
 // bit at states around it (a step's stages); another state's reference gives
-// other bits.
+// other bits; data of another model is refused. SetState keeps glibc's
+// sincos, which the control loop's rotations took as std::sin and std::cos
+// before: the two agree bit for bit (checked here at 10^6 angles, the
+// inputs volatile so that the compiler cannot merge sin and cos itself).
 TEST(ForwardDynamics, AngleReferenceFromAStateIsTheSame) {
+  {
+    std::mt19937_64 angles(5);
+    std::uniform_real_distribution<double> wide(-20, 20);
+    long differ = 0;
+    for (int k = 0; k < 1000000; ++k) {
+      volatile double x = wide(angles);
+      double s, c;
+      ::sincos(x, &s, &c);
+      const double s1 = std::sin(x), c1 = std::cos(x);
+      differ += std::memcmp(&s, &s1, sizeof s) != 0 || std::memcmp(&c, &c1, sizeof c) != 0;
+    }
+    EXPECT_EQ(differ, 0) << "libm's sincos differs from its sin and cos";
+  }
   const RobotModel model(LoadRobotDescription(BuiltinRobotPath()));
   const int n = model.num_dofs();
   std::mt19937_64 rng(12);
@@ -208,7 +224,7 @@ TEST(ForwardDynamics, AngleReferenceFromAStateIsTheSame) {
     for (int i = 0; i < n; ++i) q[i] = q0[i] + ChainDynamics::kReferenceReach * u(rng);
     model.CalcForwardDynamics(q, qdot, tau, by_q.get(), &a);
     model.CalcForwardDynamics(q, qdot, tau, by_state.get(), &b);
-    ASSERT_EQ(a, b) << "sample " << sample;
+    ASSERT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * n), 0) << "sample " << sample;
   }
   // The reference is the state's: another state's angles give other bits.
   model.SetAngleReference(q0, by_q.get());
@@ -217,6 +233,8 @@ TEST(ForwardDynamics, AngleReferenceFromAStateIsTheSame) {
   model.SetAngleReference(*state, by_state.get());
   model.CalcForwardDynamics(q, qdot, tau, by_state.get(), &b);
   EXPECT_NE(a, b);
+  const RobotModel turntable(ParseRobotDescription("turntable.yaml", kTurntable));
+  EXPECT_THROW(model.SetAngleReference(*turntable.MakeData(), by_q.get()), std::invalid_argument);
 }
 
 // qddot by the recursive algorithms equals M^-1 (tau - c - g) from

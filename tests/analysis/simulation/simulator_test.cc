@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -290,6 +291,24 @@ TEST(FastPlantReuse, FirstStageFromTheTickIsTheSameToRoundOff) {
       ASSERT_EQ(with.qdot(), without.qdot()) << "tick " << k;
     }
     EXPECT_GT(with.num_steps_attempted(), with.num_steps_taken()) << "no rejected step";
+    // Data at another state is not taken: the same bits as without it, tick
+    // after tick (its angles as the reference would move the last bits of
+    // some sines: the angle addition from 0.03 rad away is within an ulp).
+    FastPlant other(model, FastPlant::Method::kRkMerson, 1e-6, 1e-3);
+    FastPlant none(model, FastPlant::Method::kRkMerson, 1e-6, 1e-3);
+    other.Reset(0, q0, Eigen::VectorXd::Zero(n));
+    none.Reset(0, q0, Eigen::VectorXd::Zero(n));
+    auto elsewhere = model.MakeData();
+    const FastPlant::StateTerms stale{nullptr, nullptr, nullptr, nullptr, nullptr,
+                                      elsewhere.get()};
+    for (int k = 1; k <= 300; ++k) {
+      model.SetState(none.q() + Eigen::VectorXd::Constant(n, 0.03), Eigen::VectorXd::Zero(n),
+                     elsewhere.get());
+      ASSERT_TRUE(other.AdvanceTo(1e-3 * k, f, &stale));
+      ASSERT_TRUE(none.AdvanceTo(1e-3 * k, f));
+      ASSERT_EQ(std::memcmp(other.qdot().data(), none.qdot().data(), sizeof(double) * n), 0)
+          << "tick " << k;
+    }
   }
   // Terms of another state are not used.
   const Eigen::VectorXd other = reuse.q() + Eigen::VectorXd::Constant(n, 1e-3);
