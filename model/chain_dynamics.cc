@@ -170,7 +170,7 @@ ChainDynamics::Workspace ChainDynamics::MakeWorkspace() const {
 
 namespace {
 
-// The pass's arithmetic on 3-vectors in Lanes (lane 3 held at 0) and 3x3
+// The pass's arithmetic on 3-vectors in Lanes (lane 3 never read) and 3x3
 // matrices as three such columns. Each lane computes what the scalar
 // formula computes for its coordinate, in the same order (x = a1 b2 - a2 b1,
 // sums left to right), so the results do not depend on the lane width.

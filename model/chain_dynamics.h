@@ -34,11 +34,10 @@ class ChainDynamics {
 
   /// Four doubles in one register (AVX) or two (SSE2): a 3-vector in lanes
   /// 0-2 (lane 3 is 0 for finite inputs, and never read), or a column of a
-  /// 3x3 matrix. GCC's vector
-  /// extension: each operation lane by lane, as the scalar one. Aligned to
-  /// 32 bytes explicitly: GCC's default alignment for the type follows the
-  /// instruction set (16 without AVX), and the AVX2 build must agree with
-  /// the rest on the layout.
+  /// 3x3 matrix. GCC's and clang's vector extension: each operation lane by
+  /// lane, as the scalar one. Aligned to 32 bytes explicitly: GCC's default
+  /// alignment for the type follows the instruction set (16 without AVX),
+  /// and the AVX2 build must agree with the rest on the layout.
   typedef double Lanes __attribute__((vector_size(32), aligned(32)));
   /// Scratch of one evaluation, per dof's body: pose, spatial velocity and
   /// acceleration at qddot = 0 (world coordinates about the world origin),

@@ -86,10 +86,9 @@ class SmallLdlt {
         L[i + j * n] = s * inv[j];
       }
     }
-    if constexpr (N > 0) {
+    if constexpr (N > 0) {  // what Substitute reads: L and 1 / D
       double* Lm = L_.data();
       for (int j = 0; j < N; ++j) {
-        d_[j] = dd[j];
         inv_d_[j] = inv[j];
         for (int i = j + 1; i < N; ++i) Lm[i + j * N] = L[i + j * N];
       }
@@ -122,7 +121,9 @@ class SmallLdlt {
       for (int k = 0; k < N; ++k) y[k] = x[k];
   }
   Eigen::MatrixXd L_;
-  Eigen::VectorXd d_, inv_d_, ld_;  // D, 1 / D, a row of L D
+  // D, 1 / D, a row of L D; D and L D are the generic size's scratch (N > 0
+  // keeps them in local arrays), 1 / D is what Substitute reads.
+  Eigen::VectorXd d_, inv_d_, ld_;
 };
 
 }  // namespace apverify::model

@@ -96,12 +96,13 @@ void FastPlant::Stage(int i, const Eigen::VectorXd& f) {
   kv_.col(i) = acc_;
 }
 
-double FastPlant::AttemptStep(double h, const Eigen::VectorXd& f) {
+double FastPlant::AttemptStep(double h, const Eigen::VectorXd& f,
+                              const model::ModelData* reference) {
   ++steps_attempted_;
   // The stages' angles lie within the step's motion of q_: their sines and
   // cosines by angle addition from q_'s (the same to a few ulp).
-  if (reference_state_)
-    model_.SetAngleReference(*reference_state_, data_.get());
+  if (reference)
+    model_.SetAngleReference(*reference, data_.get());
   else
     model_.SetAngleReference(q_, data_.get());
   struct Clear {
@@ -205,11 +206,9 @@ bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f, const StateTer
   // from the caller's M, g and c if they are this very state's (a solve with
   // that M instead of the recursive algorithms: the same to round-off).
   stage0_valid_ = false;
-  reference_state_ = terms && terms->data && SameBits(terms->data->q(), q_) ? terms->data : nullptr;
-  struct Forget {  // the caller's data is not held beyond this call
-    const model::ModelData*& state;
-    ~Forget() { state = nullptr; }
-  } forget{reference_state_};
+  // The caller's data at q_, for the steps from q_ (null once q_ moves on).
+  const model::ModelData* reference =
+      terms && terms->data && SameBits(terms->data->q(), q_) ? terms->data : nullptr;
   if (terms && terms->q && terms->qdot && terms->M && terms->g && terms->c &&
       SameBits(*terms->q, q_) && SameBits(*terms->qdot, v_) && t_end - t_ > tiny) {
     kq_.col(0) = v_;
@@ -225,7 +224,7 @@ bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f, const StateTer
     const long steps = std::max(1L, static_cast<long>(std::ceil(span / h_max - 1e-9)));
     const double h = span / static_cast<double>(steps);
     for (long k = 0; k < steps; ++k) {
-      AttemptStep(h, f);
+      AttemptStep(h, f, reference);
       if (!q1_.allFinite() || !v1_.allFinite()) {
         failure_ = "the state is not finite after the step at t = " + std::to_string(t_) + " s";
         return false;
@@ -233,7 +232,7 @@ bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f, const StateTer
       q_.swap(q1_);
       v_.swap(v1_);
       stage0_valid_ = false;
-      reference_state_ = nullptr;  // q_ moved on
+      reference = nullptr;  // q_ moved on
       ++steps_taken_;
       t_ = k + 1 == steps ? t_end : t_ + h;
     }
@@ -259,7 +258,7 @@ bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f, const StateTer
     // Stretch a step that would leave a sliver before t_end.
     const bool last = h >= remaining * (1 - 1e-9) || remaining - h < 1e-3 * h;
     if (last) h = remaining;
-    const double err = AttemptStep(h, f);
+    const double err = AttemptStep(h, f, reference);
     const bool finite = q1_.allFinite() && v1_.allFinite() && std::isfinite(err);
     // Step size control: growth at most 5x and shrinking at most 10x.
     const double factor = finite ? StepFactor(err, accuracy_) : 0.1;
@@ -267,7 +266,7 @@ bool FastPlant::AdvanceTo(double t_end, const Eigen::VectorXd& f, const StateTer
       q_.swap(q1_);
       v_.swap(v1_);
       stage0_valid_ = false;
-      reference_state_ = nullptr;  // q_ moved on
+      reference = nullptr;  // q_ moved on
       ++steps_taken_;
       t_ = last ? t_end : t_ + h;
       // A step cut short at the tick does not shrink the prediction.

@@ -88,8 +88,9 @@ class FastPlant {
 
  private:
   // One step of size h from (q_, v_) into (q1_, v1_); the error norm of an
-  // embedded method (0 for RK4).
-  double AttemptStep(double h, const Eigen::VectorXd& f);
+  // embedded method (0 for RK4). `reference`: model data at q_ (the
+  // caller's), whose sines and cosines serve the stages, or null.
+  double AttemptStep(double h, const Eigen::VectorXd& f, const model::ModelData* reference);
   void Stage(int i, const Eigen::VectorXd& f);
   // rhs_ = f - D qdot + f_stop(q, qdot).
   void AppliedForces(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
@@ -112,9 +113,6 @@ class FastPlant {
   // Whether column 0 of kq_, kv_ holds the derivative at (q_, v_) under the
   // forces of the current AdvanceTo.
   bool stage0_valid_{false};
-  // Model data at q_ (SetState's, the caller's), for the angle reference of
-  // the steps from q_ within one AdvanceTo; null if none.
-  const model::ModelData* reference_state_{nullptr};
   std::string failure_;
   long steps_taken_{0}, steps_attempted_{0}, evaluations_{0};
 };

@@ -24,6 +24,21 @@
 namespace apverify::model {
 namespace {
 
+// A random state of `model`: each dof's q within `spread` of its range's
+// half-width about the middle, qdot up to `speed`, tau up to the effort
+// limit; drawn dof by dof (q, qdot, tau) from u(rng), u uniform on [-1, 1].
+template <class Rng>
+void RandomState(const RobotModel& model, double spread, double speed, Rng& rng,
+                 std::uniform_real_distribution<double>& u, Eigen::VectorXd* q,
+                 Eigen::VectorXd* qdot, Eigen::VectorXd* tau) {
+  for (int i = 0; i < model.num_dofs(); ++i) {
+    const Dof& d = model.dofs()[i];
+    (*q)[i] = 0.5 * (d.lower + d.upper) + spread * (d.upper - d.lower) * u(rng);
+    (*qdot)[i] = speed * u(rng);
+    (*tau)[i] = d.effort * u(rng);
+  }
+}
+
 // A turntable about z (Izz 3 kg m^2 about its axis) carrying a 20 kg slider
 // along its x axis (Izz 0.5 about its centre of mass, at the slider's origin),
 // and a 5 kg tip welded to the slider at the same point (Izz 0.25). Gravity
@@ -156,12 +171,7 @@ TEST(ForwardDynamics, AngleReferenceKeepsSinCosAndQddot) {
   Eigen::VectorXd q0(n), q(n), qdot(n), tau(n), a(n), b(n);
   double worst_qddot = 0;
   for (int sample = 0; sample < 500; ++sample) {
-    for (int i = 0; i < n; ++i) {
-      const Dof& dof = model.dofs()[i];
-      q0[i] = 0.5 * (dof.lower + dof.upper) + 0.4 * (dof.upper - dof.lower) * u(rng);
-      qdot[i] = 2 * u(rng);
-      tau[i] = dof.effort * u(rng);
-    }
+    RandomState(model, 0.4, 2, rng, u, &q0, &qdot, &tau);
     model.SetAngleReference(q0, near.get());
     const double step = sample % 5 == 4 ? 3 * reach : reach;  // some beyond the reach
     for (int i = 0; i < n; ++i) q[i] = q0[i] + step * u(rng);
@@ -212,12 +222,7 @@ TEST(ForwardDynamics, AngleReferenceFromAStateIsTheSame) {
   auto state = model.MakeData(), by_q = model.MakeData(), by_state = model.MakeData();
   Eigen::VectorXd q0(n), q(n), qdot(n), tau(n), a(n), b(n);
   for (int sample = 0; sample < 300; ++sample) {
-    for (int i = 0; i < n; ++i) {
-      const Dof& dof = model.dofs()[i];
-      q0[i] = 0.5 * (dof.lower + dof.upper) + 0.6 * (dof.upper - dof.lower) * u(rng);
-      qdot[i] = 2 * u(rng);
-      tau[i] = dof.effort * u(rng);
-    }
+    RandomState(model, 0.6, 2, rng, u, &q0, &qdot, &tau);
     model.SetState(q0, qdot, state.get());
     model.SetAngleReference(q0, by_q.get());
     model.SetAngleReference(*state, by_state.get());
@@ -251,12 +256,7 @@ double CompareWithMassMatrix(const RobotModel& model, int samples, uint64_t seed
   Eigen::VectorXd g(n), c(n), q(n), qdot(n), tau(n), qddot(n);
   double worst = 0;
   for (int s = 0; s < samples; ++s) {
-    for (int i = 0; i < n; ++i) {
-      const Dof& d = model.dofs()[i];
-      q[i] = 0.5 * (d.lower + d.upper) + 0.7 * (d.upper - d.lower) * u(rng);
-      qdot[i] = 3 * u(rng);
-      tau[i] = d.effort * u(rng);
-    }
+    RandomState(model, 0.7, 3, rng, u, &q, &qdot, &tau);
     model.SetState(q, qdot, data.get());
     model.CalcDynamicsTerms(*data, &M, &g, &c);
     const Eigen::VectorXd ref = M.llt().solve(tau - c - g);
