@@ -1,5 +1,5 @@
 # One library per concern; each links only what it uses:
-#   safety <- simulation <- falsification <- tuning, certification
-foreach(dir safety simulation falsification tuning certification)
+#   safety, bounds <- simulation <- falsification <- tuning, certification
+foreach(dir safety bounds simulation falsification tuning certification)
   add_subdirectory(${dir})
 endforeach()

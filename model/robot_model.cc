@@ -74,11 +74,8 @@ RobotModel::RobotModel(RobotDescription description)
     if (!base_body_[links_[i].body]) moving_links_.push_back(static_cast<int>(i));
   for (int b = 0; b < nb; ++b)
     if (!base_body_[b]) moving_bodies_.push_back(b);
-  {
-    std::vector<ChainDynamics::Joint> joints;
-    for (const Link& l : links_) joints.push_back({l.body, l.parent, l.dof, l.type, l.X_PJ, l.axis});
-    chain_ = ChainDynamics(joints, d.bodies, base_body_, d.gravity, num_dofs());
-  }
+  for (const Link& l : links_) tree_.push_back({l.body, l.parent, l.dof, l.type, l.X_PJ, l.axis});
+  chain_ = ChainDynamics(tree_, d.bodies, base_body_, d.gravity, num_dofs());
   // The first Simbody system: it checks that Simbody accepts the model.
   std::unique_ptr<SimbodySystem> first = BuildSimbody();
   impl_->free.push_back(std::move(first));

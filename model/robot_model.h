@@ -51,6 +51,10 @@ class RobotModel {
   int num_bodies() const { return static_cast<int>(description_.bodies.size()); }
   /// Bodies welded to the world through fixed joints only (the fixed base).
   bool is_base_body(int body) const { return base_body_[body]; }
+  /// Every joint of the tree, parents first (breadth first from the root,
+  /// whose entry has parent -1): what other formulations of the kinematics
+  /// are built from (ChainDynamics, FrameDynamics).
+  const std::vector<ChainDynamics::Joint>& joint_tree() const { return tree_; }
   /// Total mass and the mass that moves (not part of the fixed base) [kg].
   double total_mass() const;
   double moving_mass() const;
@@ -183,6 +187,7 @@ class RobotModel {
     Eigen::Vector3d axis{Eigen::Vector3d::UnitZ()};          // in the joint (= child) frame
   };
   std::vector<Link> links_;
+  std::vector<ChainDynamics::Joint> tree_;  // links_ as ChainDynamics takes them
   // The links of the fixed base (the root and what is welded to it) have
   // constant poses, velocities and bias accelerations: MakeData computes
   // them once, and the state-dependent computations run over these only.

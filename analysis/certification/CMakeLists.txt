@@ -7,12 +7,11 @@ add_library(apverify_certification
   engine.cc
   invariants.cc
   run_watch.cc
-  sampled_data.cc
   stages.cc
   verdict.cc
 )
 target_include_directories(apverify_certification PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(apverify_certification PUBLIC apverify_falsification)
+target_link_libraries(apverify_certification PUBLIC apverify_falsification apverify_bounds)
 # The comparison experiments' scenarios are shipped with the tool.
 target_compile_definitions(apverify_certification PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")

@@ -13,7 +13,7 @@
 
 #include "analysis/certification/distance_bound.h"
 #include "analysis/certification/invariants.h"
-#include "analysis/certification/sampled_data.h"
+#include "analysis/bounds/sampled_data.h"
 #include "analysis/falsification/options.h"
 #include "analysis/falsification/robustness.h"
 #include "analysis/safety/safety_params.h"

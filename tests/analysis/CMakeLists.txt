@@ -1,4 +1,4 @@
 # One folder per library of analysis/, as the code is laid out.
-foreach(dir safety simulation falsification tuning certification)
+foreach(dir safety bounds simulation falsification tuning certification)
   add_subdirectory(${dir})
 endforeach()

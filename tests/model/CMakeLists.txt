@@ -27,3 +27,9 @@ target_compile_definitions(ur5_import_test PRIVATE
 # Hostile inputs (issue 15): bounds, YAML limits, special and huge files.
 apverify_test(model_input_limits_test SOURCES input_limits_test.cc LIBS apverify_model)
 apverify_test(model_mesh_findings_test SOURCES mesh_findings_test.cc LIBS apverify_model)
+# The body-frame terms that the verified enclosures evaluate in intervals
+# (model/frame_dynamics.h), in double against RobotModel's and against
+# central differences.
+apverify_test(frame_dynamics_test SOURCES frame_dynamics_test.cc LIBS apverify_model)
+target_compile_definitions(frame_dynamics_test PRIVATE
+  APVERIFY_SHARED_ROBOTS_DIR="${CMAKE_SOURCE_DIR}/../shared/robots")

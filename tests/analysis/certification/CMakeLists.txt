@@ -16,11 +16,6 @@ apverify_test(distance_bound_test SOURCES distance_bound_test.cc LIBS apverify_c
 target_compile_definitions(distance_bound_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
 
-# The sampled-data precondition: a slider by hand, the M545, runs' rises.
-apverify_test(sampled_data_test SOURCES sampled_data_test.cc LIBS apverify_certification)
-target_compile_definitions(sampled_data_test PRIVATE
-  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
-
 # The dissipation tolerance from the integrator's error: the slider by hand,
 # the monitor, the tolerance against the M545's integrators' actual error.
 apverify_test(energy_error_test SOURCES energy_error_test.cc LIBS apverify_certification)

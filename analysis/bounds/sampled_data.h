@@ -10,23 +10,32 @@
 ///
 /// Configuration-dependent maxima (the energy-bounded speeds, the Lipschitz
 /// constants of g and of the point Jacobians, the power of an
-/// actuator-limited command) are taken over seeded sample configurations of
-/// the joint box: an estimate of the supremum, not a proof over the box
-/// (assumption S6 of the docs).
+/// actuator-limited command, the accelerations) come from the verified
+/// enclosures over the whole joint box (analysis/bounds/enclosures.h): upper
+/// bounds of each supremum, with interval arithmetic throughout. The sampled
+/// maxima (SampleSampledDataMaxima) remain an estimate, for comparison.
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
+#include <Eigen/Core>
+
+#include "analysis/bounds/enclosures.h"
 #include "analysis/safety/safety_params.h"
 #include "model/robot_model.h"
 
 namespace apverify::analysis {
 
-/// The model's maxima over the sampled configurations, at kinetic energy
-/// T <= energy (the speeds of the ellipsoid 1/2 qdot^T M qdot <= energy).
+/// The model's maxima over the joint box, at kinetic energy T <= energy (the
+/// speeds of the ellipsoid 1/2 qdot^T M qdot <= energy): verified upper
+/// bounds of the suprema (MaximaFromEnclosure), or the largest values over
+/// sampled configurations (an estimate).
 struct SampledDataMaxima {
   double energy{0};        ///< [J] the kinetic energy the speeds are bounded at (V_c_hat)
+  bool verified{false};    ///< upper bounds over the whole box (else a sample's largest values)
   int configurations{0};   ///< sampled configurations (corners and centre included)
+  long boxes{0};           ///< boxes of the verified enclosure
   double v_q{0};           ///< max |qdot|_2 = sqrt(2 E / lambda_min(M))
   /// Over the collision pairs: max of s_a + s_b, the rate at which d* can fall
   /// (s_b the fastest hull vertex of body b: sqrt(2 E lambda_max(J M^-1 J^T))).
@@ -51,9 +60,20 @@ struct SampledDataMaxima {
 
 /// Samples `samples` uniform configurations of the joint ranges (plus the
 /// box's corners for up to 10 dofs, and its centre) with a generator seeded
-/// by `seed`.
+/// by `seed`: an estimate (independent code: the model's own Jacobians,
+/// central differences, polarization of c).
 SampledDataMaxima SampleSampledDataMaxima(const model::RobotModel& model, double energy,
                                           uint64_t seed, int samples = 2000);
+
+/// The largest values over the given configurations (the same estimator).
+SampledDataMaxima MaximaOverConfigurations(const model::RobotModel& model, double energy,
+                                           const std::vector<Eigen::VectorXd>& configs);
+
+/// The maxima from a verified enclosure of `model` (the pairs' sums of their
+/// bodies' bounds); `sampled`: the enclosure's largest samples instead (its
+/// boxes' centres: a lower estimate of each supremum).
+SampledDataMaxima MaximaFromEnclosure(const bounds::ModelEnclosure& enclosure,
+                                      const model::RobotModel& model, bool sampled = false);
 
 /// The bound at one control rate (docs/sampled_data.md, bounds B1-B3).
 struct SampledDataBound {

@@ -1,4 +1,4 @@
-// The sampled-data precondition (analysis/certification/sampled_data.h,
+// The sampled-data precondition (analysis/bounds/sampled_data.h,
 // docs/sampled_data.md): a slider whose maxima are known by hand, the M545's
 // figures, and the bound held against the rises that closed-loop runs show.
 #include <algorithm>
@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "analysis/certification/sampled_data.h"
+#include "analysis/bounds/sampled_data.h"
 #include "analysis/falsification/input_mapping.h"
 #include "analysis/falsification/options.h"
 #include "analysis/falsification/robustness.h"

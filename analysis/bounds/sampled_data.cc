@@ -1,6 +1,6 @@
 // The sampled-data precondition: the derivation and its assumptions are in
 // docs/sampled_data.md; the labels below are that page's: S1-S7 its assumptions, B1-B3 its bounds.
-#include "analysis/certification/sampled_data.h"
+#include "analysis/bounds/sampled_data.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +11,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "analysis/bounds/box_terms.h"
 #include "model/number_format.h"
 
 namespace apverify::analysis {
@@ -26,31 +27,6 @@ struct BodyPoints {
   std::vector<Eigen::Vector3d> p_B;  // every hull vertex of the body's pieces, body frame
 };
 
-// The ranges sampled: a revolute joint without a finite range of at most a
-// turn is sampled over one turn; a prismatic one needs a finite range.
-bool SampleBox(const model::RobotModel& model, Eigen::VectorXd* lo, Eigen::VectorXd* hi,
-               std::string* why) {
-  const int n = model.num_dofs();
-  lo->resize(n);
-  hi->resize(n);
-  for (int k = 0; k < n; ++k) {
-    const model::Dof& d = model.dofs()[k];
-    double a = d.lower, b = d.upper;
-    const bool finite = std::isfinite(a) && std::isfinite(b) && a < b;
-    if (d.type == model::JointType::kRevolute && (!finite || b - a > 2 * kPi)) {
-      a = -kPi;
-      b = kPi;
-    } else if (!finite) {
-      *why = "dof " + d.name + " has no finite range [" + model::FormatNumber(d.lower) + ", " +
-             model::FormatNumber(d.upper) + "] to sample";
-      return false;
-    }
-    (*lo)[k] = a;
-    (*hi)[k] = b;
-  }
-  return true;
-}
-
 // Per moving body with collision geometry: the largest vertex speed s_b
 // (S2) and the largest Lipschitz constant of a vertex's Jacobian L_b.
 struct BodyMaxima {
@@ -64,23 +40,12 @@ SampledDataMaxima SampleSampledDataMaxima(const model::RobotModel& model, double
   SampledDataMaxima m;
   m.energy = energy;
   const int n = model.num_dofs();
-  Eigen::VectorXd lo, hi;
+  std::vector<double> lo, hi;
   if (n == 0) {
     m.why_not = "the robot has no dofs";
     return m;
   }
-  if (!SampleBox(model, &lo, &hi, &m.why_not)) return m;
-
-  std::vector<BodyPoints> bodies;
-  for (int b = 0; b < model.num_bodies(); ++b) {
-    if (model.is_base_body(b)) continue;
-    BodyPoints bp{b, {}};
-    for (const auto& piece : model.description().bodies[b].collision)
-      for (const Eigen::Vector3d& v : piece.vertices()) bp.p_B.push_back(v);
-    if (!bp.p_B.empty()) bodies.push_back(std::move(bp));
-  }
-  std::vector<BodyMaxima> body_max(model.num_bodies());
-
+  if (!bounds::JointBox(model, &lo, &hi, &m.why_not)) return m;
   // The configurations: the box's corners (few dofs), its centre, then
   // uniform samples from one seeded generator.
   std::vector<Eigen::VectorXd> configs;
@@ -90,7 +55,9 @@ SampledDataMaxima SampleSampledDataMaxima(const model::RobotModel& model, double
       for (int k = 0; k < n; ++k) q[k] = (c >> k) & 1 ? hi[k] : lo[k];
       configs.push_back(q);
     }
-  configs.push_back((lo + hi) / 2);
+  Eigen::VectorXd centre(n);
+  for (int k = 0; k < n; ++k) centre[k] = 0.5 * (lo[k] + hi[k]);
+  configs.push_back(centre);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int s = 0; s < samples; ++s) {
@@ -98,7 +65,27 @@ SampledDataMaxima SampleSampledDataMaxima(const model::RobotModel& model, double
     for (int k = 0; k < n; ++k) q[k] = lo[k] + u(rng) * (hi[k] - lo[k]);
     configs.push_back(q);
   }
+  return MaximaOverConfigurations(model, energy, configs);
+}
 
+SampledDataMaxima MaximaOverConfigurations(const model::RobotModel& model, double energy,
+                                           const std::vector<Eigen::VectorXd>& configs) {
+  SampledDataMaxima m;
+  m.energy = energy;
+  const int n = model.num_dofs();
+  if (n == 0) {
+    m.why_not = "the robot has no dofs";
+    return m;
+  }
+  std::vector<BodyPoints> bodies;
+  for (int b = 0; b < model.num_bodies(); ++b) {
+    if (model.is_base_body(b)) continue;
+    BodyPoints bp{b, {}};
+    for (const auto& piece : model.description().bodies[b].collision)
+      for (const Eigen::Vector3d& v : piece.vertices()) bp.p_B.push_back(v);
+    if (!bp.p_B.empty()) bodies.push_back(std::move(bp));
+  }
+  std::vector<BodyMaxima> body_max(model.num_bodies());
   const Eigen::VectorXd effort = model.effort_limits();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
   auto data = model.MakeData();
@@ -121,7 +108,13 @@ SampledDataMaxima SampleSampledDataMaxima(const model::RobotModel& model, double
     model.CalcGravityCompensation(*data, &g);
     const Eigen::LLT<Eigen::MatrixXd> llt(M);
     M_inv = llt.solve(Eigen::MatrixXd::Identity(n, n));
-    const Eigen::MatrixXd L_inv = llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));  // M = L L^T
+    // The factor of the verified enclosures (analysis/bounds/box_terms.h):
+    // M = K K^T with the dofs eliminated leaves first, K = P^T L' for
+    // P M P^T = L' L'^T, P the reversal. C below depends on the factor.
+    const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(n, n).rowwise().reverse();
+    const Eigen::LLT<Eigen::MatrixXd> llt_p(P * M * P.transpose());
+    const Eigen::MatrixXd L_inv =
+        llt_p.matrixL().solve(Eigen::MatrixXd::Identity(n, n)) * P;  // K^-1
     // S2: |qdot|_2 <= sqrt(2 E / lambda_min(M)) on the ellipsoid.
     const double lambda_min =
         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues()[0];
@@ -182,7 +175,7 @@ SampledDataMaxima SampleSampledDataMaxima(const model::RobotModel& model, double
       double sum = 0;
       for (int r = 0; r < n; ++r) {
         Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n, n);
-        for (int i = 0; i < n; ++i) Q += L_inv(r, i) * g_z[i];
+        for (int i = 0; i < n; ++i) Q += L_inv(r, i) * g_z[i];  // K^-1 is not triangular here
         const Eigen::VectorXd ev =
             Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q, Eigen::EigenvaluesOnly).eigenvalues();
         const double norm = std::max(std::abs(ev[0]), std::abs(ev[n - 1]));
@@ -230,6 +223,43 @@ SampledDataMaxima SampleSampledDataMaxima(const model::RobotModel& model, double
     m.a_d = std::max(m.a_d, x.accel + y.accel);
   }
   m.configurations = static_cast<int>(configs.size());
+  m.computed = true;
+  return m;
+}
+
+SampledDataMaxima MaximaFromEnclosure(const bounds::ModelEnclosure& e,
+                                      const model::RobotModel& model, bool sampled) {
+  SampledDataMaxima m;
+  m.energy = e.energy;
+  m.why_not = e.why_not;
+  if (!e.computed) return m;
+  m.verified = !sampled;
+  m.boxes = e.boxes;
+  const auto value = [&](int j) {
+    return sampled ? e.quantities[j].sampled : e.quantities[j].bound;
+  };
+  using T = bounds::BoxTerms;
+  m.v_q = value(T::kVq);
+  m.free_power = value(T::kPower);
+  m.a_q = value(T::kAq);
+  m.g_lipschitz = value(T::kGravityLipschitz);
+  // Per body (description index): speed, acceleration, Lipschitz constant;
+  // 0 for a body that does not move or has no collision geometry.
+  std::vector<double> speed(model.num_bodies(), 0), accel(model.num_bodies(), 0),
+      lip(model.num_bodies(), 0);
+  for (size_t slot = 0; slot < e.collision_bodies.size(); ++slot) {
+    const int b = e.collision_bodies[slot];
+    const int base = T::kNumFixed + T::kNumPerBody * static_cast<int>(slot);
+    speed[b] = value(base + T::kSpeed);
+    accel[b] = value(base + T::kAccel);
+    lip[b] = value(base + T::kJacobianLipschitz);
+  }
+  for (const auto& [a, b] : model.collision_pairs()) {
+    m.v_d = std::max(m.v_d, speed[a] + speed[b]);
+    m.jacobian_lipschitz = std::max(m.jacobian_lipschitz, lip[a] + lip[b]);
+    m.v_d_sq = std::max(m.v_d_sq, speed[a] * speed[a] + speed[b] * speed[b]);
+    m.a_d = std::max(m.a_d, accel[a] + accel[b]);
+  }
   m.computed = true;
   return m;
 }
@@ -329,7 +359,9 @@ std::string DescribeSampledData(const SampledDataMaxima& m, const SampledDataBou
        FormatSignificant(b.V_c_hat, 6) + " J (E_A,max + " + FormatSignificant(b.rise, 4) +
        " J within the periods around the crossing; passes from " +
        (std::isinf(b.min_rate) ? std::string("no rate") : FormatSignificant(b.min_rate, 4) + " Hz") +
-       "; maxima over " + std::to_string(m.configurations) + " sampled configurations)";
+       (m.verified ? "; maxima verified over the joint box, " + std::to_string(m.boxes) + " boxes)"
+                   : "; maxima over " + std::to_string(m.configurations) +
+                         " sampled configurations: an estimate)");
   return s;
 }
 
