@@ -73,8 +73,12 @@ json RunToJson(const RunEvidence& r) {
             {"inconclusive_to", Exact(r.bound_inconclusive_to)},
             {"reintegration_gap", Exact(r.bound_reintegration_gap)},
             {"violation_time", Exact(r.bound_violation_time)},
+            {"proven_intervals", r.bound_proven_intervals},
+            {"assumed_intervals", r.bound_assumed_intervals},
             {"a3_checks", r.bound_a3_checks},
-            {"a3_breaches", r.bound_a3_breaches}}}};
+            {"a3_breaches", r.bound_a3_breaches}}},
+          {"periods_above_ceiling", r.periods_above_ceiling},
+          {"dissipation_accumulated", Exact(r.dissipation_accumulated)}};
 }
 
 json FalsificationToJson(const FalsificationEvidence& f) {
@@ -136,7 +140,8 @@ struct PartReader : JsonFieldReader {
                analysis::Verdict* v) {
     using analysis::Verdict;
     Enum(o, key, path, v,
-         {Verdict::kPass, Verdict::kFail, Verdict::kNotApplicable, Verdict::kNotExercised});
+         {Verdict::kPass, Verdict::kFail, Verdict::kNotApplicable, Verdict::kNotExercised,
+          Verdict::kOutsidePremise});
   }
 };
 
@@ -209,9 +214,14 @@ RunEvidence RunFromJson(PartReader& rd, const json& j, const std::string& p) {
     r.bound_inconclusive_to = rd.Double(*b, "inconclusive_to", q + ".inconclusive_to");
     r.bound_reintegration_gap = rd.Double(*b, "reintegration_gap", q + ".reintegration_gap");
     r.bound_violation_time = rd.Double(*b, "violation_time", q + ".violation_time");
+    r.bound_proven_intervals = rd.Long(*b, "proven_intervals", q + ".proven_intervals", 0);
+    r.bound_assumed_intervals = rd.Long(*b, "assumed_intervals", q + ".assumed_intervals", 0);
     r.bound_a3_checks = rd.Long(*b, "a3_checks", q + ".a3_checks", 0);
     r.bound_a3_breaches = rd.Long(*b, "a3_breaches", q + ".a3_breaches", 0);
   }
+  r.periods_above_ceiling = rd.Long(j, "periods_above_ceiling", p + ".periods_above_ceiling", 0);
+  r.dissipation_accumulated =
+      rd.Double(j, "dissipation_accumulated", p + ".dissipation_accumulated");
   return r;
 }
 

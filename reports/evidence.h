@@ -6,6 +6,7 @@
 /// self-contained document for a reviewer).
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -34,6 +35,30 @@ std::string RateBoundaryClaim(const analysis::Evidence& e);
 std::string DistanceClaim(const analysis::RunEvidence& r);
 /// Whether the claim is the continuous-time one (the bound is positive).
 bool DistanceBounded(const analysis::RunEvidence& r);
+/// What a claim rests on: an assumption or premise, and whether it is
+/// "proven", "checked" (where and how often) or "assumed".
+struct ClaimBasis {
+  std::string id;      ///< "S1", "A3", "model", ...
+  std::string status;  ///< "proven", "checked" or "assumed"
+  std::string how;     ///< in words
+};
+/// One claim of the evidence and the word its evidence allows: "proved"
+/// (every step enclosed or derived, nothing assumed beyond the model),
+/// "proved under" (named assumptions, each checked or assumed), "estimated"
+/// (sampled), "searched" (no violation in N simulations), or "not shown".
+struct Claim {
+  std::string id;         ///< "sampled_data_precondition", "continuous_distance_bound", ...
+  std::string subject;    ///< what it is about ("" or a run's name)
+  std::string label;
+  std::string statement;
+  std::vector<ClaimBasis> rests_on;
+  bool holds{true};       ///< false: the evidence refutes it (a reason of the verdict)
+};
+/// Every claim of the evidence, in the order every output lists them.
+std::vector<Claim> EvidenceClaims(const analysis::Evidence& e);
+/// "proved under S1 (checked), S3 (checked), S4 (assumed)".
+std::string ClaimLabelText(const Claim& c);
+
 /// JUnit XML: a testsuite per run (a test case per invariant and the exact
 /// distance check), one for the parameters' preconditions and one for the
 /// falsification (a test case per run).

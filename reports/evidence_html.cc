@@ -25,6 +25,7 @@ HtmlCell VerdictCell(Verdict v, const std::string& title = "") {
     case Verdict::kPass: return TextCell("pass", "pass", title);
     case Verdict::kFail: return TextCell("FAIL", "fail", title);
     case Verdict::kNotExercised: return TextCell("not exercised", "na", title);
+    case Verdict::kOutsidePremise: return TextCell("outside premise", "na", title);
     default: return TextCell("n/a", "na", title);
   }
 }
@@ -53,10 +54,6 @@ void Parameters(const Evidence& e, HtmlPage* page) {
   for (const auto& [k, v] : params.items())
     t.rows.push_back({TextCell(k), TextCell(v.dump())});
   page->Table(t);
-  if (e.sampled_data_maxima.computed || !e.sampled_data_maxima.why_not.empty())
-    page->Paragraph(EscapeXml(analysis::DescribeSampledData(e.sampled_data_maxima, e.sampled_data)) +
-                        " (docs/sampled_data.md; a precondition of the guarantee at this rate: failing it fails the verdict).",
-                    "sampled-data", e.sampled_data.passes ? "" : "fail");
   if (e.warnings.empty()) return;
   page->Paragraph("Warnings of the parameters (UNSAFE ones break a precondition of the guarantee "
                   "and fail the verdict; ABLATION ones deviate from the method and are noted):",
@@ -64,6 +61,52 @@ void Parameters(const Evidence& e, HtmlPage* page) {
   std::vector<std::string> items;
   for (const auto& w : e.warnings) items.push_back(w.text);
   page->List(items);
+}
+
+// Every claim with the word its evidence allows and what it rests on.
+void Claims(const Evidence& e, HtmlPage* page) {
+  const std::vector<Claim> claims = EvidenceClaims(e);
+  if (claims.empty()) return;
+  page->Section("claims", "Claims, and what each rests on");
+  HtmlTable t;
+  t.header = {"claim", "about", "label", "statement", "rests on"};
+  for (const Claim& c : claims) {
+    std::string basis;
+    for (const ClaimBasis& b : c.rests_on)
+      basis += (basis.empty() ? "" : "; ") + b.id + " (" + b.status + "): " + b.how;
+    t.rows.push_back({TextCell(c.id), TextCell(c.subject),
+                      TextCell(ClaimLabelText(c), c.holds ? (c.label == "not shown" ? "na" : "pass")
+                                                          : "fail"),
+                      TextCell(c.statement), TextCell(basis)});
+  }
+  page->Table(t);
+}
+
+// The sampled-data precondition: the enclosure's quantities as [largest
+// sample, verified bound] and the bound at every rate the runs use.
+void Precondition(const Evidence& e, HtmlPage* page) {
+  if (!analysis::HasEnergyLaw(e.method)) return;
+  page->Section("precondition", "Sampled-data precondition");
+  page->Paragraph(EscapeXml(analysis::bounds::DescribeEnclosure(e.enclosure)) +
+                  " (docs/sampled_data.md). Each quantity's supremum over the joint box lies in "
+                  "[largest sample, verified bound]; the bound uses the verified one.");
+  HtmlTable q;
+  q.header = {"quantity", "largest sample", "verified bound", "bound / sample"};
+  for (const auto& x : e.enclosure.quantities)
+    q.rows.push_back({TextCell(x.name), Num(Sci(x.sampled)), Num(Sci(x.bound)),
+                      Num(Fixed(x.sampled > 0 ? x.bound / x.sampled : NAN, 3))});
+  page->Table(q);
+  HtmlTable t;
+  t.header = {"rate [Hz]", "used by", "peak of E_A [J]", "of it S4 [J]", "passes from [Hz]",
+              "passes"};
+  for (const auto& p : e.sampled_data_rates) {
+    std::string users;
+    for (const auto& u : p.used_by) users += (users.empty() ? "" : ", ") + u;
+    t.rows.push_back({Num(Fixed(p.bound.rate, 0)), TextCell(users), Num(Fixed(p.peak, 1)),
+                      Num(Fixed(p.accumulated_tolerance, 3)), Num(Fixed(p.bound.min_rate, 1)),
+                      TextCell(p.passes ? "yes" : "NO", p.passes ? "pass" : "fail")});
+  }
+  page->Table(t);
 }
 
 void Invariants(const Evidence& e, HtmlPage* page) {
@@ -223,11 +266,10 @@ void RateSweep(const Evidence& e, HtmlPage* page) {
     required = " The controller is required to run at " + Fixed(e.required_rate, 0) +
                " Hz or faster.";
   std::string analysis_rate;
-  if (e.sampled_data_maxima.computed && !std::isnan(e.sampled_data.min_rate))
-    analysis_rate = " By analysis (the sampled-data precondition) the parameters pass from " +
-                    (std::isinf(e.sampled_data.min_rate) ? std::string("no rate")
-                                                         : Fixed(e.sampled_data.min_rate, 0) + " Hz") +
-                    ".";
+  for (const Claim& c : EvidenceClaims(e))
+    if (c.id == "sampled_data_precondition")
+      analysis_rate = " By analysis (" + EscapeXml(ClaimLabelText(c)) + "): " +
+                      EscapeXml(c.statement) + ".";
   page->Paragraph("<strong>" + EscapeXml(RateBoundaryClaim(e)) + "</strong> (the scenarios run at " +
                       Fixed(e.configured_rate, 0) + " Hz)." + required + analysis_rate,
                   "slowest-rate");
@@ -242,8 +284,9 @@ std::string EvidenceToHtml(const Evidence& e, const Provenance& provenance,
   HtmlPage page("apverify " + e.command + ": " + e.config_name + " — " + verdict,
                 "apverify " + e.command + ": " + e.config_name);
   page.Verdict(e.pass, "Verdict:", verdict,
-               e.pass ? "no invariant was violated on any run and the falsification found no "
-                        "violation within its budget."
+               e.pass ? "no invariant was violated on any run, the falsification found no "
+                        "violation within its budget, and the sampled-data precondition holds at "
+                        "every rate the runs use; each claim below says what it rests on."
                       : "see the reasons below.");
   if (!e.reasons.empty()) {
     page.Section("", "Reasons");
@@ -257,6 +300,8 @@ std::string EvidenceToHtml(const Evidence& e, const Provenance& provenance,
   }
   page.Nav({{"robot", "robot"},
             {"parameters", "parameters"},
+            {"claims", "claims"},
+            {"precondition", "sampled-data precondition"},
             {"invariants", "invariants"},
             {"results", "results"},
             {"figures", "figures"},
@@ -269,6 +314,8 @@ std::string EvidenceToHtml(const Evidence& e, const Provenance& provenance,
                  std::to_string(e.seed) + ".");
   Robot(e, &page);
   Parameters(e, &page);
+  Claims(e, &page);
+  Precondition(e, &page);
   Invariants(e, &page);
   Results(e, &page);
   if (!e.figures.empty()) {

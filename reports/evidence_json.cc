@@ -48,9 +48,68 @@ json DistanceBoundJson(const RunEvidence& r) {
           {"inconclusive_to", Number(r.bound_inconclusive_to)},
           {"reintegration_gap", Number(r.bound_reintegration_gap)},
           {"violation_time", Number(r.bound_violation_time)},
+          {"proven_intervals", r.bound_proven_intervals},
+          {"assumed_intervals", r.bound_assumed_intervals},
           {"assumption_a3_checks", r.bound_a3_checks},
           {"assumption_a3_breaches", r.bound_a3_breaches},
           {"claim", DistanceClaim(r)}};
+}
+
+json MaximaJson(const analysis::SampledDataMaxima& m) {
+  return {{"energy", Number(m.energy)},
+          {"v_q", Number(m.v_q)},
+          {"v_d", Number(m.v_d)},
+          {"v_d_sq", Number(m.v_d_sq)},
+          {"jacobian_lipschitz", Number(m.jacobian_lipschitz)},
+          {"g_lipschitz", Number(m.g_lipschitz)},
+          {"a_d", Number(m.a_d)},
+          {"a_q", Number(m.a_q)},
+          {"free_power", Number(m.free_power)}};
+}
+
+// The sampled-data precondition: the enclosure (each quantity as [largest
+// sample, verified bound]), the maxima, the bound at every gated rate.
+json PreconditionJson(const Evidence& e) {
+  const analysis::SampledDataMaxima& m = e.sampled_data_maxima;
+  const analysis::bounds::ModelEnclosure& x = e.enclosure;
+  json quantities = json::array();
+  for (const auto& q : x.quantities)
+    quantities.push_back({{"name", q.name}, {"largest_sample", Number(q.sampled)},
+                          {"verified_bound", Number(q.bound)}});
+  json rates = json::array();
+  for (const Evidence::RatePrecondition& p : e.sampled_data_rates) {
+    const analysis::SampledDataBound& b = p.bound;
+    rates.push_back({{"rate", Number(b.rate)},
+                     {"used_by", p.used_by},
+                     {"peak", Number(p.peak)},
+                     {"peak_of_the_bound", Number(b.peak)},
+                     {"accumulated_dissipation_tolerance", Number(p.accumulated_tolerance)},
+                     {"rise_per_period_above_ceiling", Number(b.rise_above_ceiling)},
+                     {"peak_from_below_E_A_trans", Number(b.peak_from_below)},
+                     {"peak_from_transition", Number(b.peak_from_transition)},
+                     {"passes", p.passes},
+                     {"min_rate", Number(b.min_rate)}});
+  }
+  return {{"computed", m.computed},
+          {"why_not", m.why_not},
+          {"gates_verdict", true},
+          {"V_c_hat", Number(e.params.ap_plus.VcHat())},
+          {"enclosure",
+           {{"computed", x.computed},
+            {"why_not", x.why_not},
+            {"boxes", x.boxes},
+            {"open_boxes", x.open_boxes},
+            {"tolerance", Number(x.tolerance)},
+            {"largest_gap", Number(x.largest_gap)},
+            {"seconds", Number(x.seconds)},
+            {"cache_file", x.cache_file},
+            {"joint_box_lower", x.lower},
+            {"joint_box_upper", x.upper},
+            {"quantities", quantities}}},
+          {"maxima_verified", MaximaJson(m)},
+          {"maxima_sampled", MaximaJson(e.sampled_data_samples)},
+          {"rates", rates},
+          {"derivation", "docs/sampled_data.md"}};
 }
 
 }  // namespace
@@ -79,31 +138,22 @@ json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
                 {"dofs", dofs}};
   j["parameters"] = ParamsToJson(e.method, e.params);
   j["parameter_warnings"] = analysis::WarningTexts(e.warnings);
+  j["sampled_data_precondition"] = PreconditionJson(e);
   {
-    const analysis::SampledDataMaxima& m = e.sampled_data_maxima;
-    const analysis::SampledDataBound& b = e.sampled_data;
-    j["sampled_data_precondition"] = {
-        {"computed", m.computed},
-        {"why_not", m.why_not},
-        {"gates_verdict", true},
-        {"rate", Number(b.rate)},
-        {"V_c_hat", Number(b.V_c_hat)},
-        {"peak", Number(b.peak)},
-        {"rise_above_E_A_max", Number(b.rise)},
-        {"rise_per_period_above_ceiling", Number(b.rise_above_ceiling)},
-        {"peak_from_below_E_A_trans", Number(b.peak_from_below)},
-        {"peak_from_transition", Number(b.peak_from_transition)},
-        {"passes", b.passes},
-        {"min_rate", Number(b.min_rate)},
-        {"maxima", {{"energy", m.energy},
-                    {"configurations", m.configurations},
-                    {"v_q", m.v_q},
-                    {"v_d", m.v_d},
-                    {"v_d_sq", m.v_d_sq},
-                    {"jacobian_lipschitz", m.jacobian_lipschitz},
-                    {"g_lipschitz", m.g_lipschitz},
-                    {"free_power", m.free_power}}},
-        {"derivation", "docs/sampled_data.md"}};
+    json claims = json::array();
+    for (const Claim& c : EvidenceClaims(e)) {
+      json basis = json::array();
+      for (const ClaimBasis& b : c.rests_on)
+        basis.push_back({{"id", b.id}, {"status", b.status}, {"how", b.how}});
+      claims.push_back({{"id", c.id},
+                        {"subject", c.subject},
+                        {"label", c.label},
+                        {"label_text", ClaimLabelText(c)},
+                        {"statement", c.statement},
+                        {"holds", c.holds},
+                        {"rests_on", basis}});
+    }
+    j["claims"] = claims;
   }
   // energy_rise: for an integrator without error control only; every other
   // run's rise tolerance is derived per period (the dissipation invariant's

@@ -48,7 +48,9 @@ std::string EvidenceToJUnit(const Evidence& e) {
   auto count = [&](Verdict v) {
     ++tests;
     if (v == Verdict::kFail) ++failures;
-    if (v == Verdict::kNotApplicable || v == Verdict::kNotExercised) ++skipped;
+    if (v == Verdict::kNotApplicable || v == Verdict::kNotExercised ||
+        v == Verdict::kOutsidePremise)
+      ++skipped;
   };
   auto suite = [&](const std::string& name, const std::string& cases, long n, long f, long s) {
     suites << "  <testsuite name=\"" << EscapeXml(name) << "\" tests=\"" << n << "\" failures=\""
@@ -78,7 +80,8 @@ std::string EvidenceToJUnit(const Evidence& e) {
       cases += XmlCase(cls, name, shown, m, r.wall_time_s, pass_message);
       ++n;
       f += shown == Verdict::kFail;
-      s += shown == Verdict::kNotApplicable || shown == Verdict::kNotExercised;
+      s += shown == Verdict::kNotApplicable || shown == Verdict::kNotExercised ||
+           shown == Verdict::kOutsidePremise;
       count(shown);
     };
     for (const auto& i : r.invariants) add(i.id, i.verdict, i.detail);
@@ -133,6 +136,26 @@ std::string EvidenceToJUnit(const Evidence& e) {
       count(v);
     }
     suite("apverify.control_rate", cases, n, f, s);
+  }
+  {
+    // Every claim with its label: a pass says what it rests on, a claim
+    // not shown is skipped, a refuted one fails.
+    std::string cases;
+    long n = 0, f = 0, sk = 0;
+    for (const Claim& c : EvidenceClaims(e)) {
+      const Verdict v = !c.holds                  ? Verdict::kFail
+                        : c.label == "not shown" ? Verdict::kNotExercised
+                                                 : Verdict::kPass;
+      std::string msg = ClaimLabelText(c) + ": " + c.statement;
+      for (const ClaimBasis& b : c.rests_on) msg += "; " + b.id + " (" + b.status + "): " + b.how;
+      cases += XmlCase("apverify.claims", c.id + (c.subject.empty() ? "" : " " + c.subject), v,
+                       msg, 0, true);
+      ++n;
+      f += v == Verdict::kFail;
+      sk += v == Verdict::kNotExercised;
+      count(v);
+    }
+    if (n > 0) suite("apverify.claims", cases, n, f, sk);
   }
   if (!e.skipped.empty()) {  // what the command did not run: visible in CI, never a pass
     std::string cases;

@@ -3,6 +3,7 @@
 // invariant (the scenario suite and a budgeted falsification, JUnit output).
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -38,6 +39,18 @@ void PrintVerdict(const analysis::Evidence& e) {
               e.pass ? "PASS" : "FAIL", e.config_name.c_str(), e.runs.size(),
               e.falsification.size(), e.wall_time_s);
   for (const auto& r : e.reasons) std::printf("  - %s\n", r.c_str());
+  // The claims and the word each may use (the distance bounds counted by it).
+  std::map<std::string, int> bounds;
+  for (const reports::Claim& c : reports::EvidenceClaims(e)) {
+    if (c.id == "continuous_distance_bound") {
+      ++bounds[reports::ClaimLabelText(c)];
+      continue;
+    }
+    std::printf("  claim, %s: %s\n", reports::ClaimLabelText(c).c_str(), c.statement.c_str());
+  }
+  for (const auto& [label, n] : bounds)
+    std::printf("  claim, %s: d* stays positive between the ticks in %d deciding run(s)\n",
+                label.c_str(), n);
   for (const auto& n : e.not_shown) std::printf("  not shown: %s\n", n.c_str());
   for (const auto& s : e.skipped) std::printf("  not run by %s: %s\n", e.command.c_str(), s.c_str());
   for (const auto& f : e.falsification)

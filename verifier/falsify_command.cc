@@ -13,6 +13,7 @@
 #include "reports/counterexample_io.h"
 #include "reports/falsify_outputs.h"
 #include "reports/json_report.h"
+#include "analysis/falsification/sampled_data_gate.h"
 #include "verifier/common.h"
 
 namespace apverify::verifier {
@@ -23,6 +24,9 @@ int RunFalsify(FalsifyOptions o) {
   try {
     scenario = analysis::SearchScenario(analysis::LoadScenario(o.scenario), o.search);
     const analysis::InputMapping check(scenario, *scenario.model, o.search.space);
+    // Violations at a rate where the sampled-data bound fails are class
+    // precondition (the verified enclosure, from the cache after the first).
+    analysis::AttachSampledData(&scenario);
   } catch (const std::invalid_argument& e) {
     throw UsageError(o.scenario + ": " + e.what());
   }

@@ -7,6 +7,8 @@ add_library(apverify_bounds
   affine.cc
   affine_dynamics.cc
   box_terms.cc
+  box_terms_bodies.cc
+  enclosure_cache.cc
   enclosures.cc
   linalg.cc
   sampled_data.cc
@@ -14,4 +16,4 @@ add_library(apverify_bounds
 )
 target_include_directories(apverify_bounds PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(apverify_bounds PUBLIC apverify_model apverify_safety
-  PRIVATE apverify_interval_flags Threads::Threads)
+  PRIVATE apverify_interval_flags Threads::Threads nlohmann_json::nlohmann_json)

@@ -11,6 +11,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "analysis/bounds/affine.h"
+#include "analysis/bounds/box_matrix.h"
 #include "analysis/bounds/linalg.h"
 #include "analysis/bounds/taylor2.h"
 #include "model/interval.h"
@@ -25,34 +26,6 @@ using model::Vec3;
 constexpr int kMaxVertexDofs = 8;  // the actuator box's 2^n vertices enumerated up to here
 
 using I = FastInterval;
-
-// L X for lower triangular L (n x n) and X (n x cols) given as X^T (row
-// major: Xt[x * n + k] = X_kx); out row major n x cols.
-template <class F>
-void LowerTimes(const std::vector<F>& L, int n, const std::vector<F>& Xt, int cols,
-                std::vector<F>* out) {
-  out->assign(static_cast<size_t>(n) * cols, F(0));
-  for (int r = 0; r < n; ++r)
-    for (int x = 0; x < cols; ++x) {
-      F s(0);
-      for (int k = 0; k <= r; ++k) s += L[r * n + k] * Xt[x * n + k];
-      (*out)[r * cols + x] = s;
-    }
-}
-
-// A^T A for A (rows x cols, row major), symmetric cols x cols.
-template <class F>
-void Gram(const std::vector<F>& A, int rows, int cols, std::vector<F>* out) {
-  out->assign(static_cast<size_t>(cols) * cols, F(0));
-  for (int x = 0; x < cols; ++x)
-    for (int y = 0; y <= x; ++y) {
-      F s(0);
-      for (int r = 0; r < rows; ++r)
-        s += x == y ? Square(A[r * cols + x]) : A[r * cols + x] * A[r * cols + y];
-      (*out)[x * cols + y] = (*out)[y * cols + x] = s;
-    }
-}
-
 
 // A revolute joint's sine and cosine over the box q = c + rho eps, from
 // their values over the box and at its centre: Taylor's polynomial at c
@@ -100,8 +73,6 @@ void Reorder(const std::vector<int>& order, std::vector<T>* M, std::vector<T>* g
     *gamma = std::move(out);
   }
 }
-
-double SqrtUp(const I& x) { return CGAL::sqrt(I(std::max(0.0, x.inf()), std::max(0.0, x.sup()))).sup(); }
 
 }  // namespace
 
@@ -196,7 +167,8 @@ std::string BoxTerms::ObjectiveName(int j) const {
 }
 
 bool BoxTerms::EvaluatePoint(const Eigen::Ref<const Eigen::VectorXd>& q,
-                             std::vector<double>* values, Estimates* est) const {
+                             std::vector<double>* values, Estimates* est,
+                             bool with_points) const {
   const int n = n_;
   const double E = energy_;
   FrameDynamics::Frames<double> f;
@@ -260,7 +232,7 @@ bool BoxTerms::EvaluatePoint(const Eigen::Ref<const Eigen::VectorXd>& q,
   // The vertices of the collision bodies.
   est->point_lambda.assign(points_.size(), 0);
   std::vector<Vec3<double>> J, H;
-  for (size_t p = 0; p < points_.size(); ++p) {
+  for (size_t p = 0; with_points && p < points_.size(); ++p) {
     const Point& pt = points_[p];
     const std::vector<int>& chain = frames_.bodies()[pt.frame].chain;
     frames_.CalcPointJacobian(f, pt.frame, {pt.p[0], pt.p[1], pt.p[2]}, &J);
@@ -437,127 +409,7 @@ void BoxTerms::EvaluateBoxWith(const double* lo, const double* hi, const std::ve
     F_bound = W + two_E * C_u + sqrt_two_E * D_u;
     if (active[kAq]) upper[kAq] = (F_bound / CGAL::sqrt(lambda)).sup();
   }
-  // The collision bodies' hull vertices (their accelerations use F). A
-  // point's Jacobian is affine in the point, J(p)^T = J(0)^T + sum_m p_m G_m
-  // (G_m's column c: a_c x e_m for a revolute dof, 0 for a prismatic one), and
-  // so are Y(p) = K^-1 J(p)^T and the Hessian H(p): per body, the pieces are
-  // computed once, and tr(J M^-1 J^T) = |Y(p)|_F^2 >= lambda_max and |H(p)|^2
-  // are quadratics in p with interval coefficients, cheap per vertex. The
-  // eigenvalue test runs only where the trace does not already settle it.
-  std::vector<Vec3<F>> J0, Gm[3], H0, Hm[3];
-  std::vector<F> Jt(3 * n);
-  FMatrix Y0, Ym[3], Yp(3 * n), A;
-  std::vector<model::Interval> Ai;  // A(p) = J(p) M^-1 J(p)^T, entrywise
-  std::vector<std::pair<double, int>> order;
-  for (int slot = 0; slot < nb; ++slot) {
-    const bool speed_on = active[BodyObjective(slot, kSpeed)];
-    const bool accel_on = active[BodyObjective(slot, kAccel)];
-    const bool lip_on = active[BodyObjective(slot, kJacobianLipschitz)];
-    if (!speed_on && !accel_on && !lip_on) continue;
-    const int frame = slot_frame_[slot];
-    const std::vector<int>& chain = frames_.bodies()[frame].chain;
-    const size_t m = chain.size();
-    frames_.CalcPointJacobian(f, frame, {F(0), F(0), F(0)}, &J0);
-    for (int e = 0; e < 3; ++e) {
-      Gm[e].assign(m, {F(0), F(0), F(0)});
-      for (size_t c = 0; c < m; ++c) {
-        if (model_.dofs()[chain[c]].type != model::JointType::kRevolute) continue;
-        const Vec3<F>& ax = f.axis[frame][c];
-        Vec3<F>& g_c = Gm[e][c];  // a_c x e_m
-        const int e1 = (e + 1) % 3, e2 = (e + 2) % 3;
-        g_c[e1] = ax[e2];
-        g_c[e2] = -ax[e1];
-      }
-    }
-    const auto transpose = [&](const std::vector<Vec3<F>>& cols, FMatrix* out) {
-      std::fill(Jt.begin(), Jt.end(), F(0));
-      for (size_t c = 0; c < m; ++c)
-        for (int x = 0; x < 3; ++x) Jt[x * n + pos_[chain[c]]] = cols[c][x];
-      LowerTimes<F>(K_inv, n, Jt, 3, out);
-    };
-    const auto inner = [&](const FMatrix& X, const FMatrix& Z) {
-      F s(0);
-      for (size_t e = 0; e < X.size(); ++e) s += X[e] * Z[e];
-      return s.Range();
-    };
-    // Quadratic in p: q00 + 2 sum_m p_m q0m + sum_ml p_m p_l qml.
-    I tq[4][4];
-    transpose(J0, &Y0);
-    for (int e = 0; e < 3; ++e) transpose(Gm[e], &Ym[e]);
-    const FMatrix* Ys[4] = {&Y0, &Ym[0], &Ym[1], &Ym[2]};
-    for (int u = 0; u < 4; ++u)
-      for (int w = u; w < 4; ++w) tq[u][w] = tq[w][u] = inner(*Ys[u], *Ys[w]);
-    // A(p)'s entries likewise: aq[x][y][u][w] = <Y_u's column x, Y_w's column y>.
-    I aq[3][3][4][4];
-    for (int x = 0; x < 3; ++x)
-      for (int y = 0; y <= x; ++y)
-        for (int u = 0; u < 4; ++u)
-          for (int w = 0; w < 4; ++w) {
-            F t(0);
-            for (int r = 0; r < n; ++r) t += (*Ys[u])[r * 3 + x] * (*Ys[w])[r * 3 + y];
-            aq[x][y][u][w] = aq[y][x][w][u] = t.Range();
-          }
-    I hq[4][4];
-    if (lip_on) {
-      frames_.CalcJacobianHessian(f, frame, J0, &H0);
-      for (int e = 0; e < 3; ++e) frames_.CalcJacobianHessian(f, frame, Gm[e], &Hm[e]);
-      const std::vector<Vec3<F>>* Hs[4] = {&H0, &Hm[0], &Hm[1], &Hm[2]};
-      for (int u = 0; u < 4; ++u)
-        for (int w = u; w < 4; ++w) {
-          F s(0);
-          for (size_t e = 0; e < Hs[u]->size(); ++e)
-            for (int x = 0; x < 3; ++x) s += (*Hs[u])[e][x] * (*Hs[w])[e][x];
-          hq[u][w] = hq[w][u] = s.Range();
-        }
-    }
-    const auto quadratic = [](const I (&q)[4][4], const Eigen::Vector3d& p) {
-      const I c[4] = {I(1), I(p[0]), I(p[1]), I(p[2])};
-      I s(0);
-      for (int u = 0; u < 4; ++u)
-        for (int w = 0; w < 4; ++w) s += c[u] * c[w] * q[u][w];
-      return s;
-    };
-    // Vertices by their centre's lambda, largest first.
-    order.clear();
-    for (int p : slot_points_[slot]) order.push_back({-est.point_lambda[p], p});
-    std::sort(order.begin(), order.end());
-    double speed = 0, accel = 0, lip = 0;
-    for (const auto& [key, p] : order) {
-      const Eigen::Vector3d& pv = points_[p].p;
-      if (lip_on) lip = std::max(lip, SqrtUp(quadratic(hq, pv)));
-      if (!speed_on && !accel_on) continue;
-      const double trace = std::max(0.0, quadratic(tq, pv).sup());
-      const bool may_raise = (speed_on && CGAL::sqrt(two_E * I(trace)).sup() > speed) ||
-                             (accel_on && (CGAL::sqrt(I(trace)) * F_bound).sup() > accel);
-      if (!may_raise) continue;
-      Ai.resize(9);
-      for (int x = 0; x < 3; ++x)
-        for (int y = 0; y <= x; ++y) {
-          const I v = quadratic(aq[x][y], pv);
-          Ai[x * 3 + y] = Ai[y * 3 + x] = model::Interval(v.inf(), v.sup());
-        }
-      double lam_up = std::min(trace, LambdaMaxUpperBound(Ai, 3, est.point_lambda[p], 6));
-      const auto raises = [&](double l) {
-        const I lam(std::max(0.0, l));
-        return (speed_on && CGAL::sqrt(two_E * lam).sup() > speed) ||
-               (accel_on && (CGAL::sqrt(lam) * F_bound).sup() > accel);
-      };
-      if (raises(lam_up)) {
-        // Still the box's largest so far: the forms' own Gram matrix, which
-        // keeps how A's entries move together.
-        for (int e = 0; e < 3 * n; ++e)
-          Yp[e] = Y0[e] + F(pv[0]) * Ym[0][e] + F(pv[1]) * Ym[1][e] + F(pv[2]) * Ym[2][e];
-        Gram<F>(Yp, n, 3, &A);
-        lam_up = std::min(lam_up, LambdaMaxUpperBound(A, 3, est.point_lambda[p], 4));
-      }
-      const I lam(std::max(0.0, lam_up));
-      speed = std::max(speed, CGAL::sqrt(two_E * lam).sup());
-      accel = std::max(accel, (CGAL::sqrt(lam) * F_bound).sup());
-    }
-    if (speed_on) upper[BodyObjective(slot, kSpeed)] = speed;
-    if (accel_on) upper[BodyObjective(slot, kAccel)] = accel;
-    if (lip_on) upper[BodyObjective(slot, kJacobianLipschitz)] = lip;
-  }
+  BodyBoundsWith<F>(f, K_inv, F_bound, active, est, upper_out);
 }
 
 void BoxTerms::EvaluateBox(const double* lo, const double* hi, const std::vector<char>& active,

@@ -29,6 +29,7 @@
 
 #include <Eigen/Core>
 
+#include "analysis/bounds/affine.h"
 #include "model/frame_dynamics.h"
 #include "model/interval.h"
 #include "model/robot_model.h"
@@ -86,8 +87,10 @@ class BoxTerms {
   /// Every objective's value at q (double precision), and the estimates a
   /// box around q starts its bisections from. False if M is not positive
   /// definite there (values unspecified).
+  /// `with_points` false: the collision bodies' objectives are left at 0
+  /// (their hull vertices not visited: a cheap sample of the rest).
   bool EvaluatePoint(const Eigen::Ref<const Eigen::VectorXd>& q, std::vector<double>* values,
-                     Estimates* estimates) const;
+                     Estimates* estimates, bool with_points = true) const;
 
   /// Upper bounds over the box [lo, hi] (num_dofs each; revolute ranges of
   /// at most a turn are enclosed through sin and cos, wider ones as the whole
@@ -106,6 +109,12 @@ class BoxTerms {
   template <class F>
   void EvaluateBoxWith(const double* lo, const double* hi, const std::vector<char>& active,
                        const Estimates& estimates, std::vector<double>* upper) const;
+  // The collision bodies' objectives over the box (box_terms_bodies.cc), from
+  // its frames, K^-1 (M = K K^T) and F >= |K^-1 (f - g - c - D qdot)|.
+  template <class F>
+  void BodyBoundsWith(const model::FrameDynamics::Frames<F>& frames, const std::vector<F>& K_inv,
+                      const FastInterval& F_bound, const std::vector<char>& active,
+                      const Estimates& estimates, std::vector<double>* upper) const;
   const model::RobotModel& model_;
   model::FrameDynamics frames_;
   double energy_;

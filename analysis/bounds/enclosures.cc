@@ -15,6 +15,12 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxCornerDofs = 10;  // the joint box's corners sampled up to here
+constexpr long kGiveUpBoxes = 20000;  // box evaluations before a hopeless enclosure stops
+// The weight of a dof's relative width beside the samples' change along it
+// in the split score (1: the UR5 in a joint box 0.5 rad wide converges in
+// 11,439 boxes, where the samples alone left it unresolved past 32,767; the
+// M545 takes 35,933 instead of 31,965).
+constexpr double kWidthWeight = 1.0;  // box evaluations before a hopeless enclosure stops
 
 struct Node {
   std::vector<double> lo, hi;
@@ -46,17 +52,17 @@ struct Sample {
   BoxTerms::Estimates estimates;
 };
 
-Sample SampleAt(const BoxTerms& terms, const Eigen::VectorXd& q) {
+Sample SampleAt(const BoxTerms& terms, const Eigen::VectorXd& q, bool with_points = true) {
   Sample s;
-  s.ok = terms.EvaluatePoint(q, &s.values, &s.estimates);
+  s.ok = terms.EvaluatePoint(q, &s.values, &s.estimates, with_points);
   if (!s.ok) s.values.assign(terms.num_objectives(), 0);
   return s;
 }
 
 // Evaluates a node: its centre as a sample, its box's bounds, and each dof's
 // split score: the active quantities' change across the box along that dof
-// (from samples at its quarter points), relative to their best samples, plus
-// a little of its relative width so that no dof is starved.
+// (from samples at its quarter points), relative to their best samples, and
+// its relative width (below).
 void Evaluate(const BoxTerms& terms, const std::vector<double>& root_width,
               const std::vector<double>& best, Node* node, Sample* centre) {
   const int n = terms.num_dofs();
@@ -66,22 +72,50 @@ void Evaluate(const BoxTerms& terms, const std::vector<double>& root_width,
   terms.EvaluateBox(node->lo.data(), node->hi.data(), node->active, centre->estimates,
                     &node->upper);
   node->score.assign(n, 0);
+  // A box too wide to bound anything yet is scored without its bodies'
+  // vertices (the dearest part of a sample on a meshed robot).
+  const bool bounded = std::isfinite(node->upper[BoxTerms::kVq]);
   for (int k = 0; k < n; ++k) {
     const double w = node->hi[k] - node->lo[k];
     if (!(w > 0)) continue;
     Eigen::VectorXd a = q, b = q;
     a[k] -= 0.25 * w;
     b[k] += 0.25 * w;
-    const Sample sa = SampleAt(terms, a), sb = SampleAt(terms, b);
+    const Sample sa = SampleAt(terms, a, bounded), sb = SampleAt(terms, b, bounded);
     double s = 0;
     for (int j = 0; j < terms.num_objectives(); ++j) {
-      if (!node->active[j]) continue;
+      if (!node->active[j] || (!bounded && j >= BoxTerms::kNumFixed)) continue;
       const double scale = std::max(best[j], 1e-300);
       s += (std::abs(sb.values[j] - sa.values[j]) +
             std::abs(sa.values[j] + sb.values[j] - 2 * centre->values[j])) /
            scale;
     }
-    node->score[k] = s + 1e-3 * w / root_width[k];
+    node->score[k] = s;
+  }
+  // Normalised, the samples' change along a dof and its relative width: a
+  // dof is split where the quantities change most or where the box is
+  // widest. The width counts because the interval evaluation's spread grows
+  // with every wide angle, also one the samples barely see (a wrist's own
+  // rotation, under which M changes little); a dof that changes nothing at
+  // all (a slew about gravity) is never split. Unbounded (M not shown
+  // positive definite): the widest of the dofs that change anything.
+  double top = 0, widest = 0;
+  for (int k = 0; k < n; ++k) {
+    top = std::max(top, node->score[k]);
+    if (node->score[k] > 0) widest = std::max(widest, (node->hi[k] - node->lo[k]) / root_width[k]);
+  }
+  for (int k = 0; k < n; ++k) {
+    const double s = node->score[k];
+    if (!(top > 0)) {  // nothing changes anywhere: the widest dof
+      node->score[k] = (node->hi[k] - node->lo[k]) / root_width[k];
+      continue;
+    }
+    if (!(s > 1e-12 * top)) {
+      node->score[k] = 0;
+      continue;
+    }
+    const double rel = (node->hi[k] - node->lo[k]) / root_width[k] / widest;
+    node->score[k] = bounded ? s / top + kWidthWeight * rel : rel;
   }
 }
 
@@ -108,6 +142,24 @@ bool JointBox(const model::RobotModel& model, std::vector<double>* lower,
     (*upper)[k] = b;
   }
   return true;
+}
+
+std::string DescribeEnclosure(const ModelEnclosure& e) {
+  if (!e.computed) return "enclosure not computed: " + e.why_not;
+  std::string s = "the model's quantities enclosed over the whole joint box: " +
+                  std::to_string(e.boxes) + " boxes in " + model::FormatSignificant(e.seconds, 3) +
+                  " s, every bound at most " + model::FormatSignificant(100 * e.largest_gap, 3) +
+                  " % above its largest sample";
+  if (e.gave_up)
+    s += " (stopped: after " + std::to_string(e.boxes) + " boxes most of the " +
+         std::to_string(e.open_boxes) +
+         " open ones were still too wide to show M positive definite; the quantities they "
+         "hold are not bounded)";
+  else if (e.open_boxes > 0)
+    s += " (the box budget ran out with " + std::to_string(e.open_boxes) +
+         " boxes open: their bounds stand, looser)";
+  if (!e.cache_file.empty()) s += "; cached in " + e.cache_file;
+  return s;
 }
 
 ModelEnclosure EncloseModel(const model::RobotModel& model, double energy,
@@ -193,12 +245,25 @@ ModelEnclosure EncloseModel(const model::RobotModel& model, double energy,
       break;
     }
     std::vector<Sample> centres(next.size());
-    ParallelFor(static_cast<long>(next.size()), threads,
-                [&](long i) { Evaluate(terms, root_width, best, &next[i], &centres[i]); });
+    ParallelFor(static_cast<long>(next.size()), threads, [&](long i) {
+      Evaluate(terms, root_width, best, &next[i], &centres[i]);
+    });
     out.boxes += static_cast<long>(next.size());
     for (const Sample& c : centres)
       for (int j = 0; j < nq; ++j) best[j] = std::max(best[j], c.values[j]);
     live = std::move(next);
+    // Past kGiveUpBoxes evaluations, a generation in which most boxes are
+    // still too wide to show M positive definite will not resolve within
+    // the budget: the enclosure stops there (its bounds infinite, said so).
+    long unbounded = 0;
+    for (const Node& node : live) unbounded += !std::isfinite(node.upper[BoxTerms::kVq]);
+    if (out.boxes > kGiveUpBoxes && 2 * unbounded > static_cast<long>(live.size())) {
+      for (const Node& node : live)
+        for (int j = 0; j < nq; ++j) closed[j] = std::max(closed[j], node.upper[j]);
+      out.open_boxes = static_cast<long>(live.size());
+      out.gave_up = true;
+      break;
+    }
   }
   out.quantities.resize(nq);
   for (int j = 0; j < nq; ++j) {

@@ -26,7 +26,7 @@ struct EnclosureOptions {
   double tolerance{0.01};
   /// Box evaluations at most; when spent, the open boxes' bounds count as
   /// they are (still upper bounds, only looser).
-  long max_boxes{400000};
+  long max_boxes{100000};
   int threads{0};  ///< 0: the machine's cores
 };
 
@@ -49,15 +49,23 @@ struct ModelEnclosure {
   std::vector<int> collision_bodies;         ///< description indices, BoxTerms' order
   long boxes{0};       ///< box evaluations
   long open_boxes{0};  ///< boxes still open when the budget ran out (0: converged)
+  /// Stopped early: past 20,000 boxes most open boxes were still too wide
+  /// to show M positive definite (a model the enclosure does not resolve).
+  bool gave_up{false};
   double largest_gap{0};  ///< max over the quantities of bound / sampled - 1
   double seconds{0};      ///< wall time
   double tolerance{0};
+  std::string cache_file;  ///< the cache file it was read from or written to ("" if none)
 };
 
 /// The joint box that EncloseModel encloses; false (and *why) for a
 /// prismatic dof without a finite range.
 bool JointBox(const model::RobotModel& model, std::vector<double>* lower,
               std::vector<double>* upper, std::string* why);
+
+/// One line: "verified over the joint box: 33419 boxes, 27.5 s (every
+/// bound within 10 % of its largest sample)", or why not.
+std::string DescribeEnclosure(const ModelEnclosure& e);
 
 /// Encloses every quantity of BoxTerms at energy `energy` over the joint box.
 ModelEnclosure EncloseModel(const model::RobotModel& model, double energy,

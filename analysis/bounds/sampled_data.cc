@@ -12,6 +12,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "analysis/bounds/box_terms.h"
+#include "model/interval.h"
 #include "model/number_format.h"
 
 namespace apverify::analysis {
@@ -227,6 +228,12 @@ SampledDataMaxima MaximaOverConfigurations(const model::RobotModel& model, doubl
   return m;
 }
 
+bool AllFinite(const SampledDataMaxima& m) {
+  for (double v : {m.v_q, m.v_d, m.jacobian_lipschitz, m.g_lipschitz, m.a_d, m.a_q, m.free_power})
+    if (!std::isfinite(v)) return false;
+  return true;
+}
+
 SampledDataMaxima MaximaFromEnclosure(const bounds::ModelEnclosure& e,
                                       const model::RobotModel& model, bool sampled) {
   SampledDataMaxima m;
@@ -254,11 +261,14 @@ SampledDataMaxima MaximaFromEnclosure(const bounds::ModelEnclosure& e,
     accel[b] = value(base + T::kAccel);
     lip[b] = value(base + T::kJacobianLipschitz);
   }
+  // The pairs' sums rounded upward (a verified bound stays one).
+  using I = model::Interval;
+  const auto up = [](const I& x) { return x.sup(); };
   for (const auto& [a, b] : model.collision_pairs()) {
-    m.v_d = std::max(m.v_d, speed[a] + speed[b]);
-    m.jacobian_lipschitz = std::max(m.jacobian_lipschitz, lip[a] + lip[b]);
-    m.v_d_sq = std::max(m.v_d_sq, speed[a] * speed[a] + speed[b] * speed[b]);
-    m.a_d = std::max(m.a_d, accel[a] + accel[b]);
+    m.v_d = std::max(m.v_d, up(I(speed[a]) + I(speed[b])));
+    m.jacobian_lipschitz = std::max(m.jacobian_lipschitz, up(I(lip[a]) + I(lip[b])));
+    m.v_d_sq = std::max(m.v_d_sq, up(CGAL::square(I(speed[a])) + CGAL::square(I(speed[b]))));
+    m.a_d = std::max(m.a_d, up(I(accel[a]) + I(accel[b])));
   }
   m.computed = true;
   return m;
@@ -270,19 +280,25 @@ struct Peaks {
   double rise_above, from_below, from_transition, peak;
 };
 
-Peaks PeaksAt(const SampledDataMaxima& m, Method method, const ApPlusParams& p, double h) {
-  const double vq2h = m.v_q * m.v_q * h;
+// The bound's arithmetic in intervals rounded outward (CGAL's Interval_nt):
+// each figure below is the upper end of its enclosure, so the peak is an
+// upper bound of the formula's exact value, not a rounded one.
+Peaks PeaksAt(const SampledDataMaxima& m, Method method, const ApPlusParams& p, double rate) {
+  using I = model::Interval;
+  const I h = I(1) / I(rate);
+  const I v_q(m.v_q), v_d(m.v_d), L_J(m.jacobian_lipschitz), a_d(m.a_d), a_q(m.a_q);
+  const I alpha(p.alpha), E_max(p.E_A_max), E_trans(p.E_A_trans), Vc(p.VcHat());
+  const I vq2h = v_q * v_q * h;
   // S7: how far the held Jacobians' rates J_k qdot(t) of a pair's two points
   // drift from J_k qdot_k within the period: |J_k qddot| <= A + L_J |q - q_k|
   // |qddot| per point, summed over the pair: Delta <= (a_d + L_J v_q h a_q) h.
-  const double drift = (m.a_d + m.jacobian_lipschitz * m.v_q * h * m.a_q) * h;
+  const I drift = (a_d + L_J * v_q * h * a_q) * h;
   // B2: from a tick at energy E0 under any actuator-limited command. The
   // speeds scale with sqrt(E) (T <= E_A), so dE/dt <= k sqrt(E) with
   // k = (P + alpha v_d) / sqrt(V_c_hat), and E(h) <= (sqrt(E0) + k h / 2)^2.
-  const double k_s = (m.free_power + p.alpha * m.v_d) / std::sqrt(m.energy);
-  const auto any_command = [&](double E0) {
-    const double r = std::sqrt(std::max(0.0, E0)) + k_s * h / 2;
-    return r * r;
+  const I k_s = (I(m.free_power) + alpha * v_d) / CGAL::sqrt(I(m.energy));
+  const auto any_command = [&](const I& E0) {
+    return CGAL::square(CGAL::sqrt(CGAL::max(I(0), E0)) + k_s * h / I(2));
   };
   // B1, per unit time: the held potential force, lambda_A omega_A alpha
   // ddot_k(t) with ddot_k(t_k) = x: omega_A(x) x <= 1 / (4 epsilon) (eq. 16),
@@ -291,27 +307,25 @@ Peaks PeaksAt(const SampledDataMaxima& m, Method method, const ApPlusParams& p, 
   // alpha v_d. The held damping: -kappa x.y <= kappa |y - x|^2 / 4 with
   // |y - x| <= Delta (eq. 17). Gravity held: L_g v_q^2 t.
   const bool omega_scaled = !p.hold_omega_one && method == Method::kApPlus;
-  const double held_potential =
-      omega_scaled ? 1 / (4 * p.epsilon) + drift : m.v_d + m.jacobian_lipschitz * vq2h;
-  Peaks k{};
-  k.rise_above = h * p.alpha * (held_potential + m.v_d) + 0.5 * m.g_lipschitz * vq2h * h;
-  if (p.enable_damping) k.rise_above += h * p.kappa * drift * drift / 4;
+  const I held_potential = omega_scaled ? I(1) / (I(4) * I(p.epsilon)) + drift : v_d + L_J * vq2h;
+  I rise_above = h * alpha * (held_potential + v_d) + I(0.5) * I(m.g_lipschitz) * vq2h * h;
+  if (p.enable_damping) rise_above += h * I(p.kappa) * drift * drift / I(4);
   const bool limited = p.enable_limiting && method == Method::kApPlus;
   // Without limiting f_o^L = f_o - g is any command, above E_A,max too.
-  if (!p.enable_limiting) k.rise_above = std::max(k.rise_above, any_command(p.VcHat()) - p.VcHat());
+  if (!p.enable_limiting) rise_above = CGAL::max(rise_above, any_command(Vc) - Vc);
+  I from_below, from_transition;
   if (method == Method::kApPlusSwitch) {
     // Eq. 13: f = f_o below E_A,max, any command the actuators allow.
-    k.from_below = any_command(p.E_A_max);
-    k.from_transition = k.from_below;
+    from_below = any_command(E_max);
+    from_transition = from_below;
   } else {
-    k.from_below = any_command(p.E_A_trans);  // B2
+    from_below = any_command(E_trans);  // B2
     // B3: |f_o^L| <= lambda_E f_max in the transitional zone (eq. 18).
-    k.from_transition = limited ? std::max(p.E_A_max, p.E_A_trans + p.f_max * m.v_q * h) +
-                                      k.rise_above
-                                : any_command(p.E_A_max);
+    from_transition = limited ? CGAL::max(E_max, E_trans + I(p.f_max) * v_q * h) + rise_above
+                              : any_command(E_max);
   }
-  k.peak = std::max(k.from_below, k.from_transition) + k.rise_above;
-  return k;
+  const I peak = CGAL::max(from_below, from_transition) + rise_above;
+  return {rise_above.sup(), from_below.sup(), from_transition.sup(), peak.sup()};
 }
 
 }  // namespace
@@ -325,7 +339,7 @@ SampledDataBound BoundSampledData(const SampledDataMaxima& m, Method method,
   b.peak = b.rise = b.rise_above_ceiling = b.peak_from_below = b.peak_from_transition = NAN;
   if (!m.computed || !(rate > 0) || (method != Method::kApPlus && method != Method::kApPlusSwitch))
     return b;
-  const Peaks k = PeaksAt(m, method, p, b.period);
+  const Peaks k = PeaksAt(m, method, p, rate);
   b.rise_above_ceiling = k.rise_above;
   b.peak_from_below = k.from_below;
   b.peak_from_transition = k.from_transition;
@@ -333,7 +347,7 @@ SampledDataBound BoundSampledData(const SampledDataMaxima& m, Method method,
   b.rise = k.peak - p.E_A_max;
   b.passes = k.peak < b.V_c_hat;
   // The peak grows with h: bisect the rate on a log scale.
-  const auto pass = [&](double r) { return PeaksAt(m, method, p, 1 / r).peak < b.V_c_hat; };
+  const auto pass = [&](double r) { return PeaksAt(m, method, p, r).peak < b.V_c_hat; };
   double lo = 1e-2, hi = 1e7;
   if (!pass(hi)) {
     b.min_rate = std::numeric_limits<double>::infinity();
@@ -360,8 +374,11 @@ std::string DescribeSampledData(const SampledDataMaxima& m, const SampledDataBou
        " J within the periods around the crossing; passes from " +
        (std::isinf(b.min_rate) ? std::string("no rate") : FormatSignificant(b.min_rate, 4) + " Hz") +
        (m.verified ? "; maxima verified over the joint box, " + std::to_string(m.boxes) + " boxes)"
-                   : "; maxima over " + std::to_string(m.configurations) +
-                         " sampled configurations: an estimate)");
+        : m.boxes > 0
+            ? "; maxima over the enclosure's " + std::to_string(m.boxes) +
+                  " sampled box centres: an estimate, not a proof)"
+            : "; maxima over " + std::to_string(m.configurations) +
+                  " sampled configurations: an estimate)");
   return s;
 }
 

@@ -65,6 +65,10 @@ struct SampledDataMaxima {
 SampledDataMaxima SampleSampledDataMaxima(const model::RobotModel& model, double energy,
                                           uint64_t seed, int samples = 2000);
 
+/// Whether every maximum is finite (a verified enclosure whose budget ran out
+/// may leave some infinite).
+bool AllFinite(const SampledDataMaxima& m);
+
 /// The largest values over the given configurations (the same estimator).
 SampledDataMaxima MaximaOverConfigurations(const model::RobotModel& model, double energy,
                                            const std::vector<Eigen::VectorXd>& configs);

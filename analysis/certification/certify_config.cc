@@ -32,7 +32,7 @@ class ConfigParser {
     const YAML::Node& root = r_.root();
     if (!r_.CheckMap(root, "", {"name", "seed", "robot", "method", "scenarios", "experiments",
                                 "falsification", "rate_sweep", "invariants", "scenario_duration",
-                                "evidence_floor", "distance_bound"}))
+                                "evidence_floor", "distance_bound", "precondition"}))
       return c;
     c.name = r_.String(root, "", "name");
     Seed(root, &c);
@@ -50,6 +50,7 @@ class ConfigParser {
     RateSweep(root, &c);
     Invariants(root, &c);
     DistanceBound(root, &c);
+    Precondition(root, &c);
     Floor(root, &c);
     return c;
   }
@@ -125,6 +126,7 @@ class ConfigParser {
         s.method = c.method;
         s.params = c.params;
         s.warnings = c.warnings;
+        Integrator(n[i], ki, s);
         out.push_back(std::move(s));
       } catch (const InputError& e) {
         r_.Error(n[i], ki,
@@ -288,6 +290,45 @@ class ConfigParser {
                    " (assumption A3 of docs/distance_bound.md)");
     else if (std::isfinite(kappa))
       o.acceleration_margin = kappa;
+  }
+
+  // Certification judges dissipation per period against the integrator's
+  // own error (docs/certification.md): an integrator without error control
+  // bounds nothing, and a loose accuracy makes the derived tolerance as
+  // large as the rises S4 excludes.
+  void Integrator(const YAML::Node& at, const std::string& key, const Scenario& s) {
+    if (s.integrator.type == IntegratorType::kEigenRk4)
+      r_.Error(at, key,
+               "the scenario integrates with eigen-rk4, which has no error control: certification "
+               "needs an error-controlled integrator (rk-merson, eigen-rk-merson, ...) whose error "
+               "on E_A per period it can bound");
+    else if (s.integrator.accuracy > kMaxCertificationAccuracy)
+      r_.Error(at, key,
+               "the scenario's integrator.accuracy is " + model::FormatNumber(s.integrator.accuracy) +
+                   "; certification needs at most " + model::FormatNumber(kMaxCertificationAccuracy) +
+                   " (the dissipation check's tolerance and the recorded states' error grow with it)");
+  }
+
+  // precondition: the verified enclosure behind the sampled-data
+  // precondition (defaults: bounds::EnclosureOptions).
+  void Precondition(const YAML::Node& root, CertifyConfig* c) {
+    const std::string k = "precondition";
+    const YAML::Node n = root["precondition"];
+    if (!n.IsDefined()) return;
+    if (!r_.CheckMap(n, k, {"tolerance", "max_boxes"})) return;
+    bounds::EnclosureOptions& o = c->enclosure;
+    const double t = r_.Number(n, k, "tolerance", o.tolerance);
+    if (std::isfinite(t) && !(t > 0 && t <= 0.2))
+      r_.Error(n["tolerance"], Dot(k, "tolerance"),
+               "must be > 0 and at most 0.2 (the relative gap a box may leave between a bound and "
+               "the largest sample)");
+    else if (std::isfinite(t))
+      o.tolerance = t;
+    const double b = r_.Number(n, k, "max_boxes", static_cast<double>(o.max_boxes));
+    if (std::isfinite(b) && !(b >= 1 && b <= 1e9 && b == std::floor(b)))
+      r_.Error(n["max_boxes"], Dot(k, "max_boxes"), "must be an integer in [1, 1e9]");
+    else if (std::isfinite(b))
+      o.max_boxes = static_cast<long>(b);
   }
 
   // A tolerance >= 0 and at most `cap`.

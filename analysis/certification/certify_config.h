@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/bounds/enclosures.h"
 #include "analysis/certification/invariants.h"
 #include "analysis/falsification/options.h"
 #include "analysis/safety/safety_params.h"
@@ -69,6 +70,9 @@ struct CertifyConfig {
   FalsificationPlan falsification;
   RateSweepPlan rate_sweep;
   InvariantTolerances tolerances;
+  /// The verified enclosure of the sampled-data precondition (the config's
+  /// `precondition:` block: tolerance, max_boxes).
+  bounds::EnclosureOptions enclosure;
   EvidenceFloor floor;          ///< the least evidence a PASS needs
   /// Every file the result depends on (the config, its scenarios, the robot),
   /// for the config hash.

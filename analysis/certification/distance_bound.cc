@@ -122,7 +122,6 @@ ContinuousDistanceBound::ContinuousDistanceBound(const model::RobotModel& model,
   W_prev_.setZero(n_);
   A_.setZero(n_);
   A0_.setZero(n_);
-  A_parent_.setZero(n_);
   zero_.setZero(n_);
   M_.setIdentity(n_, n_);
   M_inv_.setIdentity(n_, n_);
@@ -207,6 +206,29 @@ void ContinuousDistanceBound::SpeedBounds(const Sample& a, const Sample& b, doub
     W_[j] = std::abs(a.state.qdot[j] + b.state.qdot[j]) / 2 + A_[j] * h / 2;
 }
 
+bool ContinuousDistanceBound::ProvenAccelerations(const Sample& a, double h) {
+  const double a_q = options_.proven_acceleration;
+  if (!std::isfinite(a_q) || !(options_.free_power_rate >= 0) || !(options_.energy_limit > 0))
+    return false;
+  // d sqrt(T)/dt <= W / sqrt(2) with no stop force (qdot^T (f - g) <=
+  // sqrt(2 T) W; c does no work, damping only removes energy): T stays below
+  // (sqrt(T_a) + W h / sqrt(2))^2. T_a in double with a relative margin.
+  model_.SetState(a.state.q, a.state.qdot, data_.get());
+  model_.CalcMassMatrix(*data_, &M_a_);
+  const double T_a = 0.5 * a.state.qdot.dot(M_a_ * a.state.qdot) * (1 + 1e-9);
+  const double root = std::sqrt(std::max(0.0, T_a)) + options_.free_power_rate * h / std::sqrt(2.0);
+  if (!(root * root < options_.energy_limit)) return false;
+  // |qddot_j| <= a_q: q_j stays within |qdot_j(a)| h + a_q h^2 / 2 of q_j(a),
+  // strictly inside the range (no stop force anywhere in the interval).
+  for (int j = 0; j < n_; ++j) {
+    const model::Dof& dof = model_.dofs()[j];
+    const double reach = std::abs(a.state.qdot[j]) * h + 0.5 * a_q * h * h;
+    if (!(a.state.q[j] + reach < dof.upper && a.state.q[j] - reach > dof.lower)) return false;
+  }
+  A_.setConstant(a_q);
+  return true;
+}
+
 bool ContinuousDistanceBound::StopAccelerations(const Sample& a, const Sample& b, double h) {
   // Over the interval q_j stays within (q_a + q_b -+ W_j h) / 2 of both ends.
   bool any = false;
@@ -244,38 +266,44 @@ double ContinuousDistanceBound::IntervalBound(const Sample& a, const Sample& b) 
   const double h = b.state.t - a.state.t;
   const double ends = std::min(a.d, b.d);
   if (!(h > 0)) return ends;
-  const double kappa = options_.acceleration_margin;
   m_inv_valid_ = false;
-  // A3: |qddot_j| <= A_j over the interval; the mean acceleration is a
-  // lower bound of its largest value, so it is never below that.
-  for (int j = 0; j < n_; ++j) {
-    const double mean = std::abs(b.state.qdot[j] - a.state.qdot[j]) / h;
-    A_[j] = kappa * std::max({std::abs(a.acc_out[j]), std::abs(b.acc_in[j]), mean});
-  }
-  // A joint that may reach an end stop within the interval: the stop's
-  // largest force through M^-1 at the interval's start (A3'). That force
-  // grows with the speeds it allows, so W is iterated to a bound that
-  // reproduces itself (then, by continuity, the speeds never pass it); an
-  // interval where it does not settle bounds nothing.
-  A0_ = A_;
-  SpeedBounds(a, b, h);
-  bool settled = !StopAccelerations(a, b, h);
-  for (int it = 0; it < 30 && !settled; ++it) {
-    W_prev_ = W_;
-    SpeedBounds(a, b, h);
-    if ((W_ - W_prev_).maxCoeff() <= 1e-9 * (1 + W_prev_.maxCoeff())) {
-      W_ = W_ * (1 + 1e-6);
-      W_.array() += 1e-12;
-      W_prev_ = W_;
-      StopAccelerations(a, b, h);
-      SpeedBounds(a, b, h);
-      settled = (W_.array() < W_prev_.array()).all();
-      W_ = W_prev_;
-      break;
+  last_assumed_ = !ProvenAccelerations(a, h);
+  if (last_assumed_) {
+    const double kappa = options_.acceleration_margin;
+    // A3: |qddot_j| <= A_j over the interval; the mean acceleration is a
+    // lower bound of its largest value, so it is never below that.
+    for (int j = 0; j < n_; ++j) {
+      const double mean = std::abs(b.state.qdot[j] - a.state.qdot[j]) / h;
+      A_[j] = kappa * std::max({std::abs(a.acc_out[j]), std::abs(b.acc_in[j]), mean});
     }
-    StopAccelerations(a, b, h);
+    // A joint that may reach an end stop within the interval: the stop's
+    // largest force through M^-1 at the interval's start (A3'). That force
+    // grows with the speeds it allows, so W is iterated to a bound that
+    // reproduces itself (then, by continuity, the speeds never pass it); an
+    // interval where it does not settle bounds nothing.
+    A0_ = A_;
+    SpeedBounds(a, b, h);
+    bool settled = !StopAccelerations(a, b, h);
+    for (int it = 0; it < 30 && !settled; ++it) {
+      W_prev_ = W_;
+      SpeedBounds(a, b, h);
+      if ((W_ - W_prev_).maxCoeff() <= 1e-9 * (1 + W_prev_.maxCoeff())) {
+        W_ = W_ * (1 + 1e-6);
+        W_.array() += 1e-12;
+        W_prev_ = W_;
+        StopAccelerations(a, b, h);
+        SpeedBounds(a, b, h);
+        settled = (W_.array() < W_prev_.array()).all();
+        W_ = W_prev_;
+        break;
+      }
+      StopAccelerations(a, b, h);
+    }
+    if (!settled) return -INFINITY;
+    level_assumed_.push_back({a.state.t, b.state.t, A_});
+  } else {
+    SpeedBounds(a, b, h);  // the verified bound; no stop can act
   }
-  if (!settled) return -INFINITY;
   // Per body, from the leaf up: the reach from each axis over the interval
   // (A1, A2): the mean of the ends' reaches plus half the displacement the
   // dofs below it can make.
@@ -326,15 +354,6 @@ void ContinuousDistanceBound::NoteSample(double d, const Eigen::VectorXd& q, dou
 double ContinuousDistanceBound::Refine(const Sample& a, const Sample& b, double tick_bound,
                                        bool* violation) {
   double best = tick_bound;
-  // A3 checked where it can be: every refined sample's qddot against the
-  // interval's assumed bound (away from the end stops, which A3' covers).
-  const double h = b.state.t - a.state.t;
-  const bool stops =
-      model_.CalcRangeExcursion(a.state.q) > 0 || model_.CalcRangeExcursion(b.state.q) > 0;
-  for (int j = 0; j < n_; ++j)
-    A_parent_[j] = options_.acceleration_margin *
-             std::max({std::abs(a.acc_out[j]), std::abs(b.acc_in[j]),
-                       std::abs(b.state.qdot[j] - a.state.qdot[j]) / h});
   for (int n = 2; n <= kMaxSubdivision; n *= 2) {
     if (r_.samples + (n - 1) > options_.refine_budget) return best;
     if (!resampler_.Resample(a.state, b.state, true, n)) return best;
@@ -347,11 +366,6 @@ double ContinuousDistanceBound::Refine(const Sample& a, const Sample& b, double 
       s.state.f_applied = a.state.f_applied;
       resampler_.CalcAcceleration(s.state.q, s.state.qdot, a.state.f_applied, &s.acc_in);
       s.acc_out = s.acc_in;
-      if (!stops && model_.CalcRangeExcursion(s.state.q) == 0)
-        for (int j = 0; j < n_; ++j) {
-          ++r_.a3_checks;
-          r_.a3_breaches += std::abs(s.acc_in[j]) > A_parent_[j];
-        }
       s.d = resampler_.DistanceAt(s.state.q);
       ++r_.samples;
       NoteSample(s.d, s.state.q, s.state.t);
@@ -374,15 +388,47 @@ double ContinuousDistanceBound::Refine(const Sample& a, const Sample& b, double 
     }
     r_.max_reintegration_gap = std::max(r_.max_reintegration_gap, gap);
     double refined = INFINITY;
+    level_assumed_.clear();
     for (int i = 0; i < n; ++i) {
       const Sample& s0 = i == 0 ? a : *pool_[i - 1];
       const Sample& s1 = i + 1 == n ? b : *pool_[i];
       refined = std::min(refined, IntervalBound(s0, s1));
     }
-    best = std::max(best, refined - gap);
+    if (refined - gap > best) {
+      best = refined - gap;
+      assumed_ = level_assumed_;  // the bound now rests on this level's intervals
+    }
     if (best > 0) return best;
   }
   return best;
+}
+
+void ContinuousDistanceBound::CheckA3(const Sample& a, const Sample& b) {
+  // A3 where the bound used it: at the midpoint of every assumed
+  // (sub-)interval, on the trajectory re-integrated from a under the held
+  // command, |qddot_j| against that (sub-)interval's own A_j. The assumed
+  // ones come from one level of the refinement: n0 equal sub-intervals.
+  const double h = b.state.t - a.state.t;
+  if (!(h > 0) || assumed_.empty()) return;
+  const double span = assumed_.front().t1 - assumed_.front().t0;
+  const int n0 = std::max(1, static_cast<int>(std::lround(h / span)));
+  const int n = 2 * n0;  // sample i (time a + (i + 1) h / n): sub-interval m's midpoint at i = 2 m
+  if (!resampler_.Resample(a.state, b.state, true, n)) {
+    ++r_.a3_checks;  // no trajectory to check it on: counted against it
+    ++r_.a3_breaches;
+    return;
+  }
+  Eigen::VectorXd acc(n_);
+  for (const Assumed& x : assumed_) {
+    const int m = std::clamp(static_cast<int>(std::lround((x.t0 - a.state.t) / span)), 0, n0 - 1);
+    const int i = 2 * m;
+    resampler_.CalcAcceleration(resampler_.q().col(i), resampler_.qdot().col(i), a.state.f_applied,
+                                &acc);
+    for (int j = 0; j < n_; ++j) {
+      ++r_.a3_checks;
+      r_.a3_breaches += !(std::abs(acc[j]) <= x.A[j]);
+    }
+  }
 }
 
 void ContinuousDistanceBound::Observe(const TraceRow& row) {
@@ -414,7 +460,9 @@ void ContinuousDistanceBound::Observe(double t, const Eigen::VectorXd& q,
   if (have_prev_) {
     const Sample& p = *prev_;
     ++r_.intervals;
+    level_assumed_.clear();
     double L = IntervalBound(p, c);
+    assumed_ = level_assumed_;
     bound_ticks_ = std::min(bound_ticks_, L);
     if (L <= 0 && p.d > 0 && d > 0) {
       bool violation = false;
@@ -428,6 +476,12 @@ void ContinuousDistanceBound::Observe(double t, const Eigen::VectorXd& q,
           r_.inconclusive_to = t;
         }
       }
+    }
+    if (assumed_.empty()) {
+      ++r_.proven_intervals;
+    } else {
+      ++r_.assumed_intervals;
+      CheckA3(p, c);
     }
     if (L < bound_) {
       bound_ = L;
@@ -446,7 +500,8 @@ DistanceBoundResult ContinuousDistanceBound::Finish() const {
   }
   if (r.sampled_min <= 0) r.status = DistanceBoundStatus::kViolation;
   else if (!held_ || r.intervals == 0) r.status = DistanceBoundStatus::kNotComputed;
-  else if (r.non_finite_ticks > 0 || !(r.bound > 0)) r.status = DistanceBoundStatus::kInconclusive;
+  else if (r.non_finite_ticks > 0 || !(r.bound > 0) || r.a3_breaches > 0)
+    r.status = DistanceBoundStatus::kInconclusive;  // a breached A3 shows nothing where it was used
   else r.status = DistanceBoundStatus::kPositive;
   // Across a tick that was not finite nothing is bounded.
   if (r.non_finite_ticks > 0) r.bound = NAN;

@@ -61,9 +61,15 @@ struct DistanceBoundResult {
   /// (taken off that interval's refined bound, A5).
   double max_reintegration_gap{0};
   long non_finite_ticks{0};        ///< ticks whose d* or state was not finite: no bound there
-  /// Assumption A3 checked at the refinement's samples away from the end
-  /// stops: (dof, sample) checks, and those whose |qddot_j| exceeded the
-  /// refined interval's assumed bound.
+  /// Intervals between ticks whose bound rests on the verified
+  /// acceleration bound only (proved: q shown to stay in the joint box, T
+  /// below the bound's energy), and those where it rests on assumption A3 in
+  /// some (sub-)interval.
+  long proven_intervals{0}, assumed_intervals{0};
+  /// Assumption A3 checked where it is used: in every (sub-)interval of an
+  /// assumed interval, |qddot_j| at its midpoint on the re-integrated
+  /// trajectory against that (sub-)interval's own bound A_j: (dof, sample)
+  /// checks, and breaches.
   long a3_checks{0}, a3_breaches{0};
 };
 
@@ -101,6 +107,11 @@ class ContinuousDistanceBound {
   double IntervalBound(const Sample& a, const Sample& b);
   // W_ from A_ over an interval of h [s] (speeds at both ends, A3).
   void SpeedBounds(const Sample& a, const Sample& b, double h);
+  // A_ = the verified acceleration bound over [a, a + h], if its premises
+  // are shown from a alone: the kinetic energy's rise keeps T below the
+  // bound's energy, and the joints cannot reach a limit (first exit: up to
+  // the first time either failed, both bounds hold, so neither fails).
+  bool ProvenAccelerations(const Sample& a, double h);
   // A_ = A0_ plus the end stops' accelerations at the speeds W_ (A3');
   // false if no stop can be reached (A_ left alone).
   bool StopAccelerations(const Sample& a, const Sample& b, double h);
@@ -133,9 +144,18 @@ class ContinuousDistanceBound {
   std::unique_ptr<Sample> rates_;  // CalcDistanceRates' kinematics
   std::unique_ptr<Sample> prev_, cur_;
   std::vector<std::unique_ptr<Sample>> pool_;  // the refinement's samples
-  Eigen::VectorXd W_, W_prev_, A_, A0_, A_parent_, zero_;
+  Eigen::VectorXd W_, W_prev_, A_, A0_, zero_;
   std::vector<double> rmax_;  // per body and chain position, one interval
-  Eigen::MatrixXd M_, M_inv_;
+  bool last_assumed_{false};  // IntervalBound's last call used A3
+  // The (sub-)intervals of the tick interval in hand that used A3, with the
+  // bound A_ each assumed: checked at their midpoints.
+  struct Assumed {
+    double t0, t1;
+    Eigen::VectorXd A;
+  };
+  std::vector<Assumed> assumed_, level_assumed_;
+  void CheckA3(const Sample& a, const Sample& b);
+  Eigen::MatrixXd M_, M_inv_, M_a_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
   bool m_inv_valid_{false};  // M_inv_ is M^-1 at the current interval's start
   bool have_prev_{false};

@@ -4,6 +4,8 @@
 #include <filesystem>
 
 #include "analysis/certification/run_watch.h"
+#include "analysis/bounds/enclosure_cache.h"
+#include "analysis/bounds/enclosures.h"
 #include "model/file_hash.h"
 #include "model/number_format.h"
 #include "model/robot_block.h"
@@ -14,10 +16,6 @@ namespace apverify::analysis {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The stream of the master seed that samples the configurations of the
-// sampled-data precondition (the falsification's runs use 0, 1, ...).
-constexpr uint64_t kSampledDataStream = 0x5a3d0000u;
 
 double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
@@ -61,23 +59,64 @@ Certification::Certification(const CertifyConfig& c, CertificationOptions o,
     e_.robot.dofs.push_back({d.name, d.type == model::JointType::kPrismatic ? "prismatic" : "revolute",
                              d.lower, d.upper, d.effort});
   for (const auto& w : c.warnings) Stage("warning: " + w.text);
-  if (!c.scenarios.empty()) e_.configured_rate = c.scenarios.front().control_rate;
-  // The sampled-data precondition, before any simulation (its own stream of
-  // the master seed for the sampled configurations).
-  if (HasEnergyLaw(c.method) && e_.configured_rate > 0) {
-    e_.sampled_data_maxima = SampleSampledDataMaxima(model, c.params.ap_plus.VcHat(),
-                                                     DeriveSeed(c.seed, kSampledDataStream));
-    e_.sampled_data = BoundSampledData(e_.sampled_data_maxima, c.method, c.params.ap_plus,
-                                       e_.configured_rate);
-    const std::string line = DescribeSampledData(e_.sampled_data_maxima, e_.sampled_data);
-    Stage(line);
-    // A broken precondition, like E_A,max >= V_c_hat: it fails the verdict.
-    if (e_.sampled_data_maxima.computed && !e_.sampled_data.passes)
-      e_.warnings.push_back({ParamWarning::Kind::kUnsafe, "control_rate", line});
+  if (!c.falsification.scenarios.empty())
+    e_.configured_rate = c.falsification.scenarios.front().control_rate;
+  else if (!c.scenarios.empty())
+    e_.configured_rate = c.scenarios.front().control_rate;
+  tol_ = c.tolerances;
+  // The sampled-data precondition, before any simulation: the model's
+  // quantities enclosed over the whole joint box (no seed decides them),
+  // then the bound at every rate the runs will use (DecideVerdict adds the
+  // experiments' and judges each).
+  if (HasEnergyLaw(c.method)) {
+    const double vc = c.params.ap_plus.VcHat();
+    Stage("sampled-data precondition: enclosing the model's speeds, accelerations and free power "
+          "over the whole joint box at E = V_c_hat = " + model::FormatSignificant(vc, 6) + " J");
+    e_.enclosure = bounds::EncloseModelCached(model, vc, c.enclosure, bounds::DefaultCacheDir());
+    e_.sampled_data_maxima = MaximaFromEnclosure(e_.enclosure, model);
+    e_.sampled_data_samples = MaximaFromEnclosure(e_.enclosure, model, true);
+    Stage(DescribeEnclosure(e_.enclosure));
+    if (e_.sampled_data_maxima.computed && !AllFinite(e_.sampled_data_maxima)) {
+      // The budget ran out with boxes whose bounds are infinite: nothing is
+      // proved. The enclosure's own samples (its boxes' centres, no seed)
+      // stand in, and every output calls the precondition estimated.
+      Stage("the enclosure bounds nothing where boxes stayed open: the precondition falls back to "
+            "the largest values over its " + std::to_string(e_.enclosure.boxes) +
+            " sampled box centres, an estimate (raise precondition.max_boxes to prove it)");
+      e_.sampled_data_maxima = e_.sampled_data_samples;
+    }
+    const SampledDataMaxima& m = e_.sampled_data_maxima;
+    maxima_ = std::make_shared<const SampledDataMaxima>(m);
+    if (m.computed && std::isfinite(m.a_q) && std::isfinite(m.free_power)) {
+      // The verified acceleration bound replaces assumption A3 of the
+      // distance bound wherever its premises are shown.
+      tol_.distance_bound.proven_acceleration = m.a_q;
+      tol_.distance_bound.free_power_rate = m.free_power / std::sqrt(2 * vc);
+      tol_.distance_bound.energy_limit = vc;
+    }
+    for (const Scenario& s : c.scenarios)
+      if (s.control_rate > 0) PreconditionAt(&e_, s.control_rate, "scenario " + s.name);
+    for (const Scenario& s : c.falsification.scenarios)
+      if (s.control_rate > 0) PreconditionAt(&e_, s.control_rate, "falsification " + s.name);
+    if (std::isfinite(c.rate_sweep.required_rate) && c.rate_sweep.required_rate > 0)
+      PreconditionAt(&e_, c.rate_sweep.required_rate, "required rate");
+    for (const Evidence::RatePrecondition& r : e_.sampled_data_rates)
+      Stage(DescribeSampledData(m, r.bound));
+    if (!m.computed) Stage("sampled-data precondition not computed: " + m.why_not);
   }
 }
 
 Certification::~Certification() = default;
+
+InvariantTolerances Certification::TolerancesAt(double rate) const {
+  InvariantTolerances t = tol_;
+  if (!(rate > 0) || !e_.sampled_data_maxima.computed) return t;
+  const SampledDataBound b =
+      BoundSampledData(e_.sampled_data_maxima, c_.method, c_.params.ap_plus, rate);
+  const double margin = c_.params.ap_plus.VcHat() - b.peak;
+  if (margin > 0) t.max_period_tolerance = kMaxPeriodToleranceShare * margin;
+  return t;
+}
 
 void Certification::Stage(const std::string& line) const {
   if (hooks_.on_stage) hooks_.on_stage(line);
@@ -125,7 +164,8 @@ void Certification::RunSuite() {
     }
     Stage("scenario " + std::to_string(i + 1) + "/" + std::to_string(c_.scenarios.size()) + ": " +
           s.name + " (" + std::to_string(s.duration) + " s)");
-    internal::RunWatch watch(s.method, s.params, c_.tolerances, s.name, s.duration, *model_,
+    const InvariantTolerances tol = TolerancesAt(s.control_rate);
+    internal::RunWatch watch(s.method, s.params, tol, s.name, s.duration, *model_,
                              hooks_.on_run_progress);
     SimulationOptions so;
     so.record_trace = false;
@@ -133,7 +173,7 @@ void Certification::RunSuite() {
     so.probe_nominal = true;
     const SimulationResult r = Simulate(s, so);
     part.runs.push_back(
-        internal::MakeRun("scenario", s.name, s, r, watch, *model_, c_.tolerances, true));
+        internal::MakeRun("scenario", s.name, s, r, watch, *model_, tol, true));
     part.log.push_back(internal::RunLine(part.runs.back()));
     Stage(part.log.back());
     Commit(key, &part);

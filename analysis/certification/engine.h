@@ -118,6 +118,10 @@ class Certification {
 
  private:
   void Stage(const std::string& line) const;
+  // The tolerances of a run at `rate` [Hz]: the config's, the verified
+  // acceleration bound, and the cap on a period's dissipation tolerance
+  // (kMaxPeriodToleranceShare of the energy margin at that rate).
+  InvariantTolerances TolerancesAt(double rate) const;
   // The unit's journaled part if resuming, else nullopt-like false.
   bool Recall(const std::string& key, EvidencePart* part) const;
   // A freshly computed unit: its counterexamples written, its record journaled.
@@ -128,6 +132,12 @@ class Certification {
   // SearchRate as a unit: recalled, or computed and committed; added.
   void SearchRateUnit(const Scenario& base, double rate, bool probe);
   const CertifyConfig& c_;
+  // The config's tolerances, with the verified acceleration bound of the
+  // enclosure set for the distance bound.
+  InvariantTolerances tol_;
+  // The sampled-data maxima, attached to every scenario a search runs (its
+  // violations classified against the bound at their rate).
+  std::shared_ptr<const SampledDataMaxima> maxima_;
   CertificationOptions o_;
   CertificationHooks hooks_;
   Evidence e_;

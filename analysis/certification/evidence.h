@@ -58,9 +58,17 @@ struct RunEvidence {
   double bound_inconclusive_from{NAN}, bound_inconclusive_to{NAN};  ///< [s] the first such interval
   double bound_reintegration_gap{0};  ///< [m] largest landing gap of a re-integrated interval
   double bound_violation_time{NAN};   ///< [s] of the first sample with d* <= 0, NaN if none
-  /// Assumption A3 (docs/distance_bound.md) checked at the refinement's
-  /// samples: (dof, sample) checks, and breaches of the assumed bound.
+  /// Intervals whose bound rests on the verified acceleration bound only,
+  /// and those that rest on assumption A3 (docs/distance_bound.md) in some
+  /// (sub-)interval; A3 checked in each of those: (dof, sample) checks and
+  /// breaches of the (sub-)interval's own assumed bound.
+  long bound_proven_intervals{0}, bound_assumed_intervals{0};
   long bound_a3_checks{0}, bound_a3_breaches{0};
+  /// Assumption S4 (docs/sampled_data.md): periods from a tick above
+  /// E_A,max, and the largest sum of their tolerances over consecutive ones
+  /// [J] (added to the sampled-data peak at this run's rate).
+  long periods_above_ceiling{0};
+  double dissipation_accumulated{0};
 };
 
 /// One falsification run.
@@ -123,12 +131,26 @@ struct Evidence {
   Method method{Method::kApPlus};
   SafetyParams params;
   std::vector<ParamWarning> warnings;  ///< the parameters' (kUnsafe: a precondition broken)
-  /// The sampled-data precondition at the configured rate
-  /// (docs/sampled_data.md): computed before any simulation, reported beside
-  /// eq. 11 and the rate search; where it fails, `warnings` holds it as
-  /// UNSAFE (a broken precondition: the verdict fails).
-  SampledDataMaxima sampled_data_maxima;
-  SampledDataBound sampled_data;
+  /// The sampled-data precondition (docs/sampled_data.md): the model's
+  /// quantities enclosed over the whole joint box at E = V_c_hat (computed
+  /// before any simulation), the maxima it gives (verified upper bounds, and
+  /// the enclosure's largest samples beside them), and the bound at every
+  /// control rate a deciding run uses. Each rate must pass; a rate whose
+  /// bound could not be computed fails the verdict.
+  bounds::ModelEnclosure enclosure;
+  SampledDataMaxima sampled_data_maxima;   ///< verified (MaximaFromEnclosure)
+  SampledDataMaxima sampled_data_samples;  ///< the enclosure's samples: an estimate
+  struct RatePrecondition {
+    SampledDataBound bound;
+    std::vector<std::string> used_by;  ///< "scenario m545_task_pd", "falsification", ...
+    /// [J] the largest sum of the dissipation check's per-period tolerances
+    /// over consecutive periods above E_A,max in a deciding run at this rate
+    /// (assumption S4): added to the peak.
+    double accumulated_tolerance{0};
+    double peak{NAN};   ///< bound.peak + accumulated_tolerance [J]
+    bool passes{false};
+  };
+  std::vector<RatePrecondition> sampled_data_rates;  ///< ascending by rate
   InvariantTolerances tolerances;
   EvidenceFloor floor;             ///< the least evidence a PASS needs (the config's)
   int control_points{0};           ///< per dof of the falsification's schedules
@@ -140,7 +162,7 @@ struct Evidence {
   double slowest_unfalsified_rate{NAN};
   double fastest_falsified_rate{NAN};  ///< [Hz]: the fastest rate with a violation found
   double required_rate{NAN};           ///< [Hz] from the config, NaN if none
-  double configured_rate{NAN};    ///< the scenarios' control rate [Hz]
+  double configured_rate{NAN};    ///< the falsification scenarios' control rate [Hz]
   /// Figures (PNG) in the output folder: file name and caption.
   std::vector<std::pair<std::string, std::string>> figures;
   std::string experiments_table;  ///< Markdown of the comparison, if run
@@ -157,8 +179,12 @@ struct Evidence {
   double wall_time_s{0};
 };
 
-/// Decides e->pass and e->reasons from the runs, the falsification and the
-/// warnings.
+/// The precondition's entry for `rate` [Hz] (> 0), computed from the maxima
+/// if not there yet; `user` is added to its users.
+Evidence::RatePrecondition& PreconditionAt(Evidence* e, double rate, const std::string& user);
+
+/// Decides e->pass and e->reasons from the runs, the falsification, the
+/// warnings and the sampled-data precondition at every deciding run's rate.
 void DecideVerdict(Evidence* e);
 
 }  // namespace apverify::analysis

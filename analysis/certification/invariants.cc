@@ -20,6 +20,7 @@ const char* ToString(Verdict v) {
     case Verdict::kFail: return "fail";
     case Verdict::kNotApplicable: return "n/a";
     case Verdict::kNotExercised: return "not exercised";
+    case Verdict::kOutsidePremise: return "outside the premise";
   }
   return "?";
 }
@@ -61,12 +62,19 @@ void InvariantMonitor::Observe(const TraceRow& row, double rise_tolerance) {
     t_max_E_ = row.t;
   }
   // Dissipation: from a tick above E_A,max to the next (eqs. 19-22).
+  if (!(have_prev_ && prev_E_ > p_.E_A_max)) streak_sum_ = 0;
   if (have_prev_ && prev_E_ > p_.E_A_max) {
     ++rise_ticks_;
     const bool derived = std::isfinite(rise_tolerance);
     if (!derived) ++constant_ticks_;
     const double limit = derived ? rise_tolerance : tol_.energy_rise * p_.VcHat();
+    if (limit > tol_.max_period_tolerance && loose_periods_++ == 0) {
+      loose_limit_ = limit;
+      t_loose_ = row.t;
+    }
     const double rise = d.E_A - prev_E_;
+    streak_sum_ += limit;
+    max_streak_sum_ = std::max(max_streak_sum_, streak_sum_);
     if (rise - limit > max_excess_) {
       max_excess_ = rise - limit;
       max_rise_ = rise;
@@ -171,11 +179,22 @@ std::vector<InvariantResult> InvariantMonitor::Finish(const SimulationResult& re
             : "while E_A > E_A,max, E_A rises by at most tol * V_c_hat per tick (eqs. 19-22; "
               "no error control to derive the tolerance from: eigen-rk4, or continuous control's "
               "interpolated states)";
-    out.push_back(AboveCeiling(
+    InvariantResult r = AboveCeiling(
         "dissipation", rule, "no energy regulation for method ",
         "E_A never exceeded E_A,max: nothing to dissipate",
         "largest rise against its tolerance: %.3g J (allowed %.3g J there, t = %.3f s)",
-        " ticks above E_A,max", rise_limit_, rise_ticks_, max_rise_, t_rise_));
+        " ticks above E_A,max", rise_limit_, rise_ticks_, max_rise_, t_rise_);
+    if (loose_periods_ > 0) {
+      // A tolerance as large as the margin shows nothing: the check fails.
+      r.verdict = Verdict::kFail;
+      r.detail = Format("the derived tolerance of %.3g J at t = %.3f s exceeds %.3g J (1 %% of "
+                        "V_c_hat less the sampled-data peak)",
+                        loose_limit_, t_loose_, tol_.max_period_tolerance) +
+                 " in " + std::to_string(loose_periods_) +
+                 " period(s): the integrator's accuracy is too loose to show dissipation; " +
+                 r.detail;
+    }
+    out.push_back(r);
   }
   out.push_back(AboveCeiling("limiting",
                              "|f_o^L| = 0 whenever E_A >= E_A,max (eqs. 18, 19), and the command "
@@ -198,20 +217,26 @@ std::vector<InvariantResult> InvariantMonitor::Finish(const SimulationResult& re
   {
     InvariantResult r;
     r.id = "joint_range";
-    r.rule = "every joint within its range plus " + Format("%.3g", model::kJointRangeTolerance, 0, 0) +
-             " (rad or m): a run the machine can make (its end stops hold it)";
-    r.limit = model::kJointRangeTolerance;
+    r.rule = "every joint within its range at every control tick: no end-stop force "
+             "(assumption S1 of the bound; a run that overshoots by more than " +
+             Format("%.3g", model::kJointRangeTolerance, 0, 0) + " rad or m is invalid)";
+    r.limit = 0;
     r.worst = result.max_range_excursion;
     r.time = result.time_of_max_range_excursion;
     r.ticks_checked = result.ticks;
-    r.verdict = result.left_joint_range ? Verdict::kFail : Verdict::kPass;
+    r.verdict = result.left_joint_range ? Verdict::kFail
+                : result.stop_ticks > 0 ? Verdict::kOutsidePremise
+                                        : Verdict::kPass;
     r.detail = result.stop_ticks == 0
                    ? "no end stop engaged"
                    : Format("largest overshoot %.4g (rad or m) at t = %.3f s, an end stop engaged on "
                             "%.0f ticks",
                             result.max_range_excursion, result.time_of_max_range_excursion,
                             static_cast<double>(result.stop_ticks));
-    if (result.left_joint_range) r.detail = "run invalid: " + r.detail;
+    if (result.left_joint_range)
+      r.detail = "run invalid: " + r.detail;
+    else if (result.stop_ticks > 0)
+      r.detail = "outside the premise S1 (an end stop acted): " + r.detail;
     out.push_back(r);
   }
   {

@@ -12,9 +12,14 @@
 ///                   f_A + f_D) <= 0);
 ///  - limiting:      |f_o^L| = 0 whenever E_A >= E_A,max (eqs. 18, 19);
 ///  - feasible_forces: no actuator saturated (the guarantee's assumption);
-///  - joint_range:   every joint within its range plus
-///                   model::kJointRangeTolerance (its end stops hold it): a
-///                   run the machine can make, else the run is invalid;
+///  - joint_range:   every joint within its range at every tick: the end
+///                   stops act only outside the ranges, and the guarantee's
+///                   bound assumes no stop force (assumption S1 of
+///                   docs/sampled_data.md: a stop stores energy the law
+///                   does not see). A run that overshoots a range at a tick is
+///                   outside that premise (it shows nothing about the claim);
+///                   one that leaves it by more than model::kJointRangeTolerance
+///                   is invalid (no run the machine can make);
 ///  - completed:     the integrator reached the end time.
 /// Plus the exact certification of the run's closest approach: d* recomputed
 /// at the critical configuration with the exact (CGAL) tier, compared with
@@ -51,6 +56,14 @@ struct EvidenceFloor {
   bool lowered{false};  ///< the config set a floor below these defaults
 };
 
+/// The loosest integrator accuracy certification accepts (relative, per
+/// step): the dissipation check's tolerance is derived from it.
+constexpr double kMaxCertificationAccuracy = 1e-5;
+/// The largest share of the energy margin V_c_hat - peak (the sampled-data
+/// bound at the run's rate) one period's derived dissipation tolerance may
+/// take: beyond it the check could pass the very rises S4 excludes.
+constexpr double kMaxPeriodToleranceShare = 0.01;
+
 /// Largest tolerances a config may set: looser checks certify nothing.
 constexpr double kMaxEnergyRiseTolerance = 1e-3;      ///< x V_c_hat per tick
 constexpr double kMaxLimitedNominalTolerance = 1e-6;  ///< [N, N m]
@@ -66,6 +79,17 @@ struct DistanceBoundOptions {
   /// kappa >= 1 of assumption A3: |qddot_j| within an interval stays below
   /// kappa times the largest of its values at the interval's ends.
   double acceleration_margin{2.0};
+  /// The verified acceleration bound that replaces A3 where it applies (not
+  /// a config key: the certification sets it from the enclosure,
+  /// analysis/bounds): |qddot|_2 <= proven_acceleration [rad/s^2 or m/s^2]
+  /// wherever q lies in the joint box, no end stop acts, the kinetic energy
+  /// is at most energy_limit [J] and the command lies in the actuator box;
+  /// the kinetic energy rises at most as d sqrt(T)/dt <= free_power_rate /
+  /// sqrt(2) (free_power_rate = sup over the box of max_f |L^-1 (f - g)|,
+  /// P / sqrt(2 V_c_hat)). +inf: none (A3 in every interval).
+  double proven_acceleration{INFINITY};
+  double free_power_rate{NAN};
+  double energy_limit{NAN};
 };
 /// Largest refine_budget and acceleration_margin a config may set.
 constexpr long kMaxRefineBudget = 100000000;
@@ -85,13 +109,20 @@ struct InvariantTolerances {
   /// The continuous-time distance bound's settings: they travel with the
   /// tolerances to every watched run.
   DistanceBoundOptions distance_bound;
+  /// [J] the largest derived dissipation tolerance of one period (not a
+  /// config key: kMaxPeriodToleranceShare of the energy margin at the run's
+  /// rate, set per run by the certification); +inf: none.
+  double max_period_tolerance{INFINITY};
 };
 
 /// kNotApplicable: the rule does not apply to the method (dissipation for
 /// AP); kNotExercised: it applies, but the run never gave it a tick to judge
-/// (dissipation when E_A never exceeded E_A,max): nothing was shown either way.
-enum class Verdict { kPass, kFail, kNotApplicable, kNotExercised };
-/// "pass", "fail", "n/a", "not exercised".
+/// (dissipation when E_A never exceeded E_A,max): nothing was shown either
+/// way; kOutsidePremise: the run broke an assumption the claim is made
+/// under (an end stop acted: joint_range), so it shows nothing about the
+/// claim, neither a pass nor a failure of the law.
+enum class Verdict { kPass, kFail, kNotApplicable, kNotExercised, kOutsidePremise };
+/// "pass", "fail", "n/a", "not exercised", "outside the premise".
 const char* ToString(Verdict v);
 
 /// The outcome of one invariant on one run.
@@ -123,6 +154,13 @@ class InvariantMonitor {
   /// the energy laws, E_A) is not finite fails no_collision (energy_bound):
   /// nothing is certified about it. No ticks at all: n/a.
   std::vector<InvariantResult> Finish(const SimulationResult& result) const;
+  /// [J] Assumption S4 in the sampled-data bound: the largest sum of the
+  /// dissipation check's per-period tolerances over consecutive periods
+  /// from ticks above E_A,max (the most E_A may have gained over such a
+  /// stretch without failing the check); 0 if none.
+  double accumulated_tolerance() const { return max_streak_sum_; }
+  /// Periods from a tick above E_A,max (the dissipation check's).
+  long periods_above_ceiling() const { return rise_ticks_; }
 
  private:
   // A rule that applies on the ticks above E_A,max: the worst value seen
@@ -142,6 +180,9 @@ class InvariantMonitor {
   // rise and tolerance; the periods judged by the config's constant.
   double max_excess_{-INFINITY}, max_rise_{NAN}, rise_limit_{NAN}, t_rise_{NAN};
   long rise_ticks_{0}, constant_ticks_{0};
+  double streak_sum_{0}, max_streak_sum_{0};  // S4: tolerances over consecutive periods
+  long loose_periods_{0};  // periods whose tolerance exceeded max_period_tolerance
+  double loose_limit_{NAN}, t_loose_{NAN};
   double max_fol_{-INFINITY}, t_fol_{NAN};
   long fol_ticks_{0};
   long ticks_{0};

@@ -88,9 +88,13 @@ RunEvidence MakeRun(const std::string& group, const std::string& name, const Sce
     e.bound_inconclusive_to = b.inconclusive_to;
     e.bound_reintegration_gap = b.max_reintegration_gap;
     e.bound_violation_time = b.violation_time;
+    e.bound_proven_intervals = b.proven_intervals;
+    e.bound_assumed_intervals = b.assumed_intervals;
     e.bound_a3_checks = b.a3_checks;
     e.bound_a3_breaches = b.a3_breaches;
   }
+  e.periods_above_ceiling = watch.monitor.periods_above_ceiling();
+  e.dissipation_accumulated = watch.monitor.accumulated_tolerance();
   e.bound_refine_budget = tol.distance_bound.refine_budget;
   return e;
 }

@@ -87,9 +87,10 @@ void Certification::RunExperiments() {
     ExperimentOptions opt;
     opt.params = c_.params;
     opt.duration = c_.experiment_duration;
-    internal::RunWatch ap_watch(Method::kAp, c_.params, c_.tolerances, spec.key + " ap", 1,
+    const InvariantTolerances tol = TolerancesAt(e_.configured_rate);
+    internal::RunWatch ap_watch(Method::kAp, c_.params, tol, spec.key + " ap", 1,
                                 *model_, hooks_.on_run_progress);
-    internal::RunWatch plus_watch(Method::kApPlus, c_.params, c_.tolerances, spec.key + " ap+", 1,
+    internal::RunWatch plus_watch(Method::kApPlus, c_.params, tol, spec.key + " ap+", 1,
                                   *model_, hooks_.on_run_progress);
     opt.on_tick = [&](Method m, const TraceRow& row) {
       (m == Method::kAp ? ap_watch : plus_watch).Observe(row);
@@ -99,10 +100,10 @@ void Certification::RunExperiments() {
     // The experiments run AP and AP+ (eqs. 6-28): a run is evidence for the
     // config only if it runs the config's method.
     part.runs.push_back(internal::MakeRun("experiment", spec.key + " ap", x.ap.scenario,
-                                          x.ap.result, ap_watch, *model_, c_.tolerances,
+                                          x.ap.result, ap_watch, *model_, tol,
                                           c_.method == Method::kAp));
     part.runs.push_back(internal::MakeRun("experiment", spec.key + " ap+", x.ap_plus.scenario,
-                                          x.ap_plus.result, plus_watch, *model_, c_.tolerances,
+                                          x.ap_plus.result, plus_watch, *model_, tol,
                                           c_.method == Method::kApPlus));
     say(internal::RunLine(part.runs[part.runs.size() - 2]));
     say(internal::RunLine(part.runs.back()));
@@ -146,7 +147,8 @@ std::string Certification::FalsificationKey(int unit) const {
 EvidencePart Certification::RunFalsificationUnit(int unit, bool live) const {
   const FalsificationPlan& fp = c_.falsification;
   const UnitId u = Decode(fp, unit);
-  const Scenario s = SearchScenario(fp.scenarios[u.scenario], fp.search);
+  Scenario s = SearchScenario(fp.scenarios[u.scenario], fp.search);
+  s.sampled_data = maxima_;
   const Optimizer optimizer = u.optimizer;
   const int r = u.run;
   EvidencePart part;
@@ -199,7 +201,8 @@ EvidencePart Certification::RunFalsificationUnit(int unit, bool live) const {
   auto controller = mapping.MakeController(res.best.x);
   const std::string name =
       s.name + " worst input (" + ToString(optimizer) + " run " + std::to_string(r) + ")";
-  internal::RunWatch watch(s.method, s.params, c_.tolerances, name, s.duration, *model_,
+  const InvariantTolerances tol = TolerancesAt(s.control_rate);
+  internal::RunWatch watch(s.method, s.params, tol, name, s.duration, *model_,
                            live ? hooks_.on_run_progress : nullptr);
   SimulationOptions so;
   so.record_trace = false;
@@ -211,7 +214,7 @@ EvidencePart Certification::RunFalsificationUnit(int unit, bool live) const {
   so.probe_nominal = true;
   const SimulationResult sr = Simulate(s, so);
   part.runs.push_back(
-      internal::MakeRun("falsification", name, s, sr, watch, *model_, c_.tolerances, true));
+      internal::MakeRun("falsification", name, s, sr, watch, *model_, tol, true));
   // Certify the lower of the two dense-time minima (the falsifier's and
   // the re-run's; they differ only by the integrator's round-off).
   const Robustness& rb = res.best.robustness;
@@ -219,7 +222,7 @@ EvidencePart Certification::RunFalsificationUnit(int unit, bool live) const {
   if (rb.q_at_min_distance.size() == model_->num_dofs() && rb.min_distance < last.min_distance) {
     last.min_distance = rb.min_distance;
     last.refined = true;
-    last.exact = CertifyDistance(*model_, rb.q_at_min_distance, c_.tolerances);
+    last.exact = CertifyDistance(*model_, rb.q_at_min_distance, tol);
   }
   say(internal::RunLine(last));
   return part;
@@ -263,6 +266,7 @@ EvidencePart Certification::SearchRate(const Scenario& base, double rate, bool p
   const RateSweepPlan& rp = c_.rate_sweep;
   Scenario s = base;
   s.control_rate = rate;
+  s.sampled_data = maxima_;
   EvidencePart part;
   const auto say = [&](const std::string& line) {
     part.log.push_back(line);

@@ -1,14 +1,76 @@
 // The verdict of a certification: what fails it, in one place.
 #include "analysis/certification/evidence.h"
+#include <algorithm>
 #include <cmath>
 
 #include "model/number_format.h"
 
 namespace apverify::analysis {
 
+Evidence::RatePrecondition& PreconditionAt(Evidence* e, double rate, const std::string& user) {
+  auto& v = e->sampled_data_rates;
+  auto it = std::find_if(v.begin(), v.end(), [&](const auto& r) { return r.bound.rate == rate; });
+  if (it == v.end()) {
+    Evidence::RatePrecondition r;
+    r.bound = BoundSampledData(e->sampled_data_maxima, e->method, e->params.ap_plus, rate);
+    r.peak = r.bound.peak;
+    r.passes = r.bound.passes;
+    it = v.insert(std::upper_bound(v.begin(), v.end(), rate,
+                                   [](double x, const auto& r) { return x < r.bound.rate; }),
+                  r);
+  }
+  if (std::find(it->used_by.begin(), it->used_by.end(), user) == it->used_by.end())
+    it->used_by.push_back(user);
+  return *it;
+}
+
+namespace {
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+// The sampled-data precondition at every rate a deciding run used: the
+// peak, plus the tolerance S4 lets accumulate at that rate, below V_c_hat.
+void JudgePrecondition(Evidence* e) {
+  if (!HasEnergyLaw(e->method)) return;
+  for (const RunEvidence& r : e->runs)
+    if (r.counts && r.control_rate > 0) PreconditionAt(e, r.control_rate, r.group + " " + r.name);
+  const double vc = e->params.ap_plus.VcHat();
+  for (Evidence::RatePrecondition& p : e->sampled_data_rates) {
+    p.accumulated_tolerance = 0;
+    for (const RunEvidence& r : e->runs)
+      if (r.counts && r.control_rate == p.bound.rate)
+        p.accumulated_tolerance = std::max(p.accumulated_tolerance, r.dissipation_accumulated);
+    p.peak = p.bound.peak + p.accumulated_tolerance;
+    p.passes = e->sampled_data_maxima.computed && p.peak < vc;
+    const std::string at = "sampled-data precondition at " + model::FormatSignificant(p.bound.rate, 6) +
+                           " Hz (used by " + Join(p.used_by) + ")";
+    if (!e->sampled_data_maxima.computed)
+      e->reasons.push_back(at + ": not computed: " + e->sampled_data_maxima.why_not);
+    else if (!p.passes)
+      e->reasons.push_back(at + ": E_A <= " + model::FormatSignificant(p.peak, 6) + " J >= V_c_hat " +
+                           model::FormatSignificant(vc, 6) + " J (it passes from " +
+                           model::FormatSignificant(p.bound.min_rate, 4) + " Hz)");
+  }
+  if (e->sampled_data_maxima.computed && !e->sampled_data_maxima.verified)
+    e->not_shown.push_back(
+        "sampled-data precondition: estimated, not proved: the verified enclosure did not bound "
+        "every quantity within its box budget (precondition.max_boxes), so its maxima are the "
+        "largest over its sampled box centres");
+  if (!e->sampled_data_maxima.computed && e->sampled_data_rates.empty())
+    e->reasons.push_back("sampled-data precondition not computed: " +
+                         e->sampled_data_maxima.why_not);
+}
+
+}  // namespace
+
 void DecideVerdict(Evidence* e) {
   e->reasons.clear();
   e->not_shown.clear();
+  JudgePrecondition(e);
   // Only an energy law bounds E_A: AP and no module are baselines, whose
   // runs are evidence of nothing but themselves.
   if (e->method != Method::kApPlus && e->method != Method::kApPlusSwitch)
@@ -35,8 +97,14 @@ void DecideVerdict(Evidence* e) {
     if (r.bound_a3_breaches > 0)
       e->not_shown.push_back(r.group + " " + r.name + ": the continuous-time bound's acceleration "
                              "assumption A3 failed at " + std::to_string(r.bound_a3_breaches) +
-                             " of " + std::to_string(r.bound_a3_checks) +
-                             " refinement checks: raise distance_bound.acceleration_margin");
+                             " of " + std::to_string(r.bound_a3_checks) + " checks in the " +
+                             std::to_string(r.bound_assumed_intervals) +
+                             " interval(s) that rest on it: its bound is not shown there (raise "
+                             "distance_bound.acceleration_margin)");
+    for (const InvariantResult& i : r.invariants)
+      if (i.verdict == Verdict::kOutsidePremise)
+        e->not_shown.push_back(r.group + " " + r.name + ": " + i.id + ": " + i.detail +
+                               ": the run shows nothing about the claims made under S1");
     if (r.distance_bound_status == DistanceBoundStatus::kInconclusive)
       e->not_shown.push_back(
           r.group + " " + r.name + ": d* between the ticks: sampled only, the continuous-time "

@@ -12,6 +12,7 @@ add_library(apverify_falsification
   random_search.cc
   replay.cc
   robustness.cc
+  sampled_data_gate.cc
   trajectory_resampler.cc
   search.cc
   statistics.cc

@@ -1,4 +1,5 @@
 #include "analysis/falsification/campaign.h"
+#include "analysis/falsification/sampled_data_gate.h"
 
 #include <algorithm>
 #include <chrono>
@@ -83,8 +84,9 @@ std::vector<Scenario> LoadSuite(const std::vector<std::string>& files,
   std::vector<std::string> errors;
   for (const auto& f : files) {
     try {
-      const Scenario s = SearchScenario(LoadScenario(f), search);
+      Scenario s = SearchScenario(LoadScenario(f), search);
       const InputMapping check(s, *s.model, search.space);
+      AttachSampledData(&s);  // its runs classified against the bound at its rate
       scenarios.push_back(s);
     } catch (const model::InputError& e) {
       errors.insert(errors.end(), e.messages().begin(), e.messages().end());

@@ -1,4 +1,5 @@
 #include "analysis/falsification/replay.h"
+#include "analysis/falsification/sampled_data_gate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -134,6 +135,7 @@ ReplayResult Replay(const Counterexample& c, const std::string& file, const Repl
   const Scenario as_is = LoadScenario(c.scenario_path);  // the source of truth
   out.stale = StaleFields(c, as_is, o, &out.params_match);
   out.scenario = Finer(as_is);
+  AttachSampledData(&out.scenario);  // classified as the search classified it
   const Scenario& scenario = out.scenario;
   const model::RobotModel& model = *scenario.model;
   std::unique_ptr<InputMapping> mapping_ptr;
@@ -208,7 +210,8 @@ ReplayResult Replay(const Counterexample& c, const std::string& file, const Repl
     why.push_back("start: " + map_why);
   } else {
     out.evaluation = EvaluateInput(scenario, mapping, c.x, o.max_wall_s);
-    const Scenario other = OtherPlant(as_is);
+    Scenario other = OtherPlant(as_is);
+    other.sampled_data = out.scenario.sampled_data;
     out.independent_plant = ToString(other.integrator.type);
     out.independent = EvaluateInput(other, mapping, c.x, o.max_wall_s);
     Agree(std::string("replay on ") + ToString(scenario.integrator.type), out.evaluation, c,

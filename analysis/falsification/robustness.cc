@@ -1,4 +1,5 @@
 #include "analysis/falsification/robustness.h"
+#include "analysis/falsification/sampled_data_gate.h"
 
 #include <algorithm>
 #include <limits>
@@ -118,8 +119,8 @@ bool ParseViolation(const std::string& name, Violation* v) {
 }
 
 bool PreconditionsHold(const Scenario& s) {
-  return HasEnergyLaw(s.method) &&
-         !AnyUnsafe(s.params.Warnings(s.method));
+  return HasEnergyLaw(s.method) && !AnyUnsafe(s.params.Warnings(s.method)) &&
+         SampledDataHolds(s);
 }
 
 Violation Classify(const Robustness& rb, const SimulationResult& result, const Scenario& scenario,
@@ -134,6 +135,10 @@ Violation Classify(const Robustness& rb, const SimulationResult& result, const S
   // afterwards did not cause it.
   const double t_v = std::isfinite(rb.violation_time) ? rb.violation_time : INFINITY;
   if (result.saturated && result.first_saturation_time <= t_v + 1e-12)
+    return Violation::kAssumption;
+  // An end stop that acted before the violation: its stored energy is
+  // outside E_A (assumption S1 of the bound, docs/sampled_data.md).
+  if (result.stop_ticks > 0 && result.first_stop_time <= t_v + 1e-12)
     return Violation::kAssumption;
   return Violation::kGuarantee;
 }

@@ -112,8 +112,10 @@ enum class Violation {
   kNone,          ///< rho > 0
   kGuarantee,     ///< an energy law (ap+, ap+switch) whose preconditions hold, the
                   ///< forces feasible, the run complete: a real counterexample
-  kAssumption,    ///< the actuators saturated: the guarantee's feasibility assumption is not met
-  kPrecondition,  ///< the parameters break a precondition of the guarantee (UNSAFE warnings)
+  kAssumption,    ///< the actuators saturated, or an end stop acted: an assumption of the
+                  ///< guarantee (feasible forces, no stop force) is not met
+  kPrecondition,  ///< the parameters break a precondition of the guarantee (UNSAFE warnings,
+                  ///< or the sampled-data bound fails at the run's rate)
   kBaseline,      ///< a method without a guarantee (none, ap)
   kNumerical,     ///< the integrator failed or hit the wall-clock limit
   /// The run left a joint range by more than model::kJointRangeTolerance:
@@ -130,8 +132,8 @@ bool ParseViolation(const std::string& name, Violation* v);
 /// (left a joint range, or the module faulted), none (rho > 0), numerical
 /// (not completed, or a non-finite E_A or d*), baseline (no energy law),
 /// precondition (parameters UNSAFE, or a start outside the safe set),
-/// assumption (the actuators saturated at or before the violation time),
-/// else guarantee.
+/// assumption (the actuators saturated, or an end stop acted, at or before
+/// the violation time), else guarantee.
 Violation Classify(const Robustness& rb, const SimulationResult& result, const Scenario& scenario,
                    bool start_in_safe_set = true);
 /// Ranks violations for reporting: a real counterexample first, then
@@ -139,7 +141,9 @@ Violation Classify(const Robustness& rb, const SimulationResult& result, const S
 /// kInvalid and kNone, which are no violations.
 int Severity(Violation v);
 /// Whether the guarantee's preconditions hold for the scenario's method and
-/// parameters: an energy law (ap+, ap+switch) without UNSAFE warnings.
+/// parameters: an energy law (ap+, ap+switch) without UNSAFE warnings, and
+/// the sampled-data bound at its rate where maxima are attached
+/// (sampled_data_gate.h).
 bool PreconditionsHold(const Scenario& scenario);
 /// The method's d0 [m] (AP's or AP+'s), the scale of the distance margin.
 double MethodD0(const Scenario& scenario);

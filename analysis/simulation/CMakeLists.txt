@@ -14,4 +14,5 @@ add_library(apverify_simulation
   trajectory.cc
 )
 target_include_directories(apverify_simulation PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(apverify_simulation PUBLIC apverify_safety apverify_model Eigen3::Eigen)
+target_link_libraries(apverify_simulation PUBLIC apverify_safety apverify_bounds apverify_model
+  Eigen3::Eigen)

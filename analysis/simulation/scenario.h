@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "analysis/simulation/nominal_controller.h"
+#include "analysis/bounds/sampled_data.h"
 #include "analysis/safety/safety_params.h"
 #include "model/description.h"
 #include "model/robot_model.h"
@@ -82,6 +83,11 @@ struct Scenario {
   /// Where the method's parameters came from (the scenario's method block,
   /// Table 1 for the built-in M545, a --params file): DescribeParamsSource.
   std::string params_source;
+  /// The model's sampled-data maxima at the parameters' V_c_hat, where a
+  /// command attached them (analysis/falsification/sampled_data_gate.h): a
+  /// run at a rate where the sampled-data bound fails is outside the
+  /// guarantee's preconditions. Null: not judged.
+  std::shared_ptr<const SampledDataMaxima> sampled_data;
 };
 
 /// Reads and validates a scenario (YAML). Every problem of the file, and of

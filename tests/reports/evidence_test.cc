@@ -8,6 +8,7 @@
 
 #include "reports/evidence.h"
 #include "reports/html.h"
+#include "tests/support/evidence_fixture.h"
 
 namespace apverify::reports {
 namespace {
@@ -43,6 +44,7 @@ TEST(RateClaims, WordingMatchesTheEvidence) {
   EXPECT_THAT(RateClaim(none), HasSubstr("; 95 % bound on the violation probability of a uniform "
                                          "input: 0.0487 (60 uniform samples)"));
   Evidence e;
+  test::GivePassingPrecondition(&e);
   EXPECT_EQ(RateBoundaryClaim(e), "no control-rate search was run");
   e.rate_sweep = {hit, none};
   e.fastest_falsified_rate = 100;
@@ -101,6 +103,7 @@ RunEvidence MakeRun(const std::string& name, bool counts, Verdict energy) {
 
 TEST(EvidenceToJUnit, OneCasePerInvariantAndComparisonFailuresSkipped) {
   Evidence e;
+  test::GivePassingPrecondition(&e);
   e.floor = analysis::EvidenceFloor{0, 0, 0, 0};  // a hand-made evidence: no floor
   e.command = "check";
   e.config_name = "cfg<1>";
@@ -113,9 +116,14 @@ TEST(EvidenceToJUnit, OneCasePerInvariantAndComparisonFailuresSkipped) {
   DecideVerdict(&e);
   const std::string x = EvidenceToJUnit(e);
   // 1 precondition + 3 runs x (1 invariant + exact + the distance bound, not
-  // computed here: skipped) + 1 falsification run.
-  EXPECT_THAT(x, HasSubstr("<testsuites name=\"apverify check cfg&lt;1&gt;\" tests=\"11\" "
-                           "failures=\"1\" skipped=\"4\""));
+  // computed here: skipped) + 1 falsification run + the claims: the
+  // sampled-data precondition, the 2 deciding runs' distance bounds (not
+  // shown: skipped) and the falsification's.
+  EXPECT_THAT(x, HasSubstr("<testsuites name=\"apverify check cfg&lt;1&gt;\" tests=\"15\" "
+                           "failures=\"1\" skipped=\"6\""));
+  EXPECT_THAT(x, HasSubstr("name=\"sampled_data_precondition\" time=\"0.000\">\n      "
+                           "<system-out>proved under S1 (checked), S3 (checked), S4 (assumed): AP+ "
+                           "keeps E_A &lt; V_c_hat"));
   EXPECT_THAT(x, HasSubstr("classname=\"apverify.scenario.b\" name=\"energy_bound\""));
   EXPECT_THAT(x, HasSubstr("<skipped message=\"comparison run"));
   EXPECT_THAT(x, HasSubstr("<failure message=\"max E_A = 9000 J\">"));
@@ -146,22 +154,30 @@ TEST(DistanceClaim, WordingMatchesTheBoundsEvidence) {
                                           "trajectory with 40 d* samples"));
   r.bound_refined_intervals = 0;
   r.bound_refine_samples = 0;
-  // A breach of the acceleration assumption is said beside the bound, and
-  // listed as not shown.
+  // A breach of the acceleration assumption where it was used leaves the
+  // bound inconclusive (distance_bound.cc), said in the claim and listed as
+  // not shown.
+  r.distance_bound_status = DistanceBoundStatus::kInconclusive;
+  r.bound_assumed_intervals = 3;
   r.bound_a3_checks = 50;
   r.bound_a3_breaches = 2;
-  EXPECT_THAT(DistanceClaim(r), HasSubstr("; but its acceleration assumption A3 failed at 2 of 50 "
-                                          "refinement checks"));
+  EXPECT_THAT(DistanceClaim(r), HasSubstr("inconclusive: its acceleration assumption A3 failed at "
+                                          "2 of 50 checks where it was used"));
   {
     Evidence a3;
     a3.floor = analysis::EvidenceFloor{0, 0, 0, 0};
     a3.runs = {r};
     DecideVerdict(&a3);
-    ASSERT_EQ(a3.not_shown.size(), 1u);
-    EXPECT_THAT(a3.not_shown[0], HasSubstr("assumption A3 failed at 2 of 50"));
+    ASSERT_EQ(a3.not_shown.size(), 2u);
+    EXPECT_THAT(a3.not_shown[0], HasSubstr("assumption A3 failed at 2 of 50 checks in the 3 "
+                                           "interval(s) that rest on it"));
+    EXPECT_THAT(a3.not_shown[1], HasSubstr("sampled only"));
   }
+  r.distance_bound_status = DistanceBoundStatus::kPositive;
+  r.bound_assumed_intervals = 0;
   r.bound_a3_checks = r.bound_a3_breaches = 0;
   Evidence e;
+  test::GivePassingPrecondition(&e);
   e.floor = analysis::EvidenceFloor{0, 0, 0, 0};
   e.runs = {r};
   DecideVerdict(&e);
@@ -223,6 +239,7 @@ TEST(EvidenceToHtml, SelfContainedWithVerdictAndEmbeddedFigures) {
   std::filesystem::create_directories(dir / "figures");
   std::ofstream(dir / "figures" / "a.png", std::ios::binary) << "foobar";
   Evidence e;
+  test::GivePassingPrecondition(&e);
   e.floor = analysis::EvidenceFloor{0, 0, 0, 0};  // a hand-made evidence: no floor
   e.command = "certify";
   e.config_name = "m545 <test>";

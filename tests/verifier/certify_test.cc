@@ -69,18 +69,37 @@ TEST_F(CertifyTest, QuickConfigPassesWithCompleteEvidence) {
   EXPECT_FALSE(e["provenance"]["version"].get<std::string>().empty());
   EXPECT_FALSE(e["provenance"]["git_commit"].get<std::string>().empty());
   EXPECT_EQ(e["parameters"]["E_A_max"], 6800.0);
-  // The sampled-data precondition: computed before the runs, its claim the
-  // same in evidence.json's not_shown, the log and the page.
+  // The sampled-data precondition: the model's quantities enclosed over the
+  // joint box before the runs (each verified bound at least its largest
+  // sample), the bound at the one rate every run uses, and its claim.
   const json& sd = e["sampled_data_precondition"];
   ASSERT_TRUE(sd["computed"]) << sd;
   EXPECT_TRUE(sd["gates_verdict"]);
-  EXPECT_GT(sd["maxima"]["configurations"].get<int>(), 2000);
-  EXPECT_EQ(sd["passes"].get<bool>(), sd["peak"].get<double>() < sd["V_c_hat"].get<double>());
-  EXPECT_EQ(sd["passes"].get<bool>(), sd["rate"].get<double>() >= sd["min_rate"].get<double>());
-  // Table 1 at 1 kHz passes it (docs/sampled_data.md): no UNSAFE warning.
-  EXPECT_TRUE(sd["passes"]) << sd;
-  EXPECT_EQ(sd["rate"], 1000.0);
-  EXPECT_LT(sd["min_rate"].get<double>(), 1000.0);
+  const json& enc = sd["enclosure"];
+  ASSERT_TRUE(enc["computed"]) << enc;
+  EXPECT_EQ(enc["open_boxes"], 0);
+  EXPECT_GT(enc["boxes"].get<long>(), 1000);
+  ASSERT_GT(enc["quantities"].size(), 4u);
+  for (const json& q : enc["quantities"])
+    EXPECT_GE(q["verified_bound"].get<double>(), q["largest_sample"].get<double>()) << q;
+  ASSERT_EQ(sd["rates"].size(), 1u) << sd["rates"];
+  const json& at = sd["rates"][0];
+  EXPECT_EQ(at["rate"], 1000.0);
+  EXPECT_EQ(at["passes"].get<bool>(), at["peak"].get<double>() < sd["V_c_hat"].get<double>());
+  // Table 1 at 1 kHz passes it (docs/sampled_data.md).
+  EXPECT_TRUE(at["passes"]) << at;
+  EXPECT_LT(at["min_rate"].get<double>(), 1000.0);
+  bool experiment = false;
+  for (const json& u : at["used_by"]) experiment = experiment || u == "experiment exp1 ap+";
+  EXPECT_TRUE(experiment) << at["used_by"];
+  bool claimed = false;
+  for (const json& c : e["claims"])
+    if (c["id"] == "sampled_data_precondition") {
+      claimed = true;
+      EXPECT_EQ(c["label"], "proved under") << c;
+      EXPECT_TRUE(c["holds"]) << c;
+    }
+  EXPECT_TRUE(claimed) << e["claims"];
   EXPECT_TRUE(e["parameter_warnings"].empty()) << e["parameter_warnings"];
   EXPECT_THAT(r.err, HasSubstr("sampled-data precondition at "));
   // 1 scenario, 3 experiments x 2 methods, 1 worst falsification input.
@@ -103,8 +122,12 @@ TEST_F(CertifyTest, QuickConfigPassesWithCompleteEvidence) {
   EXPECT_THAT(junit, HasSubstr("name=\"energy_bound\""));
   EXPECT_THAT(junit, HasSubstr("name=\"dissipation\""));
   // 1 precondition + 8 runs x 9 cases (7 invariants, the exact distance, the
-  // continuous-time distance bound) + 1 falsification run + 2 control rates.
-  EXPECT_THAT(junit, HasSubstr("tests=\"76\""));
+  // continuous-time distance bound) + 1 falsification run + 2 control rates
+  // + 8 claims (the sampled-data precondition, the 5 deciding runs' distance
+  // bounds, the falsification's, the rate boundary's).
+  EXPECT_THAT(junit, HasSubstr("tests=\"84\""));
+  EXPECT_THAT(junit, HasSubstr("<system-out>proved under S1 (checked), S3 (checked), S4 "
+                               "(assumed): AP+ keeps E_A &lt; V_c_hat = 8000 J"));
   // The bound of every run: positive, and said so in its words, in both files.
   for (const json& run : e["runs"]) {
     const json& b = run["distance_bound"];
@@ -128,8 +151,12 @@ TEST_F(CertifyTest, QuickConfigPassesWithCompleteEvidence) {
   EXPECT_THAT(html, Not(HasSubstr("http://")));  // self-contained: nothing to fetch
   EXPECT_THAT(html, Not(HasSubstr("https://")));
   EXPECT_THAT(html, Not(HasSubstr("is missing")));
-  EXPECT_THAT(html, HasSubstr("sampled-data precondition at "));
-  EXPECT_THAT(html, HasSubstr("By analysis (the sampled-data precondition) the parameters pass from "));
+  // The precondition's quantities as [largest sample, verified bound] and the
+  // proved threshold beside the search boundary, labelled by what it rests on.
+  EXPECT_THAT(html, HasSubstr("<th>largest sample</th><th>verified bound</th>"));
+  EXPECT_THAT(html, HasSubstr("By analysis (proved under S1 (checked), S3 (checked), S4 "));
+  EXPECT_THAT(html, HasSubstr("for every nominal command in the actuator box and every start in "
+                              "the safe set at control rates &gt;= "));
   EXPECT_EQ(std::count(html.begin(), html.end(), '\n') > 50, true);
   ExpectNoTemporaries(out);
 
@@ -235,8 +262,9 @@ TEST_F(CertifyTest, CheckGatesTheDefaultAndTheMutant) {
 
 // E_A,max within 200 J of V_c_hat at 1 kHz (issue 17 item 4): the
 // sampled-data precondition flags it before the first simulation and fails
-// the verdict; the benchmark's search falsifies it at that rate (guarantee
-// class, E_A past V_c_hat), so the flag is not the bound's looseness alone.
+// the verdict; the benchmark's search falsifies it at that rate (E_A past
+// V_c_hat; class precondition, the bound failing there too), so the flag is
+// not the bound's looseness alone.
 TEST_F(CertifyTest, NearCeilingParametersFailTheSampledDataPreconditionAndAreFalsified) {
   const std::string data = APVERIFY_TEST_DATA_DIR;
   const fs::path out = dir_ / "near";
@@ -248,14 +276,15 @@ TEST_F(CertifyTest, NearCeilingParametersFailTheSampledDataPreconditionAndAreFal
   EXPECT_LT(flag, r.err.find("scenario 1/1")) << "flagged before any simulation";
   const json e = Json(out / "evidence.json");
   EXPECT_EQ(e["verdict"], "fail");
-  const json& sd = e["sampled_data_precondition"];
-  EXPECT_FALSE(sd["passes"]);
-  EXPECT_GE(sd["peak"].get<double>(), 8000.0);
-  EXPECT_GT(sd["min_rate"].get<double>(), 1000.0);
+  const json& at = e["sampled_data_precondition"]["rates"][0];
+  EXPECT_EQ(at["rate"], 1000.0);
+  EXPECT_FALSE(at["passes"]);
+  EXPECT_GE(at["peak"].get<double>(), 8000.0);
+  EXPECT_GT(at["min_rate"].get<double>(), 1000.0);
   bool reason = false;
   for (const json& line : e["reasons"])
-    reason = reason || line.get<std::string>().find("parameters: UNSAFE: sampled-data "
-                                                    "precondition at 1000 Hz") == 0;
+    reason = reason ||
+             line.get<std::string>().find("sampled-data precondition at 1000 Hz (used by") == 0;
   EXPECT_TRUE(reason) << e["reasons"];
 
   const auto f = Apverify(
@@ -267,7 +296,9 @@ TEST_F(CertifyTest, NearCeilingParametersFailTheSampledDataPreconditionAndAreFal
   ASSERT_EQ(f.exit_code, 1) << f.out << f.err;
   const json res = Json(dir_ / "near_falsify" / "result.json");
   EXPECT_TRUE(res["falsified"]);
-  EXPECT_EQ(res["classification"], "guarantee");
+  // falsify judges the same bound: at 1 kHz it fails for these parameters,
+  // so the violation is outside the guarantee's premises, as certify says.
+  EXPECT_EQ(res["classification"], "precondition");
   EXPECT_GT(res["max_energy"].get<double>(), 8000.0);
 }
 

@@ -50,7 +50,9 @@ TEST_F(CliTest, FalsifyReplayAndCampaign) {
                           "counterexample"})
     ASSERT_TRUE(r.contains(key)) << key;
   EXPECT_TRUE(r.at("falsified").get<bool>());
-  EXPECT_EQ(r.at("classification"), "guarantee");
+  // At 10 Hz the sampled-data bound fails (it passes from 960 Hz): outside
+  // the guarantee's preconditions.
+  EXPECT_EQ(r.at("classification"), "precondition");
   EXPECT_LE(r.at("best_robustness").get<double>(), 0.0);
 
   const CommandResult rep = Apverify("replay '" + (out / "counterexample.json").string() + "' --json");
@@ -59,7 +61,7 @@ TEST_F(CliTest, FalsifyReplayAndCampaign) {
   EXPECT_TRUE(p.at("reproduced").get<bool>());
   EXPECT_NEAR(p.at("robustness").get<double>(), r.at("best_robustness").get<double>(), 0.01);
   EXPECT_GE(p.at("exact_min_distance").get<double>(), 0.0);
-  EXPECT_EQ(p.at("classification"), "guarantee");
+  EXPECT_EQ(p.at("classification"), "precondition");
 
   const fs::path list = dir_ / "suite.txt";
   std::ofstream(list) << "# one mutant\n" << mutant << "\n";

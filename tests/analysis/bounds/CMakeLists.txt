@@ -12,3 +12,5 @@ target_compile_definitions(interval_layer_test PRIVATE
 # The verified enclosures against 100,000 samples and a local ascent (the
 # M545 at Table 1, an arm with a continuous joint), threads.
 apverify_test(enclosures_test SOURCES enclosures_test.cc LIBS apverify_bounds)
+target_compile_definitions(enclosures_test PRIVATE
+  APVERIFY_SHARED_ROBOTS_DIR="${CMAKE_SOURCE_DIR}/../shared/robots")

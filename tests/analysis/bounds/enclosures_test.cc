@@ -9,10 +9,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "analysis/bounds/enclosures.h"
@@ -147,6 +150,64 @@ TEST(Enclosures, ArmWithAContinuousJointAboveEverySampleAndAscent) {
   std::printf("arm at E = 20 J: %ld boxes, %.2f s, largest gap %.3f\n", e.boxes, e.seconds,
               e.largest_gap);
   ExpectAboveSamplesAndAscent(model, 20, e, 100000, 22);
+}
+
+// The UR5 of ../shared/robots (skipped where that folder is absent), its
+// joints restricted to `half` [rad] about a pose of the workspace, as a
+// robot's position_limits would (half <= 0: its own +-2 pi ranges, one turn
+// each for the enclosure).
+std::unique_ptr<model::RobotModel> Ur5(double half) {
+  const std::string robots = APVERIFY_SHARED_ROBOTS_DIR;
+  const std::string ur = robots + "/example-robot-data/robots/ur_description";
+  if (!std::filesystem::is_directory(ur)) return nullptr;
+  model::RobotSource s;
+  s.use_ros_package_path = false;
+  s.path = ur + "/urdf/ur5_robot.urdf";
+  s.srdf = ur + "/srdf/ur5.srdf";
+  s.package_paths = {robots};
+  model::RobotDescription d = model::LoadRobot(s);
+  const double pose[] = {0.3, -1.2, 1.5, -1.9, -1.57, 0.4};
+  int k = 0;
+  for (model::JointDescription& j : d.joints) {
+    if (j.type == model::JointType::kFixed) continue;
+    if (half > 0) j.lower = pose[k] - half, j.upper = pose[k] + half;
+    ++k;
+  }
+  return std::make_unique<model::RobotModel>(d);
+}
+
+// In a box of +-0.15 rad per joint the UR5's six dofs are resolved (M shown
+// positive definite on every box, every bound within its tolerance of the
+// largest sample), at the shipped UR5 parameters' V_c_hat = 10 J.
+TEST(Enclosures, Ur5InAWorkCellBoxAboveEverySampleAndAscent) {
+  const auto model = Ur5(0.15);
+  if (!model) GTEST_SKIP() << "../shared/robots is absent";
+  ASSERT_EQ(model->num_dofs(), 6);
+  const ModelEnclosure e = EncloseModel(*model, 10);
+  ASSERT_TRUE(e.computed) << e.why_not;
+  EXPECT_FALSE(e.gave_up);
+  EXPECT_EQ(e.open_boxes, 0);
+  std::printf("UR5 (+-0.15 rad) at E = 10 J: %ld boxes, %.2f s, largest gap %.3f\n", e.boxes,
+              e.seconds, e.largest_gap);
+  ExpectAboveSamplesAndAscent(*model, 10, e, 30000, 23);  // 100,000: 70 s, in the benchmark
+}
+
+// Over its own joint box (six turns of 2 pi) the UR5 is not resolved: the
+// interval Cholesky needs boxes below about 0.4 rad in five dofs (a million
+// of them), so the branch and bound stops, says so, and bounds nothing (the
+// certification then labels the precondition "estimated").
+TEST(Enclosures, Ur5OverItsWholeJointBoxIsNotResolvedAndSaysSo) {
+  const auto model = Ur5(0);
+  if (!model) GTEST_SKIP() << "../shared/robots is absent";
+  const ModelEnclosure e = EncloseModel(*model, 10);
+  ASSERT_TRUE(e.computed) << e.why_not;
+  EXPECT_TRUE(e.gave_up);
+  EXPECT_GT(e.open_boxes, 0);
+  std::printf("UR5 (own ranges) at E = 10 J: stopped after %ld boxes, %.1f s, %ld open\n",
+              e.boxes, e.seconds, e.open_boxes);
+  const SampledDataMaxima m = MaximaFromEnclosure(e, *model);
+  EXPECT_FALSE(std::isfinite(m.v_q) && std::isfinite(m.free_power));
+  EXPECT_THAT(bounds::DescribeEnclosure(e), ::testing::HasSubstr("stopped: after "));
 }
 
 // The branch and bound's generations are merged in a fixed order: the same

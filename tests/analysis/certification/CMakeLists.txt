@@ -21,3 +21,9 @@ target_compile_definitions(distance_bound_test PRIVATE
 apverify_test(energy_error_test SOURCES energy_error_test.cc LIBS apverify_certification)
 target_compile_definitions(energy_error_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+
+# The universal claims' gates: mixed rates, a precondition not computed, a
+# degenerate joint range, loose integrators, seed independence, A3 breaches.
+apverify_test(proof_gates_test SOURCES proof_gates_test.cc LIBS apverify_certification)
+target_compile_definitions(proof_gates_test PRIVATE
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")

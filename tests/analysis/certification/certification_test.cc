@@ -11,6 +11,7 @@
 
 #include "analysis/certification/certify_config.h"
 #include "analysis/certification/evidence.h"
+#include "tests/support/evidence_fixture.h"
 #include "analysis/certification/invariants.h"
 #include "analysis/simulation/scenario.h"
 #include "analysis/simulation/simulator.h"
@@ -165,6 +166,7 @@ TEST(InvariantMonitor, RulesWithoutATickAreNotExercised) {
   EXPECT_STREQ(ToString(Verdict::kNotExercised), "not exercised");
   Evidence e;
   e.method = Method::kApPlus;
+  test::GivePassingPrecondition(&e);
   e.floor.falsification_simulations = 0;  // a floor of nothing: only the invariants speak
   e.floor.suite_time = 0;
   RunEvidence run;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "analysis/certification/evidence.h"
+#include "tests/support/evidence_fixture.h"
 
 namespace apverify::analysis {
 namespace {
@@ -27,6 +28,7 @@ RunEvidence MakeRun(const std::string& name, bool counts, Verdict energy) {
 
 TEST(DecideVerdict, ComparisonRunsDoNotDecideButCountedRunsAndViolationsDo) {
   Evidence e;
+  test::GivePassingPrecondition(&e);
   e.floor = EvidenceFloor{0, 0, 0, 0};  // the invariants alone decide here
   e.runs = {MakeRun("a", true, Verdict::kPass), MakeRun("ap baseline", false, Verdict::kFail)};
   DecideVerdict(&e);
@@ -57,6 +59,7 @@ TEST(DecideVerdict, ComparisonRunsDoNotDecideButCountedRunsAndViolationsDo) {
 
 TEST(DecideVerdict, AblationNotesDoNotFailButIncompleteSimulationsDo) {
   Evidence e;
+  test::GivePassingPrecondition(&e);
   e.floor = EvidenceFloor{0, 0, 0, 0};
   e.runs = {MakeRun("a", true, Verdict::kPass)};
   e.warnings = {{ParamWarning::Kind::kAblation, "hold_omega_one",
@@ -80,6 +83,7 @@ TEST(DecideVerdict, AblationNotesDoNotFailButIncompleteSimulationsDo) {
 // 5 s); a config may lower the floor, and the evidence then says so.
 TEST(DecideVerdict, BelowTheEvidenceFloorIsInsufficient) {
   Evidence e;
+  test::GivePassingPrecondition(&e);
   RunEvidence run = MakeRun("a", true, Verdict::kPass);
   run.duration = 1;
   e.runs = {run};

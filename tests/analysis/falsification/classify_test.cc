@@ -66,6 +66,7 @@ TEST(Classify, RunOutsideAJointRangeIsInvalid) {
   // preconditions.
   SimulationResult inside = r;
   inside.left_joint_range = false;
+  inside.stop_ticks = 0;  // and no stop touched
   EXPECT_EQ(Classify(Rho(-1.0), inside, s), Violation::kBaseline);
   Scenario plus = s;
   plus.method = Method::kApPlus;
@@ -75,6 +76,15 @@ TEST(Classify, RunOutsideAJointRangeIsInvalid) {
   inside.saturated = true;
   inside.first_saturation_time = 0.1;  // before Rho's violation at 0.5 s
   EXPECT_EQ(Classify(Rho(-1.0), inside, plus), Violation::kAssumption);
+  // An end stop that acted before the violation (within the range's
+  // tolerance): the guarantee assumes no stop force (S1), so it is an
+  // assumption's failure; a stop touched only after the violation is not.
+  inside.saturated = false;
+  inside.stop_ticks = 3;
+  inside.first_stop_time = 0.2;
+  EXPECT_EQ(Classify(Rho(-1.0), inside, plus), Violation::kAssumption);
+  inside.first_stop_time = 0.7;
+  EXPECT_EQ(Classify(Rho(-1.0), inside, plus), Violation::kGuarantee);
 }
 
 // A start speed whose kinetic energy overflows (E_A = inf) makes the module

@@ -11,6 +11,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "analysis/falsification/sampled_data_gate.h"
 #include "analysis/falsification/counterexample.h"
 #include "analysis/falsification/input_mapping.h"
 #include "analysis/falsification/robustness.h"
@@ -394,7 +395,9 @@ TEST(Falsify, SearchedStartsKeepTheGuaranteeOnCorrectApPlus) {
 // (the classic method has no guarantee), those of a law with parts switched
 // off or with E_A,max >= V_c_hat are "precondition" (the method's premises
 // are not met), the weak-actuator mutant's are "assumption" (saturated
-// forces), and the rate mutants' (the law as specified, sampled) "guarantee".
+// forces), and the rate mutants' (the law as specified, sampled at 10 and
+// 120 Hz) "precondition": at those rates the sampled-data bound fails (it
+// holds from 960 Hz), so they are outside the guarantee's premises.
 struct MutantCase {
   const char* file;
   const char* optimizer;
@@ -405,7 +408,8 @@ struct MutantCase {
 
 void FalsifyAndReplay(const std::vector<MutantCase>& cases) {
   for (const MutantCase& c : cases) {
-    const Scenario s = LoadScenario(MutantPath(c.file));
+    Scenario s = LoadScenario(MutantPath(c.file));
+    AttachSampledData(&s);  // as falsify and campaign classify
     FalsifierOptions o = BenchOptions();
     ASSERT_TRUE(ParseOptimizer(c.optimizer, &o.optimizer)) << c.optimizer;
     o.seed = DeriveSeed(1, static_cast<uint64_t>(c.run));
@@ -445,7 +449,7 @@ TEST(Falsify, EasyMutantsFalsifiedAndReplayed) {
       {"ap_baseline.yaml", "random", 0, 5, "baseline"},
       {"ap_plus_ablated.yaml", "random", 0, 5, "precondition"},
       {"ap_plus_no_limiting.yaml", "random", 0, 5, "precondition"},
-      {"ap_plus_low_rate.yaml", "random", 0, 5, "guarantee"},
+      {"ap_plus_low_rate.yaml", "random", 0, 5, "precondition"},
   });
 }
 
@@ -453,7 +457,7 @@ TEST(Falsify, GradedMutantsFalsifiedAndReplayed) {
   FalsifyAndReplay({
       {"ap_plus_energy_ceiling_above_bound.yaml", kBenchOptimizer, kCeilingRun, kCeilingBudget,
        "precondition"},
-      {"ap_plus_moderate_rate.yaml", kBenchOptimizer, kRateRun, kRateBudget, "guarantee"},
+      {"ap_plus_moderate_rate.yaml", kBenchOptimizer, kRateRun, kRateBudget, "precondition"},
       {"ap_plus_weak_actuators.yaml", kBenchOptimizer, kWeakRun, kWeakBudget, "assumption"},
   });
 }

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "analysis/falsification/sampled_data_gate.h"
 #include "analysis/falsification/counterexample.h"
 #include "analysis/falsification/replay.h"
 #include "analysis/falsification/search.h"
@@ -67,7 +68,8 @@ class ReplayTest : public ::testing::Test {
     Scenario s = LoadScenario((dir_ / "base.yaml").string());
     s.duration = 1.0;
     std::ofstream(dir_ / "scenario.yaml") << EffectiveScenarioYaml(s, "replay_test");
-    const Scenario run = LoadScenario((dir_ / "scenario.yaml").string());
+    Scenario run = LoadScenario((dir_ / "scenario.yaml").string());
+    AttachSampledData(&run);  // classified as falsify classifies (replay does the same)
     FalsifierOptions o;
     o.optimizer = Optimizer::kRandom;
     o.budget = 8;
