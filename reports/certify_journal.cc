@@ -102,13 +102,18 @@ json FalsificationToJson(const FalsificationEvidence& f) {
           {"numerical_failures", f.numerical_failures},
           {"wall_time_s", Exact(f.wall_time_s)},
           {"counterexample_file", f.counterexample_file},
-          {"replay_command", f.replay_command}};
+          {"replay_command", f.replay_command},
+          {"disagreement", f.disagreement}};
 }
 
 json RateToJson(const RateEvidence& r) {
   return {{"rate", Exact(r.rate)},
           {"probe", r.probe},
+          {"self_check", r.self_check},
           {"from_falsification", r.from_falsification},
+          {"runs", r.runs},
+          {"runs_planned", r.runs_planned},
+          {"budget", r.budget},
           {"simulations", r.simulations},
           {"falsified", r.falsified},
           {"best_rho", Exact(r.best_rho)},
@@ -116,7 +121,8 @@ json RateToJson(const RateEvidence& r) {
           {"uniform_samples", r.uniform_samples},
           {"violation_probability_upper", Exact(r.violation_probability_upper)},
           {"counterexample_file", r.counterexample_file},
-          {"replay_command", r.replay_command}};
+          {"replay_command", r.replay_command},
+          {"disagreements", r.disagreements}};
 }
 
 // Reads the fields of one part, every error collected.
@@ -249,6 +255,7 @@ FalsificationEvidence FalsificationFromJson(PartReader& rd, const json& j, const
   f.wall_time_s = rd.Double(j, "wall_time_s", p + ".wall_time_s");
   f.counterexample_file = rd.String(j, "counterexample_file", p + ".counterexample_file");
   f.replay_command = rd.String(j, "replay_command", p + ".replay_command");
+  f.disagreement = rd.String(j, "disagreement", p + ".disagreement");
   return f;
 }
 
@@ -256,6 +263,10 @@ RateEvidence RateFromJson(PartReader& rd, const json& j, const std::string& p) {
   RateEvidence r;
   r.rate = rd.Double(j, "rate", p + ".rate");
   r.probe = rd.Bool(j, "probe", p + ".probe");
+  r.self_check = rd.Bool(j, "self_check", p + ".self_check");
+  r.runs = static_cast<int>(rd.Long(j, "runs", p + ".runs", 0));
+  r.runs_planned = static_cast<int>(rd.Long(j, "runs_planned", p + ".runs_planned", 0));
+  r.budget = rd.Long(j, "budget", p + ".budget", 0);
   r.from_falsification = rd.Bool(j, "from_falsification", p + ".from_falsification");
   r.simulations = rd.Long(j, "simulations", p + ".simulations", 0);
   r.falsified = rd.Bool(j, "falsified", p + ".falsified");
@@ -266,6 +277,7 @@ RateEvidence RateFromJson(PartReader& rd, const json& j, const std::string& p) {
       rd.Double(j, "violation_probability_upper", p + ".violation_probability_upper");
   r.counterexample_file = rd.String(j, "counterexample_file", p + ".counterexample_file");
   r.replay_command = rd.String(j, "replay_command", p + ".replay_command");
+  r.disagreements = rd.Strings(j, "disagreements", p + ".disagreements");
   return r;
 }
 

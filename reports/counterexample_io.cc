@@ -408,11 +408,14 @@ analysis::Counterexample ReadCounterexample(const std::string& path) {
         !analysis::ParseMargin(margin, &c.broken))
       r.Error("expected.broken_margin", margin, "must be none, energy or distance");
   }
-  // Absent in files written before the inputs were hashed.
-  if (const nlohmann::json* in = r.Child(j, "", "inputs", false)) {
-    r.String(*in, "inputs", "scenario_hash", &c.scenario_hash, false);
-    r.String(*in, "inputs", "robot_hash", &c.robot_hash, false);
-    r.String(*in, "inputs", "params_hash", &c.params_hash, false);
+  // Required, each of them: a hash left out would skip its stale check.
+  if (const nlohmann::json* in = r.Child(j, "", "inputs")) {
+    for (auto [name, out] : {std::pair<const char*, std::string*>{"scenario_hash", &c.scenario_hash},
+                             {"robot_hash", &c.robot_hash},
+                             {"params_hash", &c.params_hash}})
+      if (r.String(*in, "inputs", name, out) && out->empty())
+        r.Error(std::string("inputs.") + name, "\"\"",
+                "must be the input's hash (apverify writes it with the counterexample)");
   }
   c.digest_matches = j.contains("digest") && j["digest"].is_string() &&
                      j["digest"].get<std::string>() == Digest(j);

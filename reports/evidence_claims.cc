@@ -10,15 +10,48 @@ namespace apverify::reports {
 using model::FormatNumber;
 using model::FormatSignificant;
 
+namespace {
+
+// "R runs x N simulations" of one rate's search.
+std::string Effort(int runs, long budget) {
+  return std::to_string(runs) + (runs == 1 ? " run" : " runs") + " x " + std::to_string(budget) +
+         " simulations";
+}
+
+// Everything searched at `rate`: "R runs x N simulations" of the first search
+// and of the self-check, if any.
+std::string EffortAt(const analysis::Evidence& e, double rate) {
+  std::string t;
+  for (const analysis::RateEvidence& r : e.rate_sweep) {
+    if (r.rate != rate || r.from_falsification) continue;
+    t += (t.empty() ? "" : " and ") + Effort(r.runs_planned, r.budget) +
+         (r.self_check ? " of the self-check (fresh seeds)" : "");
+  }
+  return t;
+}
+
+}  // namespace
+
 std::string RateClaim(const analysis::RateEvidence& r) {
   const std::string at = FormatNumber(r.rate) + " Hz";
   const std::string sims = std::to_string(r.simulations) + " simulations";
+  const std::string by = r.from_falsification ? " of the falsification stage"
+                         : r.self_check       ? " of the self-check (fresh seeds, twice the runs)"
+                                              : "";
   if (r.falsified)
     return "violation found at " + at + " (" + analysis::ToString(r.classification) +
-           ", rho " + FormatSignificant(r.best_rho) + ") after " + sims +
-           (r.from_falsification ? " of the falsification stage" : "");
-  std::string t = "no violation found at " + at + " in " + sims + " (best rho " +
-                  FormatSignificant(r.best_rho) + ")";
+           ", rho " + FormatSignificant(r.best_rho) + ") after " + sims + by +
+           (r.from_falsification ? ""
+                                 : " (run " + std::to_string(r.runs - 1) + " of up to " +
+                                       Effort(r.runs_planned, r.budget) +
+                                       "; its replay reproduces it)") +
+           (r.self_check ? ": the first search missed it" : "");
+  if (r.unresolved())
+    return "unresolved at " + at + ": " + std::to_string(r.disagreements.size()) +
+           " violation(s) in " + Effort(r.runs_planned, r.budget) + by +
+           " that their replay does not reproduce (numerical disagreement), none that it does";
+  std::string t = "no violation found at " + at + " in " + Effort(r.runs_planned, r.budget) + by +
+                  " (" + sims + ", best rho " + FormatSignificant(r.best_rho) + ")";
   if (r.uniform_samples > 0 && std::isfinite(r.violation_probability_upper))
     t += "; 95 % bound on the violation probability of a uniform input: " +
          FormatSignificant(r.violation_probability_upper) + " (" +
@@ -40,17 +73,27 @@ std::string RateBoundaryClaim(const analysis::Evidence& e) {
   const double slowest = e.rate_sweep.front().rate;
   const bool f = std::isfinite(e.fastest_falsified_rate);
   const bool u = std::isfinite(e.slowest_unfalsified_rate);
-  if (!f)
+  std::string missed;
+  for (const analysis::RateEvidence& r : e.rate_sweep)
+    if (r.self_check && r.falsified)
+      missed += (missed.empty() ? "" : ", ") + FormatNumber(r.rate) + " Hz";
+  if (!missed.empty())
+    missed = "; the self-check found violations the first search missed at " + missed +
+             " and the boundary moved";
+  if (!f && u)
     return "no violation found at any rate searched (" + FormatNumber(slowest) + " to " +
-           FormatNumber(fastest) + " Hz): a search result, not a proof of safety at any rate";
+           FormatNumber(fastest) + " Hz; at " + FormatNumber(e.slowest_unfalsified_rate) +
+           " Hz " + EffortAt(e, e.slowest_unfalsified_rate) +
+           "): a search result, not a proof of safety at any rate" + missed;
   if (!u)
-    return "a violation was found at the fastest rate searched (" + FormatNumber(fastest) +
-           " Hz)";
-  return "violations found at " + FormatNumber(e.fastest_falsified_rate) +
-         " Hz; none found at " + FormatNumber(e.slowest_unfalsified_rate) +
-         " Hz nor at any faster rate searched: the boundary found by search lies in (" +
-         FormatNumber(e.fastest_falsified_rate) + ", " +
-         FormatNumber(e.slowest_unfalsified_rate) + "] Hz (not a proof of safety above it)";
+    return "no rate searched is clean: a violation (or an unresolved search) at the fastest "
+           "rate searched (" + FormatNumber(fastest) + " Hz)" + missed;
+  const double s = e.slowest_unfalsified_rate;
+  return "violations found at " + FormatNumber(e.fastest_falsified_rate) + " Hz; none found at " +
+         FormatNumber(s) + " Hz (" + EffortAt(e, s) +
+         ") nor at any faster rate searched: the boundary found by search lies in (" +
+         (f ? FormatNumber(e.fastest_falsified_rate) : std::string("0")) + ", " +
+         FormatNumber(s) + "] Hz (not a proof of safety above it)" + missed;
 }
 
 bool DistanceBounded(const analysis::RunEvidence& r) {

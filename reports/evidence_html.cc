@@ -250,15 +250,20 @@ void RateSweep(const Evidence& e, HtmlPage* page) {
   if (e.rate_sweep.empty()) return;
   page->Section("rate-sweep", "Control-rate sweep");
   HtmlTable t;
-  t.header = {"rate [Hz]", "searched by", "simulations", "best rho", "violation",
-              "what it shows"};
+  t.header = {"rate [Hz]", "searched by", "runs x simulations", "simulations", "best rho",
+              "violation", "what it shows"};
   for (const RateEvidence& r : e.rate_sweep)
     t.rows.push_back({Num(Fixed(r.rate, 0)),
                       TextCell(r.from_falsification ? "falsification stage"
-                                                    : (r.probe ? "bisection probe" : "sweep")),
+                               : r.self_check       ? "self-check (fresh seeds)"
+                               : r.probe            ? "bisection probe"
+                                                    : "sweep"),
+                      Num(std::to_string(r.runs_planned) + " x " + std::to_string(r.budget)),
                       Num(std::to_string(r.simulations)), Num(Sci(r.best_rho)),
-                      TextCell(r.falsified ? analysis::ToString(r.classification) : "none found",
-                               r.falsified ? "fail" : "pass"),
+                      TextCell(r.falsified    ? analysis::ToString(r.classification)
+                               : r.unresolved() ? "unresolved"
+                                                : "none found",
+                               r.clean() ? "pass" : "fail"),
                       TextCell(RateClaim(r, e.fastest_falsified_rate))});
   page->Table(t);
   std::string required;

@@ -216,14 +216,21 @@ json EvidenceToJson(const Evidence& e, const Provenance& provenance) {
                    {"numerical_failures", f.numerical_failures},
                    {"wall_time_s", f.wall_time_s},
                    {"counterexample", f.counterexample_file},
-                   {"replay_command", f.replay_command}});
+                   {"replay_command", f.replay_command},
+                   {"numerical_disagreement", f.disagreement}});
   j["falsification"] = fal;
   json sweep = json::array();
   for (const RateEvidence& r : e.rate_sweep)
     sweep.push_back({{"control_rate", r.rate},
                      {"bisection_probe", r.probe},
+                     {"self_check", r.self_check},
                      {"from_falsification_stage", r.from_falsification},
+                     {"runs", r.runs},
+                     {"runs_planned", r.runs_planned},
+                     {"simulations_per_run", r.budget},
                      {"simulations", r.simulations},
+                     {"unresolved", r.unresolved()},
+                     {"numerical_disagreements", r.disagreements},
                      {"falsified", r.falsified},
                      {"best_robustness", Number(r.best_rho)},
                      {"classification", analysis::ToString(r.classification)},

@@ -123,10 +123,11 @@ std::string EvidenceToJUnit(const Evidence& e) {
       if (r.from_falsification) continue;  // the falsification suite holds it
       const bool decides = std::isfinite(e.required_rate) && r.rate >= e.required_rate;
       // A rate below one with a violation counts as violated (one story).
-      const bool violated = r.falsified || r.rate < e.fastest_falsified_rate;
+      // An unresolved rate (violations that do not replay) is not clean either.
+      const bool violated = !r.clean() || r.rate < e.fastest_falsified_rate;
       const Verdict v = !violated ? Verdict::kPass
                                   : (decides ? Verdict::kFail : Verdict::kNotApplicable);
-      cases += XmlCase("apverify.control_rate", "rate_" + model::FormatNumber(r.rate) + "Hz", v,
+      cases += XmlCase("apverify.control_rate", "rate_" + model::FormatNumber(r.rate) + "Hz" + (r.self_check ? "_self_check" : ""), v,
                        RateClaim(r, e.fastest_falsified_rate) +
                            (r.replay_command.empty() ? "" : "; replay: " + r.replay_command),
                        0);

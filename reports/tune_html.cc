@@ -201,8 +201,7 @@ void Tradeoff(const analysis::TuneConfig& c, const analysis::TuneRunResult& r,
   rob.header = {"margin [J]", "best rho", "violation", "95% upper bound"};
   const std::vector<analysis::TradeoffRate>& rates = t.points.front().rates;
   for (const auto& q : rates) rob.header.push_back("rho at " + model::FormatFixed(q.rate, 0) + " Hz");
-  rob.header.push_back("slowest rate without a found violation [Hz]");
-  rob.header.push_back("fastest violated rate [Hz]");
+  rob.header.push_back("search boundary (effort per rate)");
   for (const TradeoffPoint& p : t.points) {
     const analysis::FalsifierResult& f = p.falsification;
     std::vector<HtmlCell> row = {
@@ -212,9 +211,9 @@ void Tradeoff(const analysis::TuneConfig& c, const analysis::TuneRunResult& r,
                     : TextCell("none found", "pass"),
         Num(Sig(f.violation_probability_upper))};
     for (const auto& q : p.rates)
-      row.push_back(Num(Sig(q.best_rho) + (q.falsified ? " ✗" : ""), q.falsified ? "num fail" : "num"));
-    row.push_back(Num(model::FormatFixed(p.slowest_unfalsified_rate, 0, "none")));
-    row.push_back(Num(model::FormatFixed(p.fastest_violated_rate, 0, "none")));
+      row.push_back(Num(Sig(q.best_rho) + (q.falsified ? " ✗" : q.unresolved ? " ?" : ""),
+                        q.falsified || q.unresolved ? "num fail" : "num"));
+    row.push_back(TextCell(analysis::SearchBoundary(p)));
     rob.rows.push_back(row);
   }
   page->Table(rob);
@@ -223,9 +222,12 @@ void Tradeoff(const analysis::TuneConfig& c, const analysis::TuneRunResult& r,
       "and a falsification of its parameters on " + Code(c.falsify.scenario_path) + " (" +
       EscapeXml(analysis::ToString(c.falsify.options.optimizer)) + ", " +
       std::to_string(t.falsify_budget) + " simulations, seed " + std::to_string(t.falsify_seed) +
-      ", the same inputs at every point and at every rate; ✗: a violation, rho ≤ 0). The slowest "
-      "safe rate is the slowest of the list with no violation found there and at every faster "
-      "rate (the scenario's own rate included), as certify's control-rate sweep reports it. The "
+      ", the same inputs at every point). At each rate of the list (the scenario's own "
+      "included) certify's rate search runs " + std::to_string(c.tradeoff.rate_runs) +
+      " independent runs of " + std::to_string(t.falsify_budget) + " simulations, each violation "
+      "replayed before it counts (✗: a violation that replays; ?: only violations that do not, "
+      "unresolved). The search boundary is (the fastest violated rate, the slowest rate clean "
+      "there and at every faster rate], with that effort: a search result, not a proof. The "
       "chosen point is the main fit (constraints.energy_margin). " + std::to_string(t.points.size()) +
       " points in " + std::to_string(t.threads) + " thread(s), " +
       model::FormatFixed(t.wall_s, 1) + " s.");

@@ -312,7 +312,9 @@ json TradeoffPointToJson(const TradeoffPoint& p) {
   json rates = json::array();
   for (const auto& r : p.rates)
     rates.push_back({{"rate", Exact(r.rate)}, {"falsified", r.falsified},
-                     {"best_rho", Exact(r.best_rho)}, {"simulations", r.simulations}});
+                     {"unresolved", r.unresolved}, {"best_rho", Exact(r.best_rho)},
+                     {"simulations", r.simulations}, {"runs", r.runs},
+                     {"runs_planned", r.runs_planned}, {"budget", r.budget}});
   return {{"margin", Exact(p.margin.margin)},
           {"chosen", p.chosen()},
           {"fit", FitJson(p.fit)},
@@ -344,6 +346,10 @@ TradeoffPoint TradeoffPointFromJson(const json& j, const std::string& where) {
     r.falsified = rd.Bool(rates[i], "falsified", q + ".falsified");
     r.best_rho = rd.Double(rates[i], "best_rho", q + ".best_rho");
     r.simulations = rd.Long(rates[i], "simulations", q + ".simulations", 0);
+    r.unresolved = rd.Bool(rates[i], "unresolved", q + ".unresolved");
+    r.runs = static_cast<int>(rd.Long(rates[i], "runs", q + ".runs", 0));
+    r.runs_planned = static_cast<int>(rd.Long(rates[i], "runs_planned", q + ".runs_planned", 0));
+    r.budget = rd.Long(rates[i], "budget", q + ".budget", 0);
     p.rates.push_back(r);
   }
   p.slowest_unfalsified_rate = rd.Double(j, "slowest_unfalsified_rate", "slowest_unfalsified_rate");

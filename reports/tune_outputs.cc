@@ -33,8 +33,12 @@ json TradeoffJson(const analysis::TradeoffResult& t) {
     for (const analysis::TradeoffRate& q : p.rates)
       rates.push_back({{"rate", q.rate},
                        {"falsified", q.falsified},
+                       {"unresolved", q.unresolved},
                        {"best_robustness", Number(q.best_rho)},
-                       {"simulations", q.simulations}});
+                       {"simulations", q.simulations},
+                       {"runs", q.runs},
+                       {"runs_planned", q.runs_planned},
+                       {"simulations_per_run", q.budget}});
     const analysis::FalsifierResult& f = p.falsification;
     points.push_back(
         {{"energy_margin", p.margin.margin},
@@ -55,6 +59,7 @@ json TradeoffJson(const analysis::TradeoffResult& t) {
          {"rates", rates},
          {"slowest_unfalsified_rate", Number(p.slowest_unfalsified_rate)},
          {"fastest_violated_rate", Number(p.fastest_violated_rate)},
+         {"search_boundary", analysis::SearchBoundary(p)},
          {"wall_s", p.wall_s}});
   }
   return {{"falsify_budget", t.falsify_budget},
@@ -309,18 +314,15 @@ std::string TuneSummaryText(const analysis::TuneConfig& c, const analysis::TuneR
     t += Printf("  trade-off (%zu fits, falsification %ld simulations each, %d thread(s), %.1f s):\n",
                 r.tradeoff.points.size(), r.tradeoff.falsify_budget, r.tradeoff.threads,
                 r.tradeoff.wall_s);
-    t += Printf("  %10s %9s %9s %15s %12s %10s %10s %12s\n", "margin [J]", "E_A_max", "E_A_trans",
+    t += Printf("  %10s %9s %9s %15s %12s %10s %10s  %s\n", "margin [J]", "E_A_max", "E_A_trans",
                 analysis::ToString(r.main_metric), "speed_budget", "best rho", "violation",
-                "safe rate");
+                "search boundary (effort per rate)");
     for (const analysis::TradeoffPoint& p : r.tradeoff.points)
-      t += Printf("  %10.0f %9.0f %9.0f %15.4f %12.4f %10.4f %10s %12s%s\n", p.margin.margin,
+      t += Printf("  %10.0f %9.0f %9.0f %15.4f %12.4f %10.4f %10s  %s%s\n", p.margin.margin,
                   p.fit.fitted.E_A_max, p.fit.fitted.E_A_trans, p.metrics.Hard(r.main_metric),
                   p.metrics.Hard(Metric::kSpeedBudget), p.falsification.best.robustness.rho,
                   p.falsification.falsified ? "FOUND" : "none",
-                  (std::isfinite(p.slowest_unfalsified_rate) ? model::FormatFixed(p.slowest_unfalsified_rate, 0) + " Hz"
-                                                      : std::string("none"))
-                      .c_str(),
-                  p.chosen() ? "  (chosen)" : "");
+                  analysis::SearchBoundary(p).c_str(), p.chosen() ? "  (chosen)" : "");
   }
   if (!w.certify_verdict.empty())
     t += Printf("  certification of the chosen point: %s (%s/%s)\n",

@@ -126,6 +126,7 @@ int RunCertify(const CertifyOptions& o) {
   s.out_given = o.out_given;
   s.resume = o.resume;
   s.plots = o.plots;
+  s.threads = o.threads;
   const reports::Provenance provenance = reports::CurrentProvenance();
   std::string out;
   std::optional<analysis::Evidence> run =

@@ -99,6 +99,7 @@ std::optional<analysis::Evidence> RunCertifySession(
   co.out = out;
   co.experiments = s.experiments;
   co.rate_sweep = s.rate_sweep;
+  co.threads = s.threads;
   const std::string journal_path = out + "/" + reports::kCertifyJournalFile;
   const std::string note_path = out + "/" + reports::kIncompleteFile;
   std::unique_ptr<reports::JournalWriter> writer;

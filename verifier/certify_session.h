@@ -23,6 +23,7 @@ struct CertifySession {
   std::string junit;       ///< check's JUnit file (removed with the old outputs)
   bool plots{true};
   bool experiments{true}, rate_sweep{true};
+  int threads{0};          ///< of the rate search (0: every core)
 };
 
 /// Runs the certification in `s.out` (s.resume's folder when resuming) on

@@ -169,6 +169,9 @@ struct CertifyOptions {
   /// --resume DIR: finish the killed certify of DIR (its journal's units
   /// are not run again); "" for a new one.
   std::string resume;
+  /// Threads over the runs of the control-rate search (0: every core); the
+  /// evidence does not depend on it.
+  int threads{0};
 };
 /// The shipped config: the built-in M545 with AP+ (Table 1).
 std::string DefaultCertifyConfig();

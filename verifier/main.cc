@@ -436,6 +436,11 @@ int main(int argc, char** argv) {
       "holds are not run again; the evidence is an uninterrupted run's. Refused (exit 2, naming "
       "the key) if the config, its inputs, the options or the version differ. Writes into DIR";
   cert_cmd->add_option("--resume", cert.resume, resume_help);
+  cert_cmd->add_option("--threads", cert.threads,
+                       "Threads over the runs of the control-rate search; 0: every core (the "
+                       "evidence does not depend on it)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
 
   CheckOptions chk;
   auto* chk_cmd = app.add_subcommand(

@@ -6,6 +6,7 @@ add_library(apverify_certification
   energy_error.cc
   engine.cc
   invariants.cc
+  rate_sweep.cc
   run_watch.cc
   stages.cc
   verdict.cc

@@ -153,6 +153,8 @@ class ConfigParser {
                "must be at most " + model::FormatNumber(kMaxDurationS) + " s");
     return v;
   }
+  static constexpr int kMaxRateRuns = 64;  // the self-check runs twice probe_runs
+
   int PositiveInt(const YAML::Node& map, const std::string& key, const char* name, int fallback) {
     const int v = r_.Integer(map, key, name, fallback);
     if (v < 1) r_.Error(map[name], Dot(key, name), "must be an integer >= 1");
@@ -205,8 +207,8 @@ class ConfigParser {
     const std::string k = "rate_sweep";
     const YAML::Node n = root["rate_sweep"];
     if (!n.IsDefined()) return;
-    if (!r_.CheckMap(n, k, {"rates", "optimizer", "optimizers", "budget", "resolution",
-                            "max_probes", "required_rate"}))
+    if (!r_.CheckMap(n, k, {"rates", "optimizer", "optimizers", "budget", "runs", "probe_runs",
+                            "resolution", "max_probes", "required_rate"}))
       return;
     RateSweepPlan& s = c->rate_sweep;
     s.rates = r_.Numbers(n, k, "rates");
@@ -236,6 +238,14 @@ class ConfigParser {
         s.optimizers.push_back(o);
     }
     if (n["budget"].IsDefined()) s.budget = PositiveInt(n, k, "budget", 1);
+    for (auto [name, field] : {std::pair<const char*, int*>{"runs", &s.runs},
+                               {"probe_runs", &s.probe_runs}})
+      if (n[name].IsDefined()) {
+        *field = PositiveInt(n, k, name, *field);
+        if (*field > kMaxRateRuns)
+          r_.Error(n[name], Dot(k, name),
+                   "must be an integer >= 1 and <= " + std::to_string(kMaxRateRuns));
+      }
     if (n["resolution"].IsDefined()) {
       s.resolution = r_.Number(n, k, "resolution");
       if (std::isfinite(s.resolution) && !(s.resolution >= 0.01 && s.resolution <= 10))

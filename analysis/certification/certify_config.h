@@ -33,17 +33,25 @@ struct FalsificationPlan {
   }()};
 };
 
-/// The control-rate search, on the first falsification scenario: at every
-/// rate of the sweep the falsification plan's full search (its options,
-/// start states included where it searches them) with each optimizer, then a
-/// bisection between the fastest rate where a violation was found and the
-/// next rate where none was, each probe a full search, until the two are
-/// within `resolution` (relative).
+/// The control-rate search, on the first falsification scenario
+/// (analysis/certification/rate_search.h): at each rate several independent
+/// runs of the falsification benchmark's search, even runs the benchmark
+/// preset from the scenario's start, odd runs the falsification plan's own
+/// search (its space, the start searched where it searches it) with the
+/// preset's Nelder-Mead settings, each run stopping at its first violation
+/// and the rate at the first run whose violation replays. The sweep's rates
+/// get `runs`, the bisection probes between the fastest violated and the
+/// slowest clean rate `probe_runs`, the self-check of the slowest clean rate
+/// twice `probe_runs` with fresh seeds.
 struct RateSweepPlan {
   std::vector<double> rates;    ///< [Hz] > 0, ascending; empty: no sweep
-  /// Empty: the falsification plan's.
+  /// The runs' optimizers, run r the (r mod size)-th; empty: Nelder-Mead.
   std::vector<Optimizer> optimizers;
-  long budget{0};               ///< simulations per optimizer and rate; 0: the plan's
+  /// Simulations per run; 0: the benchmark's 300, or the falsification
+  /// plan's budget if larger.
+  long budget{0};
+  int runs{4};                  ///< per rate of the sweep
+  int probe_runs{8};            ///< per bisection probe; the self-check twice this
   double resolution{0.1};       ///< stop when slow / fast rate <= 1 + resolution
   int max_probes{4};            ///< bisection probes at most
   /// [Hz] the rate the real controller runs at: a violation found there or at

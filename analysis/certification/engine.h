@@ -28,6 +28,16 @@ struct CertificationOptions {
   std::string out;
   bool experiments{true};          ///< run the comparison experiments (if the config asks)
   bool rate_sweep{true};           ///< run the config's control-rate sweep
+  /// Threads over the runs of the rate search at one rate (0: every core);
+  /// the evidence does not depend on it.
+  int threads{0};
+};
+
+/// What a rate of the control-rate search is (rate_sweep.cc).
+enum class RateProbe {
+  kSweep,      ///< a rate of the config's sweep
+  kBisection,  ///< between the fastest violated and the slowest clean rate
+  kSelfCheck,  ///< the slowest clean rate again, fresh seeds, twice the runs
 };
 
 /// What one unit of a certification adds to the evidence. The units are
@@ -109,9 +119,9 @@ class Certification {
   EvidencePart RunFalsificationUnit(int unit, bool live) const;
   /// Stage 5: the falsification scenario at every rate of the sweep.
   void RunRateSweep();
-  /// Every optimizer's full search of `base` at `rate` [Hz] (one unit: its
-  /// part holds the rate's evidence and its counterexample).
-  EvidencePart SearchRate(const Scenario& base, double rate, bool probe) const;
+  /// The rate search's runs on `base` at `rate` [Hz] (one unit: its part
+  /// holds the rate's evidence and its counterexample, which replays).
+  EvidencePart SearchRate(const Scenario& base, double rate, RateProbe kind) const;
   /// The evidence with its verdict decided.
   Evidence Finish();
   const Evidence& evidence() const { return e_; }
@@ -130,7 +140,10 @@ class Certification {
   // rank, its lines are logged now).
   void Add(EvidencePart part, bool log);
   // SearchRate as a unit: recalled, or computed and committed; added.
-  void SearchRateUnit(const Scenario& base, double rate, bool probe);
+  void SearchRateUnit(const Scenario& base, double rate, RateProbe kind);
+  // The bisection between the fastest violated and the slowest clean rate,
+  // `*probes` counting the probes spent.
+  void Bisect(const Scenario& base, int* probes);
   const CertifyConfig& c_;
   // The config's tolerances, with the verified acceleration bound of the
   // enclosure set for the distance bound.

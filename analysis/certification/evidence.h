@@ -90,22 +90,47 @@ struct FalsificationEvidence {
   double wall_time_s{0};
   std::string counterexample_file;  ///< relative to the output folder; empty if none
   std::string replay_command;
+  /// A violation of the search that its replay (finer, and on the other
+  /// plant) did not reproduce: both rhos and why; no file written, the run
+  /// unresolved. Empty otherwise.
+  std::string disagreement;
 };
 
-/// One control rate of the search: every optimizer's full search there.
+/// One control rate of the search: independent runs of the rate search
+/// (analysis/certification/rate_search.h), in order, up to the first whose
+/// violation replays.
 struct RateEvidence {
   double rate{0};                ///< [Hz]
   bool probe{false};             ///< a bisection probe (not a rate of the config's sweep)
+  /// The self-check: the slowest clean rate searched again with fresh seeds
+  /// and twice the runs.
+  bool self_check{false};
   bool from_falsification{false};  ///< the falsification stage's result at the scenarios' rate
+  int runs{0};                   ///< runs counted (up to the deciding one)
+  int runs_planned{0};
+  long budget{0};                ///< simulations per run
   long simulations{0};
-  bool falsified{false};
+  bool falsified{false};         ///< a violation that replays
   double best_rho{NAN};
   Violation classification{Violation::kNone};
-  long uniform_samples{0};       ///< of random search, which the bound counts
+  long uniform_samples{0};       ///< uniformly drawn runs, which the bound counts
   double violation_probability_upper{NAN};
   std::string counterexample_file;  ///< relative to the output folder; empty if none
   std::string replay_command;
+  /// Violations of runs whose replay did not reproduce them (numerical
+  /// disagreements, both rhos in each); with none that replays the rate is
+  /// unresolved: neither violated nor clean.
+  std::vector<std::string> disagreements;
+  bool unresolved() const { return !falsified && !disagreements.empty(); }
+  bool clean() const { return !falsified && disagreements.empty(); }
 };
+
+/// The fastest rate of `rates` with a violation that replays (NaN: none).
+double FastestViolatedRate(const std::vector<RateEvidence>& rates);
+/// The slowest rate at which, and at every faster rate searched, every
+/// search was clean: no violation, none unresolved (NaN: not even the
+/// fastest).
+double SlowestCleanRate(const std::vector<RateEvidence>& rates);
 
 /// A robot's summary for the report.
 struct RobotSummary {

@@ -1,5 +1,5 @@
-// The certification's stages 3-5: the comparison experiments, the
-// falsification and the control-rate sweep.
+// The certification's stages 3 and 4: the comparison experiments and the
+// falsification (stage 5, the control-rate search, is rate_sweep.cc).
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -11,6 +11,7 @@
 #include "analysis/certification/engine.h"
 #include "analysis/certification/run_watch.h"
 #include "analysis/falsification/input_mapping.h"
+#include "analysis/falsification/rate_search.h"
 #include "analysis/falsification/search.h"
 #include "analysis/falsification/statistics.h"
 #include "analysis/simulation/simulator.h"
@@ -177,8 +178,14 @@ EvidencePart Certification::RunFalsificationUnit(int unit, bool live) const {
   f.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count() -
       t0;
+  // A violation counts only if its replay (finer, and on the other plant)
+  // reproduces it: no file is left that fails `apverify replay`.
+  Counterexample cx;
   if (res.falsified) {
-    Counterexample cx = MakeCounterexample(s, fo, res);
+    cx = MakeCounterexample(s, fo, res);
+    f.disagreement = ReplayDisagreement(cx, s, 5 * std::max(1.0, fp.search.max_wall_s));
+  }
+  if (res.falsified && f.disagreement.empty()) {
     cx.scenario_path = fs::absolute(s.source).string();
     f.counterexample_file = "counterexamples/" + std::to_string(u.scenario + 1) + "_" +
                             Sanitize(s.name) + "_" + ToString(optimizer) + "_run" +
@@ -192,6 +199,9 @@ EvidencePart Certification::RunFalsificationUnit(int unit, bool live) const {
                 ToString(res.classification));
   say(line);
   if (!f.replay_command.empty()) say("  counterexample: " + f.replay_command);
+  if (!f.disagreement.empty())
+    say("  not reproduced by its replay (numerical disagreement: " + f.disagreement +
+        "): no counterexample written, the run unresolved");
   part.falsification.push_back(f);
   if (res.best.x.size() == 0) return part;
 
@@ -259,131 +269,6 @@ void Certification::RunFalsification() {
       throw std::runtime_error("falsification run " + FalsificationKey(u) + " did not finish");
     Add(std::move(parts[u]), have[u] == 1);
   }
-}
-
-EvidencePart Certification::SearchRate(const Scenario& base, double rate, bool probe) const {
-  const FalsificationPlan& fp = c_.falsification;
-  const RateSweepPlan& rp = c_.rate_sweep;
-  Scenario s = base;
-  s.control_rate = rate;
-  s.sampled_data = maxima_;
-  EvidencePart part;
-  const auto say = [&](const std::string& line) {
-    part.log.push_back(line);
-    Stage(line);
-  };
-  RateEvidence re;
-  re.rate = rate;
-  re.probe = probe;
-  const std::vector<Optimizer>& optimizers = rp.optimizers.empty() ? fp.optimizers : rp.optimizers;
-  for (const Optimizer optimizer : optimizers) {
-    FalsifierOptions fo = fp.search;  // the plan's full search
-    fo.plant = PlantChoice::kFast;
-    fo.optimizer = optimizer;
-    fo.budget = rp.budget > 0 ? rp.budget : fp.search.budget;
-    // The same seed at every rate: the rates are compared on the same inputs.
-    fo.seed = DeriveSeed(c_.seed, model::Fnv1a64(std::string("rate_sweep/") + ToString(optimizer)));
-    char label[96];
-    std::snprintf(label, sizeof label, "rate %s Hz, %s", model::FormatNumber(rate).c_str(),
-                  ToString(optimizer));
-    Stage(std::string("control-rate search") + (probe ? " (bisection)" : "") + ": " + label +
-          ", " + std::to_string(fo.budget) + " simulations");
-    if (hooks_.on_search_progress)
-      fo.on_progress = [&](long done, double best) {
-        hooks_.on_search_progress(label, done, fo.budget, best);
-      };
-    const FalsifierResult res = Falsify(s, fo);
-    re.simulations += res.simulations;
-    if (optimizer == Optimizer::kRandom) {
-      re.uniform_samples += res.uniform_samples;
-      re.violation_probability_upper = res.violation_probability_upper;
-    }
-    if (!(res.best.robustness.rho >= re.best_rho)) re.best_rho = res.best.robustness.rho;
-    if (res.falsified && !re.falsified) {
-      re.falsified = true;
-      re.classification = res.classification;
-      re.counterexample_file = "counterexamples/rate_" + model::FormatNumber(rate) + "Hz_" +
-                               ToString(optimizer) + ".json";
-      re.replay_command = "apverify replay " + ShellQuote(o_.out + "/" + re.counterexample_file);
-      part.counterexamples.emplace_back(re.counterexample_file, MakeCounterexample(s, fo, res));
-    }
-    char line[200];
-    std::snprintf(line, sizeof line, "  %s after %ld simulations, best rho %.4f",
-                  res.falsified
-                      ? ("VIOLATION (" + std::string(ToString(res.classification)) + ")").c_str()
-                      : "no violation found",
-                  res.simulations, res.best.robustness.rho);
-    say(line);
-    if (res.falsified) break;  // one violation decides the rate
-  }
-  part.rates.push_back(re);
-  return part;
-}
-
-void Certification::SearchRateUnit(const Scenario& base, double rate, bool probe) {
-  const std::string key =
-      "rate/" + model::FormatNumber(rate) + (probe ? "/bisection" : "/sweep");
-  EvidencePart part;
-  if (Recall(key, &part)) {
-    Stage("control-rate search: " + model::FormatNumber(rate) + " Hz from the journal");
-    Add(std::move(part), true);
-    return;
-  }
-  part = SearchRate(base, rate, probe);
-  Commit(key, &part);
-  Add(std::move(part), false);
-}
-
-void Certification::RunRateSweep() {
-  const FalsificationPlan& fp = c_.falsification;
-  const RateSweepPlan& rp = c_.rate_sweep;
-  e_.required_rate = rp.required_rate;
-  if (rp.rates.empty() || fp.scenarios.empty()) return;
-  // Searched on the fast plant (the same model, checked against Simbody);
-  // each counterexample names its scenario, which replays on Simbody.
-  FalsifierOptions fast = fp.search;
-  fast.plant = PlantChoice::kFast;
-  const Scenario base = SearchScenario(fp.scenarios.front(), fast);
-  for (double rate : rp.rates) SearchRateUnit(base, rate, false);
-  // The falsification stage searched the same scenario at its own rate: its
-  // violation there is a violation of that rate (one story per report).
-  for (const FalsificationEvidence& f : e_.falsification)
-    if (f.falsified && f.scenario == base.name) {
-      RateEvidence re;
-      re.rate = base.control_rate;
-      re.from_falsification = true;
-      re.falsified = true;
-      re.best_rho = f.best_rho;
-      re.classification = f.classification;
-      re.simulations = f.simulations;
-      re.counterexample_file = f.counterexample_file;
-      re.replay_command = f.replay_command;
-      e_.rate_sweep.push_back(re);
-      break;
-    }
-  const auto by_rate = [](const RateEvidence& a, const RateEvidence& b) { return a.rate < b.rate; };
-  std::stable_sort(e_.rate_sweep.begin(), e_.rate_sweep.end(), by_rate);
-  // Bisection between the fastest falsified rate and the next unfalsified.
-  for (int probe = 0; probe < rp.max_probes; ++probe) {
-    double fast = NAN, slow = NAN;  // falsified below, unfalsified above
-    for (const RateEvidence& r : e_.rate_sweep)
-      if (r.falsified) fast = r.rate;
-    if (!std::isfinite(fast)) break;
-    for (const RateEvidence& r : e_.rate_sweep)
-      if (r.rate > fast && !r.falsified) {
-        slow = r.rate;
-        break;
-      }
-    if (!std::isfinite(slow) || slow / fast <= 1 + rp.resolution) break;
-    const double mid = std::round(std::sqrt(fast * slow));
-    if (mid <= fast || mid >= slow) break;
-    SearchRateUnit(base, mid, true);
-    std::stable_sort(e_.rate_sweep.begin(), e_.rate_sweep.end(), by_rate);
-  }
-  for (const RateEvidence& r : e_.rate_sweep)
-    if (r.falsified) e_.fastest_falsified_rate = r.rate;
-  for (auto it = e_.rate_sweep.rbegin(); it != e_.rate_sweep.rend() && !it->falsified; ++it)
-    e_.slowest_unfalsified_rate = it->rate;
 }
 
 }  // namespace apverify::analysis

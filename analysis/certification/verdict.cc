@@ -124,7 +124,12 @@ void DecideVerdict(Evidence* e) {
       e->reasons.push_back(run + std::to_string(f.numerical_failures) +
                            " simulations did not complete (integrator failure or wall-clock "
                            "limit): inconclusive");
-    if (f.falsified)
+    if (f.falsified && !f.disagreement.empty())
+      e->reasons.push_back(run + "a violation after " + std::to_string(f.simulations) +
+                           " simulations that its replay does not reproduce (numerical "
+                           "disagreement: " + f.disagreement + "): unresolved, no counterexample "
+                           "written");
+    else if (f.falsified)
       e->reasons.push_back(run + ToString(f.classification) + " violation, rho = " +
                            model::FormatSignificant(f.best_rho) + " after " + std::to_string(f.simulations) +
                            " simulations; replay: " + f.replay_command);
@@ -133,13 +138,19 @@ void DecideVerdict(Evidence* e) {
   // faster rate fails (one found only at slower rates is reported, not a
   // failure of that rate).
   if (std::isfinite(e->required_rate))
-    for (const RateEvidence& r : e->rate_sweep)
+    for (const RateEvidence& r : e->rate_sweep) {
       if (r.falsified && !r.from_falsification && r.rate >= e->required_rate)
         e->reasons.push_back("control rate " + model::FormatNumber(r.rate) + " Hz (required: " +
                              model::FormatNumber(e->required_rate) + " Hz or faster): " +
                              ToString(r.classification) + " violation, rho = " +
                              model::FormatSignificant(r.best_rho) +
                              (r.replay_command.empty() ? "" : "; replay: " + r.replay_command));
+      else if (r.unresolved() && r.rate >= e->required_rate)
+        e->reasons.push_back("control rate " + model::FormatNumber(r.rate) + " Hz (required: " +
+                             model::FormatNumber(e->required_rate) + " Hz or faster): " +
+                             "unresolved, violations its replay does not reproduce (" +
+                             r.disagreements.front() + ")");
+    }
   if (e->floor.lowered) {
     const EvidenceFloor& fl = e->floor;
     e->not_shown.push_back(

@@ -10,6 +10,7 @@ add_library(apverify_falsification
   options.cc
   options_yaml.cc
   random_search.cc
+  rate_search.cc
   replay.cc
   robustness.cc
   sampled_data_gate.cc

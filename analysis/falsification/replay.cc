@@ -56,8 +56,12 @@ std::vector<std::string> StaleFields(const Counterexample& c, const Scenario& s,
     st.push_back(field + ": recorded " + was + ", now " + now);
   };
   const InputHashes now = HashInputs(s);
-  if (c.scenario_hash.empty() && c.robot_hash.empty())
-    st.push_back("inputs: not recorded (a file written before inputs were hashed)");
+  // The file reader refuses a missing hash; a record built in memory without
+  // one cannot be checked against its inputs either.
+  for (const auto& [field, hash] : {std::pair<const char*, const std::string&>{"scenario_hash", c.scenario_hash},
+                                    {"robot_hash", c.robot_hash},
+                                    {"params_hash", c.params_hash}})
+    if (hash.empty()) st.push_back(std::string("inputs.") + field + ": not recorded");
   if (!c.scenario_hash.empty() && c.scenario_hash != now.scenario)
     add("inputs.scenario_hash (the scenario file " + c.scenario_path + ")", c.scenario_hash,
         now.scenario);
@@ -131,11 +135,16 @@ double RhoTolerance(double accuracy, double steps) {
 }
 
 ReplayResult Replay(const Counterexample& c, const std::string& file, const ReplayOptions& o) {
+  Scenario as_is = LoadScenario(c.scenario_path);  // the source of truth
+  AttachSampledData(&as_is);  // classified as the search classified it
+  return ReplayAgainst(c, as_is, file, o);
+}
+
+ReplayResult ReplayAgainst(const Counterexample& c, const Scenario& as_is,
+                           const std::string& file, const ReplayOptions& o) {
   ReplayResult out;
-  const Scenario as_is = LoadScenario(c.scenario_path);  // the source of truth
   out.stale = StaleFields(c, as_is, o, &out.params_match);
-  out.scenario = Finer(as_is);
-  AttachSampledData(&out.scenario);  // classified as the search classified it
+  out.scenario = Finer(as_is);  // its sampled-data maxima (or none) kept
   const Scenario& scenario = out.scenario;
   const model::RobotModel& model = *scenario.model;
   std::unique_ptr<InputMapping> mapping_ptr;

@@ -69,4 +69,11 @@ double RhoTolerance(double accuracy, double steps);
 ReplayResult Replay(const Counterexample& c, const std::string& file,
                     const ReplayOptions& options = {});
 
+/// Replay against `as_is`, the scenario the file would define, classified
+/// with its sampled-data maxima (Replay attaches them; none: no run is class
+/// precondition by the sampled-data bound): what a search checks before it
+/// writes a counterexample, so that no file it leaves fails Replay.
+ReplayResult ReplayAgainst(const Counterexample& c, const Scenario& as_is,
+                           const std::string& file, const ReplayOptions& options = {});
+
 }  // namespace apverify::analysis

@@ -8,7 +8,9 @@
 #include <stdexcept>
 #include <thread>
 
+#include "analysis/falsification/rate_search.h"
 #include "analysis/falsification/statistics.h"
+#include "model/number_format.h"
 #include "model/file_hash.h"
 
 namespace apverify::analysis {
@@ -52,22 +54,33 @@ TradeoffPoint RunPoint(const TuneConfig& c, const ReachabilitySetup& setup,
   s.method = Method::kApPlus;
   s.params.ap_plus = out.fit.fitted;
   out.falsification = Falsify(s, fo);
-  // The listed rates and the scenario's own (its falsification above).
+  // The listed rates and the scenario's own, each searched as certify's rate
+  // search searches a rate: independent runs, every violation replayed.
   std::vector<double> rates = c.tradeoff.rates;
   if (s.control_rate > 0 && std::find(rates.begin(), rates.end(), s.control_rate) == rates.end())
     rates.insert(std::upper_bound(rates.begin(), rates.end(), s.control_rate), s.control_rate);
+  RateSearchOptions ro;
+  ro.search = fo;
+  ro.budget = c.tradeoff.falsify_budget;
+  ro.runs = c.tradeoff.rate_runs;
+  ro.master_seed = seed;  // the same inputs at every point and rate
+  ro.label = "tradeoff/rate";
+  ro.threads = 1;         // the points run in parallel
   for (double rate : rates) {
-    if (rate == s.control_rate) {
-      out.rates.push_back({rate, out.falsification.falsified,
-                           out.falsification.best.robustness.rho, out.falsification.simulations});
-      continue;
-    }
-    Scenario at_rate = s;
-    at_rate.control_rate = rate;
-    const FalsifierResult r = Falsify(at_rate, fo);
-    out.rates.push_back({rate, r.falsified, r.best.robustness.rho, r.simulations});
+    const RateSearchResult r = SearchAtRate(s, rate, ro);
+    TradeoffRate q;
+    q.rate = rate;
+    q.falsified = r.falsified();
+    q.unresolved = !r.falsified() && !r.disagreements().empty();
+    q.best_rho = r.best_rho;
+    q.simulations = r.simulations;
+    q.runs = static_cast<int>(r.runs.size());
+    q.runs_planned = ro.runs;
+    q.budget = ro.budget;
+    out.rates.push_back(q);
   }
-  for (auto it = out.rates.rbegin(); it != out.rates.rend() && !it->falsified; ++it)
+  for (auto it = out.rates.rbegin();
+       it != out.rates.rend() && !it->falsified && !it->unresolved; ++it)
     out.slowest_unfalsified_rate = it->rate;
   for (auto it = out.rates.rbegin(); it != out.rates.rend(); ++it) {
     if (it->falsified) {
@@ -91,6 +104,19 @@ std::string PointLine(const TradeoffPoint& p, size_t done, size_t total) {
 }
 
 }  // namespace
+
+std::string SearchBoundary(const TradeoffPoint& p) {
+  if (p.rates.empty()) return "not searched";
+  const TradeoffRate& q = p.rates.back();
+  const std::string effort = std::to_string(q.runs_planned) + " runs x " +
+                             std::to_string(q.budget) + " simulations";
+  const auto hz = [](double r) { return model::FormatNumber(r); };
+  if (!std::isfinite(p.slowest_unfalsified_rate)) return "no clean rate (" + effort + ")";
+  if (!std::isfinite(p.fastest_violated_rate))
+    return "none violated from " + hz(p.slowest_unfalsified_rate) + " Hz (" + effort + ")";
+  return "(" + hz(p.fastest_violated_rate) + ", " + hz(p.slowest_unfalsified_rate) + "] Hz (" +
+         effort + ")";
+}
 
 std::vector<TradeoffMargin> TradeoffMargins(const TuneConfig& c) {
   std::vector<TradeoffMargin> out;

@@ -41,12 +41,16 @@ struct TradeoffMargin {
 /// Empty if the config has no tradeoff block.
 std::vector<TradeoffMargin> TradeoffMargins(const TuneConfig& config);
 
-/// The falsification at one control rate of a point.
+/// The rate search at one control rate of a point (SearchAtRate: its runs,
+/// every violation replayed before it counts).
 struct TradeoffRate {
   double rate{0};  ///< [Hz]
-  bool falsified{false};
+  bool falsified{false};   ///< a violation that replays
+  bool unresolved{false};  ///< violations only that do not replay
   double best_rho{NAN};
   long simulations{0};
+  int runs{0}, runs_planned{0};
+  long budget{0};          ///< simulations per run
 };
 
 /// One point of the curve.
@@ -58,14 +62,19 @@ struct TradeoffPoint {
   /// tradeoff.rates and the scenario's own rate (whose entry is
   /// `falsification`), ascending.
   std::vector<TradeoffRate> rates;
-  /// The slowest rate of the list with no violation found there and at every
-  /// faster rate of it (NaN: none), as certify's sweep reports it.
+  /// The slowest rate of the list at which, and at every faster rate of it,
+  /// the search was clean (no violation, none unresolved; NaN: none), as
+  /// certify's rate search reports it.
   double slowest_unfalsified_rate{NAN};
   /// The fastest rate of the list at which a violation was found (NaN: none).
   double fastest_violated_rate{NAN};
   double wall_s{0};
   bool chosen() const { return margin.source == MarginSource::kChosen; }
 };
+
+/// The point's search boundary with its effort: "(F, S] Hz, R runs x N
+/// simulations", "none violated from S Hz (...)" or "no clean rate".
+std::string SearchBoundary(const TradeoffPoint& point);
 
 struct TradeoffResult {
   std::vector<TradeoffPoint> points;  ///< TradeoffMargins' order (largest margin first)

@@ -370,7 +370,8 @@ class TuneParser {
   void Tradeoff(const YAML::Node& root, TuneConfig* c) {
     const YAML::Node n = r_.Child(root, "", "tradeoff", false);
     const std::string k = "tradeoff";
-    if (!n.IsDefined() || !r_.CheckMap(n, k, {"margins", "falsify_budget", "rates"})) return;
+    if (!n.IsDefined() || !r_.CheckMap(n, k, {"margins", "falsify_budget", "rates", "rate_runs"}))
+      return;
     TradeoffSpec& t = c->tradeoff;
     const auto list = [&](const char* name, bool required, bool descending) {
       std::vector<double> v = r_.Numbers(n, k, name, -1, required);
@@ -393,6 +394,9 @@ class TuneParser {
     t.falsify_budget = r_.Integer(n, k, "falsify_budget", static_cast<int>(t.falsify_budget));
     if (t.falsify_budget < 1) r_.Error(n["falsify_budget"], Dot(k, "falsify_budget"), "must be >= 1");
     if (n["rates"].IsDefined()) t.rates = list("rates", false, false);
+    t.rate_runs = r_.Integer(n, k, "rate_runs", t.rate_runs);
+    if (!(t.rate_runs >= 1 && t.rate_runs <= 64))
+      r_.Error(n["rate_runs"], Dot(k, "rate_runs"), "must be an integer >= 1 and <= 64");
   }
 
   // Rules across sections: every objective has its data, the start is feasible.

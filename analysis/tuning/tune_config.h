@@ -30,9 +30,13 @@ struct TradeoffSpec {
   /// [J] the energy margins V_c_hat - E_A,max to fit at, > 0, strictly
   /// descending; empty: no trade-off.
   std::vector<double> margins;
-  /// Simulations of each point's falsification and of each of its rates.
+  /// Simulations of each point's falsification and of each run at each of
+  /// its rates.
   long falsify_budget{20};
-  std::vector<double> rates;  ///< [Hz] control rates tried at each point, strictly ascending
+  /// [Hz] control rates searched at each point (the scenario's own added),
+  /// strictly ascending: certify's rate search at each (SearchAtRate).
+  std::vector<double> rates;
+  int rate_runs{2};           ///< independent runs per rate, 1 to 64
 };
 
 /// A loaded tune config.

@@ -54,6 +54,9 @@ class CounterexampleIo : public ::testing::Test {
     c.times = {0, 1};
     c.torques = {Eigen::VectorXd::Zero(5), Eigen::VectorXd::Zero(5)};
     c.expected_rho = -0.1;
+    c.scenario_hash = "fnv1a64:0123456789abcdef";
+    c.robot_hash = "fnv1a64:fedcba9876543210";
+    c.params_hash = "fnv1a64:00112233aabbccdd";
     return c;
   }
   std::string Write(const std::string& text, const std::string& name = "cex.json") const {
@@ -78,6 +81,26 @@ TEST_F(CounterexampleIo, ValidReadsBack) {
   EXPECT_EQ(c.space.control_points, 2);
   EXPECT_EQ(c.x.size(), 10);
   EXPECT_EQ(c.control_rate, 1000);
+}
+
+// A counterexample with one input hash deleted (or emptied) skipped that
+// input's stale check on replay (issue 34): each is required, by name.
+TEST_F(CounterexampleIo, EveryInputHashIsRequired) {
+  for (const char* field : {"scenario_hash", "robot_hash", "params_hash"}) {
+    json j = ValidJson();
+    j["inputs"].erase(field);
+    EXPECT_THAT(ErrorOf(j), AllOf(HasSubstr("cex.json: key inputs."), HasSubstr(field),
+                                  HasSubstr("is missing")))
+        << field;
+    j = ValidJson();
+    j["inputs"][field] = "";
+    EXPECT_THAT(ErrorOf(j), AllOf(HasSubstr(std::string("key inputs.") + field + " = \"\""),
+                                  HasSubstr("must be the input's hash")))
+        << field;
+  }
+  json j = ValidJson();
+  j.erase("inputs");
+  EXPECT_THAT(ErrorOf(j), HasSubstr("cex.json: key inputs is missing"));
 }
 
 // 100,000 levels of nesting overflowed the stack (a dump() on the error path

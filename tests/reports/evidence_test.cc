@@ -1,4 +1,5 @@
 // The evidence's verdict rule and its JSON, JUnit and HTML renderings.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -24,40 +25,84 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 
 // Each rate claim says what the search showed and nothing more: a violation
-// with its class and rho; no violation with the simulations spent, and the
-// 95 % bound only where uniform samples were drawn; never "safe".
+// with its class, rho, the run that found it and the effort; no violation
+// with the effort spent ("R runs x N simulations"), and the 95 % bound only
+// where uniform samples were drawn; a violation that did not replay leaves
+// the rate unresolved; the self-check's finding says the first search missed
+// it; never "safe".
 TEST(RateClaims, WordingMatchesTheEvidence) {
   analysis::RateEvidence hit;
   hit.rate = 100;
   hit.falsified = true;
-  hit.simulations = 5;
+  hit.runs = 2;  // run 1 decided
+  hit.runs_planned = 4;
+  hit.budget = 300;
+  hit.simulations = 305;
   hit.best_rho = -0.0396;
   hit.classification = analysis::Violation::kGuarantee;
-  EXPECT_EQ(RateClaim(hit), "violation found at 100 Hz (guarantee, rho -0.0396) after 5 simulations");
+  EXPECT_EQ(RateClaim(hit),
+            "violation found at 100 Hz (guarantee, rho -0.0396) after 305 simulations (run 1 of "
+            "up to 4 runs x 300 simulations; its replay reproduces it)");
   analysis::RateEvidence none;
   none.rate = 1000;
-  none.simulations = 120;
+  none.runs = none.runs_planned = 4;
+  none.budget = 300;
+  none.simulations = 1200;
   none.best_rho = 0.1555;
-  EXPECT_EQ(RateClaim(none), "no violation found at 1000 Hz in 120 simulations (best rho 0.1555)");
+  EXPECT_EQ(RateClaim(none),
+            "no violation found at 1000 Hz in 4 runs x 300 simulations (1200 simulations, best "
+            "rho 0.1555)");
   none.uniform_samples = 60;
   none.violation_probability_upper = 0.0487;
   EXPECT_THAT(RateClaim(none), HasSubstr("; 95 % bound on the violation probability of a uniform "
                                          "input: 0.0487 (60 uniform samples)"));
+  analysis::RateEvidence odd = none;
+  odd.rate = 500;
+  odd.disagreements = {"run 0 (seed 7): searched rho -0.05 ..."};
+  EXPECT_TRUE(odd.unresolved());
+  EXPECT_FALSE(odd.clean());
+  EXPECT_EQ(RateClaim(odd),
+            "unresolved at 500 Hz: 1 violation(s) in 4 runs x 300 simulations that their replay "
+            "does not reproduce (numerical disagreement), none that it does");
   Evidence e;
   test::GivePassingPrecondition(&e);
   EXPECT_EQ(RateBoundaryClaim(e), "no control-rate search was run");
   e.rate_sweep = {hit, none};
   e.fastest_falsified_rate = 100;
   e.slowest_unfalsified_rate = 1000;
+  EXPECT_THAT(RateBoundaryClaim(e), HasSubstr("none found at 1000 Hz (4 runs x 300 simulations) "
+                                              "nor at any faster rate searched"));
   EXPECT_THAT(RateBoundaryClaim(e), HasSubstr("lies in (100, 1000] Hz"));
   EXPECT_THAT(RateBoundaryClaim(e), HasSubstr("not a proof of safety"));
+  // The self-check at the slowest clean rate: its effort beside the first's.
+  analysis::RateEvidence check = none;
+  check.self_check = true;
+  check.runs = check.runs_planned = 16;
+  e.rate_sweep.push_back(check);
+  EXPECT_THAT(RateBoundaryClaim(e),
+              HasSubstr("(4 runs x 300 simulations and 16 runs x 300 simulations of the "
+                        "self-check (fresh seeds))"));
+  e.rate_sweep.pop_back();
   e.fastest_falsified_rate = NAN;
   EXPECT_THAT(RateBoundaryClaim(e), HasSubstr("no violation found at any rate searched (100 to "
-                                              "1000 Hz)"));
+                                              "1000 Hz"));
   e.fastest_falsified_rate = 1000;
   e.slowest_unfalsified_rate = NAN;
   EXPECT_THAT(RateBoundaryClaim(e),
-              HasSubstr("a violation was found at the fastest rate searched (1000 Hz)"));
+              HasSubstr("a violation (or an unresolved search) at the fastest rate searched "
+                        "(1000 Hz)"));
+  // A violation the self-check found: the first search missed it.
+  analysis::RateEvidence missed = hit;
+  missed.rate = 200;
+  missed.self_check = true;
+  missed.runs_planned = 16;
+  EXPECT_THAT(RateClaim(missed), HasSubstr("of the self-check (fresh seeds, twice the runs)"));
+  EXPECT_THAT(RateClaim(missed), HasSubstr(": the first search missed it"));
+  e.rate_sweep = {hit, missed, none};
+  e.fastest_falsified_rate = 200;
+  e.slowest_unfalsified_rate = 1000;
+  EXPECT_THAT(RateBoundaryClaim(e), HasSubstr("the self-check found violations the first search "
+                                              "missed at 200 Hz and the boundary moved"));
   // Below a rate with a violation, a rate whose search found none is no
   // better: one story per report.
   auto slow = none;
@@ -69,6 +114,32 @@ TEST(RateClaims, WordingMatchesTheEvidence) {
   EXPECT_EQ(RateClaim(none, 100), RateClaim(none));  // faster than the violation: as it is
   for (const std::string& t : {RateClaim(hit), RateClaim(none), RateBoundaryClaim(e)})
     EXPECT_THAT(t, Not(HasSubstr("safe rate"))) << t;
+}
+
+// The boundary's two ends from the evidence: the fastest rate with a
+// violation that replays, and the slowest rate at which and above which
+// every search was clean (an unresolved or violated entry at a rate, the
+// self-check's included, makes it not clean).
+TEST(RateClaims, BoundaryEndsFollowEveryEntryOfARate) {
+  const auto at = [](double rate, bool falsified) {
+    analysis::RateEvidence r;
+    r.rate = rate;
+    r.falsified = falsified;
+    return r;
+  };
+  std::vector<analysis::RateEvidence> v = {at(50, true), at(100, false), at(200, false),
+                                           at(400, false)};
+  EXPECT_EQ(analysis::FastestViolatedRate(v), 50);
+  EXPECT_EQ(analysis::SlowestCleanRate(v), 100);
+  v.push_back(at(100, true));  // the self-check at 100 Hz found one
+  EXPECT_EQ(analysis::FastestViolatedRate(v), 100);
+  EXPECT_EQ(analysis::SlowestCleanRate(v), 200);
+  analysis::RateEvidence odd = at(400, false);
+  odd.disagreements = {"run 3: ..."};
+  v.push_back(odd);  // 400 Hz unresolved: nothing below it counts as clean
+  EXPECT_EQ(analysis::FastestViolatedRate(v), 100);
+  EXPECT_TRUE(std::isnan(analysis::SlowestCleanRate(v)));
+  EXPECT_TRUE(std::isnan(analysis::FastestViolatedRate({at(10, false)})));
 }
 
 TEST(Base64, Rfc4648TestVectors) {

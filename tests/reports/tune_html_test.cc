@@ -63,7 +63,8 @@ analysis::TradeoffPoint Point(double margin, bool chosen, bool falsified, double
   p.falsification.best.robustness.rho = falsified ? -0.25 : 0.125;
   p.falsification.classification =
       falsified ? analysis::Violation::kGuarantee : analysis::Violation::kNone;
-  p.rates = {{100, true, -0.5, 2}, {1000, falsified, p.falsification.best.robustness.rho, 2}};
+  p.rates = {{100, true, false, -0.5, 2, 1, 2, 2},
+             {1000, falsified, false, p.falsification.best.robustness.rho, 4, 2, 2, 2}};
   p.fastest_violated_rate = falsified ? 1000 : 100;
   p.slowest_unfalsified_rate = falsified ? NAN : 1000;
   return p;
@@ -121,6 +122,11 @@ TEST(TuneReportHtmlTest, TablesMarkTheChosenAndTheViolatedPoints) {
   EXPECT_THAT(rows[2], HasSubstr("<td class=\"fail violation\">VIOLATION (guarantee)</td>"));
   EXPECT_THAT(rows[2], HasSubstr("-0.25 ✗"));
   EXPECT_THAT(t, HasSubstr("<th>rho at 100 Hz</th><th>rho at 1000 Hz</th>"));
+  // The search boundary with its effort, never a "safe rate".
+  EXPECT_THAT(t, HasSubstr("<th>search boundary (effort per rate)</th>"));
+  EXPECT_THAT(rows[0], HasSubstr("(100, 1000] Hz (2 runs x 2 simulations)"));
+  EXPECT_THAT(rows[2], HasSubstr("no clean rate (2 runs x 2 simulations)"));
+  EXPECT_THAT(h, Not(HasSubstr("safe rate")));
 }
 
 }  // namespace

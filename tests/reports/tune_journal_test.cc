@@ -141,7 +141,7 @@ TEST(TuneJournal, TradeoffPointRoundTripsExactly) {
   p.metrics.smooth[4] = NAN;
   p.metrics.simulations = 33;
   p.falsification = SomeResult();
-  p.rates = {{10, true, -0.25, 3}, {1000, false, 0.0654, 15}};
+  p.rates = {{10, true, false, -0.25, 3, 1, 2, 15}, {1000, false, true, 0.0654, 15, 2, 2, 15}};
   p.slowest_unfalsified_rate = 1000;
   p.fastest_violated_rate = 10;
   p.wall_s = 2.5;
@@ -172,6 +172,10 @@ TEST(TuneJournal, TradeoffPointRoundTripsExactly) {
   ASSERT_EQ(q.rates.size(), 2u);
   EXPECT_TRUE(q.rates[0].falsified);
   EXPECT_EQ(q.rates[1].simulations, 15);
+  EXPECT_TRUE(q.rates[1].unresolved);
+  EXPECT_EQ(q.rates[0].runs, 1);
+  EXPECT_EQ(q.rates[1].runs_planned, 2);
+  EXPECT_EQ(q.rates[1].budget, 15);
   EXPECT_EQ(q.slowest_unfalsified_rate, 1000);
   EXPECT_EQ(q.fastest_violated_rate, 10);
   EXPECT_EQ(TradeoffPointToJson(q).dump(), TradeoffPointToJson(p).dump());

@@ -180,7 +180,9 @@ TEST_F(CertifyResumeTest, ResumeIsRefusedForAnotherConfigFolderOrNoJournal) {
   const auto again = Apverify("certify '" + config.string() + "' --no-plots --resume '" +
                               out.string() + "'");
   ASSERT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_THAT(again.err, HasSubstr("5 units from the journal"));
+  // The suite, the experiments, the falsification run, two rates and the
+  // self-check of the slowest clean one.
+  EXPECT_THAT(again.err, HasSubstr("6 units from the journal"));
   EXPECT_THAT(again.err, HasSubstr("falsification: 1 of 1 runs from the journal"));
   // No experiment, no rate search started (their start lines are not journaled).
   EXPECT_THAT(again.err, Not(HasSubstr("(AP and AP+)")));

@@ -24,6 +24,7 @@ using ::testing::Not;
 namespace fs = std::filesystem;
 
 const std::string kQuick = std::string(APVERIFY_TEST_DATA_DIR) + "/certify/quick.yaml";
+const std::string kSelfCheck = std::string(APVERIFY_TEST_DATA_DIR) + "/certify/self_check.yaml";
 const std::string kDefault = std::string(APVERIFY_SCENARIO_DIR) + "/certify/m545_ap_plus.yaml";
 const std::string kMutant =
     std::string(APVERIFY_SCENARIO_DIR) + "/certify/m545_mutant_energy_ceiling.yaml";
@@ -112,7 +113,12 @@ TEST_F(CertifyTest, QuickConfigPassesWithCompleteEvidence) {
       EXPECT_EQ(run["exact_distance"]["verdict"], "pass") << run["name"];
     }
   }
-  EXPECT_EQ(e["rate_sweep"]["rates"].size(), 2u);
+  // 50 and 1000 Hz, and the self-check of the slowest clean rate (50 Hz:
+  // two runs of two simulations find nothing there either).
+  ASSERT_EQ(e["rate_sweep"]["rates"].size(), 3u);
+  EXPECT_TRUE(e["rate_sweep"]["rates"][1]["self_check"]) << e["rate_sweep"]["rates"][1];
+  EXPECT_EQ(e["rate_sweep"]["rates"][1]["control_rate"], 50);
+  EXPECT_EQ(e["rate_sweep"]["rates"][1]["runs_planned"], 2);
   EXPECT_EQ(e["falsification"][0]["uniform_samples"], 4);
   EXPECT_LT(e["falsification"][0]["violation_probability_upper_95"].get<double>(), 1.0);
 
@@ -122,10 +128,12 @@ TEST_F(CertifyTest, QuickConfigPassesWithCompleteEvidence) {
   EXPECT_THAT(junit, HasSubstr("name=\"energy_bound\""));
   EXPECT_THAT(junit, HasSubstr("name=\"dissipation\""));
   // 1 precondition + 8 runs x 9 cases (7 invariants, the exact distance, the
-  // continuous-time distance bound) + 1 falsification run + 2 control rates
-  // + 8 claims (the sampled-data precondition, the 5 deciding runs' distance
-  // bounds, the falsification's, the rate boundary's).
-  EXPECT_THAT(junit, HasSubstr("tests=\"84\""));
+  // continuous-time distance bound) + 1 falsification run
+  // + 3 control rates (the self-check's included) + 8 claims (the
+  // sampled-data precondition, the 5 deciding runs' distance bounds, the
+  // falsification's, the rate boundary's).
+  EXPECT_THAT(junit, HasSubstr("tests=\"85\""));
+  EXPECT_THAT(junit, HasSubstr("name=\"rate_50Hz_self_check\""));
   EXPECT_THAT(junit, HasSubstr("<system-out>proved under S1 (checked), S3 (checked), S4 "
                                "(assumed): AP+ keeps E_A &lt; V_c_hat = 8000 J"));
   // The bound of every run: positive, and said so in its words, in both files.
@@ -214,6 +222,62 @@ TEST_F(CertifyTest, MutantConfigFailsWithReplayableCounterexample) {
   EXPECT_TRUE(j["reproduced"]);
   EXPECT_LE(j["robustness"].get<double>(), 0.0);
   EXPECT_LE(j["exact_min_distance"].get<double>(), 1e-9);
+}
+
+// A deliberately weak rate search (1 run of 3 simulations per rate) misses
+// the violations at 50 Hz; the self-check (fresh seeds, twice the probes'
+// runs) finds them and the boundary moves, said so in the claim. Every
+// counterexample certify leaves in its folder (here one per violated rate)
+// replays as reproduced: each was replayed before it was written.
+TEST_F(CertifyTest, SelfCheckCorrectsAWeakFirstSearchAndEveryCounterexampleReplays) {
+  const fs::path out = dir_ / "out";
+  const auto r = Apverify("certify '" + kSelfCheck + "' --no-plots --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const json e = Json(out / "evidence.json");
+  const json& rates = e["rate_sweep"]["rates"];
+  bool swept_clean = false, corrected = false;
+  for (const json& x : rates) {
+    if (x["control_rate"] == 50 && !x["self_check"].get<bool>())
+      swept_clean = !x["falsified"].get<bool>();
+    if (x["control_rate"] == 50 && x["self_check"].get<bool>())
+      corrected = x["falsified"].get<bool>();
+  }
+  EXPECT_TRUE(swept_clean) << "the weak first search finds nothing at 50 Hz: " << rates;
+  EXPECT_TRUE(corrected) << "the self-check finds a violation there: " << rates;
+  EXPECT_GT(e["rate_sweep"]["fastest_falsified_rate"].get<double>(), 50) << "the boundary moved";
+  EXPECT_THAT(e["rate_sweep"]["boundary"].get<std::string>(),
+              HasSubstr("the self-check found violations the first search missed at 50 Hz"));
+  // Every counterexample file under the folder, through `apverify replay`.
+  int files = 0;
+  for (const auto& f : fs::directory_iterator(out / "counterexamples")) {
+    if (f.path().extension() != ".json") continue;
+    ++files;
+    const auto rep = Apverify("replay '" + f.path().string() + "' --json");
+    EXPECT_EQ(rep.exit_code, 0) << f.path() << rep.out << rep.err;
+    if (rep.exit_code != 0) continue;
+    const json j = json::parse(rep.out);
+    EXPECT_EQ(j["status"], "reproduced") << f.path() << j.dump(1);
+  }
+  EXPECT_GE(files, 2) << "a config that finds several";
+  // One of them with an input hash deleted: refused (exit 2, naming the
+  // field), not replayed without that stale check.
+  std::string named;
+  for (const json& x : rates)
+    if (named.empty()) named = x["counterexample"].get<std::string>();
+  ASSERT_FALSE(named.empty()) << rates;
+  json cx = Json(out / named);
+  cx["inputs"].erase("robot_hash");
+  const fs::path edited = out / "counterexamples" / "edited.json";
+  std::ofstream(edited) << cx.dump(1);
+  const auto rep = Apverify("replay '" + edited.string() + "'");
+  EXPECT_EQ(rep.exit_code, 2) << rep.out << rep.err;
+  EXPECT_THAT(rep.err, HasSubstr("key inputs.robot_hash is missing"));
+  fs::remove(edited);
+  // Each one the evidence names exists.
+  for (const json& x : rates)
+    if (!x["counterexample"].get<std::string>().empty()) {
+      EXPECT_TRUE(fs::exists(out / x["counterexample"].get<std::string>())) << x;
+    }
 }
 
 TEST_F(CertifyTest, CheckGatesTheDefaultAndTheMutant) {

@@ -28,8 +28,11 @@ falsification:            # adversarial nominal torque schedules
   box_margin: 0.5
   coarse_restarts: 2
   saturation_weight: 0.05
-rate_sweep:               # the falsification plan's full search at other control rates
+rate_sweep:               # the control-rate search (docs/certification.md, step 5)
   rates: [50, 100, 200, 500, 1000, 2000]   # [Hz]; then bisection at the boundary
+  runs: 4                 # independent runs per rate (even: the benchmark preset from the start;
+  probe_runs: 8           #   odd: this plan's search with the start); bisection probes; self-check 2x
+  budget: 300             # simulations per run (the benchmark's); each stops at its first violation
   resolution: 0.2         # stop when slow / fast rate <= 1.2
   required_rate: 1000     # [Hz] the controller's rate: a violation there or faster fails
 distance_bound:           # d* between the ticks (docs/distance_bound.md)

@@ -108,23 +108,31 @@ TEST(Certification, RateSearchBisectsTheBoundaryAndGatesTheRequiredRate) {
   config.rate_sweep.rates = {10, 1000};
   config.rate_sweep.budget = 3;
   config.rate_sweep.max_probes = 2;
+  config.rate_sweep.runs = 1;
+  config.rate_sweep.probe_runs = 1;
   config.rate_sweep.required_rate = 1000;
   config.falsification.search.duration = 2.5;
   config.floor = EvidenceFloor{0, 0, 0, 0};  // the rate stage alone decides here
   Certification c(config, {}, {});
   c.RunRateSweep();
   Evidence e = c.evidence();
-  ASSERT_GE(e.rate_sweep.size(), 3u) << "a bisection probe between 10 and 1000 Hz";
-  ASSERT_LE(e.rate_sweep.size(), 4u);
-  long probes = 0;
+  long probes = 0, checks = 0;
   for (size_t i = 0; i < e.rate_sweep.size(); ++i) {
     if (i > 0) {
-      EXPECT_LT(e.rate_sweep[i - 1].rate, e.rate_sweep[i].rate) << "ascending";
+      EXPECT_LE(e.rate_sweep[i - 1].rate, e.rate_sweep[i].rate) << "ascending";
     }
     probes += e.rate_sweep[i].probe;
+    checks += e.rate_sweep[i].self_check;
     EXPECT_GT(e.rate_sweep[i].simulations, 0);
+    EXPECT_EQ(e.rate_sweep[i].budget, 3);
+    // Sweep rates 1 run, probes 1, the self-check twice the probes' runs.
+    EXPECT_EQ(e.rate_sweep[i].runs_planned, e.rate_sweep[i].self_check ? 2 : 1);
   }
-  EXPECT_EQ(probes, static_cast<long>(e.rate_sweep.size()) - 2);
+  EXPECT_GE(probes, 1) << "a bisection probe between 10 and 1000 Hz";
+  EXPECT_LE(probes, 2);
+  EXPECT_GE(checks, 1) << "the slowest clean rate self-checked";
+  EXPECT_LE(checks, 3);
+  EXPECT_EQ(static_cast<long>(e.rate_sweep.size()), 2 + probes + checks);
   EXPECT_EQ(e.rate_sweep.front().rate, 10);
   EXPECT_TRUE(e.rate_sweep.front().falsified) << "10 Hz, best rho " << e.rate_sweep[0].best_rho;
   EXPECT_FALSE(e.rate_sweep.back().falsified);
@@ -152,6 +160,37 @@ TEST(Certification, RateSearchBisectsTheBoundaryAndGatesTheRequiredRate) {
   EXPECT_FALSE(e.pass);
   ASSERT_FALSE(e.reasons.empty());
   EXPECT_THAT(e.reasons.front(), HasSubstr("control rate 10 Hz (required: 10 Hz or faster)"));
+}
+
+// The whole control-rate search (sweep, bisection, self-checks) gives the
+// same evidence on 1 and on 2 threads; its self-check finds what the weak
+// first search (1 run of 3 simulations per rate) missed at 50 Hz.
+TEST(Certification, RateSearchIsTheSameOnAnyThreadCountAndSelfChecks) {
+  const CertifyConfig config =
+      LoadCertifyConfig(std::string(APVERIFY_TEST_DATA_DIR) + "/certify/self_check.yaml");
+  std::vector<std::vector<RateEvidence>> got;
+  for (int threads : {1, 2}) {
+    CertificationOptions o;
+    o.threads = threads;
+    Certification c(config, o, {});
+    c.RunRateSweep();
+    got.push_back(c.evidence().rate_sweep);
+  }
+  ASSERT_EQ(got[0].size(), got[1].size());
+  bool missed = false;
+  for (size_t i = 0; i < got[0].size(); ++i) {
+    const RateEvidence &a = got[0][i], &b = got[1][i];
+    EXPECT_EQ(a.rate, b.rate) << i;
+    EXPECT_EQ(a.self_check, b.self_check) << i;
+    EXPECT_EQ(a.probe, b.probe) << i;
+    EXPECT_EQ(a.runs, b.runs) << i;
+    EXPECT_EQ(a.simulations, b.simulations) << i;
+    EXPECT_EQ(a.best_rho, b.best_rho) << i;
+    EXPECT_EQ(a.falsified, b.falsified) << i;
+    EXPECT_EQ(a.counterexample_file, b.counterexample_file) << i;
+    missed = missed || (a.self_check && a.falsified && a.rate == 50);
+  }
+  EXPECT_TRUE(missed) << "the self-check at 50 Hz finds a violation";
 }
 
 // Stage 3 runs the three experiments, each AP run a comparison only, and

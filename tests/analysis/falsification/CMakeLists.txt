@@ -8,3 +8,8 @@ target_compile_definitions(falsifier_test PRIVATE
 apverify_test(replay_test SOURCES replay_test.cc LIBS apverify_falsification apverify_reports)
 target_compile_definitions(replay_test PRIVATE
   APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")
+
+# The search at one control rate (certify's rate search, tune's trade-off).
+apverify_test(rate_search_test SOURCES rate_search_test.cc LIBS apverify_falsification)
+target_compile_definitions(rate_search_test PRIVATE
+  APVERIFY_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/analysis/scenarios")

@@ -168,9 +168,18 @@ TEST(TradeoffM545Test, SmallTradeoffIsMonotoneMarkedAndThreadIndependent) {
     EXPECT_TRUE(p.rates[0].falsified);
     EXPECT_EQ(p.fastest_violated_rate, p.rates[1].falsified ? 1000 : 10);
     EXPECT_EQ(p.rates[1].rate, 1000);
-    EXPECT_EQ(p.rates[1].falsified, p.falsification.falsified);
-    EXPECT_EQ(p.rates[1].best_rho, p.falsification.best.robustness.rho);
-    if (!p.falsification.falsified) {
+    // Each rate searched as certify searches one: rate_runs (2) runs of
+    // falsify_budget simulations, up to the first violation that replays.
+    for (const TradeoffRate& x : p.rates) {
+      EXPECT_EQ(x.runs_planned, 2);
+      EXPECT_EQ(x.budget, 2);
+      EXPECT_GE(x.runs, 1);
+      EXPECT_LE(x.simulations, 2L * x.runs);
+      EXPECT_FALSE(x.unresolved);
+    }
+    EXPECT_EQ(p.rates[0].runs, 1) << "10 Hz: the first run's violation decides";
+    EXPECT_THAT(SearchBoundary(p), HasSubstr("(2 runs x 2 simulations)"));
+    if (!p.rates[1].falsified) {
       EXPECT_EQ(p.slowest_unfalsified_rate, 1000);
     } else {
       EXPECT_TRUE(std::isnan(p.slowest_unfalsified_rate));

@@ -13,5 +13,5 @@ falsification:
   optimizers: [random]
   budget: 2
   duration: 0.5
-rate_sweep: {rates: [1000], budget: 2}
+rate_sweep: {rates: [1000], budget: 2, runs: 1, probe_runs: 1}
 evidence_floor: {falsification_simulations: 2, falsification_horizon: 0.5, control_points: 1, suite_time: 0.5}

@@ -15,7 +15,7 @@ falsification:
   runs: 2
   budget: 6
   duration: 1.0
-rate_sweep: {rates: [20, 1000], budget: 4, max_probes: 2}
+rate_sweep: {rates: [20, 1000], budget: 4, runs: 1, probe_runs: 1, max_probes: 2}
 # A smoke test, far below the default evidence floor: lowered here, and the
 # evidence says so.
 evidence_floor: {falsification_simulations: 2, falsification_horizon: 0.5, control_points: 1, suite_time: 0.5}
