@@ -16,32 +16,14 @@
 #include "model/frame_dynamics.h"
 #include "model/robot_model.h"
 #include "model/robot_source.h"
-#include "tests/support/test_robots.h"
+#include "tests/support/test_robot_models.h"
 
 namespace apverify::model {
 namespace {
 
 using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-std::unique_ptr<RobotModel> Robot(const std::string& which) {
-  if (which == "m545") return std::make_unique<RobotModel>(LoadRobotDescription(BuiltinRobotPath()));
-  if (which == "tree")
-    return std::make_unique<RobotModel>(ParseRobotDescription("tree.yaml", test::kTree));
-  RobotSource s;
-  s.use_ros_package_path = false;
-  if (which == "arm") {
-    s.path = std::string(APVERIFY_TEST_DATA_DIR) + "/urdf/arm.urdf";
-    s.package_paths = {std::string(APVERIFY_TEST_DATA_DIR) + "/urdf/arm_pkg"};
-  } else {
-    const std::string robots = APVERIFY_SHARED_ROBOTS_DIR;
-    const std::string ur = robots + "/example-robot-data/robots/ur_description";
-    if (!std::filesystem::is_directory(ur)) return nullptr;
-    s.path = ur + "/urdf/ur5_robot.urdf";
-    s.srdf = ur + "/srdf/ur5.srdf";
-    s.package_paths = {robots};
-  }
-  return std::make_unique<RobotModel>(LoadRobot(s));
-}
+std::unique_ptr<RobotModel> Robot(const std::string& which) { return test::LoadTestRobot(which); }
 
 Eigen::VectorXd RandomQ(const RobotModel& model, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0, 1);

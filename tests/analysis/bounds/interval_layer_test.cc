@@ -26,7 +26,7 @@
 #include "model/frame_dynamics.h"
 #include "model/interval.h"
 #include "model/robot_source.h"
-#include "tests/support/test_robots.h"
+#include "tests/support/test_robot_models.h"
 
 namespace apverify::analysis::bounds {
 namespace {
@@ -165,26 +165,26 @@ TEST(IntervalLayer, TaylorFormsHoldTheirExpressions) {
   }
 }
 
-std::unique_ptr<model::RobotModel> Robot(const std::string& which) {
-  if (which == "m545")
-    return std::make_unique<model::RobotModel>(model::LoadRobotDescription(model::BuiltinRobotPath()));
-  if (which == "tree")
-    return std::make_unique<model::RobotModel>(model::ParseRobotDescription("tree.yaml", test::kTree));
-  model::RobotSource s;
-  s.use_ros_package_path = false;
-  if (which == "arm") {
-    s.path = std::string(APVERIFY_TEST_DATA_DIR) + "/urdf/arm.urdf";
-    s.package_paths = {std::string(APVERIFY_TEST_DATA_DIR) + "/urdf/arm_pkg"};
-  } else {
-    const std::string robots = APVERIFY_SHARED_ROBOTS_DIR;
-    const std::string ur = robots + "/example-robot-data/robots/ur_description";
-    if (!std::filesystem::is_directory(ur)) return nullptr;
-    s.path = ur + "/urdf/ur5_robot.urdf";
-    s.srdf = ur + "/srdf/ur5.srdf";
-    s.package_paths = {robots};
+// Plain interval joints over the box [lo, hi]: sin and cos of a revolute
+// joint enclosed, a prismatic joint's position its interval.
+model::FrameDynamics::Joints<Interval> BoxJoints(const model::RobotModel& model,
+                                                 const std::vector<double>& lo,
+                                                 const std::vector<double>& hi) {
+  const int n = model.num_dofs();
+  model::FrameDynamics::Joints<Interval> ji;
+  ji.sin.assign(n, Interval(0));
+  ji.cos.assign(n, Interval(1));
+  ji.q.assign(n, Interval(0));
+  for (int k = 0; k < n; ++k) {
+    if (model.dofs()[k].type == model::JointType::kRevolute)
+      model::EncloseSinCos(lo[k], hi[k], &ji.sin[k], &ji.cos[k]);
+    else
+      ji.q[k] = Interval(lo[k], hi[k]);
   }
-  return std::make_unique<model::RobotModel>(model::LoadRobot(s));
+  return ji;
 }
+
+std::unique_ptr<model::RobotModel> Robot(const std::string& which) { return test::LoadTestRobot(which); }
 
 // A random box of the joint box: its centre uniform, each half width
 // log-uniform in [1e-4, max_half] (clipped to the joint box).
@@ -229,16 +229,7 @@ TEST(IntervalLayer, EnclosuresOfMGAndJacobiansHoldTheModelsValues) {
     Eigen::VectorXd g;
     model.CalcDynamicsTerms(*data, &M, &g, nullptr);
     // Plain intervals over the box.
-    model::FrameDynamics::Joints<Interval> ji;
-    ji.sin.assign(n, Interval(0));
-    ji.cos.assign(n, Interval(1));
-    ji.q.assign(n, Interval(0));
-    for (int k = 0; k < n; ++k) {
-      if (model.dofs()[k].type == model::JointType::kRevolute)
-        model::EncloseSinCos(blo[k], bhi[k], &ji.sin[k], &ji.cos[k]);
-      else
-        ji.q[k] = Interval(blo[k], bhi[k]);
-    }
+    const model::FrameDynamics::Joints<Interval> ji = BoxJoints(model, blo, bhi);
     model::FrameDynamics::Frames<Interval> fi;
     fd.CalcFrames(ji, &fi);
     std::vector<Interval> Mi, gi;
@@ -316,16 +307,7 @@ TEST(IntervalLayer, EnclosureWidthsShrinkWithTheBox) {
   for (double r : {0.08, 0.04, 0.02, 0.01}) {
     std::vector<double> lo(n), hi(n);
     for (int k = 0; k < n; ++k) lo[k] = c[k] - r, hi[k] = c[k] + r;
-    model::FrameDynamics::Joints<Interval> ji;
-    ji.sin.assign(n, Interval(0));
-    ji.cos.assign(n, Interval(1));
-    ji.q.assign(n, Interval(0));
-    for (int k = 0; k < n; ++k) {
-      if (model.dofs()[k].type == model::JointType::kRevolute)
-        model::EncloseSinCos(lo[k], hi[k], &ji.sin[k], &ji.cos[k]);
-      else
-        ji.q[k] = Interval(lo[k], hi[k]);
-    }
+    const model::FrameDynamics::Joints<Interval> ji = BoxJoints(model, lo, hi);
     model::FrameDynamics::Frames<Interval> fi;
     fd.CalcFrames(ji, &fi);
     std::vector<Interval> Mi;

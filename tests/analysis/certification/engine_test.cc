@@ -193,6 +193,18 @@ TEST(Certification, RateSearchIsTheSameOnAnyThreadCountAndSelfChecks) {
   EXPECT_TRUE(missed) << "the self-check at 50 Hz finds a violation";
 }
 
+// The small planar arm's config (tests/data/arm3, the rate boundary bench's
+// third robot) stays loadable: three revolute dofs, the default rate search.
+TEST(Certification, SmallArmConfigLoads) {
+  const CertifyConfig c =
+      LoadCertifyConfig(std::string(APVERIFY_TEST_DATA_DIR) + "/certify/arm3_ap_plus.yaml");
+  EXPECT_EQ(c.robot.name, "arm3");
+  EXPECT_EQ(c.scenarios.size(), 1u);
+  EXPECT_EQ(c.rate_sweep.runs, 4);
+  EXPECT_EQ(c.rate_sweep.probe_runs, 8);
+  EXPECT_DOUBLE_EQ(c.params.ap_plus.alpha * c.params.ap_plus.d0, 5.0);  // V_c_hat [J]
+}
+
 // Stage 3 runs the three experiments, each AP run a comparison only, and
 // lists the figures the hook returns.
 TEST(Certification, ExperimentStageRunsBothMethodsAndListsTheFigures) {
