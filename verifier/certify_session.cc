@@ -1,6 +1,8 @@
 #include "verifier/certify_session.h"
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -14,6 +16,7 @@
 #include "reports/counterexample_io.h"
 #include "reports/printf.h"
 #include "reports/provenance.h"
+#include "reports/tune_journal.h"
 #include "verifier/common.h"
 
 namespace apverify::verifier {
@@ -69,6 +72,41 @@ std::string IncompleteNote(const CertifySession& s, const analysis::CertifyConfi
        "To finish it (the units done are not run again):\n  apverify " + s.command + " " +
        analysis::ShellQuote(s.config) + " --resume " + analysis::ShellQuote(out) + "\n";
   return t;
+}
+
+// The rate search's runs over the ranks of an MPI job, after the
+// falsification stage: rank 0 announces each rate's search (the rate exactly,
+// the kind), every rank takes runs of it, and "done" ends the stage. A run
+// travels as its falsifier result (exact), its replay verdict and why.
+constexpr char kRatesDone[] = "done";
+
+std::string RateRunPayload(const analysis::RateRun& r) {
+  return json{{"result", reports::FalsifierResultToJson(r.result)},
+              {"reproduced", r.reproduced},
+              {"disagreement", r.disagreement}}
+      .dump();
+}
+
+analysis::RateRun RateRunFromPayload(const std::string& payload, const std::string& where) {
+  const json j = json::parse(payload);
+  analysis::RateRun r;
+  r.result = reports::FalsifierResultFromJson(j.at("result"), where);
+  r.reproduced = j.at("reproduced").get<bool>();
+  r.disagreement = j.at("disagreement").get<std::string>();
+  return r;
+}
+
+// Another rank's share of the rate search, until rank 0 says done.
+void ServeRateRuns(TaskPool& pool, const analysis::Certification& cert) {
+  for (;;) {
+    const std::vector<std::string> m = pool.Broadcast({});
+    if (m.size() != 3 || m[0] != "rate") return;
+    const double rate = std::strtod(m[1].c_str(), nullptr);  // hexadecimal: exact
+    const auto kind = static_cast<analysis::RateProbe>(std::stoi(m[2]));
+    pool.Run(
+        {}, [&](int run) { return RateRunPayload(cert.RunRateSearchRun(rate, kind, run)); }, {},
+        [] { return false; });
+  }
 }
 
 }  // namespace
@@ -156,11 +194,12 @@ std::optional<analysis::Evidence> RunCertifySession(
     return p.dump();
   };
 
-  if (!root) {  // this rank's share of the falsification stage, then done
+  if (!root) {  // this rank's share of the falsification stage and the rate search
     analysis::Certification cert(config, co, {});
     pool.Run(
         {}, [&](int u) { return payload(cert.RunFalsificationUnit(u, false)); }, {},
         [] { return false; });
+    ServeRateRuns(pool, cert);
     return std::nullopt;
   }
 
@@ -211,7 +250,29 @@ std::optional<analysis::Evidence> RunCertifySession(
           },
           [] { return false; });
     };
-  return analysis::RunCertification(config, co, hooks);
+  if (pool.distributed())
+    hooks.distribute_rate_runs = [&](double rate, analysis::RateProbe kind, int n,
+                                     const std::function<analysis::RateRun(int)>& one) {
+      char exact[40];
+      std::snprintf(exact, sizeof exact, "%a", rate);
+      pool.Broadcast({"rate", exact, std::to_string(static_cast<int>(kind))});
+      std::vector<int> tasks(static_cast<size_t>(n));
+      for (int i = 0; i < n; ++i) tasks[static_cast<size_t>(i)] = i;
+      std::vector<analysis::RateRun> runs(static_cast<size_t>(n));
+      pool.Run(
+          tasks, [&](int run) { return RateRunPayload(one(run)); },
+          [&](const TaskPool::Result& res) {
+            const std::string where = "rate search run " + std::to_string(res.task) +
+                                      " at " + exact + " Hz on rank " + std::to_string(res.rank);
+            if (res.failed) throw std::runtime_error(where + ": " + res.payload);
+            runs[static_cast<size_t>(res.task)] = RateRunFromPayload(res.payload, where);
+          },
+          [] { return false; });
+      return runs;
+    };
+  analysis::Evidence e = analysis::RunCertification(config, co, hooks);
+  if (pool.distributed()) pool.Broadcast({kRatesDone});  // the other ranks' rate stage ends
+  return e;
 }
 
 void FinishCertifySession(const std::string& out) {

@@ -17,6 +17,7 @@
 #include "analysis/certification/certify_config.h"
 #include "analysis/certification/evidence.h"
 #include "analysis/falsification/counterexample.h"
+#include "analysis/falsification/rate_search.h"
 #include "analysis/simulation/experiments.h"
 
 namespace apverify::analysis {
@@ -89,6 +90,13 @@ struct CertificationHooks {
   std::function<void(const std::vector<int>& units, const std::function<EvidencePart(int)>& run,
                      const std::function<void(int unit, EvidencePart part)>& done)>
       distribute;
+  /// The rate search's `n` runs at `rate` (of the search `kind`) wherever the
+  /// caller likes (the ranks of an MPI job: another process computes run i
+  /// with its own Certification's RunRateSearchRun(rate, kind, i)); returns
+  /// every run in order. Empty: here, on CertificationOptions::threads.
+  std::function<std::vector<RateRun>(double rate, RateProbe kind, int n,
+                                     const std::function<RateRun(int)>& one)>
+      distribute_rate_runs;
 };
 
 /// One certification, stage by stage (RunCertification runs them all in
@@ -122,6 +130,9 @@ class Certification {
   /// The rate search's runs on `base` at `rate` [Hz] (one unit: its part
   /// holds the rate's evidence and its counterexample, which replays).
   EvidencePart SearchRate(const Scenario& base, double rate, RateProbe kind) const;
+  /// Run `run` of the rate search at `rate` of the search `kind`: safe on
+  /// another thread, and the same in any process holding the same config.
+  RateRun RunRateSearchRun(double rate, RateProbe kind, int run) const;
   /// The evidence with its verdict decided.
   Evidence Finish();
   const Evidence& evidence() const { return e_; }
@@ -141,6 +152,10 @@ class Certification {
   void Add(EvidencePart part, bool log);
   // SearchRate as a unit: recalled, or computed and committed; added.
   void SearchRateUnit(const Scenario& base, double rate, RateProbe kind);
+  // The rate search's scenario (the first falsification scenario on the fast
+  // plant) and its options for a search of `kind` (progress hooks not set).
+  Scenario RateBase() const;
+  RateSearchOptions RateOptions(RateProbe kind) const;
   // The bisection between the fastest violated and the slowest clean rate,
   // `*probes` counting the probes spent.
   void Bisect(const Scenario& base, int* probes);

@@ -62,17 +62,19 @@ double SlowestCleanRate(const std::vector<RateEvidence>& v) {
   return slow;
 }
 
-EvidencePart Certification::SearchRate(const Scenario& base, double rate, RateProbe kind) const {
+Scenario Certification::RateBase() const {
+  // Searched on the fast plant (the same model, checked against Simbody);
+  // each counterexample replays on both.
+  FalsifierOptions fast = c_.falsification.search;
+  fast.plant = PlantChoice::kFast;
+  Scenario s = SearchScenario(c_.falsification.scenarios.front(), fast);
+  s.sampled_data = maxima_;
+  return s;
+}
+
+RateSearchOptions Certification::RateOptions(RateProbe kind) const {
   const FalsificationPlan& fp = c_.falsification;
   const RateSweepPlan& rp = c_.rate_sweep;
-  Scenario s = base;
-  s.control_rate = rate;
-  s.sampled_data = maxima_;
-  EvidencePart part;
-  const auto say = [&](const std::string& line) {
-    part.log.push_back(line);
-    Stage(line);
-  };
   RateSearchOptions o;
   o.search = fp.search;
   o.search.plant = PlantChoice::kFast;
@@ -87,10 +89,35 @@ EvidencePart Certification::SearchRate(const Scenario& base, double rate, RatePr
   o.label = kind == RateProbe::kSelfCheck ? "rate_search/self_check" : "rate_search/run";
   o.threads = o_.threads > 0 ? o_.threads
                              : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return o;
+}
+
+RateRun Certification::RunRateSearchRun(double rate, RateProbe kind, int run) const {
+  Scenario s = RateBase();
+  s.control_rate = rate;
+  return RunRateRun(s, RateOptions(kind), run);
+}
+
+EvidencePart Certification::SearchRate(const Scenario& base, double rate, RateProbe kind) const {
+  Scenario s = base;
+  s.control_rate = rate;
+  s.sampled_data = maxima_;
+  EvidencePart part;
+  const auto say = [&](const std::string& line) {
+    part.log.push_back(line);
+    Stage(line);
+  };
+  RateSearchOptions o = RateOptions(kind);
   const std::string at = model::FormatNumber(rate) + " Hz";
-  if (hooks_.on_search_progress)
+  // Progress from this process's threads only (another rank's runs report
+  // when they are done).
+  if (hooks_.on_search_progress && !hooks_.distribute_rate_runs)
     o.on_progress = [&](int run, long done, long budget, double best) {
       hooks_.on_search_progress("rate " + at + ", run " + std::to_string(run), done, budget, best);
+    };
+  if (hooks_.distribute_rate_runs)
+    o.execute = [&](int n, const std::function<RateRun(int)>& one) {
+      return hooks_.distribute_rate_runs(rate, kind, n, one);
     };
   Stage(std::string("control-rate search") +
         (kind == RateProbe::kBisection   ? " (bisection)"
@@ -188,11 +215,7 @@ void Certification::RunRateSweep() {
   const RateSweepPlan& rp = c_.rate_sweep;
   e_.required_rate = rp.required_rate;
   if (rp.rates.empty() || fp.scenarios.empty()) return;
-  // Searched on the fast plant (the same model, checked against Simbody);
-  // each counterexample replays on both.
-  FalsifierOptions fast = fp.search;
-  fast.plant = PlantChoice::kFast;
-  const Scenario base = SearchScenario(fp.scenarios.front(), fast);
+  const Scenario base = RateBase();
   for (double rate : rp.rates) SearchRateUnit(base, rate, RateProbe::kSweep);
   // The falsification stage searched the same scenario at its own rate: its
   // violation there (one that replays) is a violation of that rate.

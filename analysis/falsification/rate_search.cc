@@ -15,6 +15,49 @@
 
 namespace apverify::analysis {
 
+namespace {
+
+// The runs on up to o.threads threads in index order; once a run's violation
+// replays, the runs after it are not started (those in flight finish and are
+// not counted). Every run before the deciding one completes.
+std::vector<RateRun> RunHere(const Scenario& s, const RateSearchOptions& o) {
+  const int n = o.runs;
+  std::vector<RateRun> runs(static_cast<size_t>(n));
+  std::atomic<int> next{0};
+  std::atomic<int> cut{n};  // the smallest run index whose violation replayed
+  std::mutex lock;
+  RateSearchOptions locked = o;  // progress under a lock: the caller's hook sees one thread
+  if (o.on_progress)
+    locked.on_progress = [&o, &lock](int run, long done, long budget, double best) {
+      std::lock_guard<std::mutex> g(lock);
+      o.on_progress(run, done, budget, best);
+    };
+  const auto worker = [&] {
+    for (;;) {
+      const int i = next.fetch_add(1);
+      if (i >= n || i > cut.load()) return;
+      RateRun& r = runs[static_cast<size_t>(i)];
+      r = RunRateRun(s, locked, i);
+      if (r.reproduced) {
+        int c = cut.load();
+        while (i < c && !cut.compare_exchange_weak(c, i)) {
+        }
+      }
+    }
+  };
+  const int threads = std::clamp(o.threads, 1, n);
+  if (threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+    for (std::thread& t : pool) t.join();
+  }
+  return runs;
+}
+
+}  // namespace
+
 FalsifierOptions RateRunOptions(const RateSearchOptions& o, int run) {
   FalsifierOptions fo = o.search;
   if (run % 2 == 0) {
@@ -78,6 +121,26 @@ std::string RateSearchResult::Effort() const {
          std::to_string(budget) + " simulations";
 }
 
+RateRun RunRateRun(const Scenario& s, const RateSearchOptions& o, int i) {
+  RateRun r;
+  r.run = i;
+  r.options = RateRunOptions(o, i);
+  if (o.on_progress)
+    r.options.on_progress = [&o, i, budget = r.options.budget](long done, double best) {
+      o.on_progress(i, done, budget, best);
+    };
+  r.result = Falsify(s, r.options);
+  r.options.on_progress = nullptr;
+  if (!r.result.falsified) return r;
+  r.counterexample = MakeCounterexample(s, r.options, r.result);
+  r.disagreement =
+      o.replay_check
+          ? o.replay_check(r.counterexample, s)
+          : ReplayDisagreement(r.counterexample, s, 5 * std::max(1.0, o.search.max_wall_s));
+  r.reproduced = r.disagreement.empty();
+  return r;
+}
+
 RateSearchResult SearchAtRate(const Scenario& scenario, double rate,
                               const RateSearchOptions& o) {
   if (!(rate > 0)) throw std::invalid_argument("SearchAtRate: the rate must be > 0");
@@ -85,53 +148,30 @@ RateSearchResult SearchAtRate(const Scenario& scenario, double rate,
   Scenario s = scenario;
   s.control_rate = rate;
   const int n = o.runs;
-  std::vector<RateRun> runs(static_cast<size_t>(n));
-  std::atomic<int> next{0};
-  std::atomic<int> cut{n};  // the smallest run index whose violation replayed
-  std::mutex lock;
-  const auto worker = [&] {
-    for (;;) {
-      const int i = next.fetch_add(1);
-      // Runs up to the deciding one always run: a later index is skipped
-      // only once an earlier one decided.
-      if (i >= n || i > cut.load()) return;
+  std::vector<RateRun> runs;
+  if (o.execute) {
+    // Every run, computed elsewhere; what a run is follows from its index.
+    runs = o.execute(n, [&](int i) { return RunRateRun(s, o, i); });
+    if (runs.size() != static_cast<size_t>(n))
+      throw std::runtime_error("the rate search's runs came back " +
+                               std::to_string(runs.size()) + " of " + std::to_string(n));
+    for (int i = 0; i < n; ++i) {
       RateRun& r = runs[static_cast<size_t>(i)];
       r.run = i;
       r.options = RateRunOptions(o, i);
-      if (o.on_progress)
-        r.options.on_progress = [&o, &lock, i, budget = r.options.budget](long done, double best) {
-          std::lock_guard<std::mutex> g(lock);
-          o.on_progress(i, done, budget, best);
-        };
-      r.result = Falsify(s, r.options);
-      r.options.on_progress = nullptr;
-      if (!r.result.falsified) continue;
-      r.counterexample = MakeCounterexample(s, r.options, r.result);
-      r.disagreement =
-          o.replay_check
-              ? o.replay_check(r.counterexample, s)
-              : ReplayDisagreement(r.counterexample, s, 5 * std::max(1.0, o.search.max_wall_s));
-      r.reproduced = r.disagreement.empty();
-      if (r.reproduced) {
-        int c = cut.load();
-        while (i < c && !cut.compare_exchange_weak(c, i)) {
-        }
-      }
+      if (r.result.falsified && r.counterexample.x.size() == 0)
+        r.counterexample = MakeCounterexample(s, r.options, r.result);
     }
-  };
-  const int threads = std::clamp(o.threads, 1, n);
-  if (threads == 1) {
-    worker();
   } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (std::thread& t : pool) t.join();
+    runs = RunHere(s, o);
   }
+  int cut = n;
+  for (int i = 0; i < n && cut == n; ++i)
+    if (runs[static_cast<size_t>(i)].reproduced) cut = i;
   RateSearchResult out;
   out.rate = rate;
-  const int last = std::min(cut.load(), n - 1);
-  out.deciding_run = cut.load() < n ? cut.load() : -1;
-  for (int i = 0; i <= last; ++i) {
+  out.deciding_run = cut < n ? cut : -1;
+  for (int i = 0; i <= std::min(cut, n - 1); ++i) {
     RateRun& r = runs[static_cast<size_t>(i)];
     out.simulations += r.result.simulations;
     if (!(r.result.best.robustness.rho >= out.best_rho)) out.best_rho = r.result.best.robustness.rho;

@@ -28,6 +28,8 @@
 
 namespace apverify::analysis {
 
+struct RateRun;
+
 /// Simulations per run of the falsification benchmark (ARCH-COMP's budget).
 constexpr long kBenchmarkBudget = 300;
 
@@ -48,6 +50,12 @@ struct RateSearchOptions {
   /// Progress of run `run` (may be called from several threads at once,
   /// under a lock); may be empty.
   std::function<void(int run, long done, long budget, double best_rho)> on_progress;
+  /// Runs the `n` runs elsewhere (the ranks of an MPI job, each computing
+  /// `one(i)` or its own process's equal) and returns all of them in order;
+  /// only `result`, `reproduced` and `disagreement` need be set. Empty: here,
+  /// on `threads` threads.
+  std::function<std::vector<RateRun>(int n, const std::function<RateRun(int)>& one)>
+      execute;
 };
 
 /// Run `run`'s options (seed, optimizer, budget, space) as SearchAtRate
@@ -81,6 +89,10 @@ struct RateSearchResult {
   /// "R runs x N simulations".
   std::string Effort() const;
 };
+
+/// Run `run` of the search on `at_rate` (the scenario at the rate searched):
+/// the falsification, and the replay check of its violation.
+RateRun RunRateRun(const Scenario& at_rate, const RateSearchOptions& options, int run);
 
 /// The runs of the search on `scenario` at `rate` [Hz] (> 0; the scenario's
 /// sampled-data maxima classify its violations).
