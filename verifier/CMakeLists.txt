@@ -10,6 +10,7 @@ add_library(apverify_verifier
   history_command.cc
   model_commands.cc
   nightly.cc
+  precondition_command.cc
   simulate_command.cc
   task_pool.cc
   tune_command.cc

@@ -175,6 +175,15 @@ struct CertifyOptions {
 };
 /// The shipped config: the built-in M545 with AP+ (Table 1).
 std::string DefaultCertifyConfig();
+
+/// precondition: the sampled-data precondition of a certification config
+/// alone (the enclosure, then the bound's terms at each rate).
+struct PreconditionOptions {
+  std::string config;         ///< certification config; empty = DefaultCertifyConfig()
+  std::vector<double> rates;  ///< [Hz]; empty: every rate the config's runs use
+  bool json{false};
+};
+int RunPrecondition(const PreconditionOptions& o);
 /// Exit 0: verdict pass; 1: fail (a violation, a broken precondition).
 int RunCertify(const CertifyOptions& o);
 

@@ -442,6 +442,22 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
 
+  PreconditionOptions pre;
+  auto* pre_cmd = app.add_subcommand(
+      "precondition",
+      "The sampled-data precondition of a certification config alone, in seconds once the "
+      "model's verified enclosure is cached: at each control rate the config's runs use (or "
+      "--rate) the peak of E_A against V_c_hat, each term of the bound (B1-B3, "
+      "docs/sampled_data.md) with its share and the model quantity behind it (P, v_q, v_d, a_d, "
+      "L_g, ...), the smallest rate at which it passes, and the change of the peak and of that "
+      "rate when each parameter grows by 10 %. Exit 0 if it passes at every rate, 1 if not, 2 for "
+      "bad input");
+  pre_cmd->add_option("config", pre.config,
+                      "Certification config (YAML); default: the built-in M545 with AP+");
+  pre_cmd->add_option("--rate", pre.rates, "Control rate [Hz] (repeatable); default: the config's")
+      ->check(CLI::Range(1e-3, 1e5));
+  pre_cmd->add_flag("--json", pre.json, "Print the figures as JSON");
+
   CheckOptions chk;
   auto* chk_cmd = app.add_subcommand(
       "check",
@@ -458,7 +474,7 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> package_paths;
   for (CLI::App* cmd : {show_cmd, check_cmd, export_cmd, pairs_cmd, dist_cmd, sim_cmd, fal_cmd,
-                        rep_cmd, camp_cmd, tune_cmd, cert_cmd, chk_cmd})
+                        rep_cmd, camp_cmd, tune_cmd, cert_cmd, pre_cmd, chk_cmd})
     AddPackagePath(cmd, &package_paths);
 
   try {
@@ -490,6 +506,7 @@ int main(int argc, char** argv) {
     if (*rep_cmd) return RunReplay(rep);
     if (*tune_cmd) return RunTune(tune);
     if (*cert_cmd) return RunCertify(cert);
+    if (*pre_cmd) return RunPrecondition(pre);
     if (*chk_cmd) return RunCheck(chk);
   } catch (const apverify::model::InputError& e) {
     for (const auto& m : e.messages()) std::fprintf(stderr, "error: %s\n", m.c_str());

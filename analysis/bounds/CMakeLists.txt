@@ -11,6 +11,7 @@ add_library(apverify_bounds
   enclosure_cache.cc
   enclosures.cc
   linalg.cc
+  precondition_breakdown.cc
   sampled_data.cc
   taylor2.cc
 )

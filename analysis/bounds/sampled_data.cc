@@ -330,6 +330,15 @@ Peaks PeaksAt(const SampledDataMaxima& m, Method method, const ApPlusParams& p, 
 
 }  // namespace
 
+SampledDataMaxima PreconditionMaxima(const bounds::ModelEnclosure& enclosure,
+                                     const model::RobotModel& model, bool* fell_back) {
+  SampledDataMaxima m = MaximaFromEnclosure(enclosure, model);
+  const bool back = m.computed && !AllFinite(m);
+  if (back) m = MaximaFromEnclosure(enclosure, model, true);
+  if (fell_back != nullptr) *fell_back = back;
+  return m;
+}
+
 SampledDataBound BoundSampledData(const SampledDataMaxima& m, Method method,
                                   const ApPlusParams& p, double rate) {
   SampledDataBound b;

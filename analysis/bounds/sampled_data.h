@@ -79,6 +79,12 @@ SampledDataMaxima MaximaOverConfigurations(const model::RobotModel& model, doubl
 SampledDataMaxima MaximaFromEnclosure(const bounds::ModelEnclosure& enclosure,
                                       const model::RobotModel& model, bool sampled = false);
 
+/// The maxima the precondition uses: the enclosure's verified bounds, or,
+/// where its budget left some infinite, its largest samples (an estimate,
+/// `verified` false); *fell_back (optional) says which.
+SampledDataMaxima PreconditionMaxima(const bounds::ModelEnclosure& enclosure,
+                                     const model::RobotModel& model, bool* fell_back = nullptr);
+
 /// The bound at one control rate (docs/sampled_data.md, bounds B1-B3).
 struct SampledDataBound {
   double rate{0};               ///< [Hz]

@@ -73,17 +73,17 @@ Certification::Certification(const CertifyConfig& c, CertificationOptions o,
     Stage("sampled-data precondition: enclosing the model's speeds, accelerations and free power "
           "over the whole joint box at E = V_c_hat = " + model::FormatSignificant(vc, 6) + " J");
     e_.enclosure = bounds::EncloseModelCached(model, vc, c.enclosure, bounds::DefaultCacheDir());
-    e_.sampled_data_maxima = MaximaFromEnclosure(e_.enclosure, model);
+    bool fell_back = false;
+    e_.sampled_data_maxima = PreconditionMaxima(e_.enclosure, model, &fell_back);
     e_.sampled_data_samples = MaximaFromEnclosure(e_.enclosure, model, true);
     Stage(DescribeEnclosure(e_.enclosure));
-    if (e_.sampled_data_maxima.computed && !AllFinite(e_.sampled_data_maxima)) {
+    if (fell_back) {
       // The budget ran out with boxes whose bounds are infinite: nothing is
       // proved. The enclosure's own samples (its boxes' centres, no seed)
       // stand in, and every output calls the precondition estimated.
       Stage("the enclosure bounds nothing where boxes stayed open: the precondition falls back to "
             "the largest values over its " + std::to_string(e_.enclosure.boxes) +
             " sampled box centres, an estimate (raise precondition.max_boxes to prove it)");
-      e_.sampled_data_maxima = e_.sampled_data_samples;
     }
     const SampledDataMaxima& m = e_.sampled_data_maxima;
     maxima_ = std::make_shared<const SampledDataMaxima>(m);

@@ -280,6 +280,40 @@ TEST_F(CertifyTest, SelfCheckCorrectsAWeakFirstSearchAndEveryCounterexampleRepla
     }
 }
 
+// `apverify precondition`: the default config's bound at its 1 kHz, term by
+// term (they add up to the peak's excess over E_A,max), the free power P
+// behind the largest, the smallest passing rate, the sensitivities; the
+// near-ceiling parameters fail it (exit 1); a rate of 0 is bad input.
+TEST_F(CertifyTest, PreconditionModeBreaksThePeakDown) {
+  const auto r = Apverify("precondition --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_TRUE(j["maxima"]["verified"]);
+  ASSERT_EQ(j["rates"].size(), 1u);
+  const json& at = j["rates"][0];
+  EXPECT_EQ(at["rate_Hz"], 1000);
+  EXPECT_TRUE(at["passes"]);
+  double sum = 0;
+  for (const json& t : at["terms"]) sum += t["value_J"].get<double>();
+  EXPECT_NEAR(sum, at["peak_J"].get<double>() - j["E_A_max_J"].get<double>(),
+              1e-6 * at["peak_J"].get<double>());
+  EXPECT_EQ(at["dominant_quantity"], "P");
+  EXPECT_GT(at["min_rate_Hz"].get<double>(), 900);
+  EXPECT_LT(at["min_rate_Hz"].get<double>(), 1000);
+  EXPECT_EQ(at["sensitivities"][0]["parameter"], "E_A_trans");
+  EXPECT_LT(j["seconds"].get<double>(), 60) << "the enclosure is cached after the first run";
+  const auto text = Apverify("precondition");
+  EXPECT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("the largest term rests on P"));
+  EXPECT_THAT(text.out, HasSubstr("B2: the free power P over the period"));
+  const auto near = Apverify("precondition '" + std::string(APVERIFY_TEST_DATA_DIR) +
+                             "/certify/near_ceiling.yaml'");
+  EXPECT_EQ(near.exit_code, 1) << near.out << near.err;
+  EXPECT_THAT(near.out, HasSubstr("FAILS at a rate"));
+  const auto bad = Apverify("precondition --rate 0");
+  EXPECT_EQ(bad.exit_code, 2) << bad.out << bad.err;
+}
+
 TEST_F(CertifyTest, CheckGatesTheDefaultAndTheMutant) {
   const fs::path bad = dir_ / "bad";
   // What an earlier run left there must not survive as if this run wrote it.

@@ -14,3 +14,6 @@ target_compile_definitions(interval_layer_test PRIVATE
 apverify_test(enclosures_test SOURCES enclosures_test.cc LIBS apverify_bounds)
 target_compile_definitions(enclosures_test PRIVATE
   APVERIFY_SHARED_ROBOTS_DIR="${CMAKE_SOURCE_DIR}/../shared/robots")
+# The sampled-data peak's terms by hand (apverify precondition).
+apverify_test(precondition_breakdown_test SOURCES precondition_breakdown_test.cc
+  LIBS apverify_bounds)
