@@ -202,6 +202,7 @@ void Tradeoff(const analysis::TuneConfig& c, const analysis::TuneRunResult& r,
   const std::vector<analysis::TradeoffRate>& rates = t.points.front().rates;
   for (const auto& q : rates) rob.header.push_back("rho at " + model::FormatFixed(q.rate, 0) + " Hz");
   rob.header.push_back("search boundary (effort per rate)");
+  rob.header.push_back("precondition margin V_c_hat - peak [J]");
   for (const TradeoffPoint& p : t.points) {
     const analysis::FalsifierResult& f = p.falsification;
     std::vector<HtmlCell> row = {
@@ -214,6 +215,9 @@ void Tradeoff(const analysis::TuneConfig& c, const analysis::TuneRunResult& r,
       row.push_back(Num(Sig(q.best_rho) + (q.falsified ? " ✗" : q.unresolved ? " ?" : ""),
                         q.falsified || q.unresolved ? "num fail" : "num"));
     row.push_back(TextCell(analysis::SearchBoundary(p)));
+    row.push_back(Num(std::isfinite(p.precondition_peak)
+                          ? Sig(p.fit.fitted.VcHat() - p.precondition_peak)
+                          : std::string("-")));
     rob.rows.push_back(row);
   }
   page->Table(rob);

@@ -323,6 +323,7 @@ json TradeoffPointToJson(const TradeoffPoint& p) {
           {"rates", rates},
           {"slowest_unfalsified_rate", Exact(p.slowest_unfalsified_rate)},
           {"fastest_violated_rate", Exact(p.fastest_violated_rate)},
+          {"precondition_peak", Exact(p.precondition_peak)},
           {"wall_s", Exact(p.wall_s)}};
 }
 
@@ -354,6 +355,7 @@ TradeoffPoint TradeoffPointFromJson(const json& j, const std::string& where) {
   }
   p.slowest_unfalsified_rate = rd.Double(j, "slowest_unfalsified_rate", "slowest_unfalsified_rate");
   p.fastest_violated_rate = rd.Double(j, "fastest_violated_rate", "fastest_violated_rate");
+  p.precondition_peak = rd.Double(j, "precondition_peak", "precondition_peak");
   p.wall_s = rd.Double(j, "wall_s", "wall_s");
   if (!rd.errors.empty()) throw model::InputError(rd.errors);
   return p;

@@ -60,6 +60,8 @@ json TradeoffJson(const analysis::TradeoffResult& t) {
          {"slowest_unfalsified_rate", Number(p.slowest_unfalsified_rate)},
          {"fastest_violated_rate", Number(p.fastest_violated_rate)},
          {"search_boundary", analysis::SearchBoundary(p)},
+         {"precondition_peak_J", Number(p.precondition_peak)},
+         {"precondition_margin_J", Number(p.fit.fitted.VcHat() - p.precondition_peak)},
          {"wall_s", p.wall_s}});
   }
   return {{"falsify_budget", t.falsify_budget},
@@ -314,14 +316,17 @@ std::string TuneSummaryText(const analysis::TuneConfig& c, const analysis::TuneR
     t += Printf("  trade-off (%zu fits, falsification %ld simulations each, %d thread(s), %.1f s):\n",
                 r.tradeoff.points.size(), r.tradeoff.falsify_budget, r.tradeoff.threads,
                 r.tradeoff.wall_s);
-    t += Printf("  %10s %9s %9s %15s %12s %10s %10s  %s\n", "margin [J]", "E_A_max", "E_A_trans",
-                analysis::ToString(r.main_metric), "speed_budget", "best rho", "violation",
-                "search boundary (effort per rate)");
+    t += Printf("  %10s %9s %9s %15s %12s %12s %10s %10s  %s\n", "margin [J]", "E_A_max",
+                "E_A_trans", analysis::ToString(r.main_metric), "speed_budget",
+                "precond. [J]", "best rho", "violation", "search boundary (effort per rate)");
     for (const analysis::TradeoffPoint& p : r.tradeoff.points)
-      t += Printf("  %10.0f %9.0f %9.0f %15.4f %12.4f %10.4f %10s  %s%s\n", p.margin.margin,
+      t += Printf("  %10.0f %9.0f %9.0f %15.4f %12.4f %12s %10.4f %10s  %s%s\n", p.margin.margin,
                   p.fit.fitted.E_A_max, p.fit.fitted.E_A_trans, p.metrics.Hard(r.main_metric),
-                  p.metrics.Hard(Metric::kSpeedBudget), p.falsification.best.robustness.rho,
-                  p.falsification.falsified ? "FOUND" : "none",
+                  p.metrics.Hard(Metric::kSpeedBudget),
+                  std::isfinite(p.precondition_peak)
+                      ? model::FormatSignificant(p.fit.fitted.VcHat() - p.precondition_peak, 4).c_str()
+                      : "-",
+                  p.falsification.best.robustness.rho, p.falsification.falsified ? "FOUND" : "none",
                   analysis::SearchBoundary(p).c_str(), p.chosen() ? "  (chosen)" : "");
   }
   if (!w.certify_verdict.empty())

@@ -340,7 +340,7 @@ SampledDataMaxima PreconditionMaxima(const bounds::ModelEnclosure& enclosure,
 }
 
 SampledDataBound BoundSampledData(const SampledDataMaxima& m, Method method,
-                                  const ApPlusParams& p, double rate) {
+                                  const ApPlusParams& p, double rate, bool min_rate) {
   SampledDataBound b;
   b.rate = rate;
   b.period = rate > 0 ? 1 / rate : NAN;
@@ -355,6 +355,7 @@ SampledDataBound BoundSampledData(const SampledDataMaxima& m, Method method,
   b.peak = k.peak;
   b.rise = k.peak - p.E_A_max;
   b.passes = k.peak < b.V_c_hat;
+  if (!min_rate) return b;
   // The peak grows with h: bisect the rate on a log scale.
   const auto pass = [&](double r) { return PeaksAt(m, method, p, r).peak < b.V_c_hat; };
   double lo = 1e-2, hi = 1e7;

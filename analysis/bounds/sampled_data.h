@@ -107,8 +107,10 @@ struct SampledDataBound {
 
 /// The bound for `method` (ap+ or ap+switch; others: passes = false, peak NaN)
 /// with `p` at `rate` [Hz] > 0, from the model's maxima.
+/// `min_rate` false leaves min_rate NaN (the peak alone: what a fit's
+/// constraint evaluates many times).
 SampledDataBound BoundSampledData(const SampledDataMaxima& m, Method method,
-                                  const ApPlusParams& p, double rate);
+                                  const ApPlusParams& p, double rate, bool min_rate = true);
 
 /// One line: "sampled-data precondition at 1000 Hz: E_A <= 7013 J < V_c_hat
 /// 8000 J (rise 213 J above E_A,max in the periods around the crossing;

@@ -22,6 +22,28 @@ struct Interval {
 };
 Interval MakeInterval(double lo, double hi) { return {std::min(lo, hi), hi}; }
 
+bool HasPrecondition(const TuningProblem& problem) {
+  return problem.precondition_maxima != nullptr && problem.precondition_rate > 0;
+}
+
+// The largest v in [lo, hi] for `field` with the sampled-data peak at most
+// V_c_hat - margin (the peak grows with E_A,max and E_A,trans), by bisection;
+// lo if even lo breaks it (the start's check then says so).
+double LargestFeasible(const TuningProblem& problem, ApPlusParams p, double ApPlusParams::*field,
+                       double lo, double hi) {
+  const auto ok = [&](double v) {
+    p.*field = v;
+    return PreconditionPeak(problem, p) <= p.VcHat() - problem.precondition_margin;
+  };
+  if (!(hi > lo) || ok(hi)) return hi;
+  if (!ok(lo)) return lo;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (ok(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 // Walks the picked parameters in dependency order (the plain boxes, d0,
 // alpha, E_A,max, E_A,trans, d_start, d_end), giving each its interval
 // given the values set so far; `visit(i, interval)` sets parameter i.
@@ -68,12 +90,22 @@ void WalkIntervals(const TuningProblem& problem, ApPlusParams* p, Visit visit) {
     const FreeParam& f = problem.free[al];
     visit(al, MakeInterval(std::max(f.lower, need_v / p->d0), f.upper));
   }
+  // The sampled-data precondition: E_A,max's upper end with E_A,trans at
+  // its lowest, then E_A,trans's given E_A,max.
   if (em >= 0) {
-    const double hi = std::min(problem.free[em].upper, p->alpha * p->d0 - problem.energy_margin);
+    double hi = std::min(problem.free[em].upper, p->alpha * p->d0 - problem.energy_margin);
+    if (HasPrecondition(problem)) {
+      ApPlusParams q = *p;
+      if (et >= 0) q.E_A_trans = problem.free[et].lower;
+      hi = LargestFeasible(problem, q, &ApPlusParams::E_A_max, std::min(e_max_lo, hi), hi);
+    }
     visit(em, MakeInterval(e_max_lo, hi));
   }
   if (et >= 0) {
-    const double hi = std::min(problem.free[et].upper, p->E_A_max - problem.energy_gap);
+    double hi = std::min(problem.free[et].upper, p->E_A_max - problem.energy_gap);
+    if (HasPrecondition(problem))
+      hi = LargestFeasible(problem, *p, &ApPlusParams::E_A_trans,
+                           std::min(problem.free[et].lower, hi), hi);
     visit(et, MakeInterval(problem.free[et].lower, hi));
   }
 }
@@ -226,14 +258,28 @@ ApPlusParams ProjectFeasible(const TuningProblem& problem, const Eigen::VectorXd
   if (al && p.alpha * p.d0 < need_v) p.alpha = Clamp(need_v / p.d0, al->lower, al->upper);
   if (d0 && p.alpha * p.d0 < need_v) p.d0 = Clamp(need_v / p.alpha, d0->lower, d0->upper);
   if (em) {
-    const double hi = std::min(em->upper, p.alpha * p.d0 - problem.energy_margin);
+    double hi = std::min(em->upper, p.alpha * p.d0 - problem.energy_margin);
+    if (HasPrecondition(problem)) {
+      ApPlusParams q = p;
+      if (et) q.E_A_trans = et->lower;
+      hi = LargestFeasible(problem, q, &ApPlusParams::E_A_max, std::min(e_max_lo, hi), hi);
+    }
     p.E_A_max = Clamp(p.E_A_max, std::min(e_max_lo, hi), hi);
   }
   if (et) {
-    const double hi = std::min(et->upper, p.E_A_max - problem.energy_gap);
+    double hi = std::min(et->upper, p.E_A_max - problem.energy_gap);
+    if (HasPrecondition(problem))
+      hi = LargestFeasible(problem, p, &ApPlusParams::E_A_trans, std::min(et->lower, hi), hi);
     p.E_A_trans = Clamp(p.E_A_trans, std::min(et->lower, hi), hi);
   }
   return p;
+}
+
+double PreconditionPeak(const TuningProblem& problem, const ApPlusParams& p) {
+  if (!HasPrecondition(problem)) return NAN;
+  return BoundSampledData(*problem.precondition_maxima, Method::kApPlus, p,
+                          problem.precondition_rate, false)
+      .peak;
 }
 
 ApPlusParams FromFractions(const TuningProblem& problem, const Eigen::VectorXd& s) {

@@ -22,11 +22,13 @@
 /// in parallel).
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "analysis/bounds/sampled_data.h"
 #include "analysis/safety/safety_params.h"
 #include "analysis/tuning/reachability.h"
 
@@ -70,7 +72,20 @@ struct TuningProblem {
   double static_fd_step{1e-6};       ///< of the closed-form metrics
   double function_tolerance{1e-6};   ///< Ceres's: relative cost change that ends the fit
   int max_iterations{20};
+  /// The sampled-data precondition as a constraint of the fit (null: none):
+  /// the peak of E_A at `precondition_rate` [Hz] (docs/sampled_data.md) at
+  /// most V_c_hat - precondition_margin [J]. The maxima are enclosed at an
+  /// energy at least every V_c_hat the boxes allow (they grow with it, so
+  /// they bound the model's at each). Met by construction, as the other
+  /// preconditions: E_A,max and E_A,trans take their upper ends from it.
+  std::shared_ptr<const SampledDataMaxima> precondition_maxima;
+  double precondition_rate{0};
+  double precondition_margin{0};
 };
+
+/// The sampled-data peak [J] of `p` under the problem's constraint (NaN
+/// without one).
+double PreconditionPeak(const TuningProblem& problem, const ApPlusParams& p);
 
 /// The picked parameter `p` (null if it is not picked).
 const FreeParam* FindFree(const TuningProblem& problem, TunedParam p);

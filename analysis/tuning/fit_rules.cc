@@ -135,6 +135,16 @@ std::vector<std::string> CheckFeasible(const TuningProblem& problem, const ApPlu
   if (!(p.d_end <= p.d_start - problem.distance_gap + tol))
     m.push_back("d_end = " + model::FormatNumber(p.d_end) + " violates d_end <= d_start - gap = " +
                 model::FormatNumber(p.d_start) + " - " + model::FormatNumber(problem.distance_gap));
+  if (problem.precondition_maxima != nullptr && problem.precondition_rate > 0) {
+    const double peak = PreconditionPeak(problem, p);
+    if (!(peak <= vc - problem.precondition_margin + tol * vc))
+      m.push_back("the sampled-data precondition at " +
+                  model::FormatNumber(problem.precondition_rate) + " Hz: the peak of E_A " +
+                  model::FormatSignificant(peak, 6) + " J > V_c_hat - margin = " +
+                  model::FormatNumber(vc) + " - " +
+                  model::FormatSignificant(problem.precondition_margin, 4) +
+                  " J (E_A,max and E_A,trans lower, or a faster rate)");
+  }
   for (const std::string& v : p.Validate()) m.push_back(v);
   for (const ParamWarning& w : p.Warnings()) m.push_back(w.text);
   return m;

@@ -43,6 +43,7 @@ TradeoffPoint RunPoint(const TuneConfig& c, const ReachabilitySetup& setup,
     return values;
   };
   out.fit = Tune(problem, metric);
+  out.precondition_peak = PreconditionPeak(problem, out.fit.fitted);
   out.metrics = evaluator.Evaluate(out.fit.fitted);
 
   FalsifierOptions fo = c.falsify.options;

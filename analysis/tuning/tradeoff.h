@@ -68,6 +68,9 @@ struct TradeoffPoint {
   double slowest_unfalsified_rate{NAN};
   /// The fastest rate of the list at which a violation was found (NaN: none).
   double fastest_violated_rate{NAN};
+  /// [J] the sampled-data peak of the fit at the constraint's rate
+  /// (TuningProblem::precondition_rate; NaN without the constraint).
+  double precondition_peak{NAN};
   double wall_s{0};
   bool chosen() const { return margin.source == MarginSource::kChosen; }
 };

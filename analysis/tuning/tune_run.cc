@@ -3,9 +3,48 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
+
+#include "analysis/bounds/enclosure_cache.h"
+#include "model/number_format.h"
 
 namespace apverify::analysis {
 namespace {
+
+// The sampled-data precondition at the falsification scenario's rate as a
+// constraint of every fit (the main one and the trade-off's): the model's
+// maxima enclosed at the largest V_c_hat the boxes allow (an upper bound of
+// the model's at every smaller one), the peak kept below V_c_hat by 1 % of
+// the start's V_c_hat (the room certify's S4 accumulation needs).
+TuneConfig WithPrecondition(const TuneConfig& c,
+                            const std::function<void(const std::string&)>& stage) {
+  TuneConfig out = c;
+  const Scenario& s = c.falsify.scenario;
+  if (!(s.control_rate > 0) || s.model == nullptr) return out;
+  const FreeParam* al = FindFree(c.problem, TunedParam::kAlpha);
+  const FreeParam* d0 = FindFree(c.problem, TunedParam::kD0);
+  const double energy = (al ? al->upper : c.problem.initial.alpha) *
+                        (d0 ? d0->upper : c.problem.initial.d0);
+  const bounds::ModelEnclosure e =
+      bounds::EncloseModelCached(*s.model, energy, {}, bounds::DefaultCacheDir());
+  bool fell_back = false;
+  const SampledDataMaxima m = PreconditionMaxima(e, *s.model, &fell_back);
+  if (!m.computed || !AllFinite(m)) {
+    stage("  the sampled-data precondition does not constrain the fit: " +
+          (m.computed ? std::string("its maxima are not finite") : m.why_not));
+    return out;
+  }
+  out.problem.precondition_maxima = std::make_shared<const SampledDataMaxima>(m);
+  out.problem.precondition_rate = s.control_rate;
+  out.problem.precondition_margin = 0.01 * c.problem.initial.VcHat();
+  stage("  the sampled-data precondition at " + model::FormatNumber(s.control_rate) +
+        " Hz constrains the fit: peak <= V_c_hat - " +
+        model::FormatSignificant(out.problem.precondition_margin, 4) + " J (the model's maxima " +
+        (m.verified ? "verified over the joint box" : "estimated: the enclosure did not resolve") +
+        " at E = " + model::FormatSignificant(energy, 6) + " J, " + std::to_string(e.boxes) +
+        " boxes)");
+  return out;
+}
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -104,11 +143,12 @@ void RunMainStage(const TuneConfig& c, ReachabilityEvaluator* evaluator,
 
 }  // namespace
 
-TuneRunResult RunTuning(const TuneConfig& c, const TuneRunHooks& hooks) {
+TuneRunResult RunTuning(const TuneConfig& config, const TuneRunHooks& hooks) {
   const auto start = std::chrono::steady_clock::now();
   const auto stage = [&](const std::string& line) {
     if (hooks.on_stage) hooks.on_stage(line);
   };
+  const TuneConfig c = WithPrecondition(config, stage);
   TuneRunResult out;
   const TuningProblem& problem = c.problem;
   out.main_metric = problem.objectives.front().metric;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
@@ -134,6 +135,50 @@ TEST(TuningTest, ProjectionRespectsBoundsAndPreconditions) {
     const ApPlusParams q2 = ProjectFeasible(p, w);
     for (int i = 0; i < 9; ++i)
       ASSERT_NEAR(GetParam(q2, p.free[i].param), w[i], 1e-9 * std::abs(w[i])) << "seed " << seed;
+  }
+}
+
+// The sampled-data precondition as a constraint (issue 36): with hand-made
+// maxima at V_c_hat = 8000 J and 100 Hz (tests/analysis/bounds/
+// precondition_breakdown_test.cc: R = 312.623001 J per period above E_A,max,
+// the limited command f_max v_q h = 1000 J), the peak <= 8000 - 80 J caps
+// E_A,max at 7920 - 2 R = 7294.753998 J (B3) and, there, E_A,trans at
+// E_A,max - 1000 = 6294.753998 J (B3 again: B2 would allow 6392.49 J). The
+// parametrisation's top corner sits on both; every projection meets it.
+TEST(TuningTest, TheSampledDataPreconditionConstrainsTheFit) {
+  TuningProblem p;
+  p.energy_margin = 100;
+  p.energy_gap = 200;
+  p.free = {{TunedParam::kEAMax, 5000, 7900}, {TunedParam::kEATrans, 3000, 7700}};
+  p.objectives = {{Metric::kConfigAccess, 1, 1}};
+  SampledDataMaxima m;
+  m.computed = m.verified = true;
+  m.energy = 8000;
+  m.v_q = 2, m.v_d = 3, m.jacobian_lipschitz = 0.5, m.a_d = 10, m.a_q = 4, m.g_lipschitz = 100;
+  m.free_power = 1e5;
+  p.precondition_maxima = std::make_shared<const SampledDataMaxima>(m);
+  p.precondition_rate = 100;
+  p.precondition_margin = 80;
+  const ApPlusParams top = FromFractions(p, Eigen::Vector2d(1, 1));
+  EXPECT_NEAR(top.E_A_max, 7294.753998, 1e-5);
+  EXPECT_NEAR(top.E_A_trans, 6294.753998, 1e-5);
+  EXPECT_NEAR(PreconditionPeak(p, top), 7920, 1e-5);
+  EXPECT_TRUE(CheckFeasible(p, top).empty()) << CheckFeasible(p, top).front();
+  // Without the constraint the corner is the boxes' and eq. 11's.
+  TuningProblem plain = p;
+  plain.precondition_maxima = nullptr;
+  EXPECT_DOUBLE_EQ(FromFractions(plain, Eigen::Vector2d(1, 1)).E_A_max, 7900);
+  const std::vector<std::string> broken = CheckFeasible(p, FromFractions(plain, Eigen::Vector2d(1, 1)));
+  ASSERT_FALSE(broken.empty());
+  EXPECT_THAT(broken.front(), HasSubstr("the sampled-data precondition at 100 Hz"));
+  for (uint64_t seed = 1; seed <= 100; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-0.5, 1.5);
+    const Eigen::Vector2d v(5000 + u(rng) * 2900, 3000 + u(rng) * 4700);
+    const ApPlusParams q = ProjectFeasible(p, v);
+    const auto b = CheckFeasible(p, q);
+    ASSERT_TRUE(b.empty()) << "seed " << seed << ": " << b.front();
+    EXPECT_LE(PreconditionPeak(p, q), 7920 + 1e-6) << seed;
   }
 }
 
