@@ -63,6 +63,9 @@ TEST(TuneReportTest, QuickConfigReportRendersWithTheTradeoff) {
     EXPECT_GE(p.at("falsification").at("simulations").get<long>(), 1) << margin;
     EXPECT_TRUE(p.at("falsification").at("best_robustness").is_number()) << margin;
     EXPECT_EQ(p.at("rates").size(), 2u) << margin;  // 10 Hz and the scenario's 1000 Hz
+    // Every fit under the sampled-data precondition at 1 kHz: its peak at
+    // least 1 % of V_c_hat (80 J) below V_c_hat (issue 36).
+    EXPECT_GE(p.at("precondition_margin_J").get<double>(), 80 - 1e-6) << margin;
   }
   EXPECT_EQ(chosen, 1);
   EXPECT_EQ(j.at("sensitivities").at("jacobian_d_residual_d_fraction").size(), 5u);  // 2 + 3 priors
