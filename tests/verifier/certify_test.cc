@@ -404,7 +404,8 @@ TEST_F(CertifyTest, BadConfigIsRejectedWithEveryProblemAndNoOutput) {
   const fs::path cfg = dir_ / "bad.yaml";
   std::ofstream(cfg) << "name: bad\nmethod: {name: ap+, E_A_trans: 7000, E_A_max: 6000}\n"
                         "scenarios: [missing.yaml]\nfalsification:\n  scenarios: []\n"
-                        "  optimizers: [simplex]\n  budget: 0\nrate_sweep: {rates: [100, 50]}\n"
+                        "  optimizers: [simplex]\n  budget: 0\n"
+                        "rate_sweep: {rates: [100, 50], runs: 0, probe_runs: 65}\n"
                         "colour: red\n";
   const fs::path out = dir_ / "out";
   const auto r = Apverify("certify '" + cfg.string() + "' --out '" + out.string() + "'");
@@ -418,6 +419,8 @@ TEST_F(CertifyTest, BadConfigIsRejectedWithEveryProblemAndNoOutput) {
   EXPECT_THAT(r.err, HasSubstr("falsification.optimizers[0] = simplex; must be one of"));
   EXPECT_THAT(r.err, HasSubstr("falsification.budget = 0; must be >= 1"));
   EXPECT_THAT(r.err, HasSubstr("rate_sweep.rates[1] = 50; rates must be strictly ascending"));
+  EXPECT_THAT(r.err, HasSubstr("rate_sweep.runs = 0; must be an integer >= 1"));
+  EXPECT_THAT(r.err, HasSubstr("rate_sweep.probe_runs = 65; must be an integer >= 1 and <= 64"));
   EXPECT_THAT(r.err, HasSubstr("colour"));
   EXPECT_FALSE(fs::exists(out)) << "nothing is written for bad input";
 }

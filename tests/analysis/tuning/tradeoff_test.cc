@@ -55,6 +55,7 @@ TEST(TradeoffConfigTest, ErrorsNameFileLineKeyValueAndRule) {
                                      "  margins: [2000, 2000, -5, 4000]\n"
                                      "  falsify_budget: 0\n"
                                      "  rates: [100, 50]\n"
+                                     "  rate_runs: 0\n"
                                      "  colour: red\n"));
     FAIL() << "no error";
   } catch (const model::InputError& e) {
@@ -67,6 +68,8 @@ TEST(TradeoffConfigTest, ErrorsNameFileLineKeyValueAndRule) {
     EXPECT_THAT(all, HasSubstr("tradeoff.falsify_budget = 0; must be >= 1"));
     EXPECT_THAT(all, HasSubstr("bad.yaml:17:"));
     EXPECT_THAT(all, HasSubstr("tradeoff.rates[1] = 50; rates must be strictly ascending"));
+    EXPECT_THAT(all, HasSubstr("bad.yaml:18:"));
+    EXPECT_THAT(all, HasSubstr("tradeoff.rate_runs = 0; must be an integer >= 1 and <= 64"));
     EXPECT_THAT(all, HasSubstr("colour"));
   }
   try {
