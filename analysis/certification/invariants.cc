@@ -75,7 +75,11 @@ void InvariantMonitor::Observe(const TraceRow& row, double rise_tolerance) {
     const double rise = d.E_A - prev_E_;
     streak_sum_ += limit;
     max_streak_sum_ = std::max(max_streak_sum_, streak_sum_);
-    if (rise - limit > max_excess_) {
+    if (row.range_excursion > 0 || prev_excursion_ > 0) {
+      // An end stop acted in the period: outside premise S1, not judged.
+      ++stop_periods_;
+      if (rise - limit > stop_excess_) stop_excess_ = rise - limit, t_stop_rise_ = row.t;
+    } else if (rise - limit > max_excess_) {
       max_excess_ = rise - limit;
       max_rise_ = rise;
       rise_limit_ = limit;
@@ -98,6 +102,7 @@ void InvariantMonitor::Observe(const TraceRow& row, double rise_tolerance) {
   }
   have_prev_ = true;
   prev_E_ = d.E_A;
+  prev_excursion_ = row.range_excursion;
 }
 
 InvariantResult InvariantMonitor::AboveCeiling(const char* id, const char* rule,
@@ -183,7 +188,18 @@ std::vector<InvariantResult> InvariantMonitor::Finish(const SimulationResult& re
         "dissipation", rule, "no energy regulation for method ",
         "E_A never exceeded E_A,max: nothing to dissipate",
         "largest rise against its tolerance: %.3g J (allowed %.3g J there, t = %.3f s)",
-        " ticks above E_A,max", rise_limit_, rise_ticks_, max_rise_, t_rise_);
+        " ticks above E_A,max", rise_limit_, rise_ticks_ - stop_periods_, max_rise_, t_rise_);
+    if (stop_periods_ > 0) {
+      const std::string note =
+          std::to_string(stop_periods_) + " period(s) above E_A,max with an end stop engaged not "
+          "judged (outside the premise S1: the stop's stored energy is not in E_A)" +
+          (stop_excess_ > 0 ? Format("; the largest rise there exceeds its tolerance by %.3g J "
+                                     "(t = %.3f s)", stop_excess_, t_stop_rise_, 0.0)
+                            : std::string());
+      const bool none_judged = rise_ticks_ == stop_periods_;
+      if (none_judged && energy_law_) r.verdict = Verdict::kOutsidePremise;
+      r.detail = (none_judged ? "" : r.detail + "; ") + note;
+    }
     if (loose_periods_ > 0) {
       // A tolerance as large as the margin shows nothing: the check fails.
       r.verdict = Verdict::kFail;

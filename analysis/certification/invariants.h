@@ -180,6 +180,12 @@ class InvariantMonitor {
   // rise and tolerance; the periods judged by the config's constant.
   double max_excess_{-INFINITY}, max_rise_{NAN}, rise_limit_{NAN}, t_rise_{NAN};
   long rise_ticks_{0}, constant_ticks_{0};
+  // Periods above E_A,max with an end stop engaged at either tick: outside
+  // premise S1 (the stop's stored energy is not in E_A), not judged; the
+  // largest rise over its tolerance among them.
+  long stop_periods_{0};
+  double stop_excess_{-INFINITY}, t_stop_rise_{NAN};
+  double prev_excursion_{0};
   double streak_sum_{0}, max_streak_sum_{0};  // S4: tolerances over consecutive periods
   long loose_periods_{0};  // periods whose tolerance exceeded max_period_tolerance
   double loose_limit_{NAN}, t_loose_{NAN};

@@ -76,6 +76,43 @@ TEST(InvariantMonitor, HandComputedSequenceThatHolds) {
   EXPECT_EQ(Find(r, "completed").verdict, Verdict::kPass);
 }
 
+// A rise above E_A,max in a period where an end stop acted (q beyond its
+// range at either tick) is outside premise S1, whose stop energy E_A does not
+// count: not judged, and said so; a rise without a stop still fails. With
+// every period above E_A,max at a stop, the check is outside the premise.
+TEST(InvariantMonitor, DissipationWithAnEndStopEngagedIsOutsideThePremise) {
+  const auto stop = [](TraceRow r, double excursion) {
+    r.range_excursion = excursion;
+    return r;
+  };
+  InvariantMonitor m(Method::kApPlus, SafetyParams{});
+  m.Observe(Row(0.000, 7000, 0.30));
+  m.Observe(stop(Row(0.001, 7010, 0.30), 0.002));  // +10 J, the stop engaged: not judged
+  m.Observe(Row(0.002, 7015, 0.30));               // +5 J, released in the period: not judged
+  m.Observe(Row(0.003, 7015.5, 0.30));             // +0.5 J <= 0.8 J: judged, holds
+  auto r = m.Finish(Completed());
+  const InvariantResult& dis = Find(r, "dissipation");
+  EXPECT_EQ(dis.verdict, Verdict::kPass) << dis.detail;
+  EXPECT_EQ(dis.ticks_checked, 1);
+  EXPECT_NEAR(dis.worst, 0.5, 1e-9);
+  EXPECT_THAT(dis.detail, HasSubstr("2 period(s) above E_A,max with an end stop engaged not judged"));
+  EXPECT_THAT(dis.detail, HasSubstr("exceeds its tolerance by 9.2 J"));
+  EXPECT_EQ(m.periods_above_ceiling(), 3);  // S4 counts every period
+
+  InvariantMonitor only(Method::kApPlus, SafetyParams{});
+  only.Observe(Row(0.000, 7000, 0.30));
+  only.Observe(stop(Row(0.001, 7010, 0.30), 0.002));
+  r = only.Finish(Completed());
+  EXPECT_EQ(Find(r, "dissipation").verdict, Verdict::kOutsidePremise);
+  EXPECT_THAT(Find(r, "dissipation").detail, HasSubstr("outside the premise S1"));
+
+  InvariantMonitor free(Method::kApPlus, SafetyParams{});
+  free.Observe(Row(0.000, 7000, 0.30));
+  free.Observe(Row(0.001, 7010, 0.30));  // no stop: +10 J > 0.8 J fails
+  r = free.Finish(Completed());
+  EXPECT_EQ(Find(r, "dissipation").verdict, Verdict::kFail);
+}
+
 TEST(InvariantMonitor, EachViolationIsCaughtWithItsWorstValueAndTime) {
   InvariantMonitor m(Method::kApPlus, SafetyParams{});
   m.Observe(Row(0.0, 7000, 0.30));
