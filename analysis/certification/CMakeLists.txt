@@ -3,6 +3,7 @@
 add_library(apverify_certification
   certify_config.cc
   distance_bound.cc
+  distance_bound_accelerations.cc
   energy_error.cc
   engine.cc
   invariants.cc

@@ -46,6 +46,12 @@ std::vector<std::pair<double, bool>> RateStatus(const std::vector<RateEvidence>&
   return out;
 }
 
+// Ascending by rate, entries of one rate in the order they were added.
+void SortByRate(std::vector<RateEvidence>* v) {
+  std::stable_sort(v->begin(), v->end(),
+                   [](const RateEvidence& a, const RateEvidence& b) { return a.rate < b.rate; });
+}
+
 }  // namespace
 
 double FastestViolatedRate(const std::vector<RateEvidence>& v) {
@@ -194,7 +200,6 @@ void Certification::SearchRateUnit(const Scenario& base, double rate, RateProbe 
 
 void Certification::Bisect(const Scenario& base, int* probes) {
   const RateSweepPlan& rp = c_.rate_sweep;
-  const auto by_rate = [](const RateEvidence& a, const RateEvidence& b) { return a.rate < b.rate; };
   while (*probes < rp.max_probes) {
     const double fast = FastestViolatedRate(e_.rate_sweep);
     const double slow = SlowestCleanRate(e_.rate_sweep);
@@ -206,7 +211,7 @@ void Certification::Bisect(const Scenario& base, int* probes) {
       if (r.rate == mid) return;
     SearchRateUnit(base, mid, RateProbe::kBisection);
     ++*probes;
-    std::stable_sort(e_.rate_sweep.begin(), e_.rate_sweep.end(), by_rate);
+    SortByRate(&e_.rate_sweep);
   }
 }
 
@@ -235,8 +240,7 @@ void Certification::RunRateSweep() {
       e_.rate_sweep.push_back(re);
       break;
     }
-  const auto by_rate = [](const RateEvidence& a, const RateEvidence& b) { return a.rate < b.rate; };
-  std::stable_sort(e_.rate_sweep.begin(), e_.rate_sweep.end(), by_rate);
+  SortByRate(&e_.rate_sweep);
   int probes = 0;
   std::set<double> checked;
   for (int check = 0; check < kMaxSelfChecks; ++check) {
@@ -244,7 +248,7 @@ void Certification::RunRateSweep() {
     const double slow = SlowestCleanRate(e_.rate_sweep);
     if (!std::isfinite(slow) || !checked.insert(slow).second) break;
     SearchRateUnit(base, slow, RateProbe::kSelfCheck);
-    std::stable_sort(e_.rate_sweep.begin(), e_.rate_sweep.end(), by_rate);
+    SortByRate(&e_.rate_sweep);
     if (SlowestCleanRate(e_.rate_sweep) == slow) break;  // the claim held
   }
   e_.fastest_falsified_rate = FastestViolatedRate(e_.rate_sweep);
